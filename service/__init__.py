@@ -1,0 +1,1 @@
+"""waypath HTTP service: thin FastAPI layer over :mod:`solvers`."""

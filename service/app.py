@@ -1,0 +1,42 @@
+"""The FastAPI application factory.
+
+``service.app:app`` is what ``make serve`` and the Docker image start. Routes
+live in ``service/routes/``, one module per resource; each is included here.
+"""
+
+from __future__ import annotations
+
+from fastapi import FastAPI
+
+from service.errors import install_error_handlers
+from service.pool import PlannerPool
+from service.routes import health
+from service.settings import Settings, get_settings
+
+__all__ = ["app", "create_app"]
+
+DESCRIPTION = """
+Optimization-based robot motion planning. Every motion answer carries a
+**certificate** (`verification`): every boundary condition, continuity
+condition, limit and clearance checked again from the returned answer.
+Errors are RFC 9457 `application/problem+json` documents.
+"""
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """Build the application with its routers, error handlers and planner pool."""
+    settings = settings or get_settings()
+    app = FastAPI(
+        title="waypath",
+        version="0.1.0",
+        description=DESCRIPTION,
+        max_body_size=settings.max_body_bytes,
+    )
+    app.state.settings = settings
+    app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
+    install_error_handlers(app)
+    app.include_router(health.router)
+    return app
+
+
+app = create_app()

@@ -1,0 +1,153 @@
+"""RFC 9457 problem documents: the one place where errors become HTTP answers.
+
+Every :class:`solvers.WaypathError` subclass maps to exactly one problem type;
+FastAPI's own validation errors and HTTP errors are rewritten in the same shape,
+so a client sees ``application/problem+json`` for every failure, never a 500
+for bad input (a NaN in the body included).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from solvers import errors as solver_errors
+
+__all__ = ["PROBLEM_MEDIA_TYPE", "ProblemResponse", "install_error_handlers", "problem"]
+
+log = logging.getLogger("waypath.errors")
+
+PROBLEM_MEDIA_TYPE = "application/problem+json"
+
+#: exception class -> (slug, HTTP status, title). Most specific classes first.
+_PROBLEM_TYPES: list[tuple[type[solver_errors.WaypathError], str, int, str]] = [
+    (solver_errors.InvalidInput, "validation", 422, "The request is not valid"),
+    (solver_errors.Infeasible, "infeasible", 422, "The request cannot be met"),
+    (solver_errors.NoPath, "no-path", 422, "No collision-free path"),
+    (solver_errors.StartInCollision, "start-in-collision", 422, "The start is in collision"),
+    (solver_errors.GoalInCollision, "goal-in-collision", 422, "The goal is in collision"),
+    (solver_errors.SolverTimeout, "solver-timeout", 422, "The solver ran out of time"),
+    (solver_errors.SolverFailed, "infeasible", 422, "The solver found no solution"),
+    (solver_errors.TooLarge, "too-large", 413, "The request is too large"),
+    (solver_errors.Overloaded, "overloaded", 503, "The service is overloaded"),
+    (solver_errors.VerificationFailed, "verification-failed", 422, "The answer failed its check"),
+]
+
+_HTTP_SLUGS = {
+    404: ("not-found", "Not found"),
+    405: ("method-not-allowed", "Method not allowed"),
+    413: ("too-large", "The request is too large"),
+    415: ("unsupported-media-type", "Unsupported media type"),
+}
+
+
+class ProblemResponse(JSONResponse):
+    """A JSON response with the problem media type."""
+
+    media_type = PROBLEM_MEDIA_TYPE
+
+
+def _clean(value: object) -> object:
+    """Make a value JSON-safe: non-finite floats become strings, containers recurse."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "NaN" if math.isnan(value) else ("Infinity" if value > 0 else "-Infinity")
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    if value is None or isinstance(value, str | int | float | bool):
+        return value
+    return str(value)
+
+
+def problem(
+    slug: str,
+    status: int,
+    title: str,
+    detail: str,
+    errors: Sequence[tuple[Sequence[str | int], str]] = (),
+    extras: dict[str, Any] | None = None,
+) -> ProblemResponse:
+    """Build a problem response; ``extras`` become extension members."""
+    body: dict[str, Any] = {
+        "type": f"/problems/{slug}",
+        "title": title,
+        "status": status,
+        "detail": detail,
+        "errors": [{"loc": list(loc), "msg": msg} for loc, msg in errors],
+    }
+    for key, value in (extras or {}).items():
+        if key not in body:
+            body[key] = _clean(value)
+    return ProblemResponse(status_code=status, content=_clean(body))
+
+
+def _describe_input(value: object) -> str:
+    text = repr(_clean(value)) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _validation_errors(exc: RequestValidationError) -> list[tuple[list[str | int], str]]:
+    out: list[tuple[list[str | int], str]] = []
+    for err in exc.errors():
+        loc = [p if isinstance(p, int | str) else str(p) for p in err.get("loc", ())]
+        msg = str(err.get("msg", "invalid"))
+        if "input" in err and err.get("type") not in {"missing", "json_invalid"}:
+            value = err["input"]
+            if not isinstance(value, dict | list) or len(str(value)) <= 60:
+                msg = f"{msg} (got {_describe_input(value)})"
+        out.append((loc, msg))
+    return out
+
+
+def _loc_text(loc: Sequence[str | int]) -> str:
+    parts = [str(p) for p in loc if p != "body"]
+    return ".".join(parts) if parts else "body"
+
+
+def install_error_handlers(app: FastAPI) -> None:
+    """Register the problem handlers on ``app``."""
+
+    @app.exception_handler(solver_errors.WaypathError)
+    async def _waypath_error(request: Request, exc: solver_errors.WaypathError) -> ProblemResponse:
+        for cls, slug, status, title in _PROBLEM_TYPES:
+            if isinstance(exc, cls):
+                break
+        else:  # pragma: no cover - every subclass is listed above
+            slug, status, title = "error", 422, "The request failed"
+        errors = [(["body", *loc], msg) for loc, msg in exc.errors]
+        return problem(slug, status, title, exc.detail, errors, exc.extras)
+
+    @app.exception_handler(RequestValidationError)
+    async def _validation(request: Request, exc: RequestValidationError) -> ProblemResponse:
+        errors = _validation_errors(exc)
+        if errors:
+            first_loc, first_msg = errors[0]
+            detail = f"{_loc_text(first_loc)}: {first_msg}"
+            if len(errors) > 1:
+                detail += f" (and {len(errors) - 1} more error(s))"
+        else:
+            detail = "The request is not valid"
+        return problem("validation", 422, "The request is not valid", detail, errors)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http(request: Request, exc: StarletteHTTPException) -> ProblemResponse:
+        slug, title = _HTTP_SLUGS.get(exc.status_code, ("http-error", "HTTP error"))
+        detail = str(exc.detail) if exc.detail else title
+        if exc.status_code == 413:
+            limit = request.app.state.settings.max_body_bytes
+            detail = f"The request body exceeds the limit of {limit} bytes (max_body_bytes)"
+            return problem(slug, 413, title, detail, [(["body"], detail)], {"limit": limit})
+        return problem(slug, exc.status_code, title, detail)
+
+    @app.exception_handler(Exception)
+    async def _unexpected(request: Request, exc: Exception) -> ProblemResponse:
+        log.exception("unexpected error on %s %s", request.method, request.url.path)
+        return problem("internal", 500, "Internal error", "An unexpected error occurred")

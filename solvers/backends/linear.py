@@ -1,0 +1,90 @@
+"""Exact solves of equality-constrained problems (square systems and KKT systems).
+
+A formulation whose constraints fix the unknowns uniquely is a square linear
+system; one with more unknowns than conditions and a quadratic objective is an
+equality-constrained QP, solved exactly through its KKT system. Both are sparse
+(polynomial coefficients couple only neighbouring segments) and go to SuperLU.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from solvers.backends._result import SolveResult, SolveStatus
+
+__all__ = ["solve_equality_qp", "solve_square"]
+
+_NAME = "scipy-superlu"
+
+
+def _solve(matrix: sp.spmatrix | sp.sparray, rhs: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", spla.MatrixRankWarning)
+        try:
+            lu = spla.splu(sp.csc_matrix(matrix))
+        except (RuntimeError, spla.MatrixRankWarning):
+            return None
+    x = np.asarray(lu.solve(rhs), dtype=float)
+    return x if np.all(np.isfinite(x)) else None
+
+
+def _residual(a: sp.spmatrix | sp.sparray, x: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+    r = a @ x - b
+    return float(np.max(np.abs(r))) if r.size else 0.0
+
+
+def solve_square(a: sp.spmatrix | sp.sparray, b: NDArray[np.float64]) -> SolveResult:
+    """Solve ``a x = b`` for square ``a``; ``b`` may have several columns (one per joint)."""
+    start = time.perf_counter()
+    if a.shape[0] != a.shape[1]:
+        raise ValueError(f"solve_square needs a square matrix, got {a.shape}")
+    x = _solve(a, b)
+    elapsed = time.perf_counter() - start
+    if x is None:
+        return SolveResult(SolveStatus.SINGULAR, _NAME, solve_time=elapsed, raw_status="singular")
+    res = _residual(a, x, b)
+    scale = 1.0 + float(np.max(np.abs(b))) if b.size else 1.0
+    if res > 1e-7 * scale:
+        return SolveResult(
+            SolveStatus.NUMERICAL_ERROR, _NAME, residual=res, solve_time=elapsed,
+            raw_status=f"residual {res:.3g}",
+        )
+    return SolveResult(SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed,
+                       raw_status="solved")
+
+
+def solve_equality_qp(
+    hessian: sp.spmatrix | sp.sparray,
+    linear: NDArray[np.float64],
+    a: sp.spmatrix | sp.sparray,
+    b: NDArray[np.float64],
+) -> SolveResult:
+    """Minimize ``1/2 x'Hx + f'x`` subject to ``A x = b`` through the KKT system.
+
+    ``linear`` and ``b`` may have several columns (one problem per column with
+    the same matrices). Singular KKT systems (redundant or conflicting
+    conditions) are reported as :attr:`SolveStatus.SINGULAR`.
+    """
+    start = time.perf_counter()
+    n = hessian.shape[0]
+    m = a.shape[0]
+    kkt = sp.bmat([[hessian, a.T], [a, None]], format="csc")
+    rhs = np.concatenate([-linear, b], axis=0)
+    sol = _solve(kkt, rhs)
+    elapsed = time.perf_counter() - start
+    if sol is None:
+        return SolveResult(SolveStatus.SINGULAR, _NAME, solve_time=elapsed, raw_status="singular")
+    x = sol[:n]
+    res = _residual(a, x, b) if m else 0.0
+    scale = 1.0 + (float(np.max(np.abs(b))) if b.size else 0.0)
+    if res > 1e-7 * scale:
+        return SolveResult(SolveStatus.NUMERICAL_ERROR, _NAME, residual=res, solve_time=elapsed,
+                           raw_status=f"residual {res:.3g}")
+    return SolveResult(SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed,
+                       raw_status="solved")
