@@ -112,16 +112,19 @@ def _loc_text(loc: Sequence[str | int]) -> str:
     return ".".join(parts) if parts else "body"
 
 
+def _problem_type(exc: solver_errors.WaypathError) -> tuple[str, int, str]:
+    for cls, slug, status, title in _PROBLEM_TYPES:
+        if isinstance(exc, cls):
+            return slug, status, title
+    return "error", 422, "The request failed"
+
+
 def install_error_handlers(app: FastAPI) -> None:
     """Register the problem handlers on ``app``."""
 
     @app.exception_handler(solver_errors.WaypathError)
     async def _waypath_error(request: Request, exc: solver_errors.WaypathError) -> ProblemResponse:
-        for cls, slug, status, title in _PROBLEM_TYPES:
-            if isinstance(exc, cls):
-                break
-        else:  # pragma: no cover - every subclass is listed above
-            slug, status, title = "error", 422, "The request failed"
+        slug, status, title = _problem_type(exc)
         errors = [(["body", *loc], msg) for loc, msg in exc.errors]
         return problem(slug, status, title, exc.detail, errors, exc.extras)
 

@@ -23,7 +23,9 @@ __all__ = ["solve_equality_qp", "solve_square"]
 _NAME = "scipy-superlu"
 
 
-def _solve(matrix: sp.spmatrix | sp.sparray, rhs: NDArray[np.float64]) -> NDArray[np.float64] | None:
+def _solve(
+    matrix: sp.spmatrix | sp.sparray, rhs: NDArray[np.float64]
+) -> NDArray[np.float64] | None:
     with warnings.catch_warnings():
         warnings.simplefilter("error", spla.MatrixRankWarning)
         try:
@@ -52,11 +54,15 @@ def solve_square(a: sp.spmatrix | sp.sparray, b: NDArray[np.float64]) -> SolveRe
     scale = 1.0 + float(np.max(np.abs(b))) if b.size else 1.0
     if res > 1e-7 * scale:
         return SolveResult(
-            SolveStatus.NUMERICAL_ERROR, _NAME, residual=res, solve_time=elapsed,
+            SolveStatus.NUMERICAL_ERROR,
+            _NAME,
+            residual=res,
+            solve_time=elapsed,
             raw_status=f"residual {res:.3g}",
         )
-    return SolveResult(SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed,
-                       raw_status="solved")
+    return SolveResult(
+        SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed, raw_status="solved"
+    )
 
 
 def solve_equality_qp(
@@ -84,7 +90,13 @@ def solve_equality_qp(
     res = _residual(a, x, b) if m else 0.0
     scale = 1.0 + (float(np.max(np.abs(b))) if b.size else 0.0)
     if res > 1e-7 * scale:
-        return SolveResult(SolveStatus.NUMERICAL_ERROR, _NAME, residual=res, solve_time=elapsed,
-                           raw_status=f"residual {res:.3g}")
-    return SolveResult(SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed,
-                       raw_status="solved")
+        return SolveResult(
+            SolveStatus.NUMERICAL_ERROR,
+            _NAME,
+            residual=res,
+            solve_time=elapsed,
+            raw_status=f"residual {res:.3g}",
+        )
+    return SolveResult(
+        SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed, raw_status="solved"
+    )

@@ -48,7 +48,7 @@ def solve_nlp(
     import casadi
 
     start = time.perf_counter()
-    options = {
+    options: dict[str, Any] = {
         "print_time": False,
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
@@ -71,7 +71,15 @@ def solve_nlp(
     if status is not SolveStatus.SOLVED or not np.all(np.isfinite(x)):
         if status is SolveStatus.SOLVED:
             status = SolveStatus.NUMERICAL_ERROR
-        return SolveResult(status, "ipopt", iterations=iterations, solve_time=elapsed,
-                           raw_status=raw)
-    return SolveResult(SolveStatus.SOLVED, "ipopt", x=x, objective=float(out["f"]),
-                       iterations=iterations, solve_time=elapsed, raw_status=raw)
+        return SolveResult(
+            status, "ipopt", iterations=iterations, solve_time=elapsed, raw_status=raw
+        )
+    return SolveResult(
+        SolveStatus.SOLVED,
+        "ipopt",
+        x=x,
+        objective=float(out["f"]),
+        iterations=iterations,
+        solve_time=elapsed,
+        raw_status=raw,
+    )

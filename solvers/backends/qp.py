@@ -106,14 +106,28 @@ def solve_qp(
     if status is SolveStatus.SOLVED and (x is None or not np.all(np.isfinite(x))):
         status = SolveStatus.NUMERICAL_ERROR
     if status is not SolveStatus.SOLVED or x is None:
-        return SolveResult(status, "osqp", iterations=iterations, solve_time=elapsed,
-                           raw_status=raw)
+        return SolveResult(
+            status, "osqp", iterations=iterations, solve_time=elapsed, raw_status=raw
+        )
     x = np.asarray(x, dtype=float)
     residual = problem.violation(x)
     if residual > feasibility_tolerance:
-        return SolveResult(SolveStatus.NOT_CONVERGED, "osqp", residual=residual,
-                           iterations=iterations, solve_time=elapsed,
-                           raw_status=f"{raw}, violation {residual:.3g}")
+        return SolveResult(
+            SolveStatus.NOT_CONVERGED,
+            "osqp",
+            residual=residual,
+            iterations=iterations,
+            solve_time=elapsed,
+            raw_status=f"{raw}, violation {residual:.3g}",
+        )
     objective = float(0.5 * x @ (problem.P @ x) + problem.q @ x)
-    return SolveResult(SolveStatus.SOLVED, "osqp", x=x, objective=objective, residual=residual,
-                       iterations=iterations, solve_time=elapsed, raw_status=raw)
+    return SolveResult(
+        SolveStatus.SOLVED,
+        "osqp",
+        x=x,
+        objective=objective,
+        residual=residual,
+        iterations=iterations,
+        solve_time=elapsed,
+        raw_status=raw,
+    )
