@@ -1,0 +1,50 @@
+"""Robot arms: models, forward and inverse kinematics, Jacobians and singularity measures."""
+
+from solvers.kinematics._fk import (
+    frames,
+    hand_pose,
+    hand_transform,
+    jacobian,
+    manipulability,
+    min_singular_value,
+    task_jacobian,
+)
+from solvers.kinematics._ik import IKSolution, inverse_kinematics, task_of
+from solvers.kinematics._pose import (
+    Pose,
+    matrix_to_quaternion,
+    pose_error,
+    quaternion_to_matrix,
+    rotation_vector,
+    slerp,
+    wrap_angle,
+)
+from solvers.kinematics._presets import PRESETS, preset
+from solvers.kinematics._robot import DHJoint, JointLimits, Robot, Task, default_limits
+
+__all__ = [
+    "PRESETS",
+    "DHJoint",
+    "IKSolution",
+    "JointLimits",
+    "Pose",
+    "Robot",
+    "Task",
+    "default_limits",
+    "frames",
+    "hand_pose",
+    "hand_transform",
+    "inverse_kinematics",
+    "jacobian",
+    "manipulability",
+    "matrix_to_quaternion",
+    "min_singular_value",
+    "pose_error",
+    "preset",
+    "quaternion_to_matrix",
+    "rotation_vector",
+    "slerp",
+    "task_jacobian",
+    "task_of",
+    "wrap_angle",
+]
