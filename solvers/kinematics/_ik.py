@@ -281,18 +281,18 @@ def inverse_kinematics(
     best_q, best_err = seed_q, math.inf
     iterations = 0
     for start in _restart_seeds(robot, seed_q, restarts):
-        q, err, its = _damped_least_squares(robot, target, start, task, tolerance * scale)
-        iterations += its
-        if err <= tolerance * scale:
-            return IKSolution(q, err, "damped_least_squares", iterations)
-        if err < best_err:
-            best_q, best_err = q, err
-        polished = _ipopt(robot, target, start, task, time_limit)
-        if polished is not None:
-            q, err, its = _damped_least_squares(robot, target, polished, task, tolerance * scale)
+        for method in ("damped_least_squares", "ipopt+damped_least_squares"):
+            begin = (
+                start
+                if method == "damped_least_squares"
+                else _ipopt(robot, target, start, task, time_limit)
+            )
+            if begin is None:
+                continue
+            q, err, its = _damped_least_squares(robot, target, begin, task, tolerance * scale)
             iterations += its
             if err <= tolerance * scale:
-                return IKSolution(q, err, "ipopt+damped_least_squares", iterations)
+                return IKSolution(q, err, method, iterations)
             if err < best_err:
                 best_q, best_err = q, err
     raise Infeasible(

@@ -23,6 +23,7 @@ from solvers.kinematics import (
     rotation_vector,
     task_jacobian,
 )
+from tests.solvers.kinematics import random_configuration
 
 angles = st.floats(-math.pi, math.pi, allow_nan=False)
 
@@ -104,17 +105,13 @@ def test_puma_ready_pose_points_straight_up() -> None:
     assert t[:3, 3] == pytest.approx([0.0203, -0.15005, 0.8636], abs=1e-12)
 
 
-def _random_q(robot: Robot, rng: np.random.Generator) -> np.ndarray:
-    return rng.uniform(np.maximum(robot.limits.lower, -3), np.minimum(robot.limits.upper, 3))
-
-
 @pytest.mark.parametrize("name", sorted(PRESETS))
 def test_jacobian_matches_finite_differences(name: str) -> None:
     robot = preset(name)
     rng = np.random.default_rng(3)
     h = 1e-6
     for _ in range(20):
-        q = _random_q(robot, rng)
+        q = random_configuration(robot, rng)
         jac = jacobian(robot, q)[0]
         for i in range(robot.dof):
             dq = np.zeros(robot.dof)

@@ -18,10 +18,7 @@ from solvers.kinematics import (
     preset,
     task_of,
 )
-
-
-def _random_q(robot: Robot, rng: np.random.Generator) -> np.ndarray:
-    return rng.uniform(np.maximum(robot.limits.lower, -3), np.minimum(robot.limits.upper, 3))
+from tests.solvers.kinematics import random_configuration
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -30,7 +27,7 @@ def test_ik_of_fk_reproduces_the_pose(name: str) -> None:
     rng = np.random.default_rng(11)
     far_seed = 0.5 * (robot.limits.lower + robot.limits.upper)
     for _ in range(12):
-        q = _random_q(robot, rng)
+        q = random_configuration(robot, rng)
         target = Pose.of(robot, q, with_orientation=robot.can_orient())
         sol = inverse_kinematics(robot, target, far_seed, restarts=8)
         reached = hand_transform(robot, sol.q)
