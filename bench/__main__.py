@@ -17,7 +17,9 @@ import bench
 
 
 def _modules() -> list[str]:
-    return sorted(m.name for m in pkgutil.iter_modules(bench.__path__) if m.name.startswith("bench_"))
+    return sorted(
+        m.name for m in pkgutil.iter_modules(bench.__path__) if m.name.startswith("bench_")
+    )
 
 
 def main(argv: list[str] | None = None) -> int:

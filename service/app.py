@@ -10,7 +10,7 @@ from fastapi import FastAPI
 
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health
+from service.routes import health, trajectories
 from service.settings import Settings, get_settings
 
 __all__ = ["app", "create_app"]
@@ -36,6 +36,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     install_error_handlers(app)
     app.include_router(health.router)
+    app.include_router(trajectories.router)
     return app
 
 

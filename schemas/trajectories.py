@@ -1,0 +1,115 @@
+"""Wire models of ``POST /v1/trajectories`` and the shared trajectory body."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from schemas._base import (
+    MAX_DOF,
+    MAX_WAYPOINTS,
+    Coordinate,
+    Diagnostics,
+    Duration,
+    Positive,
+    ResponseModel,
+    SampleRate,
+    StrictModel,
+    Time,
+    Verification,
+)
+
+__all__ = [
+    "JointLimits",
+    "Samples",
+    "TrajectoryBody",
+    "TrajectoryMethod",
+    "TrajectoryRequest",
+    "TrajectoryResponse",
+]
+
+TrajectoryMethod = Literal[
+    "ptp", "linear", "cubic", "quintic", "lspb", "multi_lspb", "time_optimal", "min_jerk"
+]
+
+JointVector = Annotated[list[Coordinate], Field(min_length=1, max_length=MAX_DOF)]
+OptionalJointVector = Annotated[list[Coordinate | None], Field(min_length=1, max_length=MAX_DOF)]
+PositiveVector = Annotated[list[Positive], Field(min_length=1, max_length=MAX_DOF)]
+
+
+class JointLimits(StrictModel):
+    """Per-joint magnitude limits [rad/s, rad/s^2, rad/s^3 or m/s, ...]."""
+
+    velocity: PositiveVector | None = None
+    acceleration: PositiveVector | None = None
+    jerk: PositiveVector | None = None
+
+
+class TrajectoryRequest(StrictModel):
+    """A joint-space trajectory request; which fields matter depends on ``method``."""
+
+    method: TrajectoryMethod
+    waypoints: Annotated[list[JointVector], Field(min_length=2, max_length=MAX_WAYPOINTS)] = Field(
+        description="N x dof joint positions [rad or m], one row per waypoint"
+    )
+    times: Annotated[list[Time], Field(min_length=2, max_length=MAX_WAYPOINTS)] | None = Field(
+        default=None, description="N absolute times [s], strictly increasing"
+    )
+    durations: Annotated[list[Duration], Field(min_length=1, max_length=MAX_WAYPOINTS)] | None = (
+        Field(default=None, description="N-1 segment durations [s]")
+    )
+    velocities: (
+        Annotated[list[OptionalJointVector | None], Field(min_length=2, max_length=MAX_WAYPOINTS)]
+        | None
+    ) = Field(default=None, description="N x dof velocities, null = free; ends default to rest")
+    accelerations: (
+        Annotated[list[OptionalJointVector | None], Field(min_length=2, max_length=MAX_WAYPOINTS)]
+        | None
+    ) = Field(default=None, description="N x dof accelerations, null = free; ends default to rest")
+    via_velocities: Literal["heuristic", "continuous_acceleration", "given"] = Field(
+        default="heuristic",
+        description="heuristic: 0 where the slope changes sign, else the mean slope; "
+        "continuous_acceleration: C2 spline; given: from `velocities`",
+    )
+    blend_acceleration: (
+        PositiveVector
+        | Annotated[list[PositiveVector], Field(min_length=2, max_length=MAX_WAYPOINTS)]
+        | None
+    ) = Field(default=None, description="blend acceleration magnitudes per joint, or N x dof")
+    limits: JointLimits | None = None
+    sync: Literal["time", "none"] = "time"
+    pass_through: bool = Field(default=False, description="multi_lspb: reach every via point")
+    sample_rate: SampleRate = Field(default=0.0, description="samples per second [Hz], 0 = none")
+    strict: bool = Field(
+        default=True, description="false: return an answer even if its certificate fails"
+    )
+
+
+class Samples(ResponseModel):
+    """Trajectory samples at ``t_0 + k / sample_rate`` and at ``t_M``."""
+
+    t: list[float]
+    position: list[list[float]]
+    velocity: list[list[float]]
+    acceleration: list[list[float]]
+
+
+class TrajectoryBody(ResponseModel):
+    """The one output shape of motion: a piecewise polynomial per coordinate."""
+
+    method: str
+    dof: int
+    duration: float = Field(description="t_M - t_0 [s]")
+    breakpoints: list[float] = Field(description="[t_0, ..., t_M], absolute seconds")
+    coefficients: list[list[list[float]]] = Field(
+        description="M x dof x (degree+1), local time, ascending powers"
+    )
+    samples: Samples | None = None
+    verification: Verification
+    diagnostics: Diagnostics
+    id: str | None = Field(default=None, description="set when stored (`?store=true`)")
+
+
+class TrajectoryResponse(TrajectoryBody):
+    """Answer of ``POST /v1/trajectories``."""

@@ -1,0 +1,1 @@
+"""Adapters: wire models <-> plain numpy inputs and results. One per resource."""

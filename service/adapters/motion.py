@@ -1,0 +1,73 @@
+"""Shared translation of a certified motion into the wire's trajectory body."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from schemas._base import Check, Diagnostics, Verification
+from schemas.trajectories import Samples
+from solvers.certificate import Certificate
+from solvers.trajectory._result import CertifiedMotion
+from solvers.trajectory.sampling import sample
+
+__all__ = ["body_fields", "verification_model"]
+
+
+def verification_model(certificate: Certificate) -> Verification:
+    """The certificate on the wire."""
+    return Verification(
+        ok=certificate.ok,
+        tolerance=certificate.tolerance,
+        checks=[
+            Check(
+                kind=c.kind,
+                quantity=c.quantity,
+                joint=c.joint,
+                t=c.t,
+                expected=c.expected,
+                actual=c.actual,
+                residual=c.residual,
+                ok=c.ok,
+                segment=c.segment,
+                note=c.note,
+            )
+            for c in certificate.checks
+        ],
+    )
+
+
+def body_fields(
+    certified: CertifiedMotion, method: str, sample_rate: float, max_samples: int
+) -> dict[str, Any]:
+    """The trajectory body fields shared by every motion endpoint."""
+    motion = certified.motion
+    traj = motion.trajectory
+    samples = None
+    if sample_rate > 0:
+        s = sample(traj, sample_rate, max_samples)
+        samples = Samples(
+            t=s.t.tolist(),
+            position=s.position.tolist(),
+            velocity=s.velocity.tolist(),
+            acceleration=s.acceleration.tolist(),
+        )
+    coefficients = np.where(traj.coefficients == 0.0, 0.0, traj.coefficients)  # no -0.0
+    return {
+        "method": method,
+        "dof": traj.dof,
+        "duration": traj.duration,
+        "breakpoints": traj.breakpoints.tolist(),
+        "coefficients": coefficients.tolist(),
+        "samples": samples,
+        "verification": verification_model(certified.certificate),
+        "diagnostics": Diagnostics(
+            formulation=motion.formulation,
+            solver=motion.solver,
+            status=motion.status,
+            timings=motion.timings,
+            iterations=motion.iterations,
+            notes=motion.notes,
+        ),
+    }

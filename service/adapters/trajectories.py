@@ -1,0 +1,76 @@
+"""``POST /v1/trajectories``: request model -> :class:`TrajectorySpec` -> response model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
+from service.adapters.motion import body_fields
+from solvers.errors import InvalidInput
+from solvers.trajectory._inputs import as_matrix
+from solvers.trajectory._result import certify_motion
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+__all__ = ["plan_request", "to_spec"]
+
+
+def _vector(name: str, values: list[float] | None, dof: int) -> np.ndarray | None:
+    if values is None:
+        return None
+    if len(values) != dof:
+        raise InvalidInput(
+            f"{name} has {len(values)} entries; expected dof = {dof}", loc=tuple(name.split("."))
+        )
+    return np.asarray(values, dtype=float)
+
+
+def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
+    """Translate and cross-check the request (ragged rows, per-joint vector lengths)."""
+    n = len(request.waypoints)
+    dof = len(request.waypoints[0])
+    waypoints = as_matrix("waypoints", request.waypoints, n, dof, allow_nan=False)
+    velocities = (
+        None
+        if request.velocities is None
+        else as_matrix("velocities", request.velocities, n, dof, allow_nan=True)
+    )
+    accelerations = (
+        None
+        if request.accelerations is None
+        else as_matrix("accelerations", request.accelerations, n, dof, allow_nan=True)
+    )
+    blend = None
+    if request.blend_acceleration is not None:
+        raw = request.blend_acceleration
+        if raw and isinstance(raw[0], list):
+            blend = as_matrix("blend_acceleration", raw, n, dof, allow_nan=False)
+        else:
+            blend = _vector("blend_acceleration", raw, dof)  # type: ignore[arg-type]
+    limits = request.limits
+    return TrajectorySpec(
+        method=request.method,
+        waypoints=waypoints,
+        times=None if request.times is None else np.asarray(request.times, dtype=float),
+        durations=None if request.durations is None else np.asarray(request.durations, dtype=float),
+        velocities=velocities,
+        accelerations=accelerations,
+        via_velocities=request.via_velocities,
+        blend_acceleration=blend,
+        max_velocity=_vector("limits.velocity", limits.velocity if limits else None, dof),
+        max_acceleration=_vector(
+            "limits.acceleration", limits.acceleration if limits else None, dof
+        ),
+        max_jerk=_vector("limits.jerk", limits.jerk if limits else None, dof),
+        sync=request.sync,
+        pass_through=request.pass_through,
+        sample_rate=request.sample_rate,
+    )
+
+
+def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResponse:
+    """Plan, certify and sample one request (runs in a worker thread)."""
+    spec = to_spec(request)
+    certified = certify_motion(plan_trajectory(spec), strict=request.strict)
+    return TrajectoryResponse(
+        **body_fields(certified, request.method, request.sample_rate, max_samples)
+    )

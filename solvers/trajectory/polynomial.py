@@ -1,0 +1,243 @@
+"""Cubic and quintic polynomial interpolation (立方 / 五次多項式補間法).
+
+Both methods place one polynomial per segment between consecutive waypoints at
+their given times and fix its coefficients by linear conditions (positions at
+both ends, velocities, accelerations, continuity), solved exactly:
+
+* cubic, two points: ``q(t) = a0 + a1 tau + a2 tau^2 + a3 tau^3`` with
+  ``a0 = q0, a1 = v0, a2 = 3 dq / T^2 - (2 v0 + vf) / T, a3 = -2 dq / T^3 + (v0 + vf) / T^2``;
+* cubic through via points with via velocities ``given``, by the ``heuristic``
+  (slope sign change -> 0, else the mean of the two slopes) or for
+  ``continuous_acceleration`` (C2 cubic spline);
+* quintic with position, velocity and acceleration at both ends of every segment
+  (given, heuristic) or a C4 quintic spline (``continuous_acceleration``).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import BoundaryCondition, Promises, ViaPoint
+from solvers.errors import InvalidInput
+from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
+from solvers.trajectory._result import MotionResult
+
+__all__ = ["ViaMode", "cubic", "heuristic_accelerations", "heuristic_velocities", "quintic"]
+
+FloatArray = NDArray[np.float64]
+ViaMode = Literal["heuristic", "continuous_acceleration", "given"]
+#: (derivative, values N x dof, mask N x dof of the entries promised, note)
+Fixed = tuple[int, FloatArray, NDArray[np.bool_], str | None]
+
+
+def heuristic_velocities(
+    waypoints: FloatArray, times: FloatArray, start: FloatArray, end: FloatArray
+) -> FloatArray:
+    """Via velocities by the course's rule: 0 where the slope changes sign, else the mean slope.
+
+    ``start``/``end`` are the (given) end velocities.
+    """
+    slopes = np.diff(waypoints, axis=0) / np.diff(times)[:, None]  # (N-1, dof)
+    v = np.zeros_like(waypoints)
+    v[0], v[-1] = start, end
+    left, right = slopes[:-1], slopes[1:]
+    same_sign = np.sign(left) * np.sign(right) > 0
+    v[1:-1] = np.where(same_sign, 0.5 * (left + right), 0.0)
+    return v
+
+
+def heuristic_accelerations(
+    velocities: FloatArray, times: FloatArray, start: FloatArray, end: FloatArray
+) -> FloatArray:
+    """Via accelerations: the mean of the velocity slopes on both sides (ends given)."""
+    slopes = np.diff(velocities, axis=0) / np.diff(times)[:, None]
+    a = np.zeros_like(velocities)
+    a[0], a[-1] = start, end
+    a[1:-1] = 0.5 * (slopes[:-1] + slopes[1:])
+    return a
+
+
+def _ends_default_to_rest(values: FloatArray) -> FloatArray:
+    out = values.copy()
+    out[0] = np.where(np.isnan(out[0]), 0.0, out[0])
+    out[-1] = np.where(np.isnan(out[-1]), 0.0, out[-1])
+    return out
+
+
+def _check_interior(name: str, values: FloatArray, mode: ViaMode, required: bool) -> None:
+    interior = values[1:-1]
+    if required and np.isnan(interior).any():
+        i, j = np.argwhere(np.isnan(interior))[0]
+        raise InvalidInput(
+            f"{name}[{i + 1}][{j}] is null, but via_velocities = 'given' needs every via value",
+            loc=(name, int(i) + 1, int(j)),
+        )
+    if mode == "continuous_acceleration" and not np.isnan(interior).all():
+        i, j = np.argwhere(~np.isnan(interior))[0]
+        raise InvalidInput(
+            f"{name}[{i + 1}][{j}] is set, but via_velocities = 'continuous_acceleration' "
+            "computes the via values itself; leave interior entries null",
+            loc=(name, int(i) + 1, int(j)),
+        )
+
+
+def _promises(
+    waypoints: FloatArray,
+    times: FloatArray,
+    fixed: list[Fixed],
+    continuity: int,
+) -> Promises:
+    """Boundary and via promises from the request's values (not the solution)."""
+    n, dof = waypoints.shape
+    boundary: list[BoundaryCondition] = []
+    for j in range(dof):
+        boundary.append(BoundaryCondition(float(times[0]), j, 0, float(waypoints[0, j])))
+        boundary.append(BoundaryCondition(float(times[-1]), j, 0, float(waypoints[-1, j])))
+    for derivative, values, mask, note in fixed:
+        for i in range(n):
+            for j in range(dof):
+                if mask[i, j]:
+                    boundary.append(
+                        BoundaryCondition(float(times[i]), j, derivative, float(values[i, j]), note)
+                    )
+    vias = [
+        ViaPoint(float(times[i]), j, float(waypoints[i, j]))
+        for i in range(1, n - 1)
+        for j in range(dof)
+    ]
+    return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
+
+
+def cubic(
+    waypoints: FloatArray,
+    times: FloatArray,
+    velocities: FloatArray | None = None,
+    via_velocities: ViaMode = "heuristic",
+) -> MotionResult:
+    """Cubic segments through ``waypoints`` (N x dof) at absolute ``times`` (N,).
+
+    ``velocities`` (N x dof, NaN = free): end velocities default to rest; interior
+    ones are used with ``via_velocities = 'given'``.
+    """
+    start = time.perf_counter()
+    n, dof = waypoints.shape
+    v_in = np.full((n, dof), np.nan) if velocities is None else velocities
+    _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
+    v = _ends_default_to_rest(v_in)
+    h = np.diff(times)
+    form = PolynomialFormulation(h, 3, dof)
+    for m in range(n - 1):
+        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
+        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
+    ends_mask = np.zeros((n, dof), dtype=bool)
+    ends_mask[[0, -1]] = True
+    if via_velocities == "continuous_acceleration" and n > 2:
+        form.set_value(0, False, 1, v[0], "start velocity")
+        form.set_value(n - 2, True, 1, v[-1], "end velocity")
+        for k in range(1, n - 1):
+            form.continuity(k, 1, f"velocity continuity at waypoint {k}")
+            form.continuity(k, 2, f"acceleration continuity at waypoint {k}")
+        fixed: list[Fixed] = [(1, v, ends_mask, None)]
+        continuity = 2
+        formulation = "cubic spline, C2 (square linear system)"
+    else:
+        if n > 2 and via_velocities == "heuristic":
+            v = heuristic_velocities(waypoints, times, v[0], v[-1])
+        for m in range(n - 1):
+            form.set_value(m, False, 1, v[m], f"velocity at waypoint {m}")
+            form.set_value(m, True, 1, v[m + 1], f"velocity at waypoint {m + 1}")
+        via_mask = np.zeros((n, dof), dtype=bool)
+        via_mask[1:-1] = True
+        note = "heuristic via velocity" if via_velocities == "heuristic" else None
+        fixed = [(1, v, ends_mask, None)] + ([(1, v, via_mask, note)] if n > 2 else [])
+        continuity = 1
+        formulation = f"cubic per segment, via velocities {via_velocities} (square linear system)"
+    traj, solve = solve_linear_problem(form.build(), times)
+    elapsed = time.perf_counter() - start
+    return MotionResult(
+        trajectory=traj,
+        promises=_promises(waypoints, times, fixed, continuity),
+        formulation=formulation,
+        solver=solve.solver,
+        status=solve.status.value,
+        timings={"solve": elapsed},
+    )
+
+
+def quintic(
+    waypoints: FloatArray,
+    times: FloatArray,
+    velocities: FloatArray | None = None,
+    accelerations: FloatArray | None = None,
+    via_velocities: ViaMode = "heuristic",
+) -> MotionResult:
+    """Quintic segments with position, velocity and acceleration conditions.
+
+    End velocities and accelerations default to rest. With ``given``, interior
+    velocities must be given; interior accelerations left null use the
+    heuristic (mean of the neighbouring velocity slopes).
+    """
+    start = time.perf_counter()
+    n, dof = waypoints.shape
+    v_in = np.full((n, dof), np.nan) if velocities is None else velocities
+    a_in = np.full((n, dof), np.nan) if accelerations is None else accelerations
+    _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
+    _check_interior("accelerations", a_in, via_velocities, False)
+    v = _ends_default_to_rest(v_in)
+    a = _ends_default_to_rest(a_in)
+    h = np.diff(times)
+    form = PolynomialFormulation(h, 5, dof)
+    for m in range(n - 1):
+        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
+        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
+    ends_mask = np.zeros((n, dof), dtype=bool)
+    ends_mask[[0, -1]] = True
+    if via_velocities == "continuous_acceleration" and n > 2:
+        form.set_value(0, False, 1, v[0], "start velocity")
+        form.set_value(0, False, 2, a[0], "start acceleration")
+        form.set_value(n - 2, True, 1, v[-1], "end velocity")
+        form.set_value(n - 2, True, 2, a[-1], "end acceleration")
+        for k in range(1, n - 1):
+            for d in (1, 2, 3, 4):
+                form.continuity(k, d, f"derivative {d} continuity at waypoint {k}")
+        fixed: list[Fixed] = [(1, v, ends_mask, None), (2, a, ends_mask, None)]
+        continuity = 4
+        formulation = "quintic spline, C4 (square linear system)"
+    else:
+        given_acc = ~np.isnan(a_in)
+        if n > 2 and via_velocities == "heuristic":
+            v = heuristic_velocities(waypoints, times, v[0], v[-1])
+        if n > 2:
+            a_h = heuristic_accelerations(v, times, a[0], a[-1])
+            a = np.where(given_acc, a_in, a_h)
+            a[0], a[-1] = _ends_default_to_rest(a_in)[[0, -1]]
+        for m in range(n - 1):
+            for d, values in ((1, v), (2, a)):
+                form.set_value(m, False, d, values[m], f"derivative {d} at waypoint {m}")
+                form.set_value(m, True, d, values[m + 1], f"derivative {d} at waypoint {m + 1}")
+        via_mask = np.zeros((n, dof), dtype=bool)
+        via_mask[1:-1] = True
+        fixed = [(1, v, ends_mask, None), (2, a, ends_mask, None)]
+        if n > 2:
+            v_note = "heuristic via velocity" if via_velocities == "heuristic" else None
+            fixed += [
+                (1, v, via_mask, v_note),
+                (2, a, via_mask & given_acc, None),
+                (2, a, via_mask & ~given_acc, "heuristic via acceleration"),
+            ]
+        continuity = 2
+        formulation = f"quintic per segment, via velocities {via_velocities} (square linear system)"
+    traj, solve = solve_linear_problem(form.build(), times)
+    elapsed = time.perf_counter() - start
+    return MotionResult(
+        trajectory=traj,
+        promises=_promises(waypoints, times, fixed, continuity),
+        formulation=formulation,
+        solver=solve.solver,
+        status=solve.status.value,
+        timings={"solve": elapsed},
+    )
