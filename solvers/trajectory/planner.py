@@ -8,6 +8,7 @@ that breaks a limit the request set.
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -62,6 +63,9 @@ class TrajectorySpec:
 Method = Callable[[TrajectorySpec], MotionResult]
 METHODS: dict[str, Method] = {}
 
+#: Modules that register methods with :func:`register_method` (imported on first use).
+_METHOD_MODULES: tuple[str, ...] = ()
+
 #: Methods that place the times themselves from the limits (their promises carry them).
 LIMIT_DRIVEN = {"ptp", "time_optimal", "min_jerk"}
 
@@ -108,6 +112,8 @@ def _stretch_needed(peak: float, bound: float, derivative: int) -> float:
 
 def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
     """Plan ``spec`` with its method and attach the request's limits to the promises."""
+    for module in _METHOD_MODULES:
+        importlib.import_module(module)
     try:
         method = METHODS[spec.method]
     except KeyError:
