@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
+from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
 from service.routes import health, trajectories
@@ -30,8 +31,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="waypath",
         version="0.1.0",
         description=DESCRIPTION,
-        max_body_size=settings.max_body_bytes,
     )
+    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     install_error_handlers(app)

@@ -95,15 +95,7 @@ class _Segments:
         best, best_t = 0.0, float(self.t[0])
         for m in range(self.h.size):
             poly = npoly.polyder(self.c[m, joint], derivative) if derivative else self.c[m, joint]
-            cand = [0.0, float(self.h[m])]
-            if poly.size > 1:
-                slope = npoly.polyder(poly)
-                slope = np.trim_zeros(slope, "b")
-                if slope.size > 1:
-                    roots = npoly.polyroots(slope)
-                    for r in roots:
-                        if abs(r.imag) <= 1e-7 * (1.0 + abs(r.real)) and 0.0 < r.real < self.h[m]:
-                            cand.append(float(r.real))
+            cand = [0.0, float(self.h[m]), *_stationary(poly, float(self.h[m]))]
             for tau in cand:
                 v = abs(float(npoly.polyval(tau, poly)))
                 if not math.isfinite(v):
@@ -111,6 +103,32 @@ class _Segments:
                 if v > best:
                     best, best_t = v, float(self.t[m] + tau)
         return best, best_t
+
+
+def _stationary(poly: NDArray[np.float64], h: float) -> list[float]:
+    """Local times in (0, h) where ``d poly / d tau`` vanishes.
+
+    The slope is mapped to u = tau / h in [0, 1] first; negligible high-order
+    terms (below 1e-15 of the largest scaled term) are dropped before
+    ``polyroots`` so that a 1e-77 coefficient cannot blow up the companion
+    matrix; that moves the stationary points, and so the extreme values, only
+    to second order.
+    """
+    if poly.size < 2:
+        return []
+    slope = npoly.polyder(poly) * h ** np.arange(poly.size - 1)
+    peak = float(np.max(np.abs(slope)))
+    if peak == 0.0:
+        return []
+    significant = np.flatnonzero(np.abs(slope) > 1e-15 * peak)
+    slope = slope[: significant[-1] + 1]
+    if slope.size < 2:
+        return []
+    return [
+        float(u.real) * h
+        for u in npoly.polyroots(slope)
+        if abs(u.imag) <= 1e-7 * (1.0 + abs(u.real)) and 0.0 < u.real < 1.0
+    ]
 
 
 def _match(expected: float, actual: float, tol: float) -> tuple[float, bool]:
@@ -263,12 +281,7 @@ def _position_range(seg: _Segments, joint: int) -> tuple[float, float]:
     lo, hi = math.inf, -math.inf
     for m in range(seg.h.size):
         poly = seg.c[m, joint]
-        cand = [0.0, float(seg.h[m])]
-        slope = np.trim_zeros(npoly.polyder(poly), "b")
-        if slope.size > 1:
-            for r in npoly.polyroots(slope):
-                if abs(r.imag) <= 1e-7 * (1.0 + abs(r.real)) and 0.0 < r.real < seg.h[m]:
-                    cand.append(float(r.real))
+        cand = [0.0, float(seg.h[m]), *_stationary(poly, float(seg.h[m]))]
         vals = npoly.polyval(np.asarray(cand), poly)
         lo, hi = min(lo, float(np.min(vals))), max(hi, float(np.max(vals)))
     return lo, hi

@@ -46,6 +46,27 @@ def taylor_shift(coefficients: FloatArray, shift: float) -> FloatArray:
     return out
 
 
+def _roots_in(coefficients: FloatArray, h: float) -> list[float]:
+    """Real roots in (0, h) of ``sum c_k tau^k``.
+
+    Found in the scaled variable s = tau / h, where terms below 1e-15 of the
+    largest are dropped (a 1e-77 leading coefficient would otherwise give a
+    companion matrix full of overflow); the dropped terms move a root of the
+    derivative, hence the extremum value, only to second order.
+    """
+    scaled = coefficients * h ** np.arange(coefficients.size)
+    big = float(np.max(np.abs(scaled))) if scaled.size else 0.0
+    if big == 0.0:
+        return []
+    keep = np.flatnonzero(np.abs(scaled) > 1e-15 * big)
+    scaled = scaled[: keep[-1] + 1]
+    if scaled.size < 2:
+        return []
+    roots = np.roots(scaled[::-1])
+    real = roots[np.abs(roots.imag) <= 1e-9 * (1.0 + np.abs(roots.real))].real
+    return [float(r) * h for r in real if 0.0 < r < 1.0]
+
+
 @dataclass(frozen=True, eq=False)
 class PiecewisePolynomial:
     """Piecewise polynomial trajectory of ``dof`` coordinates over ``M`` segments.
@@ -140,11 +161,7 @@ class PiecewisePolynomial:
         for m in range(self.segments):
             for j in range(self.dof):
                 cand = [0.0, float(h[m])]
-                trimmed = np.trim_zeros(dd[m, j], "b")
-                if trimmed.size > 1:
-                    roots = np.roots(trimmed[::-1])
-                    real = roots[np.abs(roots.imag) <= 1e-9 * (1.0 + np.abs(roots.real))].real
-                    cand.extend(float(r) for r in real if 0.0 < r < h[m])
+                cand.extend(_roots_in(dd[m, j], float(h[m])))
                 taus = np.asarray(cand)
                 vals = np.abs(np.polynomial.polynomial.polyval(taus, d[m, j]))
                 k = int(np.argmax(vals))

@@ -1,0 +1,69 @@
+"""The certificate catches every kind of broken promise (it can fail)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from solvers.certificate import (
+    BoundaryCondition,
+    FeasibilityCondition,
+    Promises,
+    ViaPoint,
+    certify,
+)
+
+# q(t) = t^2 on [0, 1], then 1 + 2 (t - 1) on [1, 2]: C1, not C2; |v| <= 2, |a| <= 2.
+BREAKS = np.array([0.0, 1.0, 2.0])
+COEFFS = np.array([[[0.0, 0.0, 1.0]], [[1.0, 2.0, 0.0]]])
+
+
+def _kinds(promises: Promises) -> dict[str, bool]:
+    cert = certify(BREAKS, COEFFS, promises)
+    out: dict[str, bool] = {}
+    for c in cert.checks:
+        out[c.kind] = out.get(c.kind, True) and c.ok
+    return out
+
+
+def test_true_promises_pass() -> None:
+    promises = Promises(
+        boundary=[
+            BoundaryCondition(0.0, 0, 0, 0.0),
+            BoundaryCondition(2.0, 0, 0, 3.0),
+            BoundaryCondition(0.0, 0, 1, 0.0),
+            BoundaryCondition(2.0, 0, 1, 2.0),
+        ],
+        vias=[ViaPoint(1.0, 0, 1.0)],
+        continuity_order=1,
+        limits={1: np.array([2.0]), 2: np.array([2.0])},
+        feasibility=[FeasibilityCondition("acceleration", 1.5, 2.0, ">=")],
+    )
+    cert = certify(BREAKS, COEFFS, promises)
+    assert cert.ok, cert.failures()
+    limit = next(c for c in cert.checks if c.kind == "limit" and c.quantity == "velocity")
+    assert limit.actual == 2.0 and limit.t == 1.0
+
+
+def test_each_false_promise_fails() -> None:
+    assert not _kinds(Promises(boundary=[BoundaryCondition(2.0, 0, 0, 3.0 + 1e-6)]))["boundary"]
+    assert not _kinds(Promises(vias=[ViaPoint(1.5, 0, 2.1)]))["via"]
+    assert not _kinds(Promises(continuity_order=2))["continuity"]
+    assert not _kinds(Promises(limits={1: np.array([1.999])}))["limit"]
+    assert not _kinds(Promises(limits={2: np.array([1.9])}))["limit"]
+    infeasible = FeasibilityCondition("acceleration", 2.5, 2.0, ">=")
+    assert not _kinds(Promises(feasibility=[infeasible]))["feasibility"]
+
+
+def test_limit_between_samples_is_found() -> None:
+    # A velocity peak strictly inside a segment, away from both ends.
+    coeffs = np.array([[[0.0, 0.0, 3.0, -2.0]]])  # v = 6t - 6t^2, peak 1.5 at t = 0.5
+    cert = certify(np.array([0.0, 1.0]), coeffs, Promises(limits={1: np.array([1.49])}))
+    assert not cert.ok
+    (check,) = [c for c in cert.checks if c.kind == "limit"]
+    assert abs(check.actual - 1.5) < 1e-12 and abs(check.t - 0.5) < 1e-9
+
+
+def test_position_bounds() -> None:
+    bounds = (np.array([0.0]), np.array([2.9]))
+    cert = certify(BREAKS, COEFFS, Promises(position_bounds=bounds))
+    assert not cert.ok
