@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
+from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health
+from service.routes import health, trajectories
 from service.settings import Settings, get_settings
 
 __all__ = ["app", "create_app"]
@@ -30,12 +31,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="waypath",
         version="0.1.0",
         description=DESCRIPTION,
-        max_body_size=settings.max_body_bytes,
     )
+    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     install_error_handlers(app)
     app.include_router(health.router)
+    app.include_router(trajectories.router)
     return app
 
 
