@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from solvers.certificate import DEFAULT_TOLERANCE, Certificate, Promises, certify
+from solvers.certificate import (
+    DEFAULT_TOLERANCE,
+    Certificate,
+    CheckResult,
+    Promises,
+    certify,
+    combine,
+)
 from solvers.errors import VerificationFailed
 from solvers.trajectory._ppoly import PiecewisePolynomial
 
@@ -35,11 +43,21 @@ class CertifiedMotion:
 
 
 def certify_motion(
-    motion: MotionResult, *, strict: bool = True, tolerance: float = DEFAULT_TOLERANCE
+    motion: MotionResult,
+    *,
+    strict: bool = True,
+    tolerance: float = DEFAULT_TOLERANCE,
+    extra_checks: Sequence[CheckResult] = (),
 ) -> CertifiedMotion:
-    """Check ``motion`` against its promises; raise unless it passes (or ``strict`` is off)."""
+    """Check ``motion`` against its promises; raise unless it passes (or ``strict`` is off).
+
+    ``extra_checks``: checks a caller recomputed from the same answer in other
+    terms (e.g. the hand's pose by forward kinematics); they count like the rest.
+    """
     traj = motion.trajectory
     certificate = certify(traj.breakpoints, traj.coefficients, motion.promises, tolerance)
+    if extra_checks:
+        certificate = combine(tolerance, certificate.checks, extra_checks)
     if strict and not certificate.ok:
         failures = certificate.failures()
         first = failures[0]
