@@ -9,17 +9,22 @@ from solvers.cartesian._straight import (
     plan_straight_line,
 )
 from solvers.cartesian._timing import TIMINGS
+from solvers.cartesian._track import ConveyorPart, TrackResult, certify_track, plan_track
 
 __all__ = [
     "TIMINGS",
     "CartesianLine",
+    "ConveyorPart",
     "DeviationReport",
     "LineScan",
     "MotionPiece",
     "StraightLineResult",
+    "TrackResult",
     "certified_deviation",
     "certify_straight_line",
+    "certify_track",
     "default_min_manipulability",
     "plan_straight_line",
+    "plan_track",
     "scan_line",
 ]

@@ -136,7 +136,7 @@ def line_checks(
 
     report = certified_deviation(
         robot,
-        line,
+        line.distance_at,
         motion,
         motion_pieces(breakpoints, coefficients),
         target=tolerance or 0.0,

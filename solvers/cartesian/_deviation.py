@@ -1,13 +1,14 @@
-"""A proven upper bound on the hand's distance from a line along a joint motion.
+"""A proven upper bound on the hand's distance from a line (or a moving part).
 
-The distance ``g(p)`` of a point to a segment (a convex set) is convex, so on
-a time interval ``[a, b]`` of length ``h``
+The distance ``g(t, p)`` of the hand ``p`` to a segment, or to a point moving
+at constant velocity ``p_0 + v t``, is convex in ``(t, p)`` and 1-Lipschitz in
+``p``, so on a time interval ``[a, b]`` of length ``h``
 
-    g(p(t)) <= max(g(p(a)), g(p(b))) + |p(t) - lerp(p(a), p(b))|
-            <= max(d_a, d_b) + h^2 / 8 * A,
+    g(t, p(t)) <= max(g_a, g_b) + |p(t) - lerp(p(a), p(b))|
+               <= max(d_a, d_b) + h^2 / 8 * A,
 
 with ``A`` a bound on the hand's acceleration ``|p''|`` on the interval, and
-also ``g(p(t)) <= (d_a + d_b) / 2 + h V / 2`` with ``V`` a bound on its speed.
+also ``g <= (d_a + d_b) / 2 + h (V + |v|) / 2`` with ``V`` a bound on its speed.
 For a serial chain with per-joint reach bounds ``r_i`` (:meth:`Robot.lever_arms`)
 
     V = sum_i r_i |qdot_i|,
@@ -27,12 +28,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.cartesian._line import CartesianLine
 from solvers.kinematics import Robot, hand_pose
 
-__all__ = ["DeviationReport", "MotionPiece", "certified_deviation"]
+__all__ = ["DeviationReport", "DistanceFunction", "MotionPiece", "certified_deviation"]
 
 FloatArray = NDArray[np.float64]
+
+DistanceFunction = Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]
+"""``(times, hand positions) -> (distances [m], line parameters or times of the feet)``."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,17 +70,19 @@ def _hand_bounds(robot: Robot, piece: MotionPiece) -> tuple[float, float]:
 
 def certified_deviation(
     robot: Robot,
-    line: CartesianLine,
+    distance: DistanceFunction,
     motion: Callable[[FloatArray], FloatArray],
     pieces: Sequence[MotionPiece],
     *,
     target: float = 0.0,
+    target_speed: float = 0.0,
     initial_per_piece: int = 8,
     max_evaluations: int = 400_000,
 ) -> DeviationReport:
-    """Bound the distance of ``hand(motion(t))`` from ``line`` over all ``pieces``.
+    """Bound ``distance(t, hand(motion(t)))`` over all ``pieces``.
 
-    ``motion(times)`` returns joint positions ``(N, dof)``. Refinement stops when
+    ``motion(times)`` returns joint positions ``(N, dof)``; ``target_speed`` is
+    the speed [m/s] of what the distance is measured to (0 for a fixed line). Refinement stops when
     every interval's bound is at most ``max(target, 1.01 * max_sampled + 1e-9)``
     or after ``max_evaluations`` forward-kinematics calls; the reported
     ``bound`` is proven either way.
@@ -88,7 +93,7 @@ def certified_deviation(
         grid = np.linspace(piece.start, piece.end, initial_per_piece + 1)
         starts.append(grid[:-1])
         ends.append(grid[1:])
-        speeds.append(np.full(initial_per_piece, v))
+        speeds.append(np.full(initial_per_piece, v + target_speed))
         accels.append(np.full(initial_per_piece, a))
         owners.append(np.full(initial_per_piece, k))
     lo, hi = np.concatenate(starts), np.concatenate(ends)
@@ -96,7 +101,7 @@ def certified_deviation(
 
     def measure(times: FloatArray) -> tuple[FloatArray, FloatArray]:
         position, _ = hand_pose(robot, motion(times))
-        return line.distance(position)
+        return distance(times, position)
 
     d_lo, s_lo = measure(lo)
     d_hi, s_hi = measure(hi)

@@ -55,6 +55,10 @@ class CartesianLine:
         quat = slerp(matrix_to_quaternion(a), matrix_to_quaternion(b), s)
         return Pose(point, quaternion_to_matrix(quat))
 
+    def distance_at(self, times: ArrayLike, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """:meth:`distance`, in the shape of a ``DistanceFunction`` (the line does not move)."""
+        return self.distance(points)
+
     def distance(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Distance of each point to the segment [m] and the parameter ``s`` of its foot."""
         p = np.atleast_2d(np.asarray(points, dtype=float))

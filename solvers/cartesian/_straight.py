@@ -118,7 +118,7 @@ def _joint_linear_bound(
         return np.asarray(qa + np.asarray(lam)[:, None] * delta, dtype=float)
 
     piece = MotionPiece(0.0, 1.0, np.abs(delta), np.zeros_like(delta))
-    return certified_deviation(robot, line, motion, [piece], target=tolerance).bound
+    return certified_deviation(robot, line.distance_at, motion, [piece], target=tolerance).bound
 
 
 def _refine(
@@ -203,14 +203,18 @@ def plan_straight_line(
         motion = joint_timing(np.asarray(via_q), robot.limits, timing)
         traj = motion.trajectory
         pieces = motion_pieces(traj.breakpoints, traj.coefficients)
-        report = certified_deviation(robot, line, traj.evaluate, pieces, target=tolerance or 0.0)
+        report = certified_deviation(
+            robot, line.distance_at, traj.evaluate, pieces, target=tolerance or 0.0
+        )
         if tolerance is None or report.bound <= tolerance:
             break
         # A spline strays from the joint-linear path the via points were chosen for.
         split = [
             k
             for k, piece in enumerate(pieces)
-            if certified_deviation(robot, line, traj.evaluate, [piece], target=tolerance).bound
+            if certified_deviation(
+                robot, line.distance_at, traj.evaluate, [piece], target=tolerance
+            ).bound
             > tolerance
         ]
         _refine(robot, line, scan, via_s, via_q, split, max_points, tolerance)

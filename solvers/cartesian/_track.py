@@ -1,0 +1,479 @@
+"""Cartesian tracking of a part on a conveyor (卡式追蹤控制).
+
+The part is at ``p(t) = p_0 + v t`` with a constant orientation. For a meeting
+time ``T`` the hand must be at ``p(T)`` moving with ``v``:
+
+* meeting configuration ``q_T = IK(p(T))`` (seeded with the start, same elbow
+  branch) and joint velocity ``qdot_T = J(q_T)^+ [v; 0]`` (the pseudo-inverse;
+  the meeting point must keep ``min_manipulability``, so ``J`` is never singular);
+* tracking: IK knots every ``knot_interval`` over ``[T, T + tracking_time]``,
+  joint velocities from the Jacobian at each knot, cubic Hermite segments
+  between them (the engine's ``cubic`` with given via velocities);
+* approach: one quintic from rest at ``start`` (t = 0) to ``(q_T, qdot_T,
+  qddot_T)``, ``qddot_T`` the tracking's initial acceleration (so the joint
+  motion is C2 at the meeting).
+
+``T`` is feasible when every IK exists, the manipulability margin holds and
+the whole motion stays within the joint position, velocity and acceleration
+limits (exact from the polynomials). The earliest feasible ``T`` is found on a
+grid of ``max_meeting_time / 400`` and refined by bisection to 1e-6 s
+between the last infeasible and the first feasible grid time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.polynomial import polynomial as npoly
+from numpy.typing import NDArray
+
+from solvers.cartesian._certificate import evaluate_joints, hand_pose_checks, motion_pieces
+from solvers.cartesian._deviation import DeviationReport, certified_deviation
+from solvers.cartesian._line import describe_point
+from solvers.cartesian._straight import check_start
+from solvers.certificate import DEFAULT_TOLERANCE, CheckResult, Promises
+from solvers.errors import Infeasible, InvalidInput, TooLarge
+from solvers.kinematics import (
+    Pose,
+    Robot,
+    Task,
+    inverse_kinematics,
+    manipulability,
+    task_jacobian,
+)
+from solvers.trajectory import PiecewisePolynomial
+from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
+from solvers.trajectory.polynomial import cubic, quintic
+
+__all__ = ["ConveyorPart", "TrackResult", "certify_track", "plan_track"]
+
+FloatArray = NDArray[np.float64]
+
+#: Most IK knots in the tracking phase.
+MAX_KNOTS = 4000
+#: Grid steps over ``(0, max_meeting_time]`` searched for the first feasible meeting.
+GRID_STEPS = 400
+
+
+@dataclass(frozen=True, eq=False)
+class ConveyorPart:
+    """The part: position at t = 0 [m], constant velocity [m/s], orientation (or None)."""
+
+    position: FloatArray
+    velocity: FloatArray
+    orientation: float | FloatArray | None = None
+
+    def pose(self, t: float) -> Pose:
+        """The part's pose at time ``t`` [s]."""
+        return Pose(self.position + t * self.velocity, self.orientation)
+
+    def distance_at(self, times: FloatArray, points: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Hand-to-part distance [m] at ``times`` (``DistanceFunction`` shape)."""
+        t = np.asarray(times, dtype=float)
+        where = self.position + t[:, None] * self.velocity
+        return np.linalg.norm(np.asarray(points) - where, axis=1), t
+
+
+@dataclass(frozen=True, eq=False)
+class TrackResult:
+    """Approach and tracking as one motion, and what its certificate needs."""
+
+    motion: MotionResult
+    part: ConveyorPart
+    task: Task
+    meeting_time: float
+    meeting_q: FloatArray
+    meeting_qdot: FloatArray
+    knot_times: FloatArray
+    tracking: DeviationReport
+    tracking_tolerance: float
+    min_manipulability: float
+    notes: list[str] = field(default_factory=list)
+
+
+class _NotFeasible(Exception):
+    """A meeting time that does not work, and why (for the final message)."""
+
+
+def _task_velocity(robot: Robot, part: ConveyorPart, task: Task) -> FloatArray:
+    if task is Task.POSE:
+        return np.concatenate([part.velocity, np.zeros(robot.pose_dim - robot.position_dim)])
+    return np.asarray(part.velocity, dtype=float)
+
+
+def _joint_velocity(
+    robot: Robot, q: FloatArray, task: Task, task_velocity: FloatArray
+) -> FloatArray:
+    jac = task_jacobian(robot, q, task)[0]
+    return np.asarray(np.linalg.pinv(jac, rcond=1e-10) @ task_velocity, dtype=float)
+
+
+def _position_range(traj: PiecewisePolynomial) -> tuple[FloatArray, FloatArray]:
+    lo = np.full(traj.dof, math.inf)
+    hi = np.full(traj.dof, -math.inf)
+    h = np.diff(traj.breakpoints)
+    for m in range(traj.segments):
+        for j in range(traj.dof):
+            c = traj.coefficients[m, j]
+            cand = [0.0, float(h[m])]
+            slope = np.trim_zeros(npoly.polyder(c), "b")
+            if slope.size > 1:
+                roots = npoly.polyroots(slope)
+                cand += [float(r.real) for r in roots if abs(r.imag) < 1e-9 and 0 < r.real < h[m]]
+            vals = npoly.polyval(np.asarray(cand), c)
+            lo[j], hi[j] = min(lo[j], float(np.min(vals))), max(hi[j], float(np.max(vals)))
+    return lo, hi
+
+
+def _within_limits(robot: Robot, traj: PiecewisePolynomial, what: str, slack: float = 1.0) -> None:
+    limits = robot.limits
+    for derivative, bound in ((1, limits.velocity), (2, limits.acceleration)):
+        peaks, times = traj.max_abs(derivative)
+        over = np.flatnonzero(peaks > bound * slack * (1 + 1e-9))
+        if over.size:
+            j = int(over[0])
+            name = "velocity" if derivative == 1 else "acceleration"
+            raise _NotFeasible(
+                f"{what}: joint {j} reaches |{name}| = {peaks[j]:.4g} at t = {times[j]:.4g} s "
+                f"> limit {bound[j]:.4g}"
+            )
+    lo, hi = _position_range(traj)
+    for j in range(robot.dof):
+        if lo[j] < limits.lower[j] - 1e-9 or hi[j] > limits.upper[j] + 1e-9:
+            raise _NotFeasible(
+                f"{what}: joint {j} spans [{lo[j]:.4g}, {hi[j]:.4g}] outside its position limits "
+                f"[{limits.lower[j]:.4g}, {limits.upper[j]:.4g}]"
+            )
+
+
+@dataclass(frozen=True, eq=False)
+class _Candidate:
+    meeting_time: float
+    approach: MotionResult
+    tracking: MotionResult
+    knot_times: FloatArray
+
+
+class _Planner:
+    """Everything fixed for one request; :meth:`attempt` tries one meeting time."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        start: FloatArray,
+        part: ConveyorPart,
+        task: Task,
+        tracking_time: float,
+        knot_interval: float,
+        min_manipulability: float,
+    ) -> None:
+        self.robot = robot
+        self.start = start
+        self.part = part
+        self.task = task
+        self.tracking_time = tracking_time
+        self.knot_interval = knot_interval
+        self.min_manipulability = min_manipulability
+        self.task_velocity = _task_velocity(robot, part, task)
+
+    def _ik(self, t: float, seed: FloatArray) -> FloatArray:
+        try:
+            sol = inverse_kinematics(
+                self.robot,
+                self.part.pose(t),
+                seed,
+                keep_branch=True,
+                label=f"the part at t = {t:.4g} s",
+                loc=("target",),
+            )
+        except Infeasible as exc:
+            raise _NotFeasible(exc.detail) from exc
+        measure = float(manipulability(task_jacobian(self.robot, sol.q, self.task))[0])
+        if measure < self.min_manipulability:
+            raise _NotFeasible(
+                f"the part at t = {t:.4g} s (position "
+                f"{describe_point(self.part.pose(t).position)}) is too close to a singular "
+                f"configuration: manipulability {measure:.3g} < min_manipulability "
+                f"{self.min_manipulability:.3g}"
+            )
+        return sol.q
+
+    def meeting_state(self, t: float) -> tuple[FloatArray, FloatArray]:
+        q = self._ik(t, self.start)
+        return q, _joint_velocity(self.robot, q, self.task, self.task_velocity)
+
+    def _approach(
+        self, t: float, q: FloatArray, qdot: FloatArray, qddot: FloatArray
+    ) -> MotionResult:
+        dof = self.robot.dof
+        return quintic(
+            np.stack([self.start, q]),
+            np.array([0.0, t]),
+            np.stack([np.zeros(dof), qdot]),
+            np.stack([np.zeros(dof), qddot]),
+            "given",
+        )
+
+    def _tracking(self, t: float, q: FloatArray, knots: int) -> tuple[MotionResult, FloatArray]:
+        times = t + np.linspace(0.0, self.tracking_time, knots + 1)
+        qs = [q]
+        for tk in times[1:]:
+            qs.append(self._ik(float(tk), qs[-1]))
+        q_array = np.asarray(qs)
+        step = np.max(np.abs(np.diff(q_array, axis=0)))
+        if step > 0.5:
+            raise _NotFeasible(
+                f"the joints jump by {step:.3g} rad between tracking knots: the part passes "
+                "through a singular region"
+            )
+        qdots = np.asarray(
+            [_joint_velocity(self.robot, qk, self.task, self.task_velocity) for qk in q_array]
+        )
+        return cubic(q_array, times, qdots, "given"), times
+
+    def attempt(self, t: float, knots: int, quick: bool = False) -> _Candidate | None:
+        """Plan for meeting time ``t``; ``quick``: only the approach (zero end acceleration)."""
+        q, qdot = self.meeting_state(t)
+        if quick:
+            approach = self._approach(t, q, qdot, np.zeros(self.robot.dof))
+            _within_limits(self.robot, approach.trajectory, "approach", slack=1.25)
+            return None
+        tracking, times = self._tracking(t, q, knots)
+        qddot = tracking.trajectory.evaluate([t], 2)[0]
+        approach = self._approach(t, q, qdot, qddot)
+        _within_limits(self.robot, approach.trajectory, "approach")
+        _within_limits(self.robot, tracking.trajectory, "tracking")
+        return _Candidate(t, approach, tracking, times)
+
+
+def _feasible(planner: _Planner, t: float, knots: int) -> tuple[_Candidate | None, str]:
+    try:
+        planner.attempt(t, knots, quick=True)
+        return planner.attempt(t, knots), ""
+    except _NotFeasible as exc:
+        return None, str(exc)
+
+
+def _search(planner: _Planner, max_meeting_time: float, knots: int) -> _Candidate:
+    grid = np.linspace(0.0, max_meeting_time, GRID_STEPS + 1)[1:]
+    last_bad = 0.0
+    reasons: list[tuple[float, str]] = []
+    found: _Candidate | None = None
+    for t in grid:
+        found, why = _feasible(planner, float(t), knots)
+        if found is not None:
+            break
+        last_bad = float(t)
+        if not reasons or reasons[-1][1] != why:
+            reasons.append((float(t), why))
+    if found is None:
+        shown = "; ".join(f"t = {t:.4g} s: {why}" for t, why in reasons[-3:])
+        raise Infeasible(
+            f"no meeting time up to max_meeting_time = {max_meeting_time:g} s works within the "
+            f"limits ({shown})",
+            loc=("target",),
+            extras={"max_meeting_time": max_meeting_time},
+        )
+    lo, hi = last_bad, found.meeting_time
+    while hi - lo > 1e-6:
+        mid = 0.5 * (lo + hi)
+        candidate, _ = _feasible(planner, mid, knots)
+        if candidate is None:
+            lo = mid
+        else:
+            hi, found = mid, candidate
+    return found
+
+
+def _combine(candidate: _Candidate, robot: Robot) -> MotionResult:
+    approach, tracking = candidate.approach, candidate.tracking
+    traj = PiecewisePolynomial.concatenate([approach.trajectory, tracking.trajectory])
+    limits = robot.limits
+    boundary = [b for b in approach.promises.boundary if b.time == 0.0]
+    boundary += [b for b in tracking.promises.boundary]
+    promises = Promises(
+        boundary=boundary,
+        vias=[*approach.promises.vias, *tracking.promises.vias],
+        continuity_order=1,
+        limits={1: limits.velocity, 2: limits.acceleration},
+        position_bounds=(limits.lower, limits.upper),
+    )
+    return MotionResult(
+        trajectory=traj,
+        promises=promises,
+        formulation="quintic approach from rest + cubic Hermite tracking through IK knots",
+        solver=approach.solver,
+        timings={**approach.timings, **tracking.timings},
+    )
+
+
+def plan_track(
+    robot: Robot,
+    start: FloatArray,
+    part: ConveyorPart,
+    *,
+    tracking_time: float,
+    min_manipulability: float,
+    max_meeting_time: float = 30.0,
+    knot_interval: float = 0.05,
+    tracking_tolerance: float = 1e-4,
+) -> TrackResult:
+    """Earliest feasible meeting, approach and tracking for ``part`` (see the module text)."""
+    start_q = check_start(robot, start)
+    if part.position.size != robot.position_dim or part.velocity.size != robot.position_dim:
+        raise InvalidInput(
+            f"target.position and target.velocity need {robot.position_dim} coordinates for "
+            f"{robot.name}",
+            loc=("target",),
+        )
+    orientation = part.orientation
+    if orientation is None and robot.can_orient():
+        orientation = Pose.of(robot, start_q).orientation
+    part = replace(part, orientation=orientation)
+    task = Task.POSE if part.orientation is not None else Task.POSITION
+    if task is Task.POSE and not robot.can_orient():
+        inverse_kinematics(robot, part.pose(0.0), start_q, loc=("target",))
+    knots = max(1, math.ceil(tracking_time / knot_interval - 1e-9))
+    if knots > MAX_KNOTS:
+        raise TooLarge(
+            f"tracking_time / knot_interval = {knots} knots exceeds the cap of {MAX_KNOTS}",
+            loc=("knot_interval",),
+            extras={"limit": MAX_KNOTS},
+        )
+    planner = _Planner(robot, start_q, part, task, tracking_time, knot_interval, min_manipulability)
+    notes: list[str] = []
+    candidate = _search(planner, max_meeting_time, knots)
+    while True:
+        motion = _combine(candidate, robot)
+        traj = motion.trajectory
+        tracking_pieces = motion_pieces(traj.breakpoints[1:], traj.coefficients[1:])
+        report = certified_deviation(
+            robot,
+            part.distance_at,
+            traj.evaluate,
+            tracking_pieces,
+            target=tracking_tolerance,
+            target_speed=float(np.linalg.norm(part.velocity)),
+        )
+        if report.bound <= tracking_tolerance or 2 * knots > MAX_KNOTS:
+            break
+        knots *= 2
+        notes.append(f"tracking strayed {report.bound:.3g} m: {knots} knots")
+        refined, why = _feasible(planner, candidate.meeting_time, knots)
+        if refined is None:
+            raise Infeasible(
+                f"with {knots} tracking knots the meeting at t = {candidate.meeting_time:.6g} s "
+                f"no longer works: {why}",
+                loc=("target",),
+            )
+        candidate = refined
+    q_meet, qdot_meet = planner.meeting_state(candidate.meeting_time)
+    return TrackResult(
+        motion=motion,
+        part=part,
+        task=task,
+        meeting_time=candidate.meeting_time,
+        meeting_q=q_meet,
+        meeting_qdot=qdot_meet,
+        knot_times=candidate.knot_times,
+        tracking=report,
+        tracking_tolerance=tracking_tolerance,
+        min_manipulability=min_manipulability,
+        notes=notes,
+    )
+
+
+def certify_track(
+    robot: Robot, result: TrackResult, *, strict: bool = True
+) -> tuple[CertifiedMotion, DeviationReport]:
+    """Certify the joint motion (engine) and the meeting and tracking (FK, J qdot)."""
+    traj = result.motion.trajectory
+    b, c = traj.breakpoints, traj.coefficients
+    t_meet = result.meeting_time
+    checks: list[CheckResult] = hand_pose_checks(
+        robot,
+        result.task,
+        b,
+        c,
+        [t_meet],
+        [result.part.pose(t_meet)],
+        "boundary",
+        DEFAULT_TOLERANCE,
+    )
+    q = evaluate_joints(b, c, np.array([t_meet]))
+    qdot = evaluate_joints(b, c, np.array([t_meet]), derivative=1)
+    twist = task_jacobian(robot, q, result.task)[0] @ qdot[0]
+    wanted = _task_velocity(robot, result.part, result.task)
+    k = robot.position_dim
+    for quantity, got, want in (
+        ("hand_velocity", twist[:k], wanted[:k]),
+        ("hand_angular_velocity", twist[k:], wanted[k:]),
+    ):
+        if got.size == 0:
+            continue
+        err = float(np.linalg.norm(got - want))
+        checks.append(
+            CheckResult(
+                "boundary",
+                quantity,
+                0.0,
+                err,
+                err,
+                math.isfinite(err)
+                and err <= DEFAULT_TOLERANCE * max(1.0, float(np.linalg.norm(want))),
+                t=t_meet,
+                note="|J(q) qdot - part velocity| at the meeting time, from the polynomial",
+            )
+        )
+    knots = hand_pose_checks(
+        robot,
+        result.task,
+        b,
+        c,
+        [float(t) for t in result.knot_times],
+        [result.part.pose(float(t)) for t in result.knot_times],
+        "via",
+        DEFAULT_TOLERANCE,
+    )
+    for quantity in ("hand_position", "hand_orientation"):
+        group = [ch for ch in knots if ch.quantity == quantity]
+        if group:
+            worst = max(group, key=lambda ch: ch.actual)
+            checks.append(
+                replace(
+                    worst,
+                    note=f"largest of {len(group)} tracking knots: hand vs part (FK)",
+                    ok=all(ch.ok for ch in group),
+                )
+            )
+    tracking_pieces = motion_pieces(b[1:], c[1:])
+
+    def motion(times: FloatArray) -> FloatArray:
+        return evaluate_joints(b, c, times)
+
+    report = certified_deviation(
+        robot,
+        result.part.distance_at,
+        motion,
+        tracking_pieces,
+        target=result.tracking_tolerance,
+        target_speed=float(np.linalg.norm(result.part.velocity)),
+    )
+    checks.append(
+        CheckResult(
+            "feasibility",
+            "tracking_distance",
+            result.tracking_tolerance,
+            report.bound,
+            max(0.0, report.bound - result.tracking_tolerance),
+            report.bound <= result.tracking_tolerance,
+            t=report.t,
+            note="largest hand-to-part distance while tracking: measured "
+            f"{report.max_sampled:.3g} m at t = {report.t:.6g} s, proven bound "
+            f"{report.bound:.3g} m",
+        )
+    )
+    certified = certify_motion(result.motion, strict=strict, extra_checks=checks)
+    return certified, report
