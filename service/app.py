@@ -11,7 +11,7 @@ from fastapi import FastAPI
 from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health, trajectories
+from service.routes import cartesian, health, trajectories
 from service.settings import Settings, get_settings
 
 __all__ = ["app", "create_app"]
@@ -37,6 +37,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     install_error_handlers(app)
     app.include_router(health.router)
+    app.include_router(cartesian.router)
     app.include_router(trajectories.router)
     return app
 

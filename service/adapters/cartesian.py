@@ -1,0 +1,141 @@
+"""``POST /v1/trajectories/cartesian`` and ``/track``: request -> planner -> response."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from schemas.cartesian import (
+    CartesianDeviation,
+    CartesianRequest,
+    CartesianResponse,
+    MeetingState,
+    TrackingSummary,
+    TrackRequest,
+    TrackResponse,
+)
+from service.adapters.motion import body_fields
+from service.adapters.robots import robot_from_spec, target_pose
+from solvers.cartesian import (
+    ConveyorPart,
+    certify_straight_line,
+    certify_track,
+    default_min_manipulability,
+    plan_straight_line,
+    plan_track,
+)
+from solvers.errors import InvalidInput
+
+__all__ = ["plan_cartesian_request", "plan_track_request"]
+
+#: Segments of a straight line when neither ``segments`` nor ``tolerance`` is given.
+DEFAULT_SEGMENTS = 10
+
+
+def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> CartesianResponse:
+    """Plan, certify and sample one straight-line request (runs in a worker thread)."""
+    began = time.perf_counter()
+    robot = robot_from_spec(request.robot, request.limits)
+    goal = target_pose(robot, request.goal.position, request.goal.orientation, "goal")
+    threshold = (
+        default_min_manipulability(robot)
+        if request.min_manipulability is None
+        else request.min_manipulability
+    )
+    segments = request.segments
+    if segments is None and request.tolerance is None:
+        segments = DEFAULT_SEGMENTS
+    result = plan_straight_line(
+        robot,
+        np.asarray(request.start, dtype=float),
+        goal,
+        segments=segments,
+        tolerance=request.tolerance,
+        timing=request.timing,
+        min_manipulability=threshold,
+        max_points=request.max_points,
+    )
+    planned = time.perf_counter()
+    certified, report = certify_straight_line(robot, result, strict=request.strict)
+    traj = result.motion.trajectory
+    body = body_fields(certified, f"cartesian_{request.timing}", request.sample_rate, max_samples)
+    body["diagnostics"].timings.update(plan=planned - began, certify=time.perf_counter() - planned)
+    body["diagnostics"].notes.extend(
+        [
+            f"{robot.name}: IK by {', '.join(result.scan.ik_methods)}; line scanned at "
+            f"{result.scan.s.size} points",
+            *result.notes,
+        ]
+    )
+    return CartesianResponse(
+        **body,
+        cartesian_deviation=CartesianDeviation(
+            max=report.max_sampled,
+            t=report.t,
+            s=report.s,
+            bound=report.bound,
+            evaluations=report.evaluations,
+        ),
+        via_points={
+            "count": int(result.via_s.size),
+            "s": result.via_s.tolist(),
+            "t": traj.breakpoints.tolist(),
+            "position": result.line.position(result.via_s).tolist(),
+            "joints": result.via_q.tolist(),
+        },
+        min_manipulability=threshold,
+        smallest_manipulability=float(np.min(result.scan.manipulability)),
+    )
+
+
+def plan_track_request(request: TrackRequest, max_samples: int) -> TrackResponse:
+    """Plan, certify and sample one conveyor-tracking request (runs in a worker thread)."""
+    began = time.perf_counter()
+    robot = robot_from_spec(request.robot, request.limits)
+    target = request.target
+    pose = target_pose(robot, target.position, target.orientation, "target")
+    if len(target.velocity) != robot.position_dim:
+        raise InvalidInput(
+            f"target.velocity has {len(target.velocity)} coordinates; {robot.name} needs "
+            f"{robot.position_dim}",
+            loc=("target", "velocity"),
+        )
+    threshold = (
+        default_min_manipulability(robot)
+        if request.min_manipulability is None
+        else request.min_manipulability
+    )
+    part = ConveyorPart(pose.position, np.asarray(target.velocity, dtype=float), pose.orientation)
+    result = plan_track(
+        robot,
+        np.asarray(request.start, dtype=float),
+        part,
+        tracking_time=request.tracking_time,
+        min_manipulability=threshold,
+        max_meeting_time=request.max_meeting_time,
+        knot_interval=request.knot_interval,
+        tracking_tolerance=request.tracking_tolerance,
+    )
+    planned = time.perf_counter()
+    certified, report = certify_track(robot, result, strict=request.strict)
+    body = body_fields(certified, "track", request.sample_rate, max_samples)
+    body["diagnostics"].timings.update(plan=planned - began, certify=time.perf_counter() - planned)
+    body["diagnostics"].notes.extend(result.notes)
+    meet = result.part.pose(result.meeting_time)
+    return TrackResponse(
+        **body,
+        meeting_time=result.meeting_time,
+        meeting=MeetingState(
+            position=meet.position.tolist(),
+            velocity=result.part.velocity.tolist(),
+            joints=result.meeting_q.tolist(),
+            joint_velocity=result.meeting_qdot.tolist(),
+        ),
+        tracking=TrackingSummary(
+            max_distance=report.max_sampled,
+            bound=report.bound,
+            t=report.t,
+            knots=int(result.knot_times.size),
+        ),
+    )

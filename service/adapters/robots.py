@@ -1,0 +1,115 @@
+"""Robot and pose wire models -> :mod:`solvers.kinematics` objects."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+
+from schemas.cartesian import CartesianLimits
+from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits
+from solvers.errors import InvalidInput
+from solvers.kinematics import (
+    DHJoint,
+    JointLimits,
+    Pose,
+    Robot,
+    default_limits,
+    preset,
+    quaternion_to_matrix,
+)
+
+__all__ = ["robot_from_spec", "target_pose"]
+
+
+def _replace(
+    current: np.ndarray, name: str, values: Sequence[float] | Sequence[Sequence[float]] | None
+) -> np.ndarray:
+    """``values`` (one entry per joint) as an array, or ``current`` when not given."""
+    if values is None:
+        return current
+    if len(values) != current.shape[0]:
+        raise InvalidInput(
+            f"{name} has {len(values)} entries; the robot has {current.shape[0]} joints",
+            loc=tuple(name.split(".")),
+        )
+    return np.asarray(values, dtype=float)
+
+
+def _limits(
+    base: JointLimits, given: RobotJointLimits | None, overrides: CartesianLimits | None
+) -> JointLimits:
+    given = given or RobotJointLimits()
+    overrides = overrides or CartesianLimits()
+    lower, upper = base.lower, base.upper
+    if given.position is not None:
+        pos = _replace(
+            np.zeros((base.lower.size, 2)), "robot.joint_limits.position", given.position
+        )
+        lower, upper = pos[:, 0], pos[:, 1]
+    velocity = _replace(base.velocity, "robot.joint_limits.velocity", given.velocity)
+    velocity = _replace(velocity, "limits.velocity", overrides.velocity)
+    acceleration = _replace(
+        base.acceleration, "robot.joint_limits.acceleration", given.acceleration
+    )
+    acceleration = _replace(acceleration, "limits.acceleration", overrides.acceleration)
+    return JointLimits(lower, upper, velocity, acceleration)
+
+
+def robot_from_spec(
+    spec: PresetRobot | PlanarRobot | DHRobot, overrides: CartesianLimits | None = None
+) -> Robot:
+    """Build the robot, with its joint limits and the request's ``limits`` applied."""
+    if isinstance(spec, PresetRobot):
+        robot = preset(spec.preset)
+    elif isinstance(spec, PlanarRobot):
+        robot = Robot.planar_arm(spec.links, name=f"planar arm of {len(spec.links)} links")
+    else:
+        joints = tuple(
+            DHJoint(row.a, row.alpha, row.d, row.theta, prismatic=row.joint == "prismatic")
+            for row in spec.dh
+        )
+        if spec.joint_limits is None or spec.joint_limits.position is None:
+            default_limits(joints)  # a prismatic joint has no default stroke: raises
+        revolute = [replace(j, prismatic=False) for j in joints]
+        robot = Robot(f"DH chain of {len(joints)} joints", joints, default_limits(revolute))
+    limits = _limits(robot.limits, spec.joint_limits, overrides)
+    return Robot(robot.name, robot.joints, limits, planar=robot.planar)
+
+
+def target_pose(
+    robot: Robot,
+    position: Sequence[float],
+    orientation: float | Sequence[float] | None,
+    loc: str,
+) -> Pose:
+    """A hand pose in the robot's terms: 2-D + angle for a planar arm, 3-D + quaternion else."""
+    if len(position) != robot.position_dim:
+        raise InvalidInput(
+            f"{loc}.position has {len(position)} coordinates; {robot.name} needs "
+            f"{robot.position_dim} ({'[x, y]' if robot.planar else '[x, y, z]'})",
+            loc=(loc, "position"),
+        )
+    point = np.asarray(position, dtype=float)
+    if orientation is None:
+        return Pose(point)
+    if robot.planar:
+        if not isinstance(orientation, float):
+            raise InvalidInput(
+                f"{loc}.orientation must be an angle [rad] for a planar arm, not a quaternion",
+                loc=(loc, "orientation"),
+            )
+        return Pose(point, float(orientation))
+    if isinstance(orientation, float):
+        raise InvalidInput(
+            f"{loc}.orientation must be a unit quaternion [w, x, y, z] for {robot.name}",
+            loc=(loc, "orientation"),
+        )
+    norm = float(np.linalg.norm(orientation))
+    if abs(norm - 1.0) > 1e-6:
+        raise InvalidInput(
+            f"{loc}.orientation has norm {norm:.9g}; a unit quaternion needs norm 1 (within 1e-6)",
+            loc=(loc, "orientation"),
+        )
+    return Pose(point, quaternion_to_matrix(orientation))

@@ -1,0 +1,44 @@
+"""``POST /v1/trajectories/cartesian`` and ``POST /v1/trajectories/track``: robot arms."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Request
+
+from schemas.cartesian import CartesianRequest, CartesianResponse, TrackRequest, TrackResponse
+from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
+from service.adapters.cartesian import plan_cartesian_request, plan_track_request
+from service.routes.trajectories import PROBLEM_RESPONSES
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/v1/trajectories", tags=["robot arms"])
+
+
+@router.post(
+    "/cartesian",
+    summary="Move a robot's hand on a straight line",
+    responses=PROBLEM_RESPONSES,
+)
+async def cartesian_trajectory(
+    request: Request,
+    body: Annotated[CartesianRequest, Body(openapi_examples=CARTESIAN_EXAMPLES)],
+) -> CartesianResponse:
+    """Straight line in Cartesian space: IK at via points, timed in joint space, certified by FK."""
+    settings = request.app.state.settings
+    return await request.app.state.pool.run(plan_cartesian_request, body, settings.max_samples)
+
+
+@router.post(
+    "/track",
+    summary="Meet a part on a conveyor and follow it",
+    responses=PROBLEM_RESPONSES,
+)
+async def track_trajectory(
+    request: Request,
+    body: Annotated[TrackRequest, Body(openapi_examples=TRACK_EXAMPLES)],
+) -> TrackResponse:
+    """Earliest feasible meeting, quintic approach, tracking through IK knots; certified by FK."""
+    settings = request.app.state.settings
+    return await request.app.state.pool.run(plan_track_request, body, settings.max_samples)
