@@ -68,58 +68,61 @@ def scan_line(
     """IK at ``samples + 1`` equally spaced points of the line, checked as described above."""
     s_values = np.linspace(0.0, 1.0, samples + 1)
     qs = np.empty((samples + 1, robot.dof))
+    measure = np.empty(samples + 1)
     qs[0] = start
     methods = {"start"}
-    for j in range(1, samples + 1):
+    for j in range(samples + 1):
         s = float(s_values[j])
-        try:
-            sol = inverse_kinematics(
-                robot,
-                line.pose(s),
-                qs[j - 1],
-                keep_branch=True,
-                label=f"the line point at s = {s:.4g}",
-                loc=("goal",),
-            )
-        except Infeasible as exc:
+        if j > 0:
+            qs[j], method = _solve(robot, line, s, qs[j - 1])
+            methods.add(method)
+        measure[j] = manipulability(task_jacobian(robot, qs[j], task))[0]
+        if measure[j] < min_manipulability:
             raise Infeasible(
-                f"the straight line leaves the reachable workspace {_where(line, s)}: {exc.detail}",
+                f"the straight line comes too close to a singular configuration "
+                f"{_where(line, s)}: manipulability {measure[j]:.3g} is below "
+                f"min_manipulability {min_manipulability:.3g}",
                 loc=("goal",),
-                extras={**exc.extras, "s": s, "point": [float(v) for v in line.position(s)[0]]},
-            ) from exc
-        step = np.abs(sol.q - qs[j - 1])
-        worst = int(np.argmax(step))
-        if step[worst] > MAX_JOINT_STEP:
-            raise Infeasible(
-                f"the joint motion is not continuous {_where(line, s)}: joint {worst} jumps by "
-                f"{step[worst]:.3g} rad between s = {s_values[j - 1]:.4g} and s = {s:.4g} "
-                f"(more than {MAX_JOINT_STEP} rad); the line passes through a singular region",
-                loc=("goal",),
-                extras={"s": s, "joint": worst, "jump": float(step[worst])},
+                extras={
+                    "s": s,
+                    "point": [float(v) for v in line.position(s)[0]],
+                    "manipulability": float(measure[j]),
+                    "min_manipulability": min_manipulability,
+                    "configuration": [float(v) for v in qs[j]],
+                },
             )
-        qs[j] = sol.q
-        methods.add(sol.method)
-    measure = manipulability(task_jacobian(robot, qs, task))
-    low = np.flatnonzero(measure < min_manipulability)
-    if low.size:
-        j = int(low[0])
-        s = float(s_values[j])
-        worst = int(np.argmin(measure))
-        raise Infeasible(
-            f"the straight line comes too close to a singular configuration {_where(line, s)}: "
-            f"manipulability {measure[j]:.3g} is below min_manipulability "
-            f"{min_manipulability:.3g} (smallest {measure[worst]:.3g} at s = "
-            f"{s_values[worst]:.4g})",
-            loc=("goal",),
-            extras={
-                "s": s,
-                "point": [float(v) for v in line.position(s)[0]],
-                "manipulability": float(measure[j]),
-                "min_manipulability": min_manipulability,
-                "configuration": [float(v) for v in qs[j]],
-            },
-        )
+        if j > 0:
+            step = np.abs(qs[j] - qs[j - 1])
+            worst = int(np.argmax(step))
+            if step[worst] > MAX_JOINT_STEP:
+                raise Infeasible(
+                    f"the joint motion is not continuous {_where(line, s)}: joint {worst} jumps "
+                    f"by {step[worst]:.3g} rad between s = {s_values[j - 1]:.4g} and s = {s:.4g} "
+                    f"(more than {MAX_JOINT_STEP} rad); the line passes through a singular region",
+                    loc=("goal",),
+                    extras={"s": s, "joint": worst, "jump": float(step[worst])},
+                )
     return LineScan(s_values, qs, measure, tuple(sorted(methods)))
+
+
+def _solve(robot: Robot, line: CartesianLine, s: float, seed: FloatArray) -> tuple[FloatArray, str]:
+    """IK at line parameter ``s``; out of reach becomes a message that says where."""
+    try:
+        sol = inverse_kinematics(
+            robot,
+            line.pose(s),
+            seed,
+            keep_branch=True,
+            label=f"the line point at s = {s:.4g}",
+            loc=("goal",),
+        )
+    except Infeasible as exc:
+        raise Infeasible(
+            f"the straight line leaves the reachable workspace {_where(line, s)}: {exc.detail}",
+            loc=("goal",),
+            extras={**exc.extras, "s": s, "point": [float(v) for v in line.position(s)[0]]},
+        ) from exc
+    return sol.q, sol.method
 
 
 def scan_samples(line_length: float, rotation: float, segments: int | None) -> int:

@@ -195,6 +195,8 @@ def plan_straight_line(
     rotation = _rotation_angle(line)
     if line.length < 1e-12 and rotation < 1e-12:
         raise InvalidInput("goal equals the start pose: the hand would not move", loc=("goal",))
+    # the goal itself first, so that an unreachable goal is named as such
+    inverse_kinematics(robot, line.goal, start_q, restarts=4, label="goal", loc=("goal",))
     samples = scan_samples(line.length, rotation, segments if tolerance is None else None)
     scan = scan_line(robot, line, start_q, task, min_manipulability, samples)
     via_s, via_q = _via_points(robot, line, scan, segments, tolerance, max_points)
