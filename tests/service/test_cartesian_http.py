@@ -1,0 +1,198 @@
+"""POST /v1/trajectories/cartesian and /track over real HTTP."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import httpx
+import numpy as np
+import pytest
+
+from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
+
+pytestmark = pytest.mark.http
+
+CARTESIAN = "/v1/trajectories/cartesian"
+TRACK = "/v1/trajectories/track"
+LINE: dict[str, Any] = {
+    "robot": {"preset": "planar_2r"},
+    "start": [0.3, 1.2],
+    "goal": {"position": [1.2, 0.9]},
+    "segments": 4,
+}
+CONVEYOR: dict[str, Any] = TRACK_EXAMPLES["planar_2r_conveyor"]["value"]
+
+
+def _problem(r: httpx.Response, status: int, slug: str) -> dict[str, Any]:
+    assert r.status_code == status, r.text
+    assert r.headers["content-type"].startswith("application/problem+json")
+    body = r.json()
+    assert body["type"] == f"/problems/{slug}"
+    assert body["detail"] and isinstance(body["errors"], list)
+    return body
+
+
+def _poly(body: dict[str, Any], t: float, derivative: int = 0) -> np.ndarray:
+    """Evaluate the answer's piecewise polynomial from the JSON alone."""
+    b = np.array(body["breakpoints"])
+    m = min(max(int(np.searchsorted(b, t, side="right")) - 1, 0), b.size - 2)
+    c = np.array(body["coefficients"][m])
+    poly = [np.polynomial.Polynomial(row).deriv(derivative) for row in c]
+    return np.array([p(t - b[m]) for p in poly])
+
+
+@pytest.mark.parametrize("name", sorted(CARTESIAN_EXAMPLES))
+def test_cartesian_examples(http: httpx.Client, name: str) -> None:
+    r = http.post(CARTESIAN, json=CARTESIAN_EXAMPLES[name]["value"])
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["verification"]["ok"] is True
+    assert body["breakpoints"][0] == 0.0
+    dev = body["cartesian_deviation"]
+    assert dev["max"] <= dev["bound"]
+    kinds = {(c["kind"], c["quantity"]) for c in body["verification"]["checks"]}
+    assert ("feasibility", "cartesian_deviation") in kinds
+    assert ("via", "hand_position") in kinds
+    assert ("limit", "velocity") in kinds and ("limit", "position_upper") in kinds
+
+
+@pytest.mark.parametrize("name", sorted(TRACK_EXAMPLES))
+def test_track_examples(http: httpx.Client, name: str) -> None:
+    r = http.post(TRACK, json=TRACK_EXAMPLES[name]["value"])
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["verification"]["ok"] is True
+    assert 0 < body["meeting_time"] < body["duration"]
+    kinds = {(c["kind"], c["quantity"]) for c in body["verification"]["checks"]}
+    assert {("boundary", "hand_position"), ("boundary", "hand_velocity")} <= kinds
+    assert ("feasibility", "tracking_distance") in kinds
+
+
+def test_planar_line_from_json_alone(http: httpx.Client) -> None:
+    body = http.post(CARTESIAN, json={**LINE, "sample_rate": 10}).json()
+    p0 = np.array([math.cos(0.3) + math.cos(1.5), math.sin(0.3) + math.sin(1.5)])
+    goal = np.array([1.2, 0.9])
+    for k, t in enumerate(body["breakpoints"]):
+        q = _poly(body, t)
+        hand = np.array([math.cos(q[0]) + math.cos(q.sum()), math.sin(q[0]) + math.sin(q.sum())])
+        assert hand == pytest.approx(p0 + k / 4 * (goal - p0), abs=1e-9)
+    assert body["via_points"]["count"] == 5
+    assert body["samples"]["t"][-1] == body["breakpoints"][-1]
+    assert len(body["samples"]["position"][0]) == 2
+
+
+def test_conveyor_meeting_from_json_alone(http: httpx.Client) -> None:
+    body = http.post(TRACK, json=CONVEYOR).json()
+    t = body["meeting_time"]
+    q, qd = _poly(body, t), _poly(body, t, 1)
+    hand = np.array([math.cos(q[0]) + math.cos(q.sum()), math.sin(q[0]) + math.sin(q.sum())])
+    part = np.array(CONVEYOR["target"]["position"]) + t * np.array(CONVEYOR["target"]["velocity"])
+    assert hand == pytest.approx(part, abs=1e-9)
+    jac = np.array(
+        [
+            [-math.sin(q[0]) - math.sin(q.sum()), -math.sin(q.sum())],
+            [math.cos(q[0]) + math.cos(q.sum()), math.cos(q.sum())],
+        ]
+    )
+    assert jac @ qd == pytest.approx(CONVEYOR["target"]["velocity"], abs=1e-9)
+
+
+def test_singular_line_is_422_with_where(http: httpx.Client) -> None:
+    q2 = math.acos((1.44 - 2.0) / 2.0)
+    body = _problem(
+        http.post(
+            CARTESIAN, json={**LINE, "start": [-q2 / 2, q2], "goal": {"position": [-1.2, 0.0]}}
+        ),
+        422,
+        "infeasible",
+    )
+    assert "singular" in body["detail"] and 0 < body["s"] < 0.5
+    assert len(body["point"]) == 2 and body["manipulability"] < body["min_manipulability"]
+
+
+def test_unreachable_goal_is_422(http: httpx.Client) -> None:
+    body = _problem(
+        http.post(CARTESIAN, json={**LINE, "goal": {"position": [3.1, 0.0]}}), 422, "infeasible"
+    )
+    assert "3.1 m from the base; the arm reaches at most 2 m" in body["detail"]
+
+
+@pytest.mark.parametrize(
+    ("patch", "status", "slug", "text"),
+    [
+        ({"robot": {"preset": "r2d2"}}, 422, "validation", "preset"),
+        ({"robot": {"wheels": 4}}, 422, "validation", "preset"),
+        ({"robot": {"links": [1.0, -1.0]}}, 422, "validation", "links"),
+        ({"start": [0.3]}, 422, "validation", "start has 1 joint values"),
+        ({"start": [0.3, "1.2"]}, 422, "validation", "start"),
+        ({"goal": {"position": [1.0, 0.5, 0.2]}}, 422, "validation", "needs 2"),
+        ({"goal": {"position": [1.0, 0.5], "orientation": 0.2}}, 422, "validation", "orientation"),
+        (
+            {"goal": {"position": [1.0, 0.5], "orientation": [1, 0, 0, 0]}},
+            422,
+            "validation",
+            "angle",
+        ),
+        ({"segments": 0}, 422, "validation", "segments"),
+        ({"tolerance": 1e-3}, 422, "validation", "either segments or tolerance"),
+        ({"limits": {"velocity": [1.0]}}, 422, "validation", "limits.velocity has 1 entries"),
+        ({"start": [0.3, 4.0]}, 422, "infeasible", "outside joint 1's position limits"),
+        ({"colour": "red"}, 422, "validation", "colour"),
+        ({"segments": None, "tolerance": 1e-7, "max_points": 4}, 413, "too-large", "max_points"),
+    ],
+)
+def test_bad_cartesian_input_is_a_problem(
+    http: httpx.Client, patch: dict[str, Any], status: int, slug: str, text: str
+) -> None:
+    body = _problem(http.post(CARTESIAN, json={**LINE, **patch}), status, slug)
+    assert text in json.dumps(body)
+
+
+def test_bad_spatial_input(http: httpx.Client) -> None:
+    ur = CARTESIAN_EXAMPLES["ur5e_line"]["value"]
+    quat = {**ur, "goal": {"position": [-0.43, -0.03, 0.25], "orientation": [0.9, 0.1, 0, 0]}}
+    assert (
+        "unit quaternion" in _problem(http.post(CARTESIAN, json=quat), 422, "validation")["detail"]
+    )
+    prismatic = {
+        "robot": {"dh": [{"a": 0.4}, {"joint": "prismatic"}]},
+        "start": [0.0, 0.1],
+        "goal": {"position": [0.3, 0.1, 0.2]},
+    }
+    body = _problem(http.post(CARTESIAN, json=prismatic), 422, "validation")
+    assert "prismatic" in body["detail"]
+
+
+@pytest.mark.parametrize("token", ["NaN", "Infinity"])
+def test_non_finite_is_422(http: httpx.Client, token: str) -> None:
+    text = json.dumps(LINE).replace("1.2]", f"{token}]", 1)
+    r = http.post(CARTESIAN, content=text.encode(), headers={"content-type": "application/json"})
+    _problem(r, 422, "validation")
+
+
+@pytest.mark.parametrize(
+    ("patch", "slug", "text"),
+    [
+        (
+            {"target": {"position": [1.5, -0.8], "velocity": [0.0, 0.1, 0.0]}},
+            "validation",
+            "velocity",
+        ),
+        (
+            {"target": {"position": [3.0, -0.8], "velocity": [0.0, 0.1]}, "max_meeting_time": 2.0},
+            "infeasible",
+            "no meeting time",
+        ),
+        ({"tracking_time": 0.0}, "validation", "tracking_time"),
+        ({"tracking_time": 500.0, "knot_interval": 0.001}, "too-large", "knots"),
+    ],
+)
+def test_bad_track_input_is_a_problem(
+    http: httpx.Client, patch: dict[str, Any], slug: str, text: str
+) -> None:
+    r = http.post(TRACK, json={**CONVEYOR, **patch})
+    assert 400 <= r.status_code < 500
+    body = _problem(r, r.status_code, slug)
+    assert text in json.dumps(body)
