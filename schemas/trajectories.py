@@ -19,6 +19,7 @@ from schemas._base import (
     Time,
     Verification,
 )
+from schemas.robots import RobotSpec
 
 __all__ = [
     "JointLimits",
@@ -36,6 +37,7 @@ TrajectoryMethod = Literal[
 JointVector = Annotated[list[Coordinate], Field(min_length=1, max_length=MAX_DOF)]
 OptionalJointVector = Annotated[list[Coordinate | None], Field(min_length=1, max_length=MAX_DOF)]
 PositiveVector = Annotated[list[Positive], Field(min_length=1, max_length=MAX_DOF)]
+ToolVelocity = Annotated[list[Coordinate], Field(min_length=2, max_length=6)]
 
 
 class JointLimits(StrictModel):
@@ -67,10 +69,21 @@ class TrajectoryRequest(StrictModel):
         Annotated[list[OptionalJointVector | None], Field(min_length=2, max_length=MAX_WAYPOINTS)]
         | None
     ) = Field(default=None, description="N x dof accelerations, null = free; ends default to rest")
-    via_velocities: Literal["heuristic", "continuous_acceleration", "given"] = Field(
+    via_velocities: Literal["heuristic", "continuous_acceleration", "given", "cartesian"] = Field(
         default="heuristic",
         description="heuristic: 0 where the slope changes sign, else the mean slope; "
-        "continuous_acceleration: C2 spline; given: from `velocities`",
+        "continuous_acceleration: C2 spline; given: from `velocities`; cartesian (cubic): "
+        "from `tool_velocities` through the Jacobian of `robot`",
+    )
+    robot: RobotSpec | None = Field(
+        default=None, description="with via_velocities = 'cartesian': the arm the joints belong to"
+    )
+    tool_velocities: (
+        Annotated[list[ToolVelocity | None], Field(min_length=2, max_length=MAX_WAYPOINTS)] | None
+    ) = Field(
+        default=None,
+        description="with via_velocities = 'cartesian': the tool's velocity at every waypoint, "
+        "[vx, vy(, wz)] planar or [vx, vy, vz(, wx, wy, wz)] [m/s, rad/s]; null ends = rest",
     )
     blend_acceleration: (
         PositiveVector

@@ -44,6 +44,18 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
             "via_velocities": "continuous_acceleration",
         },
     },
+    "cubic_tool_velocities": {
+        "summary": "cubic through via points, via velocities from tool velocities (planar 2R)",
+        "description": "Each via point's joint velocity is J(q)^+ v_tool (the course's first rule).",
+        "value": {
+            "method": "cubic",
+            "waypoints": [[0.3, 1.2], [0.5, 1.0], [0.8, 0.7]],
+            "times": [0.0, 1.0, 2.0],
+            "via_velocities": "cartesian",
+            "robot": {"preset": "planar_2r"},
+            "tool_velocities": [None, [0.1, -0.25], None],
+        },
+    },
     "quintic_rest_to_rest": {
         "summary": "quintic, rest to rest (course: 15 -> 75 deg in 3 s)",
         "value": {"method": "quintic", "waypoints": [[15.0], [75.0]], "times": [0.0, 3.0]},

@@ -9,6 +9,7 @@ import numpy as np
 
 from schemas.cartesian import CartesianLimits
 from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits
+from schemas.trajectories import TrajectoryRequest
 from solvers.errors import InvalidInput
 from solvers.kinematics import (
     DHJoint,
@@ -16,11 +17,12 @@ from solvers.kinematics import (
     Pose,
     Robot,
     default_limits,
+    joint_velocities_from_tool,
     preset,
     quaternion_to_matrix,
 )
 
-__all__ = ["robot_from_spec", "target_pose"]
+__all__ = ["cartesian_via_velocities", "robot_from_spec", "target_pose", "tool_velocity_matrix"]
 
 
 def _replace(
@@ -113,3 +115,56 @@ def target_pose(
             loc=(loc, "orientation"),
         )
     return Pose(point, quaternion_to_matrix(orientation))
+
+
+def tool_velocity_matrix(request: TrajectoryRequest, n_points: int) -> tuple[Robot, np.ndarray]:
+    """The robot and the tool velocities (N x m, null ends = rest) of a 'cartesian' request."""
+    if request.method != "cubic":
+        raise InvalidInput(
+            f"via_velocities = 'cartesian' works with method = 'cubic', not {request.method!r}",
+            loc=("via_velocities",),
+        )
+    if request.robot is None or request.tool_velocities is None:
+        missing = "robot" if request.robot is None else "tool_velocities"
+        raise InvalidInput(f"via_velocities = 'cartesian' needs {missing}", loc=(missing,))
+    if request.velocities is not None:
+        raise InvalidInput(
+            "via_velocities = 'cartesian' computes the joint velocities from tool_velocities; "
+            "leave velocities out",
+            loc=("velocities",),
+        )
+    rows = request.tool_velocities
+    if len(rows) != n_points:
+        raise InvalidInput(
+            f"tool_velocities has {len(rows)} rows; expected {n_points} (one per waypoint)",
+            loc=("tool_velocities",),
+        )
+    sizes = {len(r) for r in rows if r is not None}
+    if len(sizes) != 1:
+        raise InvalidInput(
+            "every tool_velocities row must have the same length (and one must be given)",
+            loc=("tool_velocities",),
+        )
+    size = sizes.pop()
+    out = np.zeros((n_points, size))
+    for i, row in enumerate(rows):
+        if row is None:
+            if 0 < i < n_points - 1:
+                raise InvalidInput(
+                    f"tool_velocities[{i}] is null; every via point needs a tool velocity",
+                    loc=("tool_velocities", i),
+                )
+            continue
+        out[i] = row
+    return robot_from_spec(request.robot, None), out
+
+
+def cartesian_via_velocities(request: TrajectoryRequest, waypoints: np.ndarray) -> np.ndarray:
+    """Joint velocities (N x dof) of the waypoints from the request's tool velocities."""
+    robot, twists = tool_velocity_matrix(request, waypoints.shape[0])
+    if waypoints.shape[1] != robot.dof:
+        raise InvalidInput(
+            f"waypoints have {waypoints.shape[1]} joints; {robot.name} has {robot.dof}",
+            loc=("waypoints",),
+        )
+    return joint_velocities_from_tool(robot, waypoints, twists)

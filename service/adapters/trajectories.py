@@ -6,6 +6,9 @@ import numpy as np
 
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.motion import body_fields
+from service.adapters.robots import cartesian_via_velocities, tool_velocity_matrix
+from solvers.cartesian import tool_velocity_checks
+from solvers.certificate import DEFAULT_TOLERANCE
 from solvers.errors import InvalidInput
 from solvers.trajectory._inputs import as_matrix
 from solvers.trajectory._result import certify_motion
@@ -46,6 +49,10 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
             blend = as_matrix("blend_acceleration", raw, n, dof, allow_nan=False)
         else:
             blend = _vector("blend_acceleration", raw, dof)  # type: ignore[arg-type]
+    via_velocities = request.via_velocities
+    if via_velocities == "cartesian":
+        velocities = cartesian_via_velocities(request, waypoints)
+        via_velocities = "given"
     limits = request.limits
     return TrajectorySpec(
         method=request.method,
@@ -54,7 +61,7 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         durations=None if request.durations is None else np.asarray(request.durations, dtype=float),
         velocities=velocities,
         accelerations=accelerations,
-        via_velocities=request.via_velocities,
+        via_velocities=via_velocities,
         blend_acceleration=blend,
         max_velocity=_vector("limits.velocity", limits.velocity if limits else None, dof),
         max_acceleration=_vector(
@@ -70,7 +77,16 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
 def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResponse:
     """Plan, certify and sample one request (runs in a worker thread)."""
     spec = to_spec(request)
-    certified = certify_motion(plan_trajectory(spec), strict=request.strict)
+    motion = plan_trajectory(spec)
+    extra = []
+    if request.via_velocities == "cartesian":
+        robot, twists = tool_velocity_matrix(request, spec.waypoints.shape[0])
+        traj = motion.trajectory
+        times = spec.absolute_times().tolist()
+        extra = tool_velocity_checks(
+            robot, traj.breakpoints, traj.coefficients, times, twists, DEFAULT_TOLERANCE
+        )
+    certified = certify_motion(motion, strict=request.strict, extra_checks=extra)
     return TrajectoryResponse(
         **body_fields(certified, request.method, request.sample_rate, max_samples)
     )

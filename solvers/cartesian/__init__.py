@@ -1,5 +1,6 @@
 """Cartesian motion of robot arms: straight lines and tracking a moving part."""
 
+from solvers.cartesian._certificate import tool_velocity_checks
 from solvers.cartesian._deviation import DeviationReport, MotionPiece, certified_deviation
 from solvers.cartesian._line import CartesianLine
 from solvers.cartesian._scan import LineScan, default_min_manipulability, scan_line
@@ -27,4 +28,5 @@ __all__ = [
     "plan_straight_line",
     "plan_track",
     "scan_line",
+    "tool_velocity_checks",
 ]

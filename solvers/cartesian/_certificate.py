@@ -26,11 +26,18 @@ from solvers.kinematics import (
     manipulability,
     rotation_vector,
     task_jacobian,
+    tool_task,
     wrap_angle,
 )
 from solvers.trajectory import PiecewisePolynomial
 
-__all__ = ["evaluate_joints", "hand_pose_checks", "line_checks", "motion_pieces"]
+__all__ = [
+    "evaluate_joints",
+    "hand_pose_checks",
+    "line_checks",
+    "motion_pieces",
+    "tool_velocity_checks",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -182,3 +189,37 @@ def line_checks(
         note=f"smallest sqrt(det(J J^T)) over {dense.size} evenly spaced times (sampled)",
     )
     return [deviation, manip], report
+
+
+def tool_velocity_checks(
+    robot: Robot,
+    breakpoints: FloatArray,
+    coefficients: FloatArray,
+    times: Sequence[float],
+    tool_velocities: FloatArray,
+    tolerance: float,
+) -> list[CheckResult]:
+    """Check ``J(q(t_k)) qdot(t_k) == v_k``, the tool's velocity at every waypoint."""
+    t = np.asarray(times, dtype=float)
+    q = evaluate_joints(breakpoints, coefficients, t)
+    qdot = evaluate_joints(breakpoints, coefficients, t, derivative=1)
+    task = tool_task(robot, tool_velocities.shape[1], ("tool_velocities",))
+    twists = np.einsum("nij,nj->ni", task_jacobian(robot, q, task), qdot)
+    checks = []
+    for k in range(t.size):
+        err = float(np.linalg.norm(twists[k] - tool_velocities[k]))
+        scale = max(1.0, float(np.linalg.norm(tool_velocities[k])))
+        checks.append(
+            CheckResult(
+                "boundary" if k in (0, t.size - 1) else "via",
+                "tool_velocity",
+                0.0,
+                err,
+                err,
+                math.isfinite(err) and err <= tolerance * scale,
+                t=float(t[k]),
+                segment=k,
+                note="|J(q) qdot - tool velocity| at the waypoint, from the polynomial",
+            )
+        )
+    return checks

@@ -40,6 +40,7 @@ from solvers.kinematics import (
     Robot,
     Task,
     inverse_kinematics,
+    joint_velocities_from_tool,
     manipulability,
     task_jacobian,
 )
@@ -101,13 +102,6 @@ def _task_velocity(robot: Robot, part: ConveyorPart, task: Task) -> FloatArray:
     if task is Task.POSE:
         return np.concatenate([part.velocity, np.zeros(robot.pose_dim - robot.position_dim)])
     return np.asarray(part.velocity, dtype=float)
-
-
-def _joint_velocity(
-    robot: Robot, q: FloatArray, task: Task, task_velocity: FloatArray
-) -> FloatArray:
-    jac = task_jacobian(robot, q, task)[0]
-    return np.asarray(np.linalg.pinv(jac, rcond=1e-10) @ task_velocity, dtype=float)
 
 
 def _position_range(traj: PiecewisePolynomial) -> tuple[FloatArray, FloatArray]:
@@ -200,9 +194,18 @@ class _Planner:
             )
         return sol.q
 
+    def joint_velocities(self, q: FloatArray) -> FloatArray:
+        """``J(q)^+ [v; 0]`` for each row of ``q``: the joints' share of the part's motion."""
+        twists = np.tile(self.task_velocity, (np.atleast_2d(q).shape[0], 1))
+        try:
+            return joint_velocities_from_tool(self.robot, q, twists, field="target.velocity")
+        except Infeasible as exc:
+            raise _NotFeasible(exc.detail) from exc
+
     def meeting_state(self, t: float) -> tuple[FloatArray, FloatArray]:
+        """Meeting configuration and joint velocity for meeting time ``t``."""
         q = self._ik(t, self.start)
-        return q, _joint_velocity(self.robot, q, self.task, self.task_velocity)
+        return q, self.joint_velocities(q)[0]
 
     def _approach(
         self, t: float, q: FloatArray, qdot: FloatArray, qddot: FloatArray
@@ -228,10 +231,7 @@ class _Planner:
                 f"the joints jump by {step:.3g} rad between tracking knots: the part passes "
                 "through a singular region"
             )
-        qdots = np.asarray(
-            [_joint_velocity(self.robot, qk, self.task, self.task_velocity) for qk in q_array]
-        )
-        return cubic(q_array, times, qdots, "given"), times
+        return cubic(q_array, times, self.joint_velocities(q_array), "given"), times
 
     def attempt(self, t: float, knots: int, quick: bool = False) -> _Candidate | None:
         """Plan for meeting time ``t``; ``quick``: only the approach (zero end acceleration)."""

@@ -21,6 +21,7 @@ from solvers.kinematics._pose import (
 )
 from solvers.kinematics._presets import PRESETS, preset
 from solvers.kinematics._robot import DHJoint, JointLimits, Robot, Task, default_limits
+from solvers.kinematics._velocity import joint_velocities_from_tool, tool_task
 
 __all__ = [
     "PRESETS",
@@ -36,6 +37,7 @@ __all__ = [
     "hand_transform",
     "inverse_kinematics",
     "jacobian",
+    "joint_velocities_from_tool",
     "manipulability",
     "matrix_to_quaternion",
     "min_singular_value",
@@ -46,5 +48,6 @@ __all__ = [
     "slerp",
     "task_jacobian",
     "task_of",
+    "tool_task",
     "wrap_angle",
 ]

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
+from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 
 pytestmark = pytest.mark.http
 
@@ -196,3 +197,44 @@ def test_bad_track_input_is_a_problem(
     assert 400 <= r.status_code < 500
     body = _problem(r, r.status_code, slug)
     assert text in json.dumps(body)
+
+
+TOOL: dict[str, Any] = TRAJECTORY_EXAMPLES["cubic_tool_velocities"]["value"]
+
+
+def test_cubic_with_tool_velocities(http: httpx.Client) -> None:
+    r = http.post("/v1/trajectories", json=TOOL)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["verification"]["ok"] is True
+    q, qd = _poly(body, 1.0), _poly(body, 1.0, 1)
+    jac = np.array(
+        [
+            [-math.sin(q[0]) - math.sin(q.sum()), -math.sin(q.sum())],
+            [math.cos(q[0]) + math.cos(q.sum()), math.cos(q.sum())],
+        ]
+    )
+    assert jac @ qd == pytest.approx([0.1, -0.25], abs=1e-9)
+    assert _poly(body, 0.0, 1) == pytest.approx([0, 0], abs=1e-12)
+    tool = [c for c in body["verification"]["checks"] if c["quantity"] == "tool_velocity"]
+    assert len(tool) == 3 and all(c["ok"] for c in tool)
+
+
+@pytest.mark.parametrize(
+    ("patch", "text"),
+    [
+        ({"robot": None}, "needs robot"),
+        ({"tool_velocities": None}, "needs tool_velocities"),
+        ({"method": "quintic"}, "works with method = 'cubic'"),
+        ({"tool_velocities": [None, None, None]}, "same length"),
+        ({"tool_velocities": [None, [0.1, 0.0]]}, "expected 3"),
+        ({"velocities": [[0, 0], [0, 0], [0, 0]]}, "leave velocities out"),
+        ({"waypoints": [[0.3, 1.2], [0.5, 0.0], [0.8, 0.7]]}, "singular configuration"),
+        ({"waypoints": [[0.3], [0.5], [0.8]]}, "waypoints have 1 joints; planar_2r has 2"),
+    ],
+)
+def test_bad_tool_velocity_requests(http: httpx.Client, patch: dict[str, Any], text: str) -> None:
+    r = http.post("/v1/trajectories", json={**TOOL, **patch})
+    assert r.status_code == 422, r.text
+    assert r.headers["content-type"].startswith("application/problem+json")
+    assert text in r.json()["detail"]
