@@ -1,0 +1,113 @@
+"""Path smoothing as a constrained optimization (a QP solved by OSQP).
+
+Given a collision-free polyline ``p^0_0 .. p^0_n`` (start and goal fixed), find
+points ``p_i`` that minimize the discrete bending energy plus a small pull
+towards the original path::
+
+    min  sum_i |p_(i-1) - 2 p_i + p_(i+1)|^2  +  w sum_i |p_i - p^0_i|^2
+    s.t. |p_i - p^0_i|_inf <= r_i / sqrt(2),   p_0 = p^0_0,  p_n = p^0_n
+
+where ``r_i`` is the free radius at ``p^0_i`` (its distance to the nearest
+configuration-space obstacle, less a margin), so every smoothed point stays in
+free space. The straight pieces between smoothed points are then checked; where
+one is not free, the radii of its two ends are halved and the QP solved again
+(at radius 0 a point is pinned to the original, collision-free path), so the
+loop ends with a free polyline after a bounded number of rounds.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from solvers.backends.qp import QuadraticProgram, solve_qp
+from solvers.errors import SolverFailed
+
+__all__ = ["SmoothingResult", "densify", "smooth_polyline"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SmoothingResult:
+    """The smoothed polyline and how it was found."""
+
+    points: FloatArray
+    rounds: int
+    pinned: int
+    solver_status: str
+
+
+def densify(path: FloatArray, max_spacing: float) -> FloatArray:
+    """Insert points so that no straight piece is longer than ``max_spacing`` [m]."""
+    out = [path[0]]
+    for a, b in itertools.pairwise(path):
+        pieces = max(1, math.ceil(float(np.linalg.norm(b - a)) / max_spacing))
+        for k in range(1, pieces + 1):
+            out.append(a + (b - a) * (k / pieces))
+    return np.asarray(out)
+
+
+def _qp(original: FloatArray, radius: FloatArray, weight: float) -> QuadraticProgram:
+    n, dim = original.shape
+    # second differences, one row per interior point, for each coordinate
+    rows = n - 2
+    d2 = sp.diags([np.ones(rows), -2.0 * np.ones(rows), np.ones(rows)], [0, 1, 2], shape=(rows, n))
+    block = (d2.T @ d2 + weight * sp.eye(n)).tocsc()
+    hessian = sp.block_diag([block] * dim, format="csc") * 2.0
+    linear = np.concatenate([-2.0 * weight * original[:, k] for k in range(dim)])
+    half = radius / math.sqrt(2.0)
+    lb = np.concatenate([original[:, k] - half for k in range(dim)])
+    ub = np.concatenate([original[:, k] + half for k in range(dim)])
+    return QuadraticProgram(hessian, linear, lb=lb, ub=ub)
+
+
+def smooth_polyline(
+    path: FloatArray,
+    free_radius: Callable[[FloatArray], FloatArray],
+    segment_free: Callable[[FloatArray, FloatArray], bool],
+    *,
+    max_spacing: float,
+    margin: float,
+    weight: float = 0.05,
+    max_rounds: int = 12,
+    time_limit: float = 5.0,
+) -> SmoothingResult:
+    """Smooth a free polyline (n x 2) within its free corridor; start and goal stay exact.
+
+    ``free_radius(points)`` gives each point's distance to the nearest
+    C-space obstacle [m]; ``segment_free(a, b)`` says whether the straight
+    piece is free. ``margin`` [m] is kept from the corridor's edge.
+    """
+    original = densify(np.asarray(path, dtype=float), max_spacing)
+    n = original.shape[0]
+    if n <= 2:
+        return SmoothingResult(original, 0, 0, "nothing to smooth")
+    radius = np.maximum(np.asarray(free_radius(original), dtype=float) - margin, 0.0)
+    radius[[0, -1]] = 0.0
+    status = "not solved"
+    for rounds in range(1, max_rounds + 1):
+        result = solve_qp(_qp(original, radius, weight), time_limit=time_limit, eps=1e-7)
+        if not result.found or result.x is None:
+            raise SolverFailed(f"path smoothing QP failed: {result.raw_status}")
+        status = result.raw_status
+        points = result.x.reshape(original.shape[1], n).T.copy()
+        points[0], points[-1] = original[0], original[-1]
+        # stay inside the boxes exactly (OSQP meets bounds to its tolerance only)
+        half = radius[:, None] / math.sqrt(2.0)
+        points = np.clip(points, original - half, original + half)
+        bad = [i for i in range(n - 1) if not segment_free(points[i], points[i + 1])]
+        if not bad:
+            return SmoothingResult(points, rounds, int(np.sum(radius == 0.0)) - 2, status)
+        for i in bad:
+            radius[i] *= 0.5
+            radius[i + 1] *= 0.5
+        if rounds == max_rounds - 1:
+            radius[:] = 0.0  # last round: the original path itself, known to be free
+    return SmoothingResult(original, max_rounds, n - 2, status)

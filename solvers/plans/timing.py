@@ -1,0 +1,115 @@
+"""Timing a geometric path, and the clearance of the continuous motion.
+
+:func:`time_polyline` puts a C2 cubic spline through the points (rest at both
+ends, segment durations proportional to the chord lengths) and stretches time
+exactly onto the limits: with rest at both ends the spline over durations
+``s h`` is ``q(t / s)``, so velocity scales by ``1 / s`` and acceleration by
+``1 / s^2``; the smallest ``s`` meeting every limit is
+``max_j max(peak_v_j / v_max_j, sqrt(peak_a_j / a_max_j))``.
+
+:func:`motion_clearance` bounds the clearance of the continuous motion from
+below: the robot's clearance is 1-Lipschitz in its position, and between two
+samples ``dt`` apart the position is within ``speed_bound * dt / 2`` of one of
+them, where ``speed_bound`` is the exact largest speed from the polynomial's
+derivative roots. So ``min_k clearance(sample_k) - speed_bound * dt / 2`` is a
+guaranteed lower bound, not an estimate.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import CheckResult
+from solvers.errors import InvalidInput
+from solvers.trajectory import PiecewisePolynomial
+from solvers.trajectory._result import MotionResult
+from solvers.trajectory.polynomial import cubic
+
+__all__ = ["motion_clearance", "time_polyline"]
+
+FloatArray = NDArray[np.float64]
+
+
+def time_polyline(
+    points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
+) -> MotionResult:
+    """A rest-to-rest C2 spline through ``points`` (n x k) that meets both limits exactly."""
+    pts = np.asarray(points, dtype=float)
+    keep = [0]
+    for i in range(1, pts.shape[0]):
+        if np.linalg.norm(pts[i] - pts[keep[-1]]) > 1e-12:
+            keep.append(i)
+    pts = pts[keep]
+    if pts.shape[0] < 2:
+        raise InvalidInput("start and goal coincide: there is no motion to time", loc=("goal",))
+    chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    nominal = float(np.min(max_velocity))
+    times = np.concatenate([[0.0], np.cumsum(chords / nominal)])
+    first = cubic(pts, times, None, "continuous_acceleration")
+    peak_v, _ = first.trajectory.max_abs(1)
+    peak_a, _ = first.trajectory.max_abs(2)
+    stretch = max(
+        float(np.max(peak_v / max_velocity)), float(np.sqrt(np.max(peak_a / max_acceleration)))
+    )
+    stretch *= 1.0 + 1e-9
+    timed = cubic(pts, times * stretch, None, "continuous_acceleration")
+    promises = replace(
+        timed.promises,
+        limits={1: np.asarray(max_velocity, dtype=float), 2: np.asarray(max_acceleration, float)},
+    )
+    return replace(
+        timed,
+        promises=promises,
+        formulation="C2 cubic spline through the smoothed path, chord-length times stretched "
+        f"exactly onto the limits (factor {stretch:.6g})",
+        notes=[f"{pts.shape[0]} spline knots"],
+    )
+
+
+def motion_clearance(
+    trajectory: PiecewisePolynomial,
+    clearance_at: Callable[[FloatArray], FloatArray],
+    required: float,
+    *,
+    planar: int = 2,
+    resolution: float,
+    max_samples: int = 50_000,
+    tolerance: float = 1e-9,
+) -> tuple[CheckResult, float]:
+    """Guaranteed lower bound on the clearance along the whole motion.
+
+    ``clearance_at(positions)`` gives the robot's distance to the obstacles at
+    each position (the first ``planar`` coordinates). ``resolution`` [m] is
+    the largest position step between samples. Returns the check and the bound.
+    """
+    peaks, _ = trajectory.max_abs(1)
+    speed_bound = float(math.sqrt(float(np.sum(peaks[:planar] ** 2))))
+    duration = trajectory.duration
+    count = 2
+    if speed_bound > 0.0:
+        count = max(2, math.ceil(duration * speed_bound / resolution) + 1)
+    count = min(count, max_samples)
+    t = np.linspace(trajectory.start_time, trajectory.end_time, count)
+    dt = duration / (count - 1)
+    positions = trajectory.evaluate(t)[:, :planar]
+    gaps = np.asarray(clearance_at(positions), dtype=float)
+    k = int(np.argmin(gaps))
+    bound = float(gaps[k]) - speed_bound * dt / 2.0
+    ok = math.isfinite(bound) and bound >= required - tolerance * max(1.0, required)
+    check = CheckResult(
+        kind="clearance",
+        quantity="distance",
+        expected=required,
+        actual=bound,
+        residual=max(0.0, required - bound),
+        ok=ok,
+        t=float(t[k]),
+        note=f"lower bound over the continuous motion: min of {count} sampled clearances "
+        f"({gaps[k]:.6g} m) minus max speed {speed_bound:.6g} m/s x half step {dt / 2:.3g} s",
+    )
+    return check, bound

@@ -1,0 +1,75 @@
+"""Smoothing QP and exact timing onto limits, checked with shapely and the certificate."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from shapely.geometry import LineString, Point, box
+
+from solvers.plans import densify, motion_clearance, smooth_polyline, time_polyline
+from solvers.trajectory._result import certify_motion
+
+WALL = box(4.0, 0.0, 6.0, 6.0)
+PATH = np.array([[1.0, 1.0], [3.5, 6.5], [6.5, 6.5], [9.0, 1.0]])
+CLEARANCE = 0.3
+
+
+def _free_radius(points: np.ndarray) -> np.ndarray:
+    return np.array([WALL.distance(Point(p)) for p in points])
+
+
+def _segment_free(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(LineString([a, b]).distance(WALL) >= CLEARANCE)
+
+
+def _length(points: np.ndarray) -> float:
+    return float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+
+
+def test_densify_keeps_the_geometry() -> None:
+    dense = densify(PATH, 0.25)
+    assert np.all(np.linalg.norm(np.diff(dense, axis=0), axis=1) <= 0.25 + 1e-12)
+    assert _length(dense) == pytest.approx(_length(PATH))
+    assert np.array_equal(dense[0], PATH[0]) and np.array_equal(dense[-1], PATH[-1])
+
+
+def test_smoothing_is_shorter_free_and_keeps_the_ends() -> None:
+    result = smooth_polyline(PATH, _free_radius, _segment_free, max_spacing=0.5, margin=CLEARANCE)
+    pts = result.points
+    assert np.array_equal(pts[0], PATH[0]) and np.array_equal(pts[-1], PATH[-1])
+    assert _length(pts) < _length(PATH)
+    # independent check: the whole polyline keeps the clearance from the wall
+    assert LineString(pts).distance(WALL) >= CLEARANCE - 1e-9
+
+
+def test_smoothing_falls_back_to_a_free_path_when_every_move_collides() -> None:
+    result = smooth_polyline(
+        PATH, _free_radius, lambda a, b: False, max_spacing=1.0, margin=CLEARANCE, max_rounds=3
+    )
+    assert np.allclose(result.points, densify(PATH, 1.0))
+
+
+@given(st.floats(0.2, 5.0), st.floats(0.2, 5.0), st.floats(0.2, 5.0), st.floats(0.2, 5.0))
+def test_timing_meets_the_limits_exactly(vx: float, vy: float, ax: float, ay: float) -> None:
+    vmax, amax = np.array([vx, vy]), np.array([ax, ay])
+    motion = time_polyline(densify(PATH, 1.0), vmax, amax)
+    cert = certify_motion(motion).certificate
+    assert cert.ok
+    limits = [c for c in cert.checks if c.kind == "limit"]
+    assert len(limits) == 4
+    # one limit is active (the stretch is the smallest that meets them all)
+    assert max(c.actual / c.expected for c in limits) == pytest.approx(1.0, rel=1e-6)
+
+
+def test_motion_clearance_is_a_lower_bound() -> None:
+    motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    check, bound = motion_clearance(motion.trajectory, _free_radius, 0.0, resolution=0.02)
+    dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
+    true_min = float(np.min(_free_radius(dense)))
+    assert bound <= true_min + 1e-12
+    assert bound >= true_min - 0.02  # and not a uselessly loose one
+    assert check.ok and check.kind == "clearance"
+    failing, _ = motion_clearance(motion.trajectory, _free_radius, true_min + 0.01, resolution=0.02)
+    assert not failing.ok
