@@ -9,6 +9,8 @@ from typing import Any
 import httpx
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
@@ -238,3 +240,66 @@ def test_bad_tool_velocity_requests(http: httpx.Client, patch: dict[str, Any], t
     assert r.status_code == 422, r.text
     assert r.headers["content-type"].startswith("application/problem+json")
     assert text in r.json()["detail"]
+
+
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-10, 10),
+    st.floats(-5, 5),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=4),
+)
+values = st.recursive(scalars, lambda inner: st.lists(inner, max_size=4), max_leaves=12)
+line_fields = st.sampled_from(
+    [
+        "robot",
+        "start",
+        "goal",
+        "segments",
+        "tolerance",
+        "timing",
+        "limits",
+        "min_manipulability",
+        "max_points",
+        "sample_rate",
+        "strict",
+        "extra",
+    ]
+)
+
+
+@settings(max_examples=40, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.dictionaries(line_fields, values, max_size=3))
+def test_random_cartesian_bodies_never_break_the_server(
+    http: httpx.Client, patch: dict[str, Any]
+) -> None:
+    text = json.dumps({**LINE, **patch}, allow_nan=True)
+    r = http.post(CARTESIAN, content=text.encode(), headers={"content-type": "application/json"})
+    assert r.status_code < 500, r.text
+    if r.status_code >= 400:
+        assert r.headers["content-type"].startswith("application/problem+json")
+    else:
+        assert r.json()["verification"]["ok"] is True
+
+
+@settings(max_examples=12, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    st.lists(st.floats(-2.5, 2.5), min_size=2, max_size=2),
+    st.lists(st.floats(-0.5, 0.5), min_size=2, max_size=2),
+)
+def test_random_conveyors_give_answers_or_clean_refusals(
+    http: httpx.Client, position: list[float], velocity: list[float]
+) -> None:
+    body = {
+        **CONVEYOR,
+        "target": {"position": position, "velocity": velocity},
+        "max_meeting_time": 4.0,
+        "tracking_time": 0.5,
+    }
+    r = http.post(TRACK, json=body)
+    assert r.status_code in (200, 422), r.text
+    if r.status_code == 200:
+        assert r.json()["verification"]["ok"] is True
+    else:
+        assert r.json()["type"] in ("/problems/infeasible", "/problems/validation")
