@@ -46,7 +46,7 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
     },
     "cubic_tool_velocities": {
         "summary": "cubic through via points, via velocities from tool velocities (planar 2R)",
-        "description": "Each via point's joint velocity is J(q)^+ v_tool (the course's first rule).",
+        "description": "Each via joint velocity is J(q)^+ v_tool (the course's first rule).",
         "value": {
             "method": "cubic",
             "waypoints": [[0.3, 1.2], [0.5, 1.0], [0.8, 0.7]],
