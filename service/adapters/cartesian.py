@@ -26,6 +26,7 @@ from solvers.cartesian import (
     plan_track,
 )
 from solvers.errors import InvalidInput
+from solvers.kinematics import Robot
 
 __all__ = ["plan_cartesian_request", "plan_track_request"]
 
@@ -33,16 +34,17 @@ __all__ = ["plan_cartesian_request", "plan_track_request"]
 DEFAULT_SEGMENTS = 10
 
 
+def _margin(robot: Robot, requested: float | None) -> float:
+    """The singularity margin: the request's, else the arm's default."""
+    return default_min_manipulability(robot) if requested is None else requested
+
+
 def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> CartesianResponse:
     """Plan, certify and sample one straight-line request (runs in a worker thread)."""
     began = time.perf_counter()
     robot = robot_from_spec(request.robot, request.limits)
     goal = target_pose(robot, request.goal.position, request.goal.orientation, "goal")
-    threshold = (
-        default_min_manipulability(robot)
-        if request.min_manipulability is None
-        else request.min_manipulability
-    )
+    threshold = _margin(robot, request.min_manipulability)
     segments = request.segments
     if segments is None and request.tolerance is None:
         segments = DEFAULT_SEGMENTS
@@ -101,11 +103,7 @@ def plan_track_request(request: TrackRequest, max_samples: int) -> TrackResponse
             f"{robot.position_dim}",
             loc=("target", "velocity"),
         )
-    threshold = (
-        default_min_manipulability(robot)
-        if request.min_manipulability is None
-        else request.min_manipulability
-    )
+    threshold = _margin(robot, request.min_manipulability)
     part = ConveyorPart(pose.position, np.asarray(target.velocity, dtype=float), pose.orientation)
     result = plan_track(
         robot,

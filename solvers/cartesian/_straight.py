@@ -32,7 +32,7 @@ from solvers.cartesian._scan import LineScan, scan_line, scan_samples
 from solvers.cartesian._timing import joint_timing
 from solvers.certificate import DEFAULT_TOLERANCE
 from solvers.errors import Infeasible, InvalidInput, TooLarge
-from solvers.kinematics import Pose, Robot, Task, inverse_kinematics, rotation_vector
+from solvers.kinematics import Pose, Robot, Task, inverse_kinematics, rotation_vector, task_of
 from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
 
 __all__ = [
@@ -92,9 +92,7 @@ def line_of(robot: Robot, start: FloatArray, goal: Pose) -> tuple[CartesianLine,
     here = Pose.of(robot, start, with_orientation=orient)
     if goal.orientation is None and orient:
         goal = Pose(goal.position, here.orientation)
-    if goal.orientation is not None and not orient:
-        # let inverse kinematics raise the clear error
-        inverse_kinematics(robot, goal, start)
+    task_of(robot, goal)  # an orientation the arm cannot hold is refused here
     task = Task.POSE if orient else Task.POSITION
     return CartesianLine(here, goal), task
 

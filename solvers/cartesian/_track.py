@@ -43,6 +43,7 @@ from solvers.kinematics import (
     joint_velocities_from_tool,
     manipulability,
     task_jacobian,
+    task_of,
 )
 from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
@@ -332,9 +333,7 @@ def plan_track(
     if orientation is None and robot.can_orient():
         orientation = Pose.of(robot, start_q).orientation
     part = replace(part, orientation=orientation)
-    task = Task.POSE if part.orientation is not None else Task.POSITION
-    if task is Task.POSE and not robot.can_orient():
-        inverse_kinematics(robot, part.pose(0.0), start_q, loc=("target",))
+    task = task_of(robot, part.pose(0.0), loc=("target",))
     knots = max(1, math.ceil(tracking_time / knot_interval - 1e-9))
     if knots > MAX_KNOTS:
         raise TooLarge(
