@@ -10,6 +10,8 @@ import numpy as np
 from schemas.cartesian import CartesianLimits
 from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits
 from schemas.trajectories import TrajectoryRequest
+from solvers.cartesian import tool_velocity_checks
+from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import InvalidInput
 from solvers.kinematics import (
     DHJoint,
@@ -21,8 +23,15 @@ from solvers.kinematics import (
     preset,
     quaternion_to_matrix,
 )
+from solvers.trajectory import PiecewisePolynomial
 
-__all__ = ["cartesian_via_velocities", "robot_from_spec", "target_pose", "tool_velocity_matrix"]
+__all__ = [
+    "cartesian_via_velocities",
+    "robot_from_spec",
+    "target_pose",
+    "tool_velocity_matrix",
+    "tool_velocity_promises",
+]
 
 
 def _replace(
@@ -168,3 +177,20 @@ def cartesian_via_velocities(request: TrajectoryRequest, waypoints: np.ndarray) 
             loc=("waypoints",),
         )
     return joint_velocities_from_tool(robot, waypoints, twists)
+
+
+def tool_velocity_promises(
+    request: TrajectoryRequest, trajectory: PiecewisePolynomial, times: np.ndarray
+) -> list[CheckResult]:
+    """Tool-velocity checks of a 'cartesian' request (none for other via modes)."""
+    if request.via_velocities != "cartesian":
+        return []
+    robot, twists = tool_velocity_matrix(request, times.size)
+    return tool_velocity_checks(
+        robot,
+        trajectory.breakpoints,
+        trajectory.coefficients,
+        [float(t) for t in times],
+        twists,
+        DEFAULT_TOLERANCE,
+    )

@@ -6,9 +6,7 @@ import numpy as np
 
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.motion import body_fields
-from service.adapters.robots import cartesian_via_velocities, tool_velocity_matrix
-from solvers.cartesian import tool_velocity_checks
-from solvers.certificate import DEFAULT_TOLERANCE
+from service.adapters.robots import cartesian_via_velocities, tool_velocity_promises
 from solvers.errors import InvalidInput
 from solvers.trajectory._inputs import as_matrix
 from solvers.trajectory._result import certify_motion
@@ -78,14 +76,7 @@ def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResp
     """Plan, certify and sample one request (runs in a worker thread)."""
     spec = to_spec(request)
     motion = plan_trajectory(spec)
-    extra = []
-    if request.via_velocities == "cartesian":
-        robot, twists = tool_velocity_matrix(request, spec.waypoints.shape[0])
-        traj = motion.trajectory
-        times = spec.absolute_times().tolist()
-        extra = tool_velocity_checks(
-            robot, traj.breakpoints, traj.coefficients, times, twists, DEFAULT_TOLERANCE
-        )
+    extra = tool_velocity_promises(request, motion.trajectory, spec.absolute_times())
     certified = certify_motion(motion, strict=request.strict, extra_checks=extra)
     return TrajectoryResponse(
         **body_fields(certified, request.method, request.sample_rate, max_samples)
