@@ -187,3 +187,33 @@ def test_bad_requests() -> None:
         _plan(robot, [0.0, 4.0], Pose(np.array([1.2, 0.9])), segments=3)
     with pytest.raises(TooLarge, match="max_points"):
         _plan(robot, [0.3, 1.2], Pose(np.array([1.2, -0.9])), tolerance=1e-7, max_points=8)
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5e"])
+def test_random_six_axis_lines_are_certified_or_refused(name: str) -> None:
+    robot = preset(name)
+    rng = np.random.default_rng(5)
+    answered = 0
+    for _ in range(6):
+        start = rng.uniform(
+            np.maximum(robot.limits.lower, -1.5), np.minimum(robot.limits.upper, 1.5)
+        )
+        p0 = hand_transform(robot, start)[:3, 3]
+        goal = Pose(p0 + rng.uniform(-0.15, 0.15, 3))
+        try:
+            result = _plan(robot, list(start), goal, tolerance=2e-4)
+        except Infeasible as exc:
+            assert "at s = " in exc.detail or "goal" in exc.detail
+            continue
+        certified, report = certify_straight_line(robot, result)
+        assert certified.certificate.ok
+        traj = result.motion.trajectory
+        dense = np.linspace(0, traj.duration, 4001)
+        hands = hand_transform(robot, traj.evaluate(dense))
+        assert _distance_to_segment(hands[:, :3, 3], p0, goal.position).max() <= report.bound
+        # the orientation is held at the start's
+        start_rotation = hand_transform(robot, start)[:3, :3]
+        ends = hand_transform(robot, traj.evaluate(traj.breakpoints))[:, :3, :3]
+        assert np.max(np.abs(ends - start_rotation)) < 1e-9
+        answered += 1
+    assert answered >= 3

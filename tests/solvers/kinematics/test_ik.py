@@ -111,3 +111,28 @@ def test_numeric_ik_respects_limits_or_refuses() -> None:
 def test_orientation_on_a_2r_is_refused() -> None:
     with pytest.raises(InvalidInput, match="cannot also hold an orientation"):
         task_of(preset("planar_2r"), Pose(np.array([1.0, 0.5]), 0.3))
+
+
+def test_dh_chain_with_a_prismatic_joint_round_trips() -> None:
+    from solvers.kinematics import DHJoint
+
+    joints = (
+        DHJoint(a=0.4, alpha=0.0, d=0.3, theta=0.0),
+        DHJoint(a=0.3, alpha=math.pi, d=0.0, theta=0.0),
+        DHJoint(a=0.0, alpha=0.0, d=0.0, theta=0.0, prismatic=True),
+    )
+    limits = JointLimits(
+        np.array([-3.0, -2.5, 0.0]), np.array([3.0, 2.5, 0.25]), np.ones(3), np.ones(3)
+    )
+    robot = Robot("scara", joints, limits)
+    rng = np.random.default_rng(2)
+    for _ in range(10):
+        q = rng.uniform(limits.lower, limits.upper)
+        target = Pose.of(robot, q, with_orientation=False)
+        # SCARA by hand: x, y from the two arms, z = d1 - q3 (alpha2 = pi flips z)
+        x = 0.4 * math.cos(q[0]) + 0.3 * math.cos(q[0] + q[1])
+        y = 0.4 * math.sin(q[0]) + 0.3 * math.sin(q[0] + q[1])
+        assert target.position == pytest.approx([x, y, 0.3 - q[2]], abs=1e-12)
+        sol = inverse_kinematics(robot, target, 0.5 * (limits.lower + limits.upper), restarts=4)
+        assert hand_transform(robot, sol.q)[:3, 3] == pytest.approx(target.position, abs=1e-9)
+        assert robot.limits.violation(sol.q) is None
