@@ -122,11 +122,11 @@ def _position_range(traj: PiecewisePolynomial) -> tuple[FloatArray, FloatArray]:
     return lo, hi
 
 
-def _within_limits(robot: Robot, traj: PiecewisePolynomial, what: str, slack: float = 1.0) -> None:
+def _within_limits(robot: Robot, traj: PiecewisePolynomial, what: str) -> None:
     limits = robot.limits
     for derivative, bound in ((1, limits.velocity), (2, limits.acceleration)):
         peaks, times = traj.max_abs(derivative)
-        over = np.flatnonzero(peaks > bound * slack * (1 + 1e-9))
+        over = np.flatnonzero(peaks > bound * (1 + 1e-9))
         if over.size:
             j = int(over[0])
             name = "velocity" if derivative == 1 else "acceleration"
@@ -234,13 +234,30 @@ class _Planner:
             )
         return cubic(q_array, times, self.joint_velocities(q_array), "given"), times
 
-    def attempt(self, t: float, knots: int, quick: bool = False) -> _Candidate | None:
-        """Plan for meeting time ``t``; ``quick``: only the approach (zero end acceleration)."""
+    def _necessary(self, t: float, q: FloatArray, qdot: FloatArray) -> None:
+        """Cheap conditions every feasible approach meets (mean value theorem).
+
+        Some time in (0, t) has ``|qdot| >= |q_T - q_0| / t`` and
+        ``|qddot| >= |qdot_T| / t``; and ``|qdot_T|`` itself must be within the limit.
+        """
+        limits = self.robot.limits
+        for name, need, bound in (
+            ("mean velocity |q_T - q_0| / T", np.abs(q - self.start) / t, limits.velocity),
+            ("meeting velocity |qdot_T|", np.abs(qdot), limits.velocity),
+            ("mean acceleration |qdot_T| / T", np.abs(qdot) / t, limits.acceleration),
+        ):
+            over = np.flatnonzero(need > bound * (1 + 1e-9))
+            if over.size:
+                j = int(over[0])
+                raise _NotFeasible(
+                    f"meeting at t = {t:.4g} s: joint {j} needs {name} = {need[j]:.4g} > limit "
+                    f"{bound[j]:.4g}"
+                )
+
+    def attempt(self, t: float, knots: int) -> _Candidate:
+        """Plan approach and tracking for meeting time ``t``; raise ``_NotFeasible`` if not."""
         q, qdot = self.meeting_state(t)
-        if quick:
-            approach = self._approach(t, q, qdot, np.zeros(self.robot.dof))
-            _within_limits(self.robot, approach.trajectory, "approach", slack=1.25)
-            return None
+        self._necessary(t, q, qdot)
         tracking, times = self._tracking(t, q, knots)
         qddot = tracking.trajectory.evaluate([t], 2)[0]
         approach = self._approach(t, q, qdot, qddot)
@@ -251,7 +268,6 @@ class _Planner:
 
 def _feasible(planner: _Planner, t: float, knots: int) -> tuple[_Candidate | None, str]:
     try:
-        planner.attempt(t, knots, quick=True)
         return planner.attempt(t, knots), ""
     except _NotFeasible as exc:
         return None, str(exc)
