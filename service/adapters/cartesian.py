@@ -91,7 +91,9 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
     )
 
 
-def plan_track_request(request: TrackRequest, max_samples: int) -> TrackResponse:
+def plan_track_request(
+    request: TrackRequest, max_samples: int, time_budget: float
+) -> TrackResponse:
     """Plan, certify and sample one conveyor-tracking request (runs in a worker thread)."""
     began = time.perf_counter()
     robot = robot_from_spec(request.robot, request.limits)
@@ -114,6 +116,7 @@ def plan_track_request(request: TrackRequest, max_samples: int) -> TrackResponse
         max_meeting_time=request.max_meeting_time,
         knot_interval=request.knot_interval,
         tracking_tolerance=request.tracking_tolerance,
+        time_budget=time_budget,
     )
     planned = time.perf_counter()
     certified, report = certify_track(robot, result, strict=request.strict)

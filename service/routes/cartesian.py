@@ -41,4 +41,6 @@ async def track_trajectory(
 ) -> TrackResponse:
     """Earliest feasible meeting, quintic approach, tracking through IK knots; certified by FK."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(plan_track_request, body, settings.max_samples)
+    return await request.app.state.pool.run(
+        plan_track_request, body, settings.max_samples, settings.solve_timeout
+    )

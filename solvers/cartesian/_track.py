@@ -23,6 +23,7 @@ between the last infeasible and the first feasible grid time.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -34,7 +35,7 @@ from solvers.cartesian._deviation import DeviationReport, certified_deviation
 from solvers.cartesian._line import describe_point
 from solvers.cartesian._straight import check_start
 from solvers.certificate import DEFAULT_TOLERANCE, CheckResult, Promises
-from solvers.errors import Infeasible, InvalidInput, TooLarge
+from solvers.errors import Infeasible, InvalidInput, SolverTimeout, TooLarge
 from solvers.kinematics import (
     Pose,
     Robot,
@@ -273,18 +274,40 @@ def _feasible(planner: _Planner, t: float, knots: int) -> tuple[_Candidate | Non
         return None, str(exc)
 
 
-def _search(planner: _Planner, max_meeting_time: float, knots: int) -> _Candidate:
+def _out_of_reach_for_good(robot: Robot, part: ConveyorPart, t: float) -> bool:
+    """True once the part is beyond the reach bound and moving away from the base.
+
+    ``|p(t)|^2`` is a convex quadratic in ``t``: past its minimum it only grows.
+    """
+    where = part.position + t * part.velocity
+    return bool(np.linalg.norm(where) > robot.reach() and where @ part.velocity > 0.0)
+
+
+def _search(
+    planner: _Planner, max_meeting_time: float, knots: int, time_budget: float
+) -> _Candidate:
+    deadline = time.monotonic() + time_budget
     grid = np.linspace(0.0, max_meeting_time, GRID_STEPS + 1)[1:]
     last_bad = 0.0
     reasons: list[tuple[float, str]] = []
     found: _Candidate | None = None
     for t in grid:
+        if time.monotonic() > deadline:
+            raise SolverTimeout(
+                f"the meeting-time search used its budget of {time_budget:g} s at t = {t:.4g} s "
+                f"of max_meeting_time = {max_meeting_time:g} s without a feasible meeting; "
+                "lower max_meeting_time",
+                loc=("max_meeting_time",),
+                extras={"searched_until": float(t), "time_budget": time_budget},
+            )
+        if _out_of_reach_for_good(planner.robot, planner.part, float(t)):
+            reasons.append((float(t), "the part leaves the arm's reach for good"))
+            break
         found, why = _feasible(planner, float(t), knots)
         if found is not None:
             break
         last_bad = float(t)
-        if not reasons or reasons[-1][1] != why:
-            reasons.append((float(t), why))
+        reasons.append((float(t), why))
     if found is None:
         shown = "; ".join(f"t = {t:.4g} s: {why}" for t, why in reasons[-3:])
         raise Infeasible(
@@ -336,8 +359,13 @@ def plan_track(
     max_meeting_time: float = 30.0,
     knot_interval: float = 0.05,
     tracking_tolerance: float = 1e-4,
+    time_budget: float = 20.0,
 ) -> TrackResult:
-    """Earliest feasible meeting, approach and tracking for ``part`` (see the module text)."""
+    """Earliest feasible meeting, approach and tracking for ``part`` (see the module text).
+
+    ``time_budget`` [s]: the meeting-time grid search gives up with
+    :class:`SolverTimeout` after this long.
+    """
     start_q = check_start(robot, start)
     if part.position.size != robot.position_dim or part.velocity.size != robot.position_dim:
         raise InvalidInput(
@@ -359,7 +387,7 @@ def plan_track(
         )
     planner = _Planner(robot, start_q, part, task, tracking_time, knot_interval, min_manipulability)
     notes: list[str] = []
-    candidate = _search(planner, max_meeting_time, knots)
+    candidate = _search(planner, max_meeting_time, knots, time_budget)
     while True:
         motion = _combine(candidate, robot)
         traj = motion.trajectory

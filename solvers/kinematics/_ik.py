@@ -156,18 +156,25 @@ def _clip(robot: Robot, q: FloatArray) -> FloatArray:
 def _damped_least_squares(
     robot: Robot, target: Pose, seed: FloatArray, task: Task, tolerance: float, max_iter: int = 200
 ) -> tuple[FloatArray, float, int]:
-    """Levenberg-Marquardt on the task error; returns (q, largest error, iterations)."""
+    """Levenberg-Marquardt on the task error; returns (q, largest error, iterations).
+
+    Converged: the largest task error is at most ``tolerance``. Stalled (a
+    local minimum of the squared error that is not a solution, e.g. a pose out
+    of reach or blocked by a joint limit): no step lowers the cost, or five
+    steps in a row lower it by less than one part in a million.
+    """
     q = _clip(robot, seed)
     err = pose_error(robot, q, target, task)
     cost = float(err @ err)
     damping = 1e-3
+    slow = 0
     for it in range(max_iter):
         if float(np.max(np.abs(err))) <= tolerance:
             return q, float(np.max(np.abs(err))), it
         jac = task_jacobian(robot, q, task)[0]
         gram = jac.T @ jac
         rhs = jac.T @ err
-        improved = False
+        previous = cost
         while damping < 1e8:
             step = np.linalg.solve(gram + damping * np.eye(robot.dof), rhs)
             trial = _clip(robot, q + step)
@@ -176,10 +183,12 @@ def _damped_least_squares(
             if trial_cost < cost:
                 q, err, cost = trial, trial_err, trial_cost
                 damping = max(damping / 10.0, 1e-12)
-                improved = True
                 break
             damping *= 10.0
-        if not improved:
+        if cost >= previous:
+            break
+        slow = slow + 1 if cost > previous * (1.0 - 1e-6) else 0
+        if slow >= 5:
             break
     return q, float(np.max(np.abs(err))), max_iter
 

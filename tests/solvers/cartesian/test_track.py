@@ -101,3 +101,26 @@ def test_part_out_of_reach_is_refused() -> None:
             min_manipulability=0.04,
             max_meeting_time=5.0,
         )
+
+
+def test_search_budget_gives_a_timeout() -> None:
+    from solvers.errors import SolverTimeout
+
+    robot = preset("planar_2r")
+    part = ConveyorPart(np.array([1.5, -0.8]), np.array([0.0, 0.1]))
+    with pytest.raises(SolverTimeout, match="used its budget of 0 s"):
+        plan_track(
+            robot,
+            np.array([0.0, 1.5]),
+            part,
+            tracking_time=1.0,
+            min_manipulability=0.04,
+            time_budget=0.0,
+        )
+
+
+def test_part_leaving_for_good_stops_the_search() -> None:
+    robot = preset("planar_2r")
+    part = ConveyorPart(np.array([2.5, 0.0]), np.array([1.0, 0.0]))
+    with pytest.raises(Infeasible, match="leaves the arm's reach for good"):
+        plan_track(robot, np.array([0.0, 1.5]), part, tracking_time=1.0, min_manipulability=0.04)
