@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ from solvers.cartesian import (
     plan_track,
 )
 from solvers.cartesian._track import _feasible, _Planner
-from solvers.errors import Infeasible
+from solvers.errors import Infeasible, SolverTimeout
 from solvers.kinematics import Pose, Task, hand_transform, preset
 
 
@@ -89,38 +91,34 @@ def test_six_axis_meeting_pose_and_velocity() -> None:
     assert (ahead[:3, 3] - meet[:3, 3]) / h == pytest.approx(part.velocity, abs=1e-5)
 
 
-def test_part_out_of_reach_is_refused() -> None:
-    robot = preset("planar_2r")
-    part = ConveyorPart(np.array([3.0, -0.8]), np.array([0.0, 0.1]))
-    with pytest.raises(Infeasible, match="no meeting time up to max_meeting_time = 5 s"):
+@pytest.mark.parametrize(
+    ("position", "velocity", "options", "error", "text"),
+    [
+        (
+            [3.0, -0.8],
+            [0.0, 0.1],
+            {"max_meeting_time": 5.0},
+            Infeasible,
+            "up to max_meeting_time = 5 s",
+        ),
+        ([2.5, 0.0], [1.0, 0.0], {}, Infeasible, "leaves the arm's reach for good"),
+        ([1.5, -0.8], [0.0, 0.1], {"time_budget": 0.0}, SolverTimeout, "used its budget of 0 s"),
+    ],
+)
+def test_refusals(
+    position: list[float],
+    velocity: list[float],
+    options: dict[str, float],
+    error: type[Exception],
+    text: str,
+) -> None:
+    part = ConveyorPart(np.array(position), np.array(velocity))
+    with pytest.raises(error, match=re.escape(text)):
         plan_track(
-            robot,
+            preset("planar_2r"),
             np.array([0.0, 1.5]),
             part,
             tracking_time=1.0,
             min_manipulability=0.04,
-            max_meeting_time=5.0,
+            **options,
         )
-
-
-def test_search_budget_gives_a_timeout() -> None:
-    from solvers.errors import SolverTimeout
-
-    robot = preset("planar_2r")
-    part = ConveyorPart(np.array([1.5, -0.8]), np.array([0.0, 0.1]))
-    with pytest.raises(SolverTimeout, match="used its budget of 0 s"):
-        plan_track(
-            robot,
-            np.array([0.0, 1.5]),
-            part,
-            tracking_time=1.0,
-            min_manipulability=0.04,
-            time_budget=0.0,
-        )
-
-
-def test_part_leaving_for_good_stops_the_search() -> None:
-    robot = preset("planar_2r")
-    part = ConveyorPart(np.array([2.5, 0.0]), np.array([1.0, 0.0]))
-    with pytest.raises(Infeasible, match="leaves the arm's reach for good"):
-        plan_track(robot, np.array([0.0, 1.5]), part, tracking_time=1.0, min_manipulability=0.04)
