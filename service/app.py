@@ -10,8 +10,9 @@ from fastapi import FastAPI
 
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health, trajectories
+from service.routes import health, stored_trajectories, trajectories
 from service.settings import Settings, get_settings
+from service.stored import storage_lifespan
 
 __all__ = ["app", "create_app"]
 
@@ -31,12 +32,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version="0.1.0",
         description=DESCRIPTION,
         max_body_size=settings.max_body_bytes,
+        lifespan=storage_lifespan,
     )
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     install_error_handlers(app)
     app.include_router(health.router)
     app.include_router(trajectories.router)
+    app.include_router(stored_trajectories.router)
     return app
 
 

@@ -20,7 +20,14 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from solvers import errors as solver_errors
 
-__all__ = ["PROBLEM_MEDIA_TYPE", "ProblemResponse", "install_error_handlers", "problem"]
+__all__ = [
+    "PROBLEM_MEDIA_TYPE",
+    "NotFound",
+    "ProblemResponse",
+    "body_too_large",
+    "install_error_handlers",
+    "problem",
+]
 
 log = logging.getLogger("waypath.errors")
 
@@ -46,6 +53,16 @@ _HTTP_SLUGS = {
     413: ("too-large", "The request is too large"),
     415: ("unsupported-media-type", "Unsupported media type"),
 }
+
+
+class NotFound(Exception):
+    """A stored resource (trajectory, program) that does not exist: a 404 ``not-found``."""
+
+    def __init__(self, resource: str, identifier: str, loc: Sequence[str | int] = ("path", "id")):
+        self.resource = resource
+        self.identifier = identifier
+        self.loc = tuple(loc)
+        super().__init__(f"no {resource} with id {identifier!r}")
 
 
 class ProblemResponse(JSONResponse):
@@ -89,6 +106,21 @@ def problem(
     return ProblemResponse(status_code=status, content=_clean(body))
 
 
+def body_too_large(limit: int) -> ProblemResponse:
+    """The 413 answer for a request body over ``limit`` bytes (``max_body_bytes``)."""
+    detail = f"The request body exceeds the limit of {limit} bytes (max_body_bytes)"
+    return problem(
+        "too-large", 413, "The request is too large", detail, [(["body"], detail)], {"limit": limit}
+    )
+
+
+def _wire_loc(loc: Sequence[str | int]) -> list[str | int]:
+    """A solver ``loc`` on the wire: body fields get ``body``; query and path ones keep theirs."""
+    if loc and loc[0] in ("query", "path"):
+        return list(loc)
+    return ["body", *loc]
+
+
 def _describe_input(value: object) -> str:
     text = repr(_clean(value)) if not isinstance(value, str) else repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -125,8 +157,14 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(solver_errors.WaypathError)
     async def _waypath_error(request: Request, exc: solver_errors.WaypathError) -> ProblemResponse:
         slug, status, title = _problem_type(exc)
-        errors = [(["body", *loc], msg) for loc, msg in exc.errors]
+        errors = [(_wire_loc(loc), msg) for loc, msg in exc.errors]
         return problem(slug, status, title, exc.detail, errors, exc.extras)
+
+    @app.exception_handler(NotFound)
+    async def _not_found(request: Request, exc: NotFound) -> ProblemResponse:
+        detail = str(exc)
+        extras = {"resource": exc.resource, "id": exc.identifier}
+        return problem("not-found", 404, "Not found", detail, [(exc.loc, detail)], extras)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError) -> ProblemResponse:
@@ -145,9 +183,7 @@ def install_error_handlers(app: FastAPI) -> None:
         slug, title = _HTTP_SLUGS.get(exc.status_code, ("http-error", "HTTP error"))
         detail = str(exc.detail) if exc.detail else title
         if exc.status_code == 413:
-            limit = request.app.state.settings.max_body_bytes
-            detail = f"The request body exceeds the limit of {limit} bytes (max_body_bytes)"
-            return problem(slug, 413, title, detail, [(["body"], detail)], {"limit": limit})
+            return body_too_large(request.app.state.settings.max_body_bytes)
         return problem(slug, exc.status_code, title, detail)
 
     @app.exception_handler(Exception)

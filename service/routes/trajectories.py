@@ -10,6 +10,7 @@ from schemas._base import Problem
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.trajectories import plan_request
+from service.stored import StoreQuery, keep_if_asked
 
 __all__ = ["router"]
 
@@ -30,7 +31,9 @@ PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
 async def create_trajectory(
     request: Request,
     body: Annotated[TrajectoryRequest, Body(openapi_examples=TRAJECTORY_EXAMPLES)],
+    store: StoreQuery = False,
 ) -> TrajectoryResponse:
     """Plan with the requested method; the answer's certificate is recomputed from it."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(plan_request, body, settings.max_samples)
+    answer = await request.app.state.pool.run(plan_request, body, settings.max_samples)
+    return await keep_if_asked(request, answer, store)
