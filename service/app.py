@@ -10,7 +10,7 @@ from fastapi import FastAPI
 
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health, stored_trajectories, trajectories
+from service.routes import health, programs, stored_trajectories, trajectories
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
 
@@ -40,6 +40,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(health.router)
     app.include_router(trajectories.router)
     app.include_router(stored_trajectories.router)
+    app.include_router(programs.router)
     return app
 
 

@@ -229,14 +229,6 @@ class Storage:
             ).fetchall()
         return total, [_program(row, []) for row in rows]
 
-    def point_count(self, program_id: str) -> int:
-        """How many points a program holds."""
-        with self._locked() as conn:
-            row = conn.execute(
-                "SELECT COUNT(*) FROM program_points WHERE program_id = ?", (program_id,)
-            ).fetchone()
-        return int(row[0])
-
     def add_point(
         self, program_id: str, joints: list[float], speed: float | None, max_points: int
     ) -> ProgramPointRecord | None:

@@ -1,0 +1,151 @@
+"""``/v1/programs``: storage records <-> wire models, and a replay as a trajectory request.
+
+A replay builds the :class:`TrajectoryRequest` a client would have sent to
+``POST /v1/trajectories`` and plans it with the same adapter, so a replayed
+program gets exactly the planning and the certificate of any other trajectory.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from schemas.programs import PointCreate, Program, ProgramCreate, ProgramPoint, ReplayRequest
+from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryResponse
+from service.adapters.trajectories import plan_request
+from service.storage import ProgramPointRecord, ProgramRecord
+from solvers.errors import InvalidInput
+from solvers.trajectory.planner import LIMIT_DRIVEN
+
+__all__ = [
+    "MAX_SEGMENT_DURATION",
+    "MIN_SEGMENT_DURATION",
+    "check_limits",
+    "check_point",
+    "point_model",
+    "program_model",
+    "replay",
+    "replay_request",
+    "segment_durations",
+]
+
+#: Bounds of one replayed move [s] (those of a ``durations`` entry).
+MIN_SEGMENT_DURATION = 1.0e-6
+MAX_SEGMENT_DURATION = 1.0e5
+
+
+def check_limits(create: ProgramCreate) -> None:
+    """Every limit vector has one entry per joint."""
+    if create.limits is None:
+        return
+    for name in ("velocity", "acceleration", "jerk"):
+        values = getattr(create.limits, name)
+        if values is not None and len(values) != create.dof:
+            raise InvalidInput(
+                f"limits.{name} has {len(values)} entries; expected dof = {create.dof}",
+                loc=("limits", name),
+            )
+
+
+def check_point(program: ProgramRecord, point: PointCreate) -> None:
+    """A taught point has one position per joint of its program."""
+    if len(point.positions) != program.dof:
+        raise InvalidInput(
+            f"positions has {len(point.positions)} entries; program {program.id!r} "
+            f"has dof = {program.dof}",
+            loc=("positions",),
+        )
+
+
+def point_model(point: ProgramPointRecord) -> ProgramPoint:
+    """A stored point on the wire."""
+    return ProgramPoint(index=point.index, positions=point.joints, speed=point.speed)
+
+
+def program_model(program: ProgramRecord) -> Program:
+    """A stored program on the wire."""
+    return Program(
+        id=program.id,
+        name=program.name,
+        dof=program.dof,
+        speed=program.speed,
+        created_at=program.created_at,
+        limits=None if program.limits is None else JointLimits.model_validate(program.limits),
+        points=[point_model(p) for p in program.points],
+    )
+
+
+def segment_durations(program: ProgramRecord, speed: float | None) -> list[float]:
+    """Duration of each move [s]: max_j |dq_j| / speed, speed = override, point's, program's."""
+    points = program.points
+    durations = []
+    for k in range(1, len(points)):
+        move_speed = speed or points[k].speed or program.speed
+        if move_speed is None:
+            raise InvalidInput(
+                f"point {k} of program {program.id!r} has no speed and the program has no "
+                "default speed; give speed in the replay request",
+                loc=("speed",),
+            )
+        step = np.abs(np.subtract(points[k].joints, points[k - 1].joints))
+        duration = float(step.max()) / move_speed
+        if duration < MIN_SEGMENT_DURATION:
+            raise InvalidInput(
+                f"the move from point {k - 1} to point {k} takes {duration:g} s at speed "
+                f"{move_speed:g}, below the minimum {MIN_SEGMENT_DURATION:g} s "
+                "(a repeated point or a speed too high for so short a move)",
+                loc=("speed",),
+            )
+        if duration > MAX_SEGMENT_DURATION:
+            raise InvalidInput(
+                f"the move from point {k - 1} to point {k} takes {duration:g} s at speed "
+                f"{move_speed:g}, above the maximum {MAX_SEGMENT_DURATION:g} s",
+                loc=("speed",),
+            )
+        durations.append(duration)
+    return durations
+
+
+def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryRequest:
+    """The trajectory request that replays ``program``."""
+    if len(program.points) < 2:
+        raise InvalidInput(
+            f"program {program.id!r} has {len(program.points)} taught point(s); "
+            "a replay needs at least 2",
+            loc=("path", "program_id"),
+        )
+    fields: dict[str, Any] = {
+        "method": replay.method,
+        "waypoints": [p.joints for p in program.points],
+        "via_velocities": replay.via_velocities,
+        "sample_rate": replay.sample_rate,
+        "strict": replay.strict,
+    }
+    if replay.method not in LIMIT_DRIVEN:
+        durations = segment_durations(program, replay.speed)
+        offsets = np.concatenate([[0.0], np.cumsum(durations)])
+        fields["times"] = (replay.start_time + offsets).tolist()
+    if program.limits is not None:
+        fields["limits"] = program.limits
+    if replay.blend_acceleration is not None:
+        fields["blend_acceleration"] = replay.blend_acceleration
+    try:
+        return TrajectoryRequest.model_validate(fields)
+    except ValidationError as exc:
+        errors = [(tuple(e["loc"]), str(e["msg"])) for e in exc.errors()]
+        first_loc, first_msg = errors[0]
+        raise InvalidInput(
+            f"the replay of program {program.id!r} is not a valid trajectory request: "
+            f"{'.'.join(map(str, first_loc))}: {first_msg}",
+            errors=errors,
+        ) from exc
+
+
+def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
+    """Plan and certify the replay of ``program`` (runs in a worker thread)."""
+    answer = plan_request(replay_request(program, request), max_samples)
+    note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
+    diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
+    return answer.model_copy(update={"diagnostics": diagnostics})

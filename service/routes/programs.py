@@ -1,0 +1,142 @@
+"""``/v1/programs``: teach points, list and delete programs, replay them as trajectories."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Path, Query, Request, Response
+from starlette.concurrency import run_in_threadpool
+
+from schemas._base import MAX_WAYPOINTS, Problem
+from schemas.examples.programs import POINT_EXAMPLES, PROGRAM_EXAMPLES, REPLAY_EXAMPLES
+from schemas.programs import (
+    MAX_PROGRAM_PAGE,
+    PointCreate,
+    Program,
+    ProgramCreate,
+    ProgramList,
+    ProgramPoint,
+    ProgramSummary,
+    ReplayRequest,
+)
+from schemas.trajectories import TrajectoryResponse
+from service.adapters.programs import (
+    check_limits,
+    check_point,
+    point_model,
+    program_model,
+    replay,
+)
+from service.errors import NotFound
+from service.storage import ProgramRecord, Storage
+from service.stored import StorageDep, StoreQuery, keep_if_asked
+from solvers.errors import TooLarge
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/v1/programs", tags=["programs"])
+
+ProgramId = Annotated[str, Path(description="the `id` of a program", max_length=64)]
+RESPONSES: dict[int | str, dict[str, object]] = {
+    404: {"model": Problem, "description": "No program with this id"},
+    413: {"model": Problem, "description": "A size cap was exceeded"},
+    422: {"model": Problem, "description": "Invalid input, infeasible replay or failed check"},
+}
+
+
+def _program(storage: Storage, program_id: str) -> ProgramRecord:
+    program = storage.program(program_id)
+    if program is None:
+        raise NotFound("program", program_id, loc=("path", "program_id"))
+    return program
+
+
+@router.post("", status_code=201, summary="Create an empty program", responses=RESPONSES)
+def create_program(
+    body: Annotated[ProgramCreate, Body(openapi_examples=PROGRAM_EXAMPLES)], storage: StorageDep
+) -> Program:
+    """A program has a name, a number of joints, and optionally a default speed and limits."""
+    check_limits(body)
+    limits = None if body.limits is None else body.limits.model_dump(exclude_none=True)
+    return program_model(storage.create_program(body.name, body.dof, body.speed, limits))
+
+
+@router.get("", summary="List programs, oldest first")
+def list_programs(
+    storage: StorageDep,
+    limit: Annotated[int, Query(ge=1, le=MAX_PROGRAM_PAGE)] = 100,
+    offset: Annotated[int, Query(ge=0, le=10**9)] = 0,
+) -> ProgramList:
+    """One page of programs (without their points)."""
+    total, programs = storage.programs(limit, offset)
+    return ProgramList(
+        total=total,
+        programs=[
+            ProgramSummary(id=p.id, name=p.name, dof=p.dof, speed=p.speed, created_at=p.created_at)
+            for p in programs
+        ],
+    )
+
+
+@router.get("/{program_id}", summary="A program with its points", responses=RESPONSES)
+def get_program(program_id: ProgramId, storage: StorageDep) -> Program:
+    """The program, its limits and its taught points in order."""
+    return program_model(_program(storage, program_id))
+
+
+@router.delete("/{program_id}", status_code=204, summary="Delete a program", responses=RESPONSES)
+def delete_program(program_id: ProgramId, storage: StorageDep) -> Response:
+    """Delete the program and all its points."""
+    if not storage.delete_program(program_id):
+        raise NotFound("program", program_id, loc=("path", "program_id"))
+    return Response(status_code=204)
+
+
+@router.post(
+    "/{program_id}/points",
+    status_code=201,
+    summary="Record a taught point",
+    responses=RESPONSES,
+)
+def add_point(
+    program_id: ProgramId,
+    body: Annotated[PointCreate, Body(openapi_examples=POINT_EXAMPLES)],
+    storage: StorageDep,
+) -> ProgramPoint:
+    """Append joint positions (and an optional speed for the move there) to the program."""
+    check_point(_program(storage, program_id), body)
+    try:
+        point = storage.add_point(program_id, body.positions, body.speed, MAX_WAYPOINTS)
+    except OverflowError:
+        raise TooLarge(
+            f"program {program_id!r} already holds {MAX_WAYPOINTS} points, the cap "
+            "(the most waypoints of one trajectory)",
+            loc=("path", "program_id"),
+            extras={"limit": MAX_WAYPOINTS},
+        ) from None
+    if point is None:  # deleted meanwhile
+        raise NotFound("program", program_id, loc=("path", "program_id"))
+    return point_model(point)
+
+
+@router.post(
+    "/{program_id}/replay",
+    summary="Replay a program as a trajectory (the body of POST /v1/trajectories)",
+    responses={**RESPONSES, 503: {"model": Problem, "description": "Overloaded"}},
+)
+async def replay_program(
+    request: Request,
+    program_id: ProgramId,
+    storage: StorageDep,
+    body: Annotated[ReplayRequest | None, Body(openapi_examples=REPLAY_EXAMPLES)] = None,
+    store: StoreQuery = False,
+) -> TrajectoryResponse:
+    """Plan through the taught points; durations come from the taught speeds.
+
+    Without a body: `cubic` with heuristic via velocities, starting at t = 0.
+    """
+    program = await run_in_threadpool(_program, storage, program_id)
+    max_samples = request.app.state.settings.max_samples
+    options = body or ReplayRequest()
+    answer = await request.app.state.pool.run(replay, program, options, max_samples)
+    return await keep_if_asked(request, answer, store)
