@@ -9,8 +9,10 @@ from __future__ import annotations
 from fastapi import FastAPI
 
 from service.errors import install_error_handlers
+from service.guards import RequestGuards
+from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
-from service.routes import health, programs, stored_trajectories, trajectories
+from service.routes import health, metrics, programs, stored_trajectories, trajectories
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
 
@@ -31,13 +33,17 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="waypath",
         version="0.1.0",
         description=DESCRIPTION,
-        max_body_size=settings.max_body_bytes,
         lifespan=storage_lifespan,
     )
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
+    app.state.metrics = ServiceMetrics(app.state.pool)
     install_error_handlers(app)
+    # The body limit is ours, not FastAPI's max_body_size: see service/guards.py.
+    app.add_middleware(RequestGuards, max_body_bytes=settings.max_body_bytes)
+    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)  # outermost: sees all
     app.include_router(health.router)
+    app.include_router(metrics.router)
     app.include_router(trajectories.router)
     app.include_router(stored_trajectories.router)
     app.include_router(programs.router)

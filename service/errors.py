@@ -27,6 +27,7 @@ __all__ = [
     "body_too_large",
     "install_error_handlers",
     "problem",
+    "unsupported_media_type",
 ]
 
 log = logging.getLogger("waypath.errors")
@@ -114,6 +115,19 @@ def body_too_large(limit: int) -> ProblemResponse:
     )
 
 
+def unsupported_media_type(content_type: str) -> ProblemResponse:
+    """The 415 answer for a request body that is not JSON."""
+    detail = f"Content-Type {content_type!r} is not supported; send application/json"
+    return problem(
+        "unsupported-media-type",
+        415,
+        "Unsupported media type",
+        detail,
+        [(["header", "content-type"], detail)],
+        {"content_type": content_type},
+    )
+
+
 def _wire_loc(loc: Sequence[str | int]) -> list[str | int]:
     """A solver ``loc`` on the wire: body fields get ``body``; query and path ones keep theirs."""
     if loc and loc[0] in ("query", "path"):
@@ -157,6 +171,7 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(solver_errors.WaypathError)
     async def _waypath_error(request: Request, exc: solver_errors.WaypathError) -> ProblemResponse:
         slug, status, title = _problem_type(exc)
+        request.app.state.metrics.solver_failure(slug)
         errors = [(_wire_loc(loc), msg) for loc, msg in exc.errors]
         return problem(slug, status, title, exc.detail, errors, exc.extras)
 

@@ -31,9 +31,11 @@ class PlannerPool:
         self._queue_timeout = queue_timeout
         self.max_concurrent = max_concurrent
         self.running = 0
+        self.waiting = 0
 
     async def run(self, fn: Callable[P, R], *args: P.args, **kwargs: P.kwargs) -> R:
         """Run ``fn(*args, **kwargs)`` in a worker thread once a slot is free."""
+        self.waiting += 1
         try:
             await asyncio.wait_for(self._semaphore.acquire(), timeout=self._queue_timeout)
         except TimeoutError as exc:
@@ -42,6 +44,8 @@ class PlannerPool:
                 f"{self._queue_timeout:g} s (queue_timeout); retry later",
                 extras={"retry_after": 1},
             ) from exc
+        finally:
+            self.waiting -= 1
         self.running += 1
         try:
             return await run_in_threadpool(fn, *args, **kwargs)

@@ -106,7 +106,7 @@ def stream(
     trajectory = motion_of(_motion(storage, trajectory_id))
     times = setpoint_times(trajectory, rate, request.app.state.settings.max_samples)
     return StreamingResponse(
-        setpoint_events(trajectory, times, realtime),
+        request.app.state.metrics.track_stream(setpoint_events(trajectory, times, realtime)),
         media_type="text/event-stream",
         headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"},
     )

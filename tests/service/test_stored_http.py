@@ -6,12 +6,14 @@ import csv
 import io
 import json
 import math
+import time
 from pathlib import Path
 from typing import Any
 
 import httpx
 import pytest
 
+from tests._metrics import metric
 from tests._server import running_server
 
 pytestmark = pytest.mark.http
@@ -215,6 +217,12 @@ def test_server_keeps_answering_after_a_client_leaves_a_stream(http: httpx.Clien
     body = {"method": "cubic", "waypoints": [[0.0], [1.0]], "times": [0.0, 60.0]}
     answer = _store(http, body)
     with http.stream("GET", f"/v1/trajectories/{answer['id']}/stream", params={"rate": 1}) as r:
-        first = next(r.iter_text())
-        assert first.startswith("id: 0\n")
+        chunks = r.iter_text()  # keep it: a dropped iterator closes the stream
+        assert next(chunks).startswith("id: 0\n")
+        assert metric(http, "waypath_streams_active") == 1
+    # The connection is closed now; the server notices and stops the generator.
+    deadline = time.monotonic() + 30
+    while metric(http, "waypath_streams_active") != 0 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert metric(http, "waypath_streams_active") == 0
     assert http.get("/livez").status_code == 200
