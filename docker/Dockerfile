@@ -1,0 +1,33 @@
+# waypath service image. Build from the repository root:
+#   docker build -f docker/Dockerfile -t waypath .
+# or `docker compose -f docker/compose.yaml up --build`.
+FROM python:3.11-slim
+
+ENV PYTHONDONTWRITEBYTECODE=1 \
+    PYTHONUNBUFFERED=1 \
+    PIP_NO_CACHE_DIR=1 \
+    PIP_DISABLE_PIP_VERSION_CHECK=1
+
+WORKDIR /app
+
+# The same package `make serve` installs (there editable, with the dev extra).
+COPY pyproject.toml README.md ./
+COPY service ./service
+COPY solvers ./solvers
+COPY schemas ./schemas
+RUN pip install .
+
+# Run as an unprivileged user; the SQLite database lives on a volume it owns.
+RUN useradd --create-home --uid 10001 waypath \
+    && mkdir -p /data \
+    && chown waypath:waypath /data
+USER waypath
+ENV WAYPATH_DATABASE_URL=sqlite:////data/waypath.sqlite3
+VOLUME ["/data"]
+
+EXPOSE 8000
+HEALTHCHECK --interval=30s --timeout=5s --start-period=30s --retries=3 \
+    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/livez', timeout=4).status == 200 else 1)"]
+
+# The same command as `make serve`, listening on every interface of the container.
+CMD ["python", "-m", "uvicorn", "service.app:app", "--host", "0.0.0.0", "--port", "8000"]
