@@ -130,3 +130,21 @@ def test_concurrent_requests_are_all_answered(live_server: str) -> None:
     with ThreadPoolExecutor(max_workers=20) as executor:
         statuses = list(executor.map(send, bodies))
     assert statuses == [422 if k % 4 == 0 else 200 for k in range(20)]
+
+
+def test_concurrent_stores_are_all_kept(live_server: str) -> None:
+    def store(k: int) -> tuple[str, list[list[list[float]]]]:
+        body = {**GOOD, "waypoints": [[0.0, 1.0], [1.0 + k, 0.0]]}
+        with httpx.Client(base_url=live_server, timeout=60) as client:
+            r = client.post("/v1/trajectories", params={"store": "true"}, json=body)
+            assert r.status_code == 200, r.text
+            return r.json()["id"], r.json()["coefficients"]
+
+    with ThreadPoolExecutor(max_workers=20) as executor:
+        stored = list(executor.map(store, range(20)))
+    assert len({trajectory_id for trajectory_id, _ in stored}) == 20
+    with httpx.Client(base_url=live_server, timeout=60) as client:
+        for trajectory_id, coefficients in stored:
+            assert client.get(f"/v1/trajectories/{trajectory_id}").json()["coefficients"] == (
+                coefficients
+            )
