@@ -59,10 +59,10 @@ _HTTP_SLUGS = {
 class NotFound(Exception):
     """A stored resource (trajectory, program) that does not exist: a 404 ``not-found``."""
 
-    def __init__(self, resource: str, identifier: str, loc: Sequence[str | int] = ("path", "id")):
+    def __init__(self, resource: str, identifier: str) -> None:
         self.resource = resource
         self.identifier = identifier
-        self.loc = tuple(loc)
+        self.loc = ("path", f"{resource}_id")
         super().__init__(f"no {resource} with id {identifier!r}")
 
 

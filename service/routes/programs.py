@@ -47,7 +47,7 @@ RESPONSES: dict[int | str, dict[str, object]] = {
 def _program(storage: Storage, program_id: str) -> ProgramRecord:
     program = storage.program(program_id)
     if program is None:
-        raise NotFound("program", program_id, loc=("path", "program_id"))
+        raise NotFound("program", program_id)
     return program
 
 
@@ -88,7 +88,7 @@ def get_program(program_id: ProgramId, storage: StorageDep) -> Program:
 def delete_program(program_id: ProgramId, storage: StorageDep) -> Response:
     """Delete the program and all its points."""
     if not storage.delete_program(program_id):
-        raise NotFound("program", program_id, loc=("path", "program_id"))
+        raise NotFound("program", program_id)
     return Response(status_code=204)
 
 
@@ -115,7 +115,7 @@ def add_point(
             extras={"limit": MAX_WAYPOINTS},
         ) from None
     if point is None:  # deleted meanwhile
-        raise NotFound("program", program_id, loc=("path", "program_id"))
+        raise NotFound("program", program_id)
     return point_model(point)
 
 

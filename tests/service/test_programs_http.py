@@ -42,6 +42,7 @@ def test_create_get_list_delete(http: httpx.Client) -> None:
     assert gone.status_code == 404
     assert gone.json()["type"] == "/problems/not-found"
     assert program["id"] in gone.json()["detail"]
+    assert gone.json()["errors"][0]["loc"] == ["path", "program_id"]
     assert http.delete(f"/v1/programs/{program['id']}").status_code == 404
     assert (
         http.post(f"/v1/programs/{program['id']}/points", json={"positions": [0, 0]}).status_code

@@ -78,7 +78,7 @@ def test_unknown_id_is_a_not_found_problem_naming_it(http: httpx.Client, suffix:
     assert problem["type"] == "/problems/not-found"
     assert "'no-such-id'" in problem["detail"]
     assert problem["id"] == "no-such-id"
-    assert problem["errors"][0]["loc"] == ["path", "id"]
+    assert problem["errors"][0]["loc"] == ["path", "trajectory_id"]
 
 
 def test_stored_answers_survive_a_restart(tmp_path: Path) -> None:
