@@ -17,7 +17,7 @@ PROGRAM_EXAMPLES: dict[str, dict[str, Any]] = {
             "name": "place",
             "dof": 2,
             "speed": 0.5,
-            "limits": {"velocity": [2.0, 2.0], "acceleration": [5.0, 5.0]},
+            "limits": {"velocity": [2.0, 2.0], "acceleration": [8.0, 8.0]},
         },
     },
 }
