@@ -156,7 +156,7 @@ class Storage:
                     int(body["dof"]),
                     json.dumps(body["breakpoints"]),
                     json.dumps(body["coefficients"]),
-                    json.dumps(stored, allow_nan=False),
+                    json.dumps(stored, allow_nan=False, separators=(",", ":")),
                 ),
             )
         return new_id

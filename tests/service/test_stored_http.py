@@ -86,10 +86,16 @@ def test_stored_answers_survive_a_restart(tmp_path: Path) -> None:
     log = tmp_path / "uvicorn.log"
     with running_server(db, log) as base, httpx.Client(base_url=base, timeout=60) as client:
         answer = _store(client, TWO_JOINTS)
+        program = client.post("/v1/programs", json={"name": "kept", "dof": 1}).json()
+        point = {"positions": [0.25], "speed": 0.5}
+        assert client.post(f"/v1/programs/{program['id']}/points", json=point).status_code == 201
     with running_server(db, log) as base, httpx.Client(base_url=base, timeout=60) as client:
         again = client.get(f"/v1/trajectories/{answer['id']}")
         assert again.status_code == 200
         assert again.json() == answer
+        kept = client.get(f"/v1/programs/{program['id']}").json()
+        assert kept["name"] == "kept"
+        assert kept["points"] == [{"index": 0, "positions": [0.25], "speed": 0.5}]
         table = client.get(f"/v1/trajectories/{answer['id']}/table", params={"rate": 10})
         assert table.json()["position"] == answer["samples"]["position"]
 
