@@ -6,7 +6,15 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from schemas._base import MAX_DOF, Coordinate, Positive, ResponseModel, SampleRate, StrictModel
+from schemas._base import (
+    MAX_DOF,
+    Coordinate,
+    Positive,
+    ResponseModel,
+    SampleRate,
+    StrictModel,
+    Time,
+)
 from schemas.trajectories import JointLimits, TrajectoryMethod
 
 __all__ = [
@@ -97,7 +105,7 @@ class ReplayRequest(StrictModel):
     speed: Speed | None = Field(
         default=None, description="one speed for every move, overriding the taught ones"
     )
-    start_time: Annotated[float, Field(ge=-1.0e6, le=1.0e6)] = Field(
+    start_time: Time = Field(
         default=0.0, description="time of the first point [s]"
     )
     via_velocities: Literal["heuristic", "continuous_acceleration"] = "heuristic"
