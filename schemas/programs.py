@@ -105,9 +105,7 @@ class ReplayRequest(StrictModel):
     speed: Speed | None = Field(
         default=None, description="one speed for every move, overriding the taught ones"
     )
-    start_time: Time = Field(
-        default=0.0, description="time of the first point [s]"
-    )
+    start_time: Time = Field(default=0.0, description="time of the first point [s]")
     via_velocities: Literal["heuristic", "continuous_acceleration"] = "heuristic"
     blend_acceleration: (
         Annotated[list[Positive], Field(min_length=1, max_length=MAX_DOF)] | None

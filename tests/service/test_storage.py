@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sqlite3
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -44,7 +45,8 @@ def test_the_database_is_in_wal_mode_and_survives_reopening(tmp_path: Path) -> N
     assert motion.coefficients == [[[7.0, 0.0, 3.0, -2.0]]]
     assert motion.breakpoints == [0.0, 1.0]
     body = again.trajectory_body(new_id)
-    assert body is not None and f'"id": "{new_id}"' in body
+    assert body is not None
+    assert json.loads(body) == {**_body(7), "id": new_id}
     assert again.trajectory_body("missing") is None
     again.close()
 
