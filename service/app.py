@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
+from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
-from service.guards import RequestGuards
+from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
 from service.routes import health, metrics, programs, stored_trajectories, trajectories
@@ -35,12 +36,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         lifespan=storage_lifespan,
     )
+    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
     app.state.metrics = ServiceMetrics(app.state.pool)
     install_error_handlers(app)
-    # The body limit is ours, not FastAPI's max_body_size: see service/guards.py.
-    app.add_middleware(RequestGuards, max_body_bytes=settings.max_body_bytes)
+    app.add_middleware(JsonBodyGuard)
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)  # outermost: sees all
     app.include_router(health.router)
     app.include_router(metrics.router)
