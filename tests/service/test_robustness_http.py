@@ -11,6 +11,8 @@ from urllib.parse import urlsplit
 import httpx
 import pytest
 
+from tests._problems import assert_problem
+
 pytestmark = pytest.mark.http
 
 GOOD = {"method": "cubic", "waypoints": [[0.0, 1.0], [1.0, 0.0]], "times": [0.0, 2.0]}
@@ -24,30 +26,21 @@ def _post_raw(
     return http.post("/v1/trajectories", content=body, headers={"content-type": content_type})
 
 
-def _is_problem(r: httpx.Response, status: int, slug: str) -> dict[str, object]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"].startswith("application/problem+json")
-    problem = r.json()
-    assert problem["type"] == f"/problems/{slug}"
-    assert problem["status"] == status
-    return problem
-
-
 @pytest.mark.parametrize("cut", [1, 10, len(GOOD_TEXT) // 2, len(GOOD_TEXT) - 1])
 def test_truncated_json_is_a_validation_problem(http: httpx.Client, cut: int) -> None:
     r = _post_raw(http, GOOD_TEXT[:cut].encode())
-    problem = _is_problem(r, 422, "validation")
+    problem = assert_problem(r, 422, "validation")
     assert "JSON" in str(problem["detail"])
 
 
 @pytest.mark.parametrize("body", [b"", b"null", b"[]", b"42", b'"cubic"', b"\xff\xfe", b"{,}"])
 def test_bodies_that_are_not_a_request_object(http: httpx.Client, body: bytes) -> None:
-    _is_problem(_post_raw(http, body), 422, "validation")
+    assert_problem(_post_raw(http, body), 422, "validation")
 
 
 def test_body_over_the_limit_with_a_length_is_a_413_problem(http: httpx.Client) -> None:
     body = b'{"method": "cubic", "pad": "' + b"x" * LIMIT + b'"}'
-    problem = _is_problem(_post_raw(http, body), 413, "too-large")
+    problem = assert_problem(_post_raw(http, body), 413, "too-large")
     assert problem["limit"] == LIMIT
     assert str(LIMIT) in str(problem["detail"]) and "max_body_bytes" in str(problem["detail"])
 
@@ -63,7 +56,7 @@ def test_body_over_the_limit_without_a_length_is_a_413_problem(http: httpx.Clien
         "/v1/trajectories", content=chunks(), headers={"content-type": "application/json"}
     )
     assert "content-length" not in r.request.headers
-    problem = _is_problem(r, 413, "too-large")
+    problem = assert_problem(r, 413, "too-large")
     assert problem["limit"] == LIMIT
 
 
@@ -71,7 +64,7 @@ def test_a_body_just_under_the_limit_is_read(http: httpx.Client) -> None:
     pad = LIMIT - len(GOOD_TEXT) - 20
     body = GOOD_TEXT[:-1] + ', "pad": "' + "x" * pad + '"}'
     assert len(body) <= LIMIT
-    problem = _is_problem(_post_raw(http, body.encode()), 422, "validation")
+    problem = assert_problem(_post_raw(http, body.encode()), 422, "validation")
     assert problem["errors"][0]["loc"] == ["body", "pad"]  # read, parsed, unknown key
 
 
@@ -79,7 +72,7 @@ def test_a_body_just_under_the_limit_is_read(http: httpx.Client) -> None:
     "content_type", ["text/plain", "application/x-www-form-urlencoded", "application/xml"]
 )
 def test_a_body_that_is_not_json_is_a_415_problem(http: httpx.Client, content_type: str) -> None:
-    problem = _is_problem(
+    problem = assert_problem(
         _post_raw(http, GOOD_TEXT.encode(), content_type), 415, "unsupported-media-type"
     )
     assert content_type in str(problem["detail"])

@@ -8,20 +8,11 @@ from typing import Any
 import httpx
 import pytest
 
+from tests._problems import assert_problem as _problem
+
 pytestmark = pytest.mark.http
 
 GOOD: dict[str, Any] = {"method": "cubic", "waypoints": [[15.0], [75.0]], "times": [0.0, 3.0]}
-
-
-def _problem(r: httpx.Response, status: int, slug: str) -> dict[str, Any]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"].startswith("application/problem+json")
-    body = r.json()
-    assert body["type"] == f"/problems/{slug}"
-    assert body["status"] == status
-    assert body["title"] and body["detail"]
-    assert isinstance(body["errors"], list)
-    return body
 
 
 def test_cubic_course_example(http: httpx.Client) -> None:
