@@ -10,6 +10,7 @@ from schemas.cartesian import CartesianRequest, CartesianResponse, TrackRequest,
 from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
 from service.adapters.cartesian import plan_cartesian_request, plan_track_request
 from service.routes.trajectories import PROBLEM_RESPONSES
+from service.stored import StoreQuery, keep_if_asked
 
 __all__ = ["router"]
 
@@ -24,10 +25,12 @@ router = APIRouter(prefix="/v1/trajectories", tags=["robot arms"])
 async def cartesian_trajectory(
     request: Request,
     body: Annotated[CartesianRequest, Body(openapi_examples=CARTESIAN_EXAMPLES)],
+    store: StoreQuery = False,
 ) -> CartesianResponse:
     """Straight line in Cartesian space: IK at via points, timed in joint space, certified by FK."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(plan_cartesian_request, body, settings.max_samples)
+    answer = await request.app.state.pool.run(plan_cartesian_request, body, settings.max_samples)
+    return await keep_if_asked(request, answer, store)
 
 
 @router.post(
@@ -38,9 +41,11 @@ async def cartesian_trajectory(
 async def track_trajectory(
     request: Request,
     body: Annotated[TrackRequest, Body(openapi_examples=TRACK_EXAMPLES)],
+    store: StoreQuery = False,
 ) -> TrackResponse:
     """Earliest feasible meeting, quintic approach, tracking through IK knots; certified by FK."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(
+    answer = await request.app.state.pool.run(
         plan_track_request, body, settings.max_samples, settings.solve_timeout
     )
+    return await keep_if_asked(request, answer, store)

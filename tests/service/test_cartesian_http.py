@@ -303,3 +303,13 @@ def test_random_conveyors_give_answers_or_clean_refusals(
         assert r.json()["verification"]["ok"] is True
     else:
         assert r.json()["type"] in ("/problems/infeasible", "/problems/validation")
+
+
+def test_stored_cartesian_answer_comes_back(http: httpx.Client) -> None:
+    r = http.post(CARTESIAN, params={"store": "true"}, json=LINE)
+    assert r.is_success, r.text
+    body = r.json()
+    assert body["id"]
+    again = http.get(f"/v1/trajectories/{body['id']}")
+    assert again.status_code == 200, again.text
+    assert again.json()["coefficients"] == body["coefficients"]

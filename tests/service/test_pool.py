@@ -31,3 +31,24 @@ def test_pool_refuses_when_full() -> None:
         assert pool.running == 0
 
     asyncio.run(scenario())
+
+
+def test_pool_counts_the_calls_that_wait() -> None:
+    release = threading.Event()
+
+    def slow() -> int:
+        release.wait(5.0)
+        return 1
+
+    async def scenario() -> None:
+        pool = PlannerPool(max_concurrent=1, queue_timeout=5.0)
+        first = asyncio.ensure_future(pool.run(slow))
+        await asyncio.sleep(0.01)
+        second = asyncio.ensure_future(pool.run(slow))
+        await asyncio.sleep(0.01)
+        assert (pool.running, pool.waiting) == (1, 1)
+        release.set()
+        assert (await first, await second) == (1, 1)
+        assert (pool.running, pool.waiting) == (0, 0)
+
+    asyncio.run(scenario())
