@@ -86,6 +86,11 @@ class CartesianDeviation(ResponseModel):
     s: float = Field(description="line parameter of its nearest line point (0 start, 1 goal)")
     bound: float = Field(description="proven upper bound over the whole motion [m]")
     evaluations: int = Field(description="forward-kinematics evaluations used")
+    max_orientation: float | None = Field(
+        default=None,
+        description="largest angle [rad] between the hand's orientation and the line's at the "
+        "nearest line point, measured at 50 times per segment (sampled, not a bound)",
+    )
 
 
 class ViaPoints(ResponseModel):

@@ -22,6 +22,7 @@ from solvers.cartesian import (
     certify_straight_line,
     certify_track,
     default_min_manipulability,
+    orientation_deviation,
     plan_straight_line,
     plan_track,
 )
@@ -61,6 +62,7 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
     planned = time.perf_counter()
     certified, report = certify_straight_line(robot, result, strict=request.strict)
     traj = result.motion.trajectory
+    turned = orientation_deviation(robot, result.line, traj.breakpoints, traj.coefficients)
     body = body_fields(certified, f"cartesian_{request.timing}", request.sample_rate, max_samples)
     body["diagnostics"].timings.update(plan=planned - began, certify=time.perf_counter() - planned)
     body["diagnostics"].notes.extend(
@@ -78,6 +80,7 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
             s=report.s,
             bound=report.bound,
             evaluations=report.evaluations,
+            max_orientation=None if turned is None else turned[0],
         ),
         via_points={
             "count": int(result.via_s.size),

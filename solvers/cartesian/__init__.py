@@ -1,6 +1,6 @@
 """Cartesian motion of robot arms: straight lines and tracking a moving part."""
 
-from solvers.cartesian._certificate import tool_velocity_checks
+from solvers.cartesian._certificate import orientation_deviation, tool_velocity_checks
 from solvers.cartesian._deviation import DeviationReport, MotionPiece, certified_deviation
 from solvers.cartesian._line import CartesianLine
 from solvers.cartesian._scan import LineScan, default_min_manipulability, scan_line
@@ -25,6 +25,7 @@ __all__ = [
     "certify_straight_line",
     "certify_track",
     "default_min_manipulability",
+    "orientation_deviation",
     "plan_straight_line",
     "plan_track",
     "scan_line",

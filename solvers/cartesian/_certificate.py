@@ -9,6 +9,7 @@ exact velocity/acceleration/position limits).
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -36,6 +37,7 @@ __all__ = [
     "hand_pose_checks",
     "line_checks",
     "motion_pieces",
+    "orientation_deviation",
     "tool_velocity_checks",
 ]
 
@@ -189,6 +191,37 @@ def line_checks(
         note=f"smallest sqrt(det(J J^T)) over {dense.size} evenly spaced times (sampled)",
     )
     return [deviation, manip], report
+
+
+def orientation_deviation(
+    robot: Robot,
+    line: CartesianLine,
+    breakpoints: FloatArray,
+    coefficients: FloatArray,
+    per_segment: int = 50,
+) -> tuple[float, float] | None:
+    """Largest angle [rad] between the hand's and the line's orientation, and its time.
+
+    Measured (not bounded) at ``per_segment`` evenly spaced times of every
+    segment: the line's orientation is taken at the foot ``s`` of the hand's
+    position on the line. ``None`` when the line carries no orientation.
+    """
+    if line.start.orientation is None or line.goal.orientation is None:
+        return None
+    times = np.concatenate(
+        [np.linspace(a, b, per_segment, endpoint=False) for a, b in itertools.pairwise(breakpoints)]
+        + [breakpoints[-1:]]
+    )
+    positions, orientations = hand_pose(robot, evaluate_joints(breakpoints, coefficients, times))
+    _, feet = line.distance(positions)
+    angles = np.array(
+        [
+            _orientation_error(robot, orientations[k], line.pose(float(feet[k])))
+            for k in range(times.size)
+        ]
+    )
+    k = int(np.argmax(angles))
+    return float(angles[k]), float(times[k])
 
 
 def tool_velocity_checks(

@@ -11,6 +11,7 @@ import pytest
 from solvers.cartesian import (
     certify_straight_line,
     default_min_manipulability,
+    orientation_deviation,
     plan_straight_line,
 )
 from solvers.errors import Infeasible, InvalidInput, TooLarge, VerificationFailed
@@ -143,6 +144,22 @@ def test_planar_3r_orientation_follows_the_angle() -> None:
     traj = result.motion.trajectory
     phi = traj.evaluate(traj.breakpoints).sum(axis=1)
     assert phi == pytest.approx(1.0 + np.linspace(0, 1, 9) * (0.5 - 1.0), abs=1e-12)
+    # between via points: the angle against the line's angle at the nearest line point
+    worst, _ = orientation_deviation(robot, result.line, traj.breakpoints, traj.coefficients)
+    times = np.linspace(0, traj.duration, 20001)
+    q = traj.evaluate(times)
+    hand = np.stack(
+        [
+            np.cos(q[:, 0]) + np.cos(q[:, :2].sum(1)) + 0.5 * np.cos(q.sum(1)),
+            np.sin(q[:, 0]) + np.sin(q[:, :2].sum(1)) + 0.5 * np.sin(q.sum(1)),
+        ],
+        1,
+    )
+    p0, p1 = result.line.start.position, result.line.goal.position
+    s = np.clip((hand - p0) @ (p1 - p0) / ((p1 - p0) @ (p1 - p0)), 0, 1)
+    dense = np.max(np.abs(q.sum(1) - (1.0 - 0.5 * s)))
+    assert worst == pytest.approx(dense, rel=1e-2)
+    assert 0 < worst < 0.05
 
 
 def test_six_axis_line_with_slerp_orientation() -> None:
