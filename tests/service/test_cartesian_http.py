@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
+from tests._problems import assert_problem
 
 pytestmark = pytest.mark.http
 
@@ -26,15 +27,6 @@ LINE: dict[str, Any] = {
     "segments": 4,
 }
 CONVEYOR: dict[str, Any] = TRACK_EXAMPLES["planar_2r_conveyor"]["value"]
-
-
-def _problem(r: httpx.Response, status: int, slug: str) -> dict[str, Any]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"].startswith("application/problem+json")
-    body = r.json()
-    assert body["type"] == f"/problems/{slug}"
-    assert body["detail"] and isinstance(body["errors"], list)
-    return body
 
 
 def _poly(body: dict[str, Any], t: float, derivative: int = 0) -> np.ndarray:
@@ -104,7 +96,7 @@ def test_conveyor_meeting_from_json_alone(http: httpx.Client) -> None:
 
 def test_singular_line_is_422_with_where(http: httpx.Client) -> None:
     q2 = math.acos((1.44 - 2.0) / 2.0)
-    body = _problem(
+    body = assert_problem(
         http.post(
             CARTESIAN, json={**LINE, "start": [-q2 / 2, q2], "goal": {"position": [-1.2, 0.0]}}
         ),
@@ -116,7 +108,7 @@ def test_singular_line_is_422_with_where(http: httpx.Client) -> None:
 
 
 def test_unreachable_goal_is_422(http: httpx.Client) -> None:
-    body = _problem(
+    body = assert_problem(
         http.post(CARTESIAN, json={**LINE, "goal": {"position": [3.1, 0.0]}}), 422, "infeasible"
     )
     assert "3.1 m from the base; the arm reaches at most 2 m" in body["detail"]
@@ -146,10 +138,10 @@ def test_unreachable_goal_is_422(http: httpx.Client) -> None:
         ({"segments": None, "tolerance": 1e-7, "max_points": 4}, 413, "too-large", "max_points"),
     ],
 )
-def test_bad_cartesian_input_is_a_problem(
+def test_bad_cartesian_input_is_aassert_problem(
     http: httpx.Client, patch: dict[str, Any], status: int, slug: str, text: str
 ) -> None:
-    body = _problem(http.post(CARTESIAN, json={**LINE, **patch}), status, slug)
+    body = assert_problem(http.post(CARTESIAN, json={**LINE, **patch}), status, slug)
     assert text in json.dumps(body)
 
 
@@ -157,14 +149,15 @@ def test_bad_spatial_input(http: httpx.Client) -> None:
     ur = CARTESIAN_EXAMPLES["ur5e_line"]["value"]
     quat = {**ur, "goal": {"position": [-0.43, -0.03, 0.25], "orientation": [0.9, 0.1, 0, 0]}}
     assert (
-        "unit quaternion" in _problem(http.post(CARTESIAN, json=quat), 422, "validation")["detail"]
+        "unit quaternion"
+        in assert_problem(http.post(CARTESIAN, json=quat), 422, "validation")["detail"]
     )
     prismatic = {
         "robot": {"dh": [{"a": 0.4}, {"joint": "prismatic"}]},
         "start": [0.0, 0.1],
         "goal": {"position": [0.3, 0.1, 0.2]},
     }
-    body = _problem(http.post(CARTESIAN, json=prismatic), 422, "validation")
+    body = assert_problem(http.post(CARTESIAN, json=prismatic), 422, "validation")
     assert "prismatic" in body["detail"]
 
 
@@ -172,7 +165,7 @@ def test_bad_spatial_input(http: httpx.Client) -> None:
 def test_non_finite_is_422(http: httpx.Client, token: str) -> None:
     text = json.dumps(LINE).replace("1.2]", f"{token}]", 1)
     r = http.post(CARTESIAN, content=text.encode(), headers={"content-type": "application/json"})
-    _problem(r, 422, "validation")
+    assert_problem(r, 422, "validation")
 
 
 @pytest.mark.parametrize(
@@ -192,12 +185,12 @@ def test_non_finite_is_422(http: httpx.Client, token: str) -> None:
         ({"tracking_time": 500.0, "knot_interval": 0.001}, "too-large", "knots"),
     ],
 )
-def test_bad_track_input_is_a_problem(
+def test_bad_track_input_is_aassert_problem(
     http: httpx.Client, patch: dict[str, Any], slug: str, text: str
 ) -> None:
     r = http.post(TRACK, json={**CONVEYOR, **patch})
     assert 400 <= r.status_code < 500
-    body = _problem(r, r.status_code, slug)
+    body = assert_problem(r, r.status_code, slug)
     assert text in json.dumps(body)
 
 
