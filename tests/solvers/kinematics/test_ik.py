@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
 from solvers.kinematics import (
@@ -136,3 +138,23 @@ def test_dh_chain_with_a_prismatic_joint_round_trips() -> None:
         sol = inverse_kinematics(robot, target, 0.5 * (limits.lower + limits.upper), restarts=4)
         assert hand_transform(robot, sol.q)[:3, 3] == pytest.approx(target.position, abs=1e-9)
         assert robot.limits.violation(sol.q) is None
+
+
+@given(
+    st.floats(0.2, 2.0),
+    st.floats(0.2, 2.0),
+    st.floats(-3.0, 3.0),
+    st.floats(0.05, 3.0),
+    st.booleans(),
+)
+def test_planar_2r_round_trip_keeps_the_elbow(
+    l1: float, l2: float, q1: float, elbow: float, up: bool
+) -> None:
+    robot = Robot.planar_arm([l1, l2])
+    q = np.array([q1, elbow if up else -elbow])
+    target = Pose.of(robot, q, with_orientation=False)
+    seed = np.array([0.0, 0.5 if up else -0.5])  # same elbow, far from q
+    sol = inverse_kinematics(robot, target, seed, keep_branch=True)
+    assert np.sign(sol.q[1]) == np.sign(q[1])
+    assert sol.q == pytest.approx(q, abs=1e-7)
+    assert hand_transform(robot, sol.q)[:2, 3] == pytest.approx(target.position, abs=1e-9)
