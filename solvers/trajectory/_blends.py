@@ -1,0 +1,168 @@
+"""Parabolic blends for one joint, and assembling joints into one trajectory.
+
+A rest-to-rest LSPB move of ``dq`` in ``T`` seconds with blend acceleration
+``a`` accelerates for ``t_b``, cruises at ``a t_b`` and decelerates for ``t_b``:
+
+    t_b = T / 2 - sqrt(a^2 T^2 - 4 a |dq|) / (2 a) = 2 |dq| / (a T + sqrt(a^2 T^2 - 4 a |dq|))
+
+(the second form has no cancellation). It exists only for ``a >= 4 |dq| / T^2``;
+at equality the cruise vanishes and the move is two parabolas.
+
+Every piece here is one joint: ``(breakpoints (M+1,), coefficients (M, 3))``,
+absolute times [s], local-time coefficients in ascending powers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import BoundaryCondition, ViaPoint
+from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory._result import MotionResult
+
+__all__ = [
+    "JointPieces",
+    "assemble",
+    "blend_time",
+    "designed_acceleration_limit",
+    "hold",
+    "join",
+    "minimum_blend_acceleration",
+    "rest_to_rest",
+    "stop_promises",
+    "time_optimal",
+]
+
+FloatArray = NDArray[np.float64]
+JointPieces = tuple[FloatArray, FloatArray]
+
+#: A cruise shorter than this fraction of the move is dropped (two parabolas).
+_CRUISE_FRACTION = 1e-9
+
+
+def minimum_blend_acceleration(distance: float, duration: float) -> float:
+    """Smallest blend acceleration ``4 |dq| / T^2`` for a move of ``distance`` in ``duration``."""
+    return 4.0 * abs(distance) / duration**2
+
+
+def blend_time(distance: float, duration: float, acceleration: float) -> float:
+    """Blend time ``t_b`` [s] of a rest-to-rest move (the caller checks feasibility).
+
+    A discriminant that rounding made slightly negative is taken as zero (two parabolas).
+    """
+    d = abs(distance)
+    if d == 0.0:
+        return 0.0
+    a = abs(acceleration)
+    disc = max((a * duration) ** 2 - 4.0 * a * d, 0.0)
+    return 2.0 * d / (a * duration + math.sqrt(disc))
+
+
+def time_optimal(distance: float, max_velocity: float, max_acceleration: float) -> float:
+    """Shortest rest-to-rest duration [s] under the limits: a trapezoid, or a triangle.
+
+    The triangle applies when the limit speed is not reached (``|dq| a <= v^2``).
+    """
+    d = abs(distance)
+    if d * max_acceleration <= max_velocity**2:
+        return 2.0 * math.sqrt(d / max_acceleration)
+    return d / max_velocity + max_velocity / max_acceleration
+
+
+def hold(position: float, start: float, end: float) -> JointPieces:
+    """Stand still at ``position`` from ``start`` to ``end`` [s]."""
+    return np.array([start, end]), np.array([[position, 0.0, 0.0]])
+
+
+def rest_to_rest(
+    start_position: float, end_position: float, start: float, duration: float, acceleration: float
+) -> JointPieces:
+    """Parabola-line-parabola (or two parabolas) from rest to rest.
+
+    The last parabola is written backwards from the goal so that the end
+    position is met exactly; the cruise line joins the two.
+    """
+    dq = end_position - start_position
+    if dq == 0.0:
+        return hold(start_position, start, start + duration)
+    tb = blend_time(dq, duration, acceleration)
+    signed = math.copysign(abs(acceleration), dq)
+    cruise = duration - 2.0 * tb
+    if cruise <= _CRUISE_FRACTION * duration:
+        tb = 0.5 * duration
+        signed = 4.0 * dq / duration**2  # equal to the given one within rounding
+        breaks = np.array([start, start + tb, start + duration])
+        coeffs = np.array(
+            [
+                [start_position, 0.0, 0.5 * signed],
+                [end_position - 0.5 * signed * tb**2, signed * tb, -0.5 * signed],
+            ]
+        )
+        return breaks, coeffs
+    speed = signed * tb
+    breaks = np.array([start, start + tb, start + duration - tb, start + duration])
+    coeffs = np.array(
+        [
+            [start_position, 0.0, 0.5 * signed],
+            [start_position + 0.5 * signed * tb**2, speed, 0.0],
+            [end_position - 0.5 * signed * tb**2, speed, -0.5 * signed],
+        ]
+    )
+    return breaks, coeffs
+
+
+def join(pieces: Sequence[JointPieces]) -> JointPieces:
+    """Concatenate consecutive pieces of one joint (each starts where the last ended)."""
+    breaks = np.concatenate([pieces[0][0]] + [b[1:] for b, _ in pieces[1:]])
+    coeffs = np.concatenate([c for _, c in pieces], axis=0)
+    return breaks, coeffs
+
+
+def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
+    """One trajectory (3 coefficients per piece) from every joint's own pieces."""
+    return PiecewisePolynomial.stack_coordinates(list(per_joint)).with_order(3)
+
+
+def stop_promises(
+    waypoints: FloatArray, times: FloatArray
+) -> tuple[list[BoundaryCondition], list[ViaPoint]]:
+    """Promises of a motion that stops at every waypoint at its time.
+
+    Positions at both ends, zero velocity at every waypoint, and the interior
+    waypoints as via points; all from the request's waypoints and the times.
+    """
+    n, dof = waypoints.shape
+    boundary: list[BoundaryCondition] = []
+    for j in range(dof):
+        boundary.append(BoundaryCondition(float(times[0]), j, 0, float(waypoints[0, j])))
+        boundary.append(BoundaryCondition(float(times[-1]), j, 0, float(waypoints[-1, j])))
+        for i in range(n):
+            note = None if i in (0, n - 1) else "stops at every waypoint"
+            boundary.append(BoundaryCondition(float(times[i]), j, 1, 0.0, note))
+    vias = [
+        ViaPoint(float(times[i]), j, float(waypoints[i, j]))
+        for i in range(1, n - 1)
+        for j in range(dof)
+    ]
+    return boundary, vias
+
+
+def designed_acceleration_limit(
+    result: MotionResult, max_acceleration: FloatArray | None
+) -> MotionResult:
+    """Promise the tighter of the designed blend acceleration and the request's limit.
+
+    The planner only adds a request limit the method did not state itself, so a
+    method that states its blend acceleration must fold the request's in.
+    """
+    designed = result.promises.limits.get(2)
+    if designed is None or max_acceleration is None:
+        return result
+    limits = dict(result.promises.limits)
+    limits[2] = np.minimum(designed, max_acceleration)
+    return replace(result, promises=replace(result.promises, limits=limits))
