@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, FeasibilityCondition, Promises, ViaPoint
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory._blends import JointPieces, assemble, designed_acceleration_limit
+from solvers.trajectory._ppoly import taylor_shift
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.lspb import blend_acceleration_of, lspb
 from solvers.trajectory.planner import TrajectorySpec, register_method
@@ -76,7 +77,8 @@ def _end_blend(distance: float, duration: float, magnitude: float) -> tuple[floa
     argument = duration**2 - need
     if need == 0.0:
         return 0.0, argument
-    return need / (duration + math.sqrt(max(argument, 0.0))), argument
+    # a negative argument is infeasible (reported by the caller); clamp to stay finite
+    return min(need / (duration + math.sqrt(max(argument, 0.0))), duration), argument
 
 
 def craig_blends(
@@ -171,8 +173,11 @@ def _pieces(positions: FloatArray, taus: FloatArray, blends: CraigBlends) -> Joi
     ends = [*starts[1:], float(taus[-1])]
     span = float(taus[-1] - taus[0])
     keep = [i for i in range(len(starts)) if ends[i] - starts[i] > _ROUNDING * max(1.0, span)]
-    breaks = np.array([starts[i] for i in keep] + [float(taus[-1])])
-    return breaks, np.array([coeffs[i] for i in keep], dtype=float)
+    kept = np.array([coeffs[i] for i in keep], dtype=float)
+    # a dropped first piece: the next one takes over from tau_1 (re-expanded, exact)
+    kept[0] = taylor_shift(kept[0], float(taus[0]) - starts[keep[0]])
+    breaks = np.array([float(taus[0])] + [starts[i] for i in keep[1:]] + [float(taus[-1])])
+    return breaks, kept
 
 
 def _with_pseudo_points(
