@@ -58,4 +58,76 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
             "accelerations": [[0.0, 0.1], [0.0, 0.0]],
         },
     },
+    "ptp_two_joints_sync": {
+        "summary": "ptp: trapezoids from the limits, 2 joints ending together",
+        "description": "Joint 0 sets the time (2 / 1 + 1 / 1 = 3 s); joint 1 is stretched to it.",
+        "value": {
+            "method": "ptp",
+            "waypoints": [[0.0, 0.0], [2.0, -0.5]],
+            "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 4.0]},
+            "sync": "time",
+            "sample_rate": 10,
+        },
+    },
+    "ptp_stops": {
+        "summary": "ptp through 3 points, stopping at each, joints not synchronised",
+        "value": {
+            "method": "ptp",
+            "waypoints": [[0.0, 0.0], [1.0, 0.5], [0.0, 1.0]],
+            "limits": {"velocity": [1.0, 0.5], "acceleration": [2.0, 2.0]},
+            "sync": "none",
+        },
+    },
+    "linear_commands": {
+        "summary": "linear (直線補間): m = ceil(T_seg * sample_rate) commands per segment",
+        "description": "T_seg = max(1 / 1, 3 / 2) = 1.5 s, 15 steps at 10 Hz; the samples are "
+        "the commands q_start + n dq / m.",
+        "value": {
+            "method": "linear",
+            "waypoints": [[0.0, 0.0], [1.0, 3.0], [0.5, 3.0]],
+            "limits": {"velocity": [1.0, 2.0]},
+            "sample_rate": 10,
+        },
+    },
+    "lspb_course": {
+        "summary": "lspb (拋物線與直線混合補間法), course: 15 -> 75 deg in 3 s, a = 40",
+        "description": "Blend time t_b = 0.633975 s; the minimum acceleration is 26.667.",
+        "value": {
+            "method": "lspb",
+            "waypoints": [[15.0], [75.0]],
+            "times": [0.0, 3.0],
+            "blend_acceleration": [40.0],
+            "sample_rate": 10,
+        },
+    },
+    "lspb_from_limits": {
+        "summary": "lspb without a time: time-optimal trapezoid / triangle from the limits",
+        "value": {
+            "method": "lspb",
+            "waypoints": [[0.0, 0.0], [3.0, 0.5]],
+            "limits": {"velocity": [1.0, 2.0], "acceleration": [2.0, 2.0]},
+            "sync": "none",
+        },
+    },
+    "multi_lspb_course": {
+        "summary": "multi_lspb (Craig), course: 5 -> 15 -> 40 deg, durations 1, 1, |a| = 80",
+        "description": "Linear speeds 10.718, 31.010; blend times 0.134, 0.254, 0.388. Passes "
+        "near the via point (certificate states where), not through it.",
+        "value": {
+            "method": "multi_lspb",
+            "waypoints": [[5.0], [15.0], [40.0]],
+            "durations": [1.0, 1.0],
+            "blend_acceleration": [80.0],
+        },
+    },
+    "multi_lspb_pass_through": {
+        "summary": "multi_lspb through every via point (pseudo via points), 2 joints",
+        "value": {
+            "method": "multi_lspb",
+            "waypoints": [[5.0, 0.0], [15.0, 1.0], [40.0, -1.0], [10.0, 0.0]],
+            "durations": [1.0, 1.0, 1.0],
+            "blend_acceleration": [[400.0, 80.0], [400.0, 80.0], [400.0, 80.0], [400.0, 80.0]],
+            "pass_through": True,
+        },
+    },
 }
