@@ -124,8 +124,12 @@ def join(pieces: Sequence[JointPieces]) -> JointPieces:
 
 
 def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
-    """One trajectory (3 coefficients per piece) from every joint's own pieces."""
-    return PiecewisePolynomial.stack_coordinates(list(per_joint)).with_order(3)
+    """One trajectory (3 coefficients per piece) from every joint's own pieces.
+
+    Knots are merged only when equal: merging nearby knots would extrapolate a
+    parabola across the gap and jump its velocity by ``a * gap``.
+    """
+    return PiecewisePolynomial.stack_coordinates(list(per_joint), merge_tolerance=0.0).with_order(3)
 
 
 def stop_promises(

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, FeasibilityCondition, Promises, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory._request_checks import refuse_motion_at_waypoints, refuse_unbounded_limit
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.planner import TrajectorySpec, register_method
 
@@ -124,19 +125,13 @@ def linear_at_times(waypoints: FloatArray, times: FloatArray) -> MotionResult:
     )
 
 
-def _refuse_smooth_limits(spec: TrajectorySpec) -> None:
-    for name, value in (("acceleration", spec.max_acceleration), ("jerk", spec.max_jerk)):
-        if value is not None:
-            raise InvalidInput(
-                f"method 'linear' jumps in velocity at every waypoint, so limits.{name} cannot "
-                "be met; use method 'ptp' or 'lspb' for bounded acceleration",
-                loc=("limits", name),
-            )
-
-
 @register_method("linear")
 def _linear(spec: TrajectorySpec) -> MotionResult:
-    _refuse_smooth_limits(spec)
+    refuse_motion_at_waypoints(
+        spec.method, spec.velocities, spec.accelerations, "sets its own constant segment speeds"
+    )
+    refuse_unbounded_limit(spec.method, "acceleration", spec.max_acceleration, "velocity")
+    refuse_unbounded_limit(spec.method, "jerk", spec.max_jerk, "velocity")
     if spec.times is not None or spec.durations is not None:
         return linear_at_times(spec.waypoints, spec.absolute_times())
     if spec.max_velocity is None:

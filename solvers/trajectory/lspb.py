@@ -32,11 +32,12 @@ from solvers.trajectory._blends import (
     rest_to_rest,
     stop_promises,
 )
+from solvers.trajectory._request_checks import require_limits
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.planner import TrajectorySpec, register_method
-from solvers.trajectory.ptp import ptp, require_limits
+from solvers.trajectory.ptp import ptp, refuse_unsupported
 
-__all__ = ["blend_acceleration_of", "lspb"]
+__all__ = ["blend_acceleration_of", "lspb", "refuse_blend_over_limit", "speed_over_limit"]
 
 FloatArray = NDArray[np.float64]
 
@@ -44,10 +45,18 @@ FloatArray = NDArray[np.float64]
 _ROUNDING = 1e-12
 
 
-def lspb(waypoints: FloatArray, times: FloatArray, blend_acceleration: FloatArray) -> MotionResult:
+def lspb(
+    waypoints: FloatArray,
+    times: FloatArray,
+    blend_acceleration: FloatArray,
+    max_velocity: FloatArray | None = None,
+    max_acceleration: FloatArray | None = None,
+) -> MotionResult:
     """LSPB through ``waypoints`` (N x dof) at ``times`` (N,), stopping at each waypoint.
 
-    ``blend_acceleration`` [unit/s^2]: one magnitude per joint.
+    ``blend_acceleration`` [unit/s^2]: one magnitude per joint. The optional
+    limits are checked here, where the evidence (the smallest duration for a
+    speed limit) is known in closed form.
     """
     started = time.perf_counter()
     n, dof = waypoints.shape
@@ -55,6 +64,9 @@ def lspb(waypoints: FloatArray, times: FloatArray, blend_acceleration: FloatArra
     dq = np.diff(waypoints, axis=0)  # (N-1, dof)
     minimum = 4.0 * np.abs(dq) / durations[:, None] ** 2
     _refuse_slow_blends(dq, durations, minimum, blend_acceleration)
+    refuse_blend_over_limit(blend_acceleration, max_acceleration)
+    if max_velocity is not None:
+        _refuse_fast_cruise(dq, durations, blend_acceleration, max_velocity)
     per_joint: list[JointPieces] = []
     for j in range(dof):
         per_joint.append(
@@ -128,6 +140,74 @@ def _refuse_slow_blends(
     )
 
 
+def refuse_blend_over_limit(
+    blend_acceleration: FloatArray, max_acceleration: FloatArray | None
+) -> None:
+    """A blend acceleration (per joint, or N x dof) above ``limits.acceleration`` is refused."""
+    if max_acceleration is None:
+        return
+    over = np.argwhere(np.atleast_2d(blend_acceleration) > max_acceleration * (1.0 + _ROUNDING))
+    if not over.size:
+        return
+    i, j = (int(x) for x in over[0])
+    per_point = blend_acceleration.ndim == 2
+    value = float(blend_acceleration[i, j] if per_point else blend_acceleration[j])
+    name = f"blend_acceleration[{i}][{j}]" if per_point else f"blend_acceleration[{j}]"
+    raise Infeasible(
+        f"{name} = {value:.6g} exceeds limits.acceleration[{j}] = {max_acceleration[j]:.6g}",
+        loc=("blend_acceleration", i, j) if per_point else ("blend_acceleration", j),
+        extras={"joint": j, "limit": float(max_acceleration[j])},
+    )
+
+
+def _refuse_fast_cruise(
+    dq: FloatArray, durations: FloatArray, acceleration: FloatArray, max_velocity: FloatArray
+) -> None:
+    """Cruise speed ``a t_b`` above ``limits.velocity``: refuse with the shortest fitting time.
+
+    With the blend acceleration fixed, the cruise speed ``a t_b`` falls as the
+    duration grows and equals ``v`` at ``T = |dq| / v + v / a``.
+    """
+    distance = np.abs(dq)
+    a_t = acceleration[None, :] * durations[:, None]
+    disc = np.maximum(a_t**2 - 4.0 * acceleration[None, :] * distance, 0.0)
+    cruise = 2.0 * acceleration[None, :] * distance / (a_t + np.sqrt(disc))
+    over = np.argwhere(cruise > max_velocity[None, :] * (1.0 + 1e-9))
+    if not over.size:
+        return
+    k, j = (int(x) for x in over[0])
+    v, a = float(max_velocity[j]), float(acceleration[j])
+    needed = float(distance[k, j]) / v + v / a
+    raise speed_over_limit(
+        j,
+        k,
+        float(cruise[k, j]),
+        v,
+        f"cruises in segment {k} ({durations[k]:.6g} s); with blend_acceleration[{j}] = "
+        f"{a:.6g} that segment needs at least {needed:.6g} s",
+        minimum_duration=needed,
+    )
+
+
+def speed_over_limit(
+    joint: int, segment: int, speed: float, limit: float, how: str, **extras: object
+) -> Infeasible:
+    """The refusal of a speed above ``limits.velocity[joint]``, with its evidence."""
+    return Infeasible(
+        f"joint {joint} reaches |velocity| = {speed:.6g} > limits.velocity[{joint}] = "
+        f"{limit:.6g}: it {how}",
+        loc=("limits", "velocity", joint),
+        extras={
+            "joint": joint,
+            "segment": segment,
+            "quantity": "velocity",
+            "peak": speed,
+            "limit": limit,
+            **extras,
+        },
+    )
+
+
 def blend_acceleration_of(spec: TrajectorySpec) -> FloatArray:
     """The blend accelerations of a timed request: ``blend_acceleration``, else the limit."""
     if spec.blend_acceleration is not None:
@@ -143,8 +223,11 @@ def blend_acceleration_of(spec: TrajectorySpec) -> FloatArray:
 
 @register_method("lspb")
 def _lspb(spec: TrajectorySpec) -> MotionResult:
+    refuse_unsupported(spec)
     if spec.times is None and spec.durations is None:
-        velocity, acceleration = require_limits(spec)
+        velocity, acceleration = require_limits(
+            spec.method, spec.max_velocity, spec.max_acceleration
+        )
         return ptp(spec.waypoints, velocity, acceleration, spec.sync, method_name="lspb")
     acceleration = blend_acceleration_of(spec)
     if acceleration.ndim != 1:
@@ -153,5 +236,11 @@ def _lspb(spec: TrajectorySpec) -> MotionResult:
             "accelerations (N x dof) are for method 'multi_lspb'",
             loc=("blend_acceleration",),
         )
-    result = lspb(spec.waypoints, spec.absolute_times(), acceleration)
+    result = lspb(
+        spec.waypoints,
+        spec.absolute_times(),
+        acceleration,
+        spec.max_velocity,
+        spec.max_acceleration,
+    )
     return designed_acceleration_limit(result, spec.max_acceleration)

@@ -37,16 +37,23 @@ from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory._blends import JointPieces, assemble, designed_acceleration_limit
 from solvers.trajectory._ppoly import taylor_shift
 from solvers.trajectory._result import MotionResult
-from solvers.trajectory.lspb import blend_acceleration_of, lspb
+from solvers.trajectory.lspb import (
+    blend_acceleration_of,
+    lspb,
+    refuse_blend_over_limit,
+    speed_over_limit,
+)
 from solvers.trajectory.planner import TrajectorySpec, register_method
 from solvers.trajectory.polynomial import heuristic_velocities
+from solvers.trajectory.ptp import refuse_unsupported
 
 __all__ = ["CraigBlends", "craig_blends", "multi_lspb"]
 
 FloatArray = NDArray[np.float64]
 
-#: A linear time above ``-_ROUNDING * duration`` counts as zero (rounding), not as negative.
-_ROUNDING = 1e-12
+#: A linear time above ``-_ROUNDING * duration`` counts as zero (rounding), not as negative;
+#: the blends then overlap by at most that, a velocity jump of ``a`` times it.
+_ROUNDING = 1e-14
 #: Fraction of the shorter neighbouring duration between a via point and its pseudo points.
 PSEUDO_FRACTION = 0.25
 
@@ -151,7 +158,7 @@ def _minimum_scale(fits: Callable[[float], bool]) -> float:
 
 
 def _pieces(positions: FloatArray, taus: FloatArray, blends: CraigBlends) -> JointPieces:
-    """Parabolas and lines of one joint in time order, tiny pieces dropped."""
+    """Parabolas and lines of one joint in time order; empty pieces dropped."""
     n = positions.size
     t, acc, vel = blends.blend_times, blends.accelerations, blends.velocities
     starts: list[float] = [float(taus[0])]
@@ -171,8 +178,7 @@ def _pieces(positions: FloatArray, taus: FloatArray, blends: CraigBlends) -> Joi
     starts.append(float(last_start))
     coeffs.append([positions[-1] + 0.5 * acc[-1] * t[-1] ** 2, -acc[-1] * t[-1], 0.5 * acc[-1]])
     ends = [*starts[1:], float(taus[-1])]
-    span = float(taus[-1] - taus[0])
-    keep = [i for i in range(len(starts)) if ends[i] - starts[i] > _ROUNDING * max(1.0, span)]
+    keep = [i for i in range(len(starts)) if ends[i] > starts[i]]
     kept = np.array([coeffs[i] for i in keep], dtype=float)
     # a dropped first piece: the next one takes over from tau_1 (re-expanded, exact)
     kept[0] = taylor_shift(kept[0], float(taus[0]) - starts[keep[0]])
@@ -206,18 +212,19 @@ def multi_lspb(
     times: FloatArray,
     blend_acceleration: FloatArray,
     pass_through: bool = False,
+    max_velocity: FloatArray | None = None,
 ) -> MotionResult:
     """Craig's multi-segment LSPB through ``waypoints`` (N x dof) at ``times`` (N,).
 
     ``blend_acceleration``: magnitudes per joint (dof,) or per waypoint (N, dof).
-    Starts and ends at rest.
+    Starts and ends at rest. A linear speed above ``max_velocity`` is refused.
     """
     started = time.perf_counter()
     n, dof = waypoints.shape
     per_point = blend_acceleration.ndim == 2
     magnitudes = blend_acceleration if per_point else np.tile(blend_acceleration, (n, 1))
     if n == 2:
-        return lspb(waypoints, times, magnitudes.min(axis=0))
+        return lspb(waypoints, times, magnitudes.min(axis=0), max_velocity)
     points, taus, accels = waypoints, times, magnitudes
     if pass_through:
         points, taus, accels = _with_pseudo_points(waypoints, times, magnitudes)
@@ -231,6 +238,7 @@ def multi_lspb(
             _refuse(problem, points[:, j], durations, accels[:, j], j, per_point, pass_through)
         schedules.append(blends)
         per_joint.append(_pieces(points[:, j], taus, blends))
+    _refuse_fast_lines(schedules, max_velocity)
     promises = _promises(waypoints, times, taus, schedules, accels, pass_through)
     how = (
         "pseudo via points around each via (passes through them)"
@@ -345,13 +353,33 @@ def _promises(
     )
 
 
+def _refuse_fast_lines(schedules: list[CraigBlends], max_velocity: FloatArray | None) -> None:
+    """A linear speed above ``limits.velocity`` (the peak speed of Craig's profile) is refused."""
+    if max_velocity is None:
+        return
+    for j, blends in enumerate(schedules):
+        over = np.flatnonzero(np.abs(blends.velocities) > max_velocity[j] * (1.0 + 1e-9))
+        if over.size:
+            k = int(over[0])
+            raise speed_over_limit(
+                j,
+                k,
+                float(abs(blends.velocities[k])),
+                float(max_velocity[j]),
+                f"runs that fast on the linear piece of segment {k}; lengthen durations[{k}]",
+            )
+
+
 @register_method("multi_lspb")
 def _multi_lspb(spec: TrajectorySpec) -> MotionResult:
+    refuse_unsupported(spec)
     if spec.times is None and spec.durations is None:
         raise InvalidInput(
             "method 'multi_lspb' needs times or durations for its segments", loc=("durations",)
         )
+    acceleration = blend_acceleration_of(spec)
+    refuse_blend_over_limit(acceleration, spec.max_acceleration)
     result = multi_lspb(
-        spec.waypoints, spec.absolute_times(), blend_acceleration_of(spec), spec.pass_through
+        spec.waypoints, spec.absolute_times(), acceleration, spec.pass_through, spec.max_velocity
     )
     return designed_acceleration_limit(result, spec.max_acceleration)

@@ -31,10 +31,15 @@ from solvers.trajectory._blends import (
     stop_promises,
     time_optimal,
 )
+from solvers.trajectory._request_checks import (
+    refuse_motion_at_waypoints,
+    refuse_unbounded_limit,
+    require_limits,
+)
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.planner import TrajectorySpec, register_method
 
-__all__ = ["ptp", "require_limits"]
+__all__ = ["ptp", "refuse_unsupported"]
 
 FloatArray = NDArray[np.float64]
 
@@ -109,23 +114,6 @@ def ptp(
     )
 
 
-def require_limits(spec: TrajectorySpec) -> tuple[FloatArray, FloatArray]:
-    """The velocity and acceleration limits a limit-driven method needs, or a clear 422."""
-    if spec.max_velocity is None:
-        raise _missing_limit(spec.method, "velocity")
-    if spec.max_acceleration is None:
-        raise _missing_limit(spec.method, "acceleration")
-    return spec.max_velocity, spec.max_acceleration
-
-
-def _missing_limit(method: str, name: str) -> InvalidInput:
-    return InvalidInput(
-        f"method {method!r} without times needs limits.{name} (one positive value per joint) "
-        "to set the duration",
-        loc=("limits", name),
-    )
-
-
 def _no_times(spec: TrajectorySpec) -> None:
     given = (
         "times" if spec.times is not None else "durations" if spec.durations is not None else None
@@ -138,8 +126,17 @@ def _no_times(spec: TrajectorySpec) -> None:
         )
 
 
+def refuse_unsupported(spec: TrajectorySpec) -> None:
+    """Refuse what a stop-at-rest blend method cannot honour: motion at waypoints, jerk limits."""
+    refuse_motion_at_waypoints(
+        spec.method, spec.velocities, spec.accelerations, "starts and ends at rest"
+    )
+    refuse_unbounded_limit(spec.method, "jerk", spec.max_jerk, "acceleration")
+
+
 @register_method("ptp")
 def _ptp(spec: TrajectorySpec) -> MotionResult:
     _no_times(spec)
-    velocity, acceleration = require_limits(spec)
+    refuse_unsupported(spec)
+    velocity, acceleration = require_limits(spec.method, spec.max_velocity, spec.max_acceleration)
     return ptp(spec.waypoints, velocity, acceleration, spec.sync)

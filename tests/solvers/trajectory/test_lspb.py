@@ -113,7 +113,42 @@ def test_blend_over_the_acceleration_limit_is_refused() -> None:
             blend_acceleration=np.array([40.0]),
             max_acceleration=np.array([30.0]),
         )
-    assert info.value.loc == ("limits", "acceleration", 0)
+    assert info.value.loc == ("blend_acceleration", 0)
+    assert "blend_acceleration[0] = 40 exceeds limits.acceleration[0] = 30" in info.value.detail
+
+
+def test_cruise_over_the_velocity_limit_gives_the_shortest_fitting_duration() -> None:
+    request = {
+        "waypoints": np.array([[15.0], [75.0]]),
+        "blend_acceleration": np.array([40.0]),
+        "max_velocity": np.array([20.0]),
+    }
+    with pytest.raises(Infeasible) as info:
+        plan(times=np.array([0.0, 3.0]), **request)  # cruises at 25.36
+    err = info.value
+    assert err.loc == ("limits", "velocity", 0)
+    assert err.extras["peak"] == pytest.approx(25.358984, abs=1e-6)
+    needed = err.extras["minimum_duration"]
+    assert needed == pytest.approx(60.0 / 20.0 + 20.0 / 40.0)
+    result = plan(times=np.array([0.0, needed]), **request)
+    assert peak(result, 0, 1) == pytest.approx(20.0, rel=1e-9)
+    with pytest.raises(Infeasible):
+        plan(times=np.array([0.0, 0.999 * needed]), **request)
+
+
+def test_rest_methods_refuse_what_they_cannot_honour() -> None:
+    base = {
+        "waypoints": np.array([[0.0], [1.0]]),
+        "times": np.array([0.0, 2.0]),
+        "blend_acceleration": np.array([5.0]),
+    }
+    with pytest.raises(InvalidInput) as info:
+        plan(velocities=np.array([[0.0], [0.5]]), **base)
+    assert info.value.loc == ("velocities", 1, 0)
+    plan(velocities=np.array([[0.0], [np.nan]]), **base)  # null or zero is rest: fine
+    with pytest.raises(InvalidInput) as info:
+        plan(max_jerk=np.array([100.0]), **base)
+    assert info.value.loc == ("limits", "jerk")
 
 
 def test_missing_blend_acceleration_and_matrix_are_refused() -> None:

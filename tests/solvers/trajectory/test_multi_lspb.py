@@ -100,6 +100,21 @@ def test_negative_linear_time_names_the_segment() -> None:
     assert "segment" in err.detail and "joint 0" in err.detail
 
 
+def test_line_over_the_velocity_limit_names_the_segment() -> None:
+    spec = TrajectorySpec(
+        "multi_lspb",
+        np.array([[5.0], [15.0], [40.0]]),
+        durations=np.array([1.0, 1.0]),
+        blend_acceleration=np.array([80.0]),
+        max_velocity=np.array([30.0]),
+    )
+    with pytest.raises(Infeasible) as info:
+        plan_trajectory(spec)
+    assert info.value.loc == ("limits", "velocity", 0)
+    assert info.value.extras["segment"] == 1
+    assert info.value.extras["peak"] == pytest.approx(31.010205, abs=1e-6)
+
+
 def test_two_points_reduce_to_lspb() -> None:
     spec = TrajectorySpec(
         "multi_lspb",
