@@ -140,7 +140,10 @@ def _violation(blends: CraigBlends, durations: FloatArray, pass_through: bool) -
 
 
 def _minimum_scale(fits: Callable[[float], bool]) -> float:
-    """Smallest common factor on a joint's blend accelerations that makes it fit (bisection)."""
+    """Smallest factor >= 1 that ``fits`` (bisection after doubling; inf if none by 1e30).
+
+    The caller knows ``fits(1)`` is false; the answer always fits.
+    """
     low, high = 1.0, 2.0
     while not fits(high):
         low, high = high, 2.0 * high
@@ -287,18 +290,28 @@ def _refuse(
     if not pass_through and problem.what.startswith("sqrt"):
         point = 0 if k == 0 else positions.size - 1
         loc = ("blend_acceleration", point, joint) if per_point else ("blend_acceleration", joint)
-    raise Infeasible(
-        detail,
-        loc=loc,
-        extras={
-            "joint": joint,
-            "segment": k,
-            "condition": problem.what,
-            "value": problem.value,
-            "acceleration_scale": scale,
-            "minimum_acceleration": minimum,
-        },
-    )
+    extras: dict[str, object] = {
+        "joint": joint,
+        "segment": k,
+        "condition": problem.what,
+        "value": problem.value,
+        "acceleration_scale": scale,
+        "minimum_acceleration": minimum,
+    }
+    if not pass_through:
+
+        def fits_longer(stretch: float) -> bool:
+            longer = durations.copy()
+            longer[k] *= stretch
+            return _violation(craig_blends(positions, longer, magnitudes), longer, False) is None
+
+        stretch = _minimum_scale(fits_longer)
+        if math.isfinite(stretch):
+            extras["minimum_duration"] = float(durations[k] * stretch)
+            detail += (
+                f"; or durations[{k}] = {durations[k] * stretch:.6g} s with the rest unchanged"
+            )
+    raise Infeasible(detail, loc=loc, extras=extras)
 
 
 def _promises(

@@ -98,6 +98,10 @@ def test_negative_linear_time_names_the_segment() -> None:
     assert err.extras["condition"] == "linear time"
     assert err.loc == ("durations", err.extras["segment"])
     assert "segment" in err.detail and "joint 0" in err.detail
+    k = int(err.extras["segment"])  # type: ignore[call-overload]
+    longer = np.diff(times)
+    longer[k] = float(err.extras["minimum_duration"]) * (1 + 1e-9)  # type: ignore[arg-type]
+    multi_lspb(q, np.concatenate([[0.0], np.cumsum(longer)]), np.array([100.0]))  # fits
 
 
 def test_line_over_the_velocity_limit_names_the_segment() -> None:
