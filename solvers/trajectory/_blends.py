@@ -22,10 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.certificate import BoundaryCondition, ViaPoint
+from solvers.errors import TooLarge
 from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
 
 __all__ = [
+    "MAX_PIECES",
     "JointPieces",
     "assemble",
     "blend_time",
@@ -41,6 +43,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 JointPieces = tuple[FloatArray, FloatArray]
 
+#: Most segments x joints in one answer (each polynomial is also certified).
+MAX_PIECES = 50_000
 #: A cruise shorter than this fraction of the move is dropped (two parabolas).
 _CRUISE_FRACTION = 1e-9
 
@@ -126,10 +130,37 @@ def join(pieces: Sequence[JointPieces]) -> JointPieces:
 def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
     """One trajectory (3 coefficients per piece) from every joint's own pieces.
 
-    Knots are merged only when equal: merging nearby knots would extrapolate a
-    parabola across the gap and jump its velocity by ``a * gap``.
+    The knots of all joints are merged (only equal knots coincide: merging
+    nearby ones would extrapolate a parabola across the gap and jump its
+    velocity by ``a * gap``); each joint's parabola is re-expanded at every
+    knot, ``c0 + c1 s + c2 s^2, c1 + 2 c2 s, c2``. Refuses (413) an answer
+    with more than :data:`MAX_PIECES` segments times joints.
     """
-    return PiecewisePolynomial.stack_coordinates(list(per_joint), merge_tolerance=0.0).with_order(3)
+    ends = [float(b[-1]) for b, _ in per_joint]
+    knots = np.unique(np.concatenate([b for b, _ in per_joint]))
+    knots = knots[knots <= max(ends)]
+    pieces = (knots.size - 1) * len(per_joint)
+    if pieces > MAX_PIECES:
+        raise TooLarge(
+            f"the answer would have {knots.size - 1} segments (every joint's blend knots "
+            f"merged) x {len(per_joint)} joints = {pieces} polynomials; the cap is {MAX_PIECES}: "
+            "send fewer waypoints or joints per request",
+            loc=("waypoints",),
+            extras={"limit": MAX_PIECES, "polynomials": pieces},
+        )
+    starts = knots[:-1]
+    mids = 0.5 * (knots[:-1] + knots[1:])
+    out = np.zeros((starts.size, len(per_joint), 3))
+    for j, (breaks, coeffs) in enumerate(per_joint):
+        c = np.zeros((coeffs.shape[0], 3))
+        c[:, : coeffs.shape[1]] = coeffs
+        seg = np.clip(np.searchsorted(breaks, mids, side="right") - 1, 0, c.shape[0] - 1)
+        shift = starts - breaks[seg]
+        c0, c1, c2 = c[seg, 0], c[seg, 1], c[seg, 2]
+        out[:, j, 0] = c0 + shift * (c1 + shift * c2)
+        out[:, j, 1] = c1 + 2.0 * shift * c2
+        out[:, j, 2] = c2
+    return PiecewisePolynomial(knots, out)
 
 
 def stop_promises(

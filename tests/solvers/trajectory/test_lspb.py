@@ -212,13 +212,10 @@ def timed_requests(draw: st.DrawFn, feasible: bool) -> tuple[np.ndarray, np.ndar
         )
         acceleration = np.maximum(minimum * factor, 1e-3)
     else:
-        acceleration = np.maximum(minimum, 1e-3)
         j = draw(st.integers(0, dof - 1))
-        assume_moving = minimum[j] > 1e-2
-        if not assume_moving:
-            waypoints[1, j] = waypoints[0, j] + 1.0
-            minimum = (4.0 * np.abs(np.diff(waypoints, axis=0)) / durations[:, None] ** 2).max(0)
-            acceleration = np.maximum(minimum, 1e-3)
+        waypoints[1, j] = waypoints[0, j] + draw(st.sampled_from([-3.0, 0.5, 8.0]))  # joint j moves
+        minimum = (4.0 * np.abs(np.diff(waypoints, axis=0)) / durations[:, None] ** 2).max(axis=0)
+        acceleration = np.maximum(minimum, 1e-3)
         acceleration[j] = minimum[j] * draw(st.floats(0.05, 0.99))
     times = np.concatenate([[draw(st.floats(-5.0, 5.0))], np.cumsum(durations)])
     times[1:] += times[0]

@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from solvers.errors import InvalidInput
+from solvers.errors import InvalidInput, TooLarge
+from solvers.trajectory._blends import MAX_PIECES
 from solvers.trajectory._result import certify_motion
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from solvers.trajectory.ptp import ptp
@@ -110,3 +111,12 @@ def test_random_ptp_holds_limits_and_stops(request: tuple[np.ndarray, ...]) -> N
     checks = certify_motion(result).certificate.checks
     limits = {c.quantity for c in checks if c.kind == "limit"}
     assert limits == {"velocity", "acceleration"}
+
+
+def test_an_answer_over_the_polynomial_cap_is_refused() -> None:
+    rng = np.random.default_rng(7)
+    waypoints = rng.uniform(-1.0, 1.0, (120, 16))
+    with pytest.raises(TooLarge) as info:
+        ptp(waypoints, np.ones(16), 2.0 * np.ones(16))
+    assert info.value.extras["limit"] == MAX_PIECES
+    assert "segments" in info.value.detail and "16 joints" in info.value.detail
