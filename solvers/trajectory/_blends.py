@@ -84,40 +84,35 @@ def hold(position: float, start: float, end: float) -> JointPieces:
 
 
 def rest_to_rest(
-    start_position: float, end_position: float, start: float, duration: float, acceleration: float
+    start_position: float, end_position: float, start: float, end: float, acceleration: float
 ) -> JointPieces:
-    """Parabola-line-parabola (or two parabolas) from rest to rest.
+    """Parabola-line-parabola (or two parabolas) from rest at ``start`` to rest at ``end`` [s].
 
-    The last parabola is written backwards from the goal so that the end
-    position is met exactly; the cruise line joins the two.
+    The knots are exactly ``start`` and ``end`` (a neighbouring move shares them).
+
+    The last parabola is written backwards from the goal over the *stored*
+    knot interval (the float difference of its breakpoints, not ``t_b``), so
+    the goal is reached at rest to rounding of the coefficients even when
+    ``a`` is large and the absolute times are not small; the rounding of the
+    knots then only shows where the speed is large and tolerances scale with it.
     """
     dq = end_position - start_position
+    duration = end - start
     if dq == 0.0:
-        return hold(start_position, start, start + duration)
+        return hold(start_position, start, end)
     tb = blend_time(dq, duration, acceleration)
     signed = math.copysign(abs(acceleration), dq)
-    cruise = duration - 2.0 * tb
-    if cruise <= _CRUISE_FRACTION * duration:
-        tb = 0.5 * duration
-        signed = 4.0 * dq / duration**2  # equal to the given one within rounding
-        breaks = np.array([start, start + tb, start + duration])
-        coeffs = np.array(
-            [
-                [start_position, 0.0, 0.5 * signed],
-                [end_position - 0.5 * signed * tb**2, signed * tb, -0.5 * signed],
-            ]
-        )
-        return breaks, coeffs
-    speed = signed * tb
-    breaks = np.array([start, start + tb, start + duration - tb, start + duration])
-    coeffs = np.array(
-        [
-            [start_position, 0.0, 0.5 * signed],
-            [start_position + 0.5 * signed * tb**2, speed, 0.0],
-            [end_position - 0.5 * signed * tb**2, speed, -0.5 * signed],
-        ]
-    )
-    return breaks, coeffs
+    if duration - 2.0 * tb <= _CRUISE_FRACTION * duration:
+        tb = 0.5 * duration  # a >= 4 |dq| / T^2 to rounding: the parabolas meet at T / 2
+        breaks = np.array([start, start + tb, end])
+    else:
+        breaks = np.array([start, start + tb, end - tb, end])
+    last = float(breaks[-1] - breaks[-2])
+    rows = [[start_position, 0.0, 0.5 * signed]]
+    if breaks.size == 4:
+        rows.append([start_position + 0.5 * signed * tb**2, signed * tb, 0.0])
+    rows.append([end_position - 0.5 * signed * last**2, signed * last, -0.5 * signed])
+    return breaks, np.array(rows)
 
 
 def join(pieces: Sequence[JointPieces]) -> JointPieces:

@@ -76,7 +76,7 @@ def lspb(
                         float(waypoints[k, j]),
                         float(waypoints[k + 1, j]),
                         float(times[k]),
-                        float(durations[k]),
+                        float(times[k + 1]),
                         float(blend_acceleration[j]),
                     )
                     for k in range(n - 1)

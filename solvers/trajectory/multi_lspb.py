@@ -177,9 +177,10 @@ def _pieces(positions: FloatArray, taus: FloatArray, blends: CraigBlends) -> Joi
             value = positions[anchor] + vel[i] * (begin - taus[anchor])
             starts.append(float(begin))
             coeffs.append([float(value), float(vel[i]), 0.5 * acc[i + 1]])
-    last_start = taus[-1] - t[-1]
-    starts.append(float(last_start))
-    coeffs.append([positions[-1] + 0.5 * acc[-1] * t[-1] ** 2, -acc[-1] * t[-1], 0.5 * acc[-1]])
+    last_start = float(taus[-1] - t[-1])
+    last = float(taus[-1]) - last_start  # the stored interval: ends at rest to rounding
+    starts.append(last_start)
+    coeffs.append([positions[-1] + 0.5 * acc[-1] * last**2, -acc[-1] * last, 0.5 * acc[-1]])
     ends = [*starts[1:], float(taus[-1])]
     keep = [i for i in range(len(starts)) if ends[i] > starts[i]]
     kept = np.array([coeffs[i] for i in keep], dtype=float)

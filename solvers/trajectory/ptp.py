@@ -72,21 +72,21 @@ def ptp(
         ]
         duration = max(own)
         t0 = times[-1]
-        times.append(t0 + duration)
-        if duration == 0.0:
+        t1 = t0 + duration
+        times.append(t1)
+        if t1 == t0:  # no move, or one too small to take a representable time
             notes.append(f"waypoints[{k + 1}] equals waypoints[{k}]: that move takes no time")
             continue
         for j in range(dof):
-            mine = (
-                duration if sync == "time" or duration - own[j] <= _SAME_TIME * duration else own[j]
-            )
+            same = sync == "time" or duration - own[j] <= _SAME_TIME * duration
+            arrive = t1 if same else t0 + own[j]  # == t0: a move below the time resolution
             pieces = []
-            if mine > 0.0:
+            if arrive > t0:
                 pieces.append(
-                    rest_to_rest(float(q0[j]), float(q1[j]), t0, mine, float(max_acceleration[j]))
+                    rest_to_rest(float(q0[j]), float(q1[j]), t0, arrive, float(max_acceleration[j]))
                 )
-            if mine < duration:
-                pieces.append(hold(float(q1[j]), t0 + mine, t0 + duration))
+            if arrive < t1:
+                pieces.append(hold(float(q1[j]), arrive, t1))
             per_joint[j].append(join(pieces))
     if times[-1] == start_time:
         raise InvalidInput(

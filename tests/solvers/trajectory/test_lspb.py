@@ -204,11 +204,13 @@ def timed_requests(draw: st.DrawFn, feasible: bool) -> tuple[np.ndarray, np.ndar
     n = draw(st.integers(2, 4))
     coord = st.floats(-10.0, 10.0, allow_nan=False)
     waypoints = np.array([[draw(coord) for _ in range(dof)] for _ in range(n)])
-    durations = np.array([draw(st.floats(0.05, 20.0)) for _ in range(n - 1)])
+    # a * ulp(t) stays far below the 1e-9 tolerance: larger accelerations with tiny blends at
+    # late absolute times are not representable and are refused as verification-failed
+    durations = np.array([draw(st.floats(0.25, 20.0)) for _ in range(n - 1)])
     minimum = (4.0 * np.abs(np.diff(waypoints, axis=0)) / durations[:, None] ** 2).max(axis=0)
     if feasible:
         factor = np.array(
-            [draw(st.sampled_from([1.0, 1.0 + 1e-6, 1.5, 4.0, 100.0])) for _ in range(dof)]
+            [draw(st.sampled_from([1.0, 1.0 + 1e-6, 1.5, 4.0, 20.0])) for _ in range(dof)]
         )
         acceleration = np.maximum(minimum * factor, 1e-3)
     else:
