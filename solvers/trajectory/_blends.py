@@ -34,7 +34,6 @@ __all__ = [
     "designed_acceleration_limit",
     "hold",
     "join",
-    "minimum_blend_acceleration",
     "rest_to_rest",
     "stop_promises",
     "time_optimal",
@@ -47,11 +46,6 @@ JointPieces = tuple[FloatArray, FloatArray]
 MAX_PIECES = 50_000
 #: A cruise shorter than this fraction of the move is dropped (two parabolas).
 _CRUISE_FRACTION = 1e-9
-
-
-def minimum_blend_acceleration(distance: float, duration: float) -> float:
-    """Smallest blend acceleration ``4 |dq| / T^2`` for a move of ``distance`` in ``duration``."""
-    return 4.0 * abs(distance) / duration**2
 
 
 def blend_time(distance: float, duration: float, acceleration: float) -> float:

@@ -50,7 +50,7 @@ def linear(
     feasibility: list[FeasibilityCondition] = []
     notes: list[str] = []
     if sample_rate > 0:
-        steps = np.array([command_steps(float(t), sample_rate) for t in segment_times])
+        steps = np.array([command_steps(float(t), sample_rate) for t in segment_times], dtype=float)
         breakpoints = np.concatenate([[0.0], np.cumsum(steps) / sample_rate])
         feasibility = [
             FeasibilityCondition(

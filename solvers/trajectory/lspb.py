@@ -28,7 +28,6 @@ from solvers.trajectory._blends import (
     assemble,
     designed_acceleration_limit,
     join,
-    minimum_blend_acceleration,
     rest_to_rest,
     stop_promises,
 )
@@ -87,7 +86,7 @@ def lspb(
     feasibility = [
         FeasibilityCondition(
             "blend_acceleration",
-            float(minimum_blend_acceleration(float(dq[k, j]), float(durations[k]))),
+            float(minimum[k, j]),
             float(blend_acceleration[j]),
             ">=",
             joint=j,

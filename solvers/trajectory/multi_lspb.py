@@ -242,13 +242,12 @@ def multi_lspb(
             _refuse(problem, points[:, j], durations, accels[:, j], j, per_point, pass_through)
         schedules.append(blends)
         per_joint.append(_pieces(points[:, j], taus, blends))
-    _refuse_fast_lines(schedules, max_velocity)
+    _refuse_fast_lines(schedules, max_velocity, pass_through)
     promises = _promises(waypoints, times, taus, schedules, accels, pass_through)
-    how = (
-        "pseudo via points around each via (passes through them)"
-        if pass_through
-        else ("passes near the via points")
-    )
+    if pass_through:
+        how = "pseudo via points around each via (passes through them)"
+    else:
+        how = "passes near the via points"
     return MotionResult(
         trajectory=assemble(per_joint),
         promises=promises,
@@ -280,9 +279,8 @@ def _refuse(
     scale = _minimum_scale(fits)
     minimum = (magnitudes * scale).tolist()
     k = problem.segment
-    points = "pseudo points" if pass_through else "waypoints"
     detail = (
-        f"segment {k} ({points} {k} -> {k + 1}, duration {durations[k]:.6g} s) of joint {joint} "
+        f"{_piece_name(k, pass_through)} ({durations[k]:.6g} s) of joint {joint} "
         f"is too short for its blends: {problem.what} = {problem.value:.6g} < 0; "
         f"the smallest common factor on the blend_acceleration of joint {joint} that fits is "
         f"{scale:.6g} (minimum_acceleration {', '.join(f'{a:.6g}' for a in minimum)})"
@@ -367,7 +365,19 @@ def _promises(
     )
 
 
-def _refuse_fast_lines(schedules: list[CraigBlends], max_velocity: FloatArray | None) -> None:
+def _piece_name(segment: int, pass_through: bool) -> str:
+    """A segment of the schedule in the request's terms (pseudo points are not in the request)."""
+    if not pass_through:
+        return f"segment {segment} (waypoints {segment} -> {segment + 1})"
+    if segment % 2:
+        return f"the piece through via point {segment // 2 + 1} (between its pseudo points)"
+    m = segment // 2
+    return f"the part of segment {m} (waypoints {m} -> {m + 1}) outside the pseudo points"
+
+
+def _refuse_fast_lines(
+    schedules: list[CraigBlends], max_velocity: FloatArray | None, pass_through: bool
+) -> None:
     """A linear speed above ``limits.velocity`` (the peak speed of Craig's profile) is refused."""
     if max_velocity is None:
         return
@@ -375,12 +385,14 @@ def _refuse_fast_lines(schedules: list[CraigBlends], max_velocity: FloatArray | 
         over = np.flatnonzero(np.abs(blends.velocities) > max_velocity[j] * (1.0 + 1e-9))
         if over.size:
             k = int(over[0])
+            original = k // 2 if pass_through else k
             raise speed_over_limit(
                 j,
-                k,
+                original,
                 float(abs(blends.velocities[k])),
                 float(max_velocity[j]),
-                f"runs that fast on the linear piece of segment {k}; lengthen durations[{k}]",
+                f"runs that fast on the linear part of {_piece_name(k, pass_through)}; "
+                f"lengthen durations[{original}]",
             )
 
 
@@ -393,7 +405,24 @@ def _multi_lspb(spec: TrajectorySpec) -> MotionResult:
         )
     acceleration = blend_acceleration_of(spec)
     refuse_blend_over_limit(acceleration, spec.max_acceleration)
-    result = multi_lspb(
-        spec.waypoints, spec.absolute_times(), acceleration, spec.pass_through, spec.max_velocity
-    )
+    try:
+        result = multi_lspb(
+            spec.waypoints,
+            spec.absolute_times(),
+            acceleration,
+            spec.pass_through,
+            spec.max_velocity,
+        )
+    except Infeasible as err:
+        raise _in_request_terms(err, spec) from None
     return designed_acceleration_limit(result, spec.max_acceleration)
+
+
+def _in_request_terms(err: Infeasible, spec: TrajectorySpec) -> Infeasible:
+    """Name ``times`` rather than ``durations`` when the request gave times."""
+    if spec.times is None or "segment" not in err.extras:
+        return err
+    k = int(err.extras["segment"])  # type: ignore[call-overload]
+    detail = err.detail.replace(f"durations[{k}]", f"times[{k + 1}] - times[{k}]")
+    loc = ("times", k + 1) if err.loc[:1] == ("durations",) else err.loc
+    return Infeasible(detail, loc=loc, extras=err.extras)

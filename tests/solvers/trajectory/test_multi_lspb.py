@@ -104,6 +104,19 @@ def test_negative_linear_time_names_the_segment() -> None:
     multi_lspb(q, np.concatenate([[0.0], np.cumsum(longer)]), np.array([100.0]))  # fits
 
 
+def test_refusal_names_times_when_the_request_gave_times() -> None:
+    spec = TrajectorySpec(
+        "multi_lspb",
+        np.array([[0.0], [10.0], [-10.0], [10.0], [0.0]]),
+        times=np.array([0.0, 1.0, 1.5, 2.0, 3.0]),
+        blend_acceleration=np.array([100.0]),
+    )
+    with pytest.raises(Infeasible) as info:
+        plan_trajectory(spec)
+    assert info.value.loc == ("times", 2)
+    assert "times[2] - times[1] = 2.11803 s" in info.value.detail
+
+
 def test_line_over_the_velocity_limit_names_the_segment() -> None:
     spec = TrajectorySpec(
         "multi_lspb",
