@@ -29,7 +29,7 @@ def test_every_example_succeeds_with_a_true_certificate(http: httpx.Client) -> N
         if "{" in path:
             continue  # examples of nested resources are exercised by their own tests
         r = http.request(verb.upper(), path, json=value)
-        if r.status_code != 200:
+        if not r.is_success:  # 200, or 201 for a created resource
             failures.append((path, name, r.status_code, r.text[:300]))
             continue
         body = r.json()
