@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import httpx
 import pytest
 
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
+from tests._problems import assert_problem
 
 pytestmark = pytest.mark.http
 
@@ -47,10 +50,7 @@ def test_lspb_too_small_acceleration_is_a_422_with_the_minimum(http: httpx.Clien
             "blend_acceleration": [10.0, 20.0],
         },
     )
-    assert r.status_code == 422
-    assert r.headers["content-type"].startswith("application/problem+json")
-    body = r.json()
-    assert body["type"] == "/problems/infeasible"
+    body = assert_problem(r, 422, "infeasible")
     assert body["minimum_acceleration"] == pytest.approx([4.0 / 9.0, 80.0 / 3.0])
     assert body["errors"][0]["loc"] == ["body", "blend_acceleration", 1]
     assert (
@@ -61,9 +61,7 @@ def test_lspb_too_small_acceleration_is_a_422_with_the_minimum(http: httpx.Clien
 
 def test_ptp_without_limits_is_a_clear_422(http: httpx.Client) -> None:
     r = post(http, {"method": "ptp", "waypoints": [[0.0], [1.0]]})
-    assert r.status_code == 422
-    body = r.json()
-    assert body["type"] == "/problems/validation"
+    body = assert_problem(r, 422, "validation")
     assert body["errors"][0]["loc"] == ["body", "limits", "velocity"]
 
 
@@ -98,9 +96,7 @@ def test_multi_lspb_course_and_short_segment(http: httpx.Client) -> None:
     assert out["breakpoints"][-2] == pytest.approx(2.0 - 0.387628, abs=1e-6)
     assert not [c for c in out["verification"]["checks"] if c["kind"] == "via"]
     r = post(http, {**body, "blend_acceleration": [[10.0], [80.0], [80.0]]})
-    assert r.status_code == 422
-    problem = r.json()
-    assert problem["type"] == "/problems/infeasible"
+    problem = assert_problem(r, 422, "infeasible")
     assert problem["segment"] == 0 and len(problem["minimum_acceleration"]) == 3
     assert problem["errors"][0]["loc"] == ["body", "blend_acceleration", 0, 0]
     assert "segment 0" in problem["detail"]
@@ -120,6 +116,21 @@ def test_multi_lspb_pass_through_claims_and_meets_vias(http: httpx.Client) -> No
     assert r.status_code == 200, r.text
     vias = [c for c in r.json()["verification"]["checks"] if c["kind"] == "via"]
     assert len(vias) == 1 and vias[0]["ok"] and vias[0]["actual"] == pytest.approx(15.0)
+
+
+def test_an_answer_over_the_polynomial_cap_is_a_413(http: httpx.Client) -> None:
+    waypoints = [[math.sin(i * 12.9898 + j * 78.233) for j in range(16)] for i in range(120)]
+    r = post(
+        http,
+        {
+            "method": "ptp",
+            "waypoints": waypoints,
+            "limits": {"velocity": [1.0] * 16, "acceleration": [2.0] * 16},
+        },
+    )
+    body = assert_problem(r, 413, "too-large")
+    assert body["limit"] == 50_000
+    assert http.get("/livez").status_code == 200
 
 
 @pytest.mark.parametrize(
