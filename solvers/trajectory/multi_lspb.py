@@ -228,7 +228,10 @@ def multi_lspb(
     per_point = blend_acceleration.ndim == 2
     magnitudes = blend_acceleration if per_point else np.tile(blend_acceleration, (n, 1))
     if n == 2:
-        return lspb(waypoints, times, magnitudes.min(axis=0), max_velocity)
+        try:
+            return lspb(waypoints, times, magnitudes.min(axis=0), max_velocity)
+        except Infeasible as err:
+            raise _per_point_terms(err, magnitudes) if per_point else err from None
     points, taus, accels = waypoints, times, magnitudes
     if pass_through:
         points, taus, accels = _with_pseudo_points(waypoints, times, magnitudes)
@@ -416,6 +419,16 @@ def _multi_lspb(spec: TrajectorySpec) -> MotionResult:
     except Infeasible as err:
         raise _in_request_terms(err, spec) from None
     return designed_acceleration_limit(result, spec.max_acceleration)
+
+
+def _per_point_terms(err: Infeasible, magnitudes: FloatArray) -> Infeasible:
+    """An lspb refusal of ``blend_acceleration[j]`` names the row the request gave (N x dof)."""
+    if err.loc[:1] != ("blend_acceleration",) or len(err.loc) != 2:
+        return err
+    j = int(err.loc[1])
+    i = int(np.argmin(magnitudes[:, j]))
+    detail = err.detail.replace(f"blend_acceleration[{j}]", f"blend_acceleration[{i}][{j}]")
+    return Infeasible(detail, loc=("blend_acceleration", i, j), extras=err.extras)
 
 
 def _in_request_terms(err: Infeasible, spec: TrajectorySpec) -> Infeasible:

@@ -141,6 +141,10 @@ def test_two_points_reduce_to_lspb() -> None:
     )
     result = plan_trajectory(spec)
     assert result.trajectory.breakpoints[1] == pytest.approx(0.633975, abs=1e-6)
+    with pytest.raises(Infeasible) as info:
+        multi_lspb(spec.waypoints, np.array([0.0, 3.0]), np.array([[40.0], [20.0]]))
+    assert info.value.loc == ("blend_acceleration", 1, 0)
+    assert info.value.detail.startswith("blend_acceleration[1][0] = 20 is below the minimum")
 
 
 @st.composite
