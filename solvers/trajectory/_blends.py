@@ -44,6 +44,8 @@ JointPieces = tuple[FloatArray, FloatArray]
 
 #: Most segments x joints in one answer (each polynomial is also certified).
 MAX_PIECES = 50_000
+#: Largest velocity change [unit/s] that merging two nearly equal knots may cause.
+_MERGE_VELOCITY_ERROR = 1e-13
 #: A cruise shorter than this fraction of the move is dropped (two parabolas).
 _CRUISE_FRACTION = 1e-9
 
@@ -119,15 +121,12 @@ def join(pieces: Sequence[JointPieces]) -> JointPieces:
 def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
     """One trajectory (3 coefficients per piece) from every joint's own pieces.
 
-    The knots of all joints are merged (only equal knots coincide: merging
-    nearby ones would extrapolate a parabola across the gap and jump its
-    velocity by ``a * gap``); each joint's parabola is re-expanded at every
-    knot, ``c0 + c1 s + c2 s^2, c1 + 2 c2 s, c2``. Refuses (413) an answer
-    with more than :data:`MAX_PIECES` segments times joints.
+    The knots of all joints are merged (see :func:`_merged_knots`); each
+    joint's parabola is re-expanded at every knot, ``c0 + c1 s + c2 s^2,
+    c1 + 2 c2 s, c2``. Refuses (413) an answer with more than
+    :data:`MAX_PIECES` segments times joints.
     """
-    ends = [float(b[-1]) for b, _ in per_joint]
-    knots = np.unique(np.concatenate([b for b, _ in per_joint]))
-    knots = knots[knots <= max(ends)]
+    knots = _merged_knots(per_joint)
     pieces = (knots.size - 1) * len(per_joint)
     if pieces > MAX_PIECES:
         raise TooLarge(
@@ -150,6 +149,28 @@ def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
         out[:, j, 1] = c1 + 2.0 * shift * c2
         out[:, j, 2] = c2
     return PiecewisePolynomial(knots, out)
+
+
+def _merged_knots(per_joint: Sequence[JointPieces]) -> FloatArray:
+    """Every joint's knots in one sorted list, rounding twins merged only where it is harmless.
+
+    Knots that are equal in exact arithmetic but were computed differently
+    (``t0 + t_b`` and ``t1 - t_b``) differ by an ulp or two. Merging two knots
+    ``gap`` apart evaluates some joint's parabola up to ``gap`` beyond its own
+    knot, which changes its velocity by at most ``2 * max |a| * gap``; knots are
+    merged only while that stays below ``_MERGE_VELOCITY_ERROR``.
+    """
+    peak = max(float(np.max(np.abs(c[:, 2]), initial=0.0)) for _, c in per_joint)
+    all_knots = np.unique(np.concatenate([b for b, _ in per_joint]))
+    end = max(float(b[-1]) for b, _ in per_joint)
+    merged = [float(all_knots[0])]
+    for t in all_knots[1:]:
+        if 4.0 * peak * (t - merged[-1]) > _MERGE_VELOCITY_ERROR:
+            merged.append(float(t))
+    if len(merged) == 1:
+        merged.append(end)
+    merged[-1] = end
+    return np.asarray(merged)
 
 
 def stop_promises(
