@@ -69,10 +69,16 @@ def _finite(x: float) -> float:
 class _Segments:
     """The returned coefficients, read independently of the solver's types."""
 
-    def __init__(self, breakpoints: NDArray[np.float64], coefficients: NDArray[np.float64]) -> None:
+    def __init__(
+        self,
+        breakpoints: NDArray[np.float64],
+        coefficients: NDArray[np.float64],
+        jump_tolerance: float = DEFAULT_TOLERANCE,
+    ) -> None:
         self.t = np.asarray(breakpoints, dtype=float)
         self.c = np.asarray(coefficients, dtype=float)
         self.h = np.diff(self.t)
+        self.jump_tolerance = jump_tolerance
 
     def locate(self, time: float) -> tuple[int, float]:
         """Segment and local time of an absolute time (end time -> last segment)."""
@@ -89,6 +95,24 @@ class _Segments:
     def at(self, time: float, joint: int, derivative: int) -> float:
         m, tau = self.locate(time)
         return self.value(m, joint, tau, derivative)
+
+    def worst_jump(self, joint: int, up_to: int) -> tuple[float, float, int] | None:
+        """Largest jump of any derivative 0..``up_to`` at an interior knot, if one is not tiny.
+
+        Returns (jump, knot time, derivative order) or None when every such
+        derivative is continuous to the tolerance.
+        """
+        worst: tuple[float, float, int] | None = None
+        for m in range(1, self.h.size):
+            for d in range(up_to + 1):
+                left = self.value(m - 1, joint, float(self.h[m - 1]), d)
+                right = self.value(m, joint, 0.0, d)
+                gap = abs(left - right)
+                if gap > self.jump_tolerance * max(1.0, abs(left), abs(right)) and (
+                    worst is None or gap > worst[0]
+                ):
+                    worst = (gap, float(self.t[m]), d)
+        return worst
 
     def extreme(self, joint: int, derivative: int) -> tuple[float, float]:
         """Largest |q^(derivative)| of ``joint`` and its time, from derivative roots."""
@@ -144,7 +168,7 @@ def certify(
     tolerance: float = DEFAULT_TOLERANCE,
 ) -> Certificate:
     """Check every promise on the returned ``breakpoints`` and ``coefficients``."""
-    seg = _Segments(breakpoints, coefficients)
+    seg = _Segments(breakpoints, coefficients, tolerance)
     checks: list[CheckResult] = []
     finite = bool(np.all(np.isfinite(seg.c)) and np.all(np.isfinite(seg.t)))
     increasing = bool(np.all(seg.h > 0))
@@ -211,6 +235,25 @@ def certify(
         for j in range(dof):
             bound = float(limit[j])
             if not math.isfinite(bound):
+                continue
+            discontinuity = seg.worst_jump(j, d - 1)
+            if discontinuity is not None:
+                # A lower derivative jumps at a knot: |q^(d)| is unbounded there (a Dirac).
+                size, knot_time, order = discontinuity
+                checks.append(
+                    CheckResult(
+                        "limit",
+                        Promises.quantity(d),
+                        bound,
+                        size,
+                        size,
+                        False,
+                        j,
+                        knot_time,
+                        note=f"{Promises.quantity(order)} jumps by {size:.6g} at this knot, so "
+                        f"|{Promises.quantity(d)}| is unbounded there (actual = the jump)",
+                    )
+                )
                 continue
             peak, when = seg.extreme(j, d)
             excess = max(0.0, peak - bound)

@@ -133,13 +133,49 @@ def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
         if bound is not None and d not in limits:
             limits[d] = np.asarray(bound, dtype=float)
     if spec.method not in LIMIT_DRIVEN:
-        _refuse_broken_limits(result, limits)
+        _refuse_broken_limits(result, limits, spec.method)
     return replace(result, promises=replace(result.promises, limits=limits))
 
 
-def _refuse_broken_limits(result: MotionResult, limits: dict[int, FloatArray]) -> None:
+def _refuse_unbounded_limits(
+    result: MotionResult, limits: dict[int, FloatArray], method: str
+) -> None:
+    """A limit on the d-th derivative needs derivatives below d continuous at every knot."""
+    traj = result.trajectory
+    if traj.segments < 2:
+        return
+    knots = traj.breakpoints[1:-1]
+    for d in sorted(limits):
+        if not np.any(np.isfinite(limits[d])):
+            continue
+        for lower in range(d):
+            left = traj.derivative(lower).coefficients[:-1]
+            h = np.diff(traj.breakpoints)[:-1]
+            powers = h[:, None] ** np.arange(traj.order)[None, :]
+            left_values = np.einsum("mjk,mk->mj", left, powers)
+            right_values = traj.derivative(lower).coefficients[1:, :, 0]
+            gaps = np.abs(left_values - right_values)
+            scale = np.maximum(1.0, np.maximum(np.abs(left_values), np.abs(right_values)))
+            bad = np.argwhere(gaps > 1e-9 * scale)
+            for m, j in bad:
+                if not math.isfinite(float(limits[d][j])):
+                    continue
+                names = ("position", "velocity", "acceleration", "jerk")
+                raise Infeasible(
+                    f"limits.{names[d]}[{j}] cannot hold for method {method}: "
+                    f"the {names[lower]} of joint {j} jumps by {gaps[m, j]:.6g} at "
+                    f"t = {knots[m]:.6g} s, so its {names[d]} is unbounded there; choose a "
+                    "method with continuous derivatives up to that order (e.g. quintic with "
+                    "continuous_acceleration, or min_jerk)",
+                    loc=("limits", names[d], int(j)),
+                    extras={"joint": int(j), "quantity": names[d], "time": float(knots[m])},
+                )
+
+
+def _refuse_broken_limits(result: MotionResult, limits: dict[int, FloatArray], method: str) -> None:
     """A fixed-time answer over a requested limit is infeasible: say by how much."""
     traj = result.trajectory
+    _refuse_unbounded_limits(result, limits, method)
     worst: tuple[float, int, int, float, float] | None = None
     for d, bound in limits.items():
         peaks, _ = traj.max_abs(d)

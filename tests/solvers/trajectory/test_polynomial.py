@@ -157,3 +157,26 @@ def test_limits_broken_by_fixed_times_are_infeasible() -> None:
     )
     cert = certify_motion(plan_trajectory(ok)).certificate
     assert cert.ok and any(c.kind == "limit" for c in cert.checks)
+
+
+def test_jerk_limit_on_a_c1_cubic_is_refused_not_certified() -> None:
+    q = np.array([[0.0], [1.0], [3.0]])
+    t = np.array([0.0, 1.0, 2.0])
+    spec = TrajectorySpec(method="cubic", waypoints=q, times=t, max_jerk=np.array([100.0]))
+    with pytest.raises(Infeasible, match="acceleration of joint 0 jumps"):
+        plan_trajectory(spec)
+    # and the certificate on its own never calls that limit held
+    from solvers.certificate import Promises, certify
+
+    traj = cubic(q, t).trajectory
+    cert = certify(traj.breakpoints, traj.coefficients, Promises(limits={3: np.array([100.0])}))
+    assert not cert.ok
+    # a C2 spline has bounded jerk: the same limit is checked and holds
+    spline = TrajectorySpec(
+        method="cubic",
+        waypoints=q,
+        times=t,
+        max_jerk=np.array([100.0]),
+        via_velocities="continuous_acceleration",
+    )
+    assert certify_motion(plan_trajectory(spline)).certificate.ok
