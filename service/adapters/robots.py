@@ -24,6 +24,7 @@ from solvers.kinematics import (
     quaternion_to_matrix,
 )
 from solvers.trajectory import PiecewisePolynomial
+from solvers.trajectory.planner import TrajectorySpec
 
 __all__ = [
     "cartesian_via_velocities",
@@ -180,11 +181,12 @@ def cartesian_via_velocities(request: TrajectoryRequest, waypoints: np.ndarray) 
 
 
 def tool_velocity_promises(
-    request: TrajectoryRequest, trajectory: PiecewisePolynomial, times: np.ndarray
+    request: TrajectoryRequest, trajectory: PiecewisePolynomial, spec: TrajectorySpec
 ) -> list[CheckResult]:
     """Tool-velocity checks of a 'cartesian' request (none for other via modes)."""
     if request.via_velocities != "cartesian":
         return []
+    times = spec.absolute_times()
     robot, twists = tool_velocity_matrix(request, times.size)
     return tool_velocity_checks(
         robot,

@@ -76,7 +76,7 @@ def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResp
     """Plan, certify and sample one request (runs in a worker thread)."""
     spec = to_spec(request)
     motion = plan_trajectory(spec)
-    extra = tool_velocity_promises(request, motion.trajectory, spec.absolute_times())
+    extra = tool_velocity_promises(request, motion.trajectory, spec)
     certified = certify_motion(motion, strict=request.strict, extra_checks=extra)
     return TrajectoryResponse(
         **body_fields(certified, request.method, request.sample_rate, max_samples)
