@@ -58,6 +58,7 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
         timing=request.timing,
         min_manipulability=threshold,
         max_points=request.max_points,
+        sample_rate=request.sample_rate,
     )
     planned = time.perf_counter()
     certified, report = certify_straight_line(robot, result, strict=request.strict)

@@ -184,8 +184,12 @@ def plan_straight_line(
     timing: str = "linear",
     min_manipulability: float,
     max_points: int = 512,
+    sample_rate: float = 0.0,
 ) -> StraightLineResult:
-    """Plan the straight-line motion from ``start`` (joints) to ``goal`` (pose)."""
+    """Plan the straight-line motion from ``start`` (joints) to ``goal`` (pose).
+
+    ``sample_rate`` [Hz]: with linear timing, segments take whole command periods.
+    """
     if segments is not None and tolerance is not None:
         raise InvalidInput("give either segments or tolerance, not both", loc=("tolerance",))
     start_q = check_start(robot, start)
@@ -200,7 +204,7 @@ def plan_straight_line(
     via_s, via_q = _via_points(robot, line, scan, segments, tolerance, max_points)
     notes: list[str] = []
     while True:
-        motion = joint_timing(np.asarray(via_q), robot.limits, timing)
+        motion = joint_timing(np.asarray(via_q), robot.limits, timing, sample_rate)
         traj = motion.trajectory
         pieces = motion_pieces(traj.breakpoints, traj.coefficients)
         report = certified_deviation(

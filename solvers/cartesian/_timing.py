@@ -1,8 +1,9 @@
 """Timing of joint via points: linear at the joints' top speeds, or a smooth spline.
 
-``linear`` (the course's algorithm): segment ``k`` lasts
-``T_k = max_i |dq_i| / w_i,max`` and every joint moves at constant speed; the
-slowest-to-arrive joint runs at its limit, the velocity jumps at the via
+``linear`` (the course's algorithm, the engine's ``linear`` method): segment
+``k`` lasts ``T_k = max_i |dq_i| / w_i,max`` (rounded up to whole command
+periods when a ``sample_rate`` is given) and every joint moves at constant
+speed; the slowest joint runs at its limit, the velocity jumps at the via
 points (continuity of position only; no acceleration limit applies).
 
 ``cubic`` / ``quintic``: the engine's C2 cubic spline or C4 quintic spline
@@ -21,10 +22,9 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.certificate import BoundaryCondition, Promises
 from solvers.kinematics import JointLimits
-from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
+from solvers.trajectory.linear import linear
 from solvers.trajectory.polynomial import cubic, quintic
 
 __all__ = ["TIMINGS", "joint_timing", "linear_durations"]
@@ -45,28 +45,10 @@ def linear_durations(via_q: FloatArray, velocity: FloatArray) -> FloatArray:
     )
 
 
-def _linear(via_q: FloatArray, limits: JointLimits) -> MotionResult:
-    durations = linear_durations(via_q, limits.velocity)
-    delta = np.diff(via_q, axis=0)
-    coefficients = np.stack([via_q[:-1], delta / durations[:, None]], axis=2)
-    breakpoints = np.concatenate([[0.0], np.cumsum(durations)])
-    dof = via_q.shape[1]
-    boundary = [
-        BoundaryCondition(float(t), j, 0, float(via_q[i, j]))
-        for i, t in ((0, 0.0), (via_q.shape[0] - 1, float(breakpoints[-1])))
-        for j in range(dof)
-    ]
-    return MotionResult(
-        trajectory=PiecewisePolynomial(breakpoints, coefficients),
-        promises=Promises(
-            boundary=boundary,
-            continuity_order=0,
-            limits={1: limits.velocity},
-            position_bounds=(limits.lower, limits.upper),
-        ),
-        formulation="joint-linear between via points, T_k = max_i |dq_i| / w_i,max",
-        solver="closed form",
-    )
+def _linear(via_q: FloatArray, limits: JointLimits, sample_rate: float) -> MotionResult:
+    motion = linear(via_q, limits.velocity, sample_rate)
+    promises = replace(motion.promises, position_bounds=(limits.lower, limits.upper))
+    return replace(motion, promises=promises)
 
 
 def _spline(via_q: FloatArray, times: FloatArray, method: str) -> MotionResult:
@@ -96,8 +78,15 @@ def _smooth(via_q: FloatArray, limits: JointLimits, method: str) -> MotionResult
     return replace(motion, promises=promises, notes=[*motion.notes, *notes])
 
 
-def joint_timing(via_q: FloatArray, limits: JointLimits, timing: str) -> MotionResult:
-    """Time the via points (rows of ``via_q``) with ``timing`` from :data:`TIMINGS`."""
+def joint_timing(
+    via_q: FloatArray, limits: JointLimits, timing: str, sample_rate: float = 0.0
+) -> MotionResult:
+    """Time the via points (rows of ``via_q``) with ``timing`` from :data:`TIMINGS`.
+
+    ``linear`` is the engine's course algorithm: with ``sample_rate`` > 0 each
+    segment takes ``m = ceil(T_seg * sample_rate)`` whole command periods, so
+    the samples are exactly the controller's commands.
+    """
     if timing == "linear":
-        return _linear(via_q, limits)
+        return _linear(via_q, limits, sample_rate)
     return _smooth(via_q, limits, timing)

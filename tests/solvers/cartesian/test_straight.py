@@ -234,3 +234,16 @@ def test_random_six_axis_lines_are_certified_or_refused(name: str) -> None:
         assert np.max(np.abs(ends - start_rotation)) < 1e-9
         answered += 1
     assert answered >= 3
+
+
+def test_linear_timing_at_a_sample_rate_uses_whole_command_periods() -> None:
+    robot = preset("planar_2r")
+    result = _plan(robot, [0.3, 1.2], Pose(np.array([1.2, 0.9])), segments=5, sample_rate=50.0)
+    traj = result.motion.trajectory
+    steps = np.diff(traj.breakpoints) * 50.0
+    assert steps == pytest.approx(np.round(steps), abs=1e-9)
+    vias = traj.evaluate(traj.breakpoints)
+    t_seg = np.max(np.abs(np.diff(vias, axis=0)) / robot.limits.velocity, axis=1)
+    assert np.round(steps) == pytest.approx(np.maximum(1, np.ceil(t_seg * 50.0 - 1e-9)))
+    certified, _ = certify_straight_line(robot, result)
+    assert certified.certificate.ok
