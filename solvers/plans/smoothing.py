@@ -71,7 +71,7 @@ def _qp(original: FloatArray, radius: FloatArray, weight: float) -> QuadraticPro
 def smooth_polyline(
     path: FloatArray,
     free_radius: Callable[[FloatArray], FloatArray],
-    segment_free: Callable[[FloatArray, FloatArray], bool],
+    pieces_free: Callable[[FloatArray], NDArray[np.bool_]],
     *,
     max_spacing: float,
     margin: float,
@@ -82,8 +82,9 @@ def smooth_polyline(
     """Smooth a free polyline (n x 2) within its free corridor; start and goal stay exact.
 
     ``free_radius(points)`` gives each point's distance to the nearest
-    C-space obstacle [m]; ``segment_free(a, b)`` says whether the straight
-    piece is free. ``margin`` [m] is kept from the corridor's edge.
+    C-space obstacle [m]; ``pieces_free(points)`` says for each straight piece
+    of a polyline whether it is free. ``margin`` [m] is kept from the
+    corridor's edge.
     """
     original = densify(np.asarray(path, dtype=float), max_spacing)
     n = original.shape[0]
@@ -102,8 +103,8 @@ def smooth_polyline(
         # stay inside the boxes exactly (OSQP meets bounds to its tolerance only)
         half = radius[:, None] / math.sqrt(2.0)
         points = np.clip(points, original - half, original + half)
-        bad = [i for i in range(n - 1) if not segment_free(points[i], points[i + 1])]
-        if not bad:
+        bad = np.flatnonzero(~np.asarray(pieces_free(points), dtype=bool))
+        if bad.size == 0:
             return SmoothingResult(points, rounds, int(np.sum(radius == 0.0)) - 2, status)
         for i in bad:
             radius[i] *= 0.5

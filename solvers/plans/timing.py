@@ -8,11 +8,10 @@ exactly onto the limits: with rest at both ends the spline over durations
 ``max_j max(peak_v_j / v_max_j, sqrt(peak_a_j / a_max_j))``.
 
 :func:`motion_clearance` bounds the clearance of the continuous motion from
-below: the robot's clearance is 1-Lipschitz in its position, and between two
-samples ``dt`` apart the position is within ``speed_bound * dt / 2`` of one of
-them, where ``speed_bound`` is the exact largest speed from the polynomial's
-derivative roots. So ``min_k clearance(sample_k) - speed_bound * dt / 2`` is a
-guaranteed lower bound, not an estimate.
+below: between samples ``dt`` apart the motion stays within
+``max|q''| dt^2 / 8`` of the straight chord (``max|q''|`` exact, from the
+derivative roots), and the clearance of the robot swept along each chord is
+exact; their difference is a guaranteed lower bound, not an estimate.
 """
 
 from __future__ import annotations
@@ -73,33 +72,41 @@ def time_polyline(
 
 def motion_clearance(
     trajectory: PiecewisePolynomial,
-    clearance_at: Callable[[FloatArray], FloatArray],
+    piece_clearance: Callable[[FloatArray], FloatArray],
     required: float,
     *,
-    planar: int = 2,
     resolution: float,
-    max_samples: int = 50_000,
+    deviation_weights: FloatArray,
+    max_samples: int = 20_000,
     tolerance: float = 1e-9,
 ) -> tuple[CheckResult, float]:
     """Guaranteed lower bound on the clearance along the whole motion.
 
-    ``clearance_at(positions)`` gives the robot's distance to the obstacles at
-    each position (the first ``planar`` coordinates). ``resolution`` [m] is
-    the largest position step between samples. Returns the check and the bound.
+    The motion is sampled at ``count`` equally spaced times; ``piece_clearance``
+    gives the exact clearance of the robot swept along each straight piece of
+    the sampled polyline. Between two samples ``dt`` apart every coordinate
+    stays within ``max |q_j''| dt^2 / 8`` of the chord (the interpolation
+    error of a C2 function), and a robot point moves at most
+    ``sum_j w_j |q_j - chord_j|`` for ``deviation_weights`` ``w`` (1 for x and
+    y, the robot's reach for a heading); that bound is subtracted.
+    ``resolution`` [m] is the largest position step between samples.
     """
-    peaks, _ = trajectory.max_abs(1)
-    speed_bound = float(math.sqrt(float(np.sum(peaks[:planar] ** 2))))
-    duration = trajectory.duration
+    peaks_v, _ = trajectory.max_abs(1)
+    peaks_a, _ = trajectory.max_abs(2)
+    weights = np.asarray(deviation_weights, dtype=float)
+    k = weights.size
+    speed_bound = float(np.sum(weights * peaks_v[:k]))
     count = 2
     if speed_bound > 0.0:
-        count = max(2, math.ceil(duration * speed_bound / resolution) + 1)
+        count = max(2, math.ceil(trajectory.duration * speed_bound / resolution) + 1)
     count = min(count, max_samples)
     t = np.linspace(trajectory.start_time, trajectory.end_time, count)
-    dt = duration / (count - 1)
-    positions = trajectory.evaluate(t)[:, :planar]
-    gaps = np.asarray(clearance_at(positions), dtype=float)
-    k = int(np.argmin(gaps))
-    bound = float(gaps[k]) - speed_bound * dt / 2.0
+    dt = trajectory.duration / (count - 1)
+    positions = trajectory.evaluate(t)[:, :k]
+    gaps = np.asarray(piece_clearance(positions), dtype=float)
+    deviation = float(np.sum(weights * peaks_a[:k])) * dt**2 / 8.0
+    worst = int(np.argmin(gaps))
+    bound = float(gaps[worst]) - deviation
     ok = math.isfinite(bound) and bound >= required - tolerance * max(1.0, required)
     check = CheckResult(
         kind="clearance",
@@ -108,8 +115,9 @@ def motion_clearance(
         actual=bound,
         residual=max(0.0, required - bound),
         ok=ok,
-        t=float(t[k]),
-        note=f"lower bound over the continuous motion: min of {count} sampled clearances "
-        f"({gaps[k]:.6g} m) minus max speed {speed_bound:.6g} m/s x half step {dt / 2:.3g} s",
+        t=float(t[worst]),
+        note=f"proven lower bound over the continuous motion: smallest clearance of the "
+        f"{count - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
+        f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m",
     )
     return check, bound

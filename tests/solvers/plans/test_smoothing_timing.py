@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -20,8 +22,12 @@ def _free_radius(points: np.ndarray) -> np.ndarray:
     return np.array([WALL.distance(Point(p)) for p in points])
 
 
-def _segment_free(a: np.ndarray, b: np.ndarray) -> bool:
-    return bool(LineString([a, b]).distance(WALL) >= CLEARANCE)
+def _piece_clearance(points: np.ndarray) -> np.ndarray:
+    return np.array([LineString([a, b]).distance(WALL) for a, b in itertools.pairwise(points)])
+
+
+def _pieces_free(points: np.ndarray) -> np.ndarray:
+    return _piece_clearance(points) >= CLEARANCE
 
 
 def _length(points: np.ndarray) -> float:
@@ -36,7 +42,7 @@ def test_densify_keeps_the_geometry() -> None:
 
 
 def test_smoothing_is_shorter_free_and_keeps_the_ends() -> None:
-    result = smooth_polyline(PATH, _free_radius, _segment_free, max_spacing=0.5, margin=CLEARANCE)
+    result = smooth_polyline(PATH, _free_radius, _pieces_free, max_spacing=0.5, margin=CLEARANCE)
     pts = result.points
     assert np.array_equal(pts[0], PATH[0]) and np.array_equal(pts[-1], PATH[-1])
     assert _length(pts) < _length(PATH)
@@ -46,7 +52,12 @@ def test_smoothing_is_shorter_free_and_keeps_the_ends() -> None:
 
 def test_smoothing_falls_back_to_a_free_path_when_every_move_collides() -> None:
     result = smooth_polyline(
-        PATH, _free_radius, lambda a, b: False, max_spacing=1.0, margin=CLEARANCE, max_rounds=3
+        PATH,
+        _free_radius,
+        lambda p: np.zeros(len(p) - 1, dtype=bool),
+        max_spacing=1.0,
+        margin=CLEARANCE,
+        max_rounds=3,
     )
     assert np.allclose(result.points, densify(PATH, 1.0))
 
@@ -65,11 +76,20 @@ def test_timing_meets_the_limits_exactly(vx: float, vy: float, ax: float, ay: fl
 
 def test_motion_clearance_is_a_lower_bound() -> None:
     motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
-    check, bound = motion_clearance(motion.trajectory, _free_radius, 0.0, resolution=0.02)
+    weights = np.ones(2)
+    check, bound = motion_clearance(
+        motion.trajectory, _piece_clearance, 0.0, resolution=0.05, deviation_weights=weights
+    )
     dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
     true_min = float(np.min(_free_radius(dense)))
     assert bound <= true_min + 1e-12
-    assert bound >= true_min - 0.02  # and not a uselessly loose one
+    assert bound >= true_min - 1e-3  # and not a uselessly loose one
     assert check.ok and check.kind == "clearance"
-    failing, _ = motion_clearance(motion.trajectory, _free_radius, true_min + 0.01, resolution=0.02)
+    failing, _ = motion_clearance(
+        motion.trajectory,
+        _piece_clearance,
+        true_min + 0.01,
+        resolution=0.05,
+        deviation_weights=weights,
+    )
     assert not failing.ok
