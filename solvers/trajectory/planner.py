@@ -64,7 +64,7 @@ Method = Callable[[TrajectorySpec], MotionResult]
 METHODS: dict[str, Method] = {}
 
 #: Modules that register methods with :func:`register_method` (imported on first use).
-_METHOD_MODULES: tuple[str, ...] = ()
+_METHOD_MODULES: tuple[str, ...] = ("solvers.trajectory.time_optimal",)
 
 #: Methods that place the times themselves from the limits (their promises carry them).
 LIMIT_DRIVEN = {"ptp", "time_optimal", "min_jerk"}

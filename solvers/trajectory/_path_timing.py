@@ -1,0 +1,257 @@
+"""Time-optimal timing of a smooth path through waypoints, with limits that provably hold.
+
+Path: the not-a-knot cubic spline ``q(s)`` through the waypoints over the
+cumulative chord length ``s``. Timing: the squared path speed ``b(s) = s_dot^2``
+on a grid that contains every waypoint, with a constant path acceleration ``u_k``
+on each interval, so ``b`` is linear in ``s`` there and ``s(t)`` is quadratic in
+``t`` (toppra's ``ParametrizeConstAccel`` assumption). On interval ``k`` with
+``sigma in [0, 1]``:
+
+- joint velocity squared ``q_s^2 b`` is a quintic in ``sigma``, linear in ``(b_k, u_k)``;
+- joint acceleration ``q_ss b + q_s u_k`` is a quadratic in ``sigma``, linear in ``(b_k, u_k)``.
+
+Bounding their Bernstein coefficients (convex-hull property) bounds the whole
+interval, not just the grid points, so the limits hold for the continuous
+motion. The time-optimal ``(b, u)`` for these linear constraints is found by
+reachability analysis (TOPP-RA): a backward pass computes the largest
+controllable ``b_k`` (a two-variable LP per step, solved by enumerating line
+crossings), a forward pass takes the largest admissible ``u_k``. Each interval
+then maps to a degree-6 polynomial in time, ``q(s(t))``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
+
+from solvers.certificate import BoundaryCondition, Promises, ViaPoint
+from solvers.errors import Infeasible, InvalidInput, SolverFailed
+from solvers.trajectory._bernstein import bernstein_matrix
+from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory._profiles import Limits1D
+from solvers.trajectory._result import MotionResult
+
+__all__ = ["geometric_path", "path_grid", "time_optimal_path"]
+
+FloatArray = NDArray[np.float64]
+
+#: grid intervals per path segment (between two waypoints)
+DEFAULT_INTERVALS = 32
+
+
+def geometric_path(waypoints: FloatArray) -> tuple[FloatArray, CubicSpline]:
+    """Chord-length parameters ``s_i`` and the not-a-knot cubic spline ``q(s)``."""
+    steps = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
+    if np.any(steps == 0.0):
+        i = int(np.flatnonzero(steps == 0.0)[0])
+        raise InvalidInput(
+            f"waypoints[{i + 1}] repeats waypoints[{i}]: a path needs distinct waypoints",
+            loc=("waypoints", i + 1),
+        )
+    ss = np.concatenate([[0.0], np.cumsum(steps)])
+    return ss, CubicSpline(ss, waypoints, bc_type="not-a-knot")
+
+
+def path_grid(ss: FloatArray, intervals: int) -> tuple[FloatArray, NDArray[np.intp]]:
+    """Grid over ``[s_0, s_N]`` with ``intervals`` per segment; and the waypoints' grid indices."""
+    pieces = [np.linspace(a, b, intervals + 1)[:-1] for a, b in itertools.pairwise(ss)]
+    grid = np.concatenate([*pieces, ss[-1:]])
+    return grid, np.arange(ss.size) * intervals
+
+
+def _constraints(
+    spline: CubicSpline, ss: FloatArray, grid: FloatArray, limits: list[Limits1D]
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Rows ``alpha b_k + beta u_k <= c`` per interval: shapes (K, R) each."""
+    seg = np.clip(np.searchsorted(ss, grid[:-1], side="right") - 1, 0, ss.size - 2)
+    x0 = grid[:-1] - ss[seg]
+    delta = np.diff(grid)
+    c = spline.c[::-1, seg, :]  # (4, K, dof) ascending powers in x = s - s_seg
+    c1, c2, c3 = c[1], c[2], c[3]
+    x = x0[:, None]
+    d = delta[:, None]
+    # q_s(sigma) and q_ss(sigma), ascending powers of sigma: (K, dof, n)
+    qs = np.stack([c1 + 2 * c2 * x + 3 * c3 * x * x, (2 * c2 + 6 * c3 * x) * d, 3 * c3 * d * d], -1)
+    qss = np.stack([2 * c2 + 6 * c3 * x, 6 * c3 * d, np.zeros_like(c3)], -1)
+    acc_b = qss
+    acc_u = qs.copy()
+    acc_u[..., 1:] += 2.0 * d[..., None] * qss[..., :2]
+    qs2 = np.zeros((*qs.shape[:2], 5))
+    for i in range(3):
+        for k in range(3):
+            qs2[..., i + k] += qs[..., i] * qs[..., k]
+    vel_b = np.concatenate([qs2, np.zeros((*qs2.shape[:2], 1))], -1)
+    vel_u = 2.0 * d[..., None] * np.concatenate([np.zeros((*qs2.shape[:2], 1)), qs2], -1)
+    b2, b5 = bernstein_matrix(2), bernstein_matrix(5)
+    vmax = np.array([lim.velocity for lim in limits])
+    amax = np.array([lim.acceleration for lim in limits])
+    k = grid.size - 1
+    alpha = [
+        (vel_b @ b5.T).reshape(k, -1),
+        (acc_b @ b2.T).reshape(k, -1),
+        -(acc_b @ b2.T).reshape(k, -1),
+    ]
+    beta = [
+        (vel_u @ b5.T).reshape(k, -1),
+        (acc_u @ b2.T).reshape(k, -1),
+        -(acc_u @ b2.T).reshape(k, -1),
+    ]
+    bound = [
+        np.broadcast_to(np.repeat(vmax**2, 6), (k, 6 * vmax.size)),
+        np.broadcast_to(np.repeat(amax, 3), (k, 3 * amax.size)),
+        np.broadcast_to(np.repeat(amax, 3), (k, 3 * amax.size)),
+    ]
+    return np.hstack(alpha), np.hstack(beta), np.hstack(bound).copy()
+
+
+def _u_interval(
+    alpha: FloatArray, beta: FloatArray, bound: FloatArray, b: float
+) -> tuple[float, float]:
+    """Admissible path accelerations ``u`` at ``b`` from rows ``alpha b + beta u <= bound``."""
+    slack = bound - alpha * b
+    pos, neg = beta > 0, beta < 0
+    upper = float(np.min(slack[pos] / beta[pos])) if pos.any() else math.inf
+    lower = float(np.max(slack[neg] / beta[neg])) if neg.any() else -math.inf
+    return lower, upper
+
+
+def _largest_b(
+    alpha: FloatArray, beta: FloatArray, bound: FloatArray, delta: float, reach: float
+) -> float:
+    """Largest b s.t. the rows, ``b >= 0`` and ``0 <= b + 2 delta u <= reach`` (a 2-variable LP)."""
+    a = np.concatenate([alpha, [1.0, -1.0]])
+    bt = np.concatenate([beta, [2.0 * delta, -2.0 * delta]])
+    c = np.concatenate([bound, [reach, 0.0]])
+    fixed = bt == 0.0
+    cap = math.inf
+    if np.any(fixed & (a > 0)):
+        cap = float(np.min(c[fixed & (a > 0)] / a[fixed & (a > 0)]))
+    pos, neg = ~fixed & (bt > 0), ~fixed & (bt < 0)
+    # u <= (c_i - a_i b) / bt_i (pos) and u >= (c_j - a_j b) / bt_j (neg): crossings in b
+    sp, tp = c[pos] / bt[pos], a[pos] / bt[pos]
+    sn, tn = c[neg] / bt[neg], a[neg] / bt[neg]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = (sp[:, None] - sn[None, :]) / (tp[:, None] - tn[None, :])
+    candidates = cross[np.isfinite(cross) & (cross >= 0.0)].ravel()
+    candidates = np.concatenate([candidates, [0.0], [cap] if math.isfinite(cap) else []])
+    candidates = candidates[candidates <= cap]
+    gap = np.min(sp[None, :] - tp[None, :] * candidates[:, None], axis=1) - np.max(
+        sn[None, :] - tn[None, :] * candidates[:, None], axis=1
+    )
+    scale = 1e-12 * (1.0 + np.abs(candidates) * (np.max(np.abs(tp)) + np.max(np.abs(tn))))
+    feasible = candidates[gap >= -scale]
+    return float(np.max(feasible)) if feasible.size else 0.0
+
+
+def time_optimal_path(
+    waypoints: FloatArray, limits: list[Limits1D], intervals: int = DEFAULT_INTERVALS
+) -> MotionResult:
+    """Fastest rest-to-rest timing of the spline through ``waypoints`` (N >= 3) within limits."""
+    clock = time.perf_counter()
+    if any(not math.isinf(lim.jerk) for lim in limits):
+        raise InvalidInput(
+            "time_optimal through waypoints supports velocity and acceleration limits only; "
+            "use method = 'min_jerk' for jerk limits",
+            loc=("limits", "jerk"),
+        )
+    ss, spline = geometric_path(waypoints)
+    grid, knots = path_grid(ss, intervals)
+    alpha, beta, bound = _constraints(spline, ss, grid, limits)
+    delta = np.diff(grid)
+    k = delta.size
+    reach = np.zeros(k + 1)
+    for i in range(k - 1, -1, -1):
+        top = _largest_b(alpha[i], beta[i], bound[i], float(delta[i]), float(reach[i + 1]))
+        reach[i] = top * (1.0 - 1e-10)
+    b = np.zeros(k + 1)
+    u = np.zeros(k)
+    for i in range(k):
+        lower, upper = _u_interval(alpha[i], beta[i], bound[i], float(b[i]))
+        lower = max(lower, -b[i] / (2.0 * delta[i]))
+        upper = min(upper, (reach[i + 1] - b[i]) / (2.0 * delta[i]))
+        if i == k - 1:
+            upper = -b[i] / (2.0 * delta[i])
+        if upper < lower - 1e-9 * (1.0 + abs(lower)):
+            raise SolverFailed(
+                f"path timing: no admissible path acceleration at grid point {i} "
+                f"(interval [{lower:.6g}, {upper:.6g}])"
+            )
+        u[i] = upper
+        b[i + 1] = 0.0 if i == k - 1 else max(0.0, b[i] + 2.0 * delta[i] * u[i])
+    speed = np.sqrt(b)
+    with np.errstate(divide="ignore"):
+        dt = 2.0 * delta / (speed[:-1] + speed[1:])
+    if not np.all(np.isfinite(dt)):
+        i = int(np.flatnonzero(~np.isfinite(dt))[0])
+        raise Infeasible(
+            f"the path cannot be traversed within the limits near grid point {i} "
+            f"(s = {grid[i]:.6g}): the admissible path speed is zero there",
+            loc=("waypoints",),
+        )
+    u = (b[1:] - b[:-1]) / (2.0 * delta)
+    traj = _compose(spline, ss, grid, speed, u, dt)
+    times = traj.breakpoints[knots]
+    return MotionResult(
+        trajectory=traj,
+        promises=_promises(waypoints, times, limits),
+        formulation=(
+            "time-optimal path parameterization: not-a-knot cubic spline over chord length, "
+            f"{k} grid intervals, constant path acceleration per interval, Bernstein bounds on "
+            "the whole interval, reachability analysis (TOPP-RA)"
+        ),
+        solver="reachability analysis (2-variable LPs by enumeration)",
+        timings={"solve": time.perf_counter() - clock},
+        extras={"grid_intervals": k},
+    )
+
+
+def _compose(
+    spline: CubicSpline,
+    ss: FloatArray,
+    grid: FloatArray,
+    speed: FloatArray,
+    u: FloatArray,
+    dt: FloatArray,
+) -> PiecewisePolynomial:
+    """q(s(t)) per interval: cubic in ``x = s - s_seg`` composed with quadratic ``x(tau)``."""
+    seg = np.clip(np.searchsorted(ss, grid[:-1], side="right") - 1, 0, ss.size - 2)
+    c = spline.c[::-1, seg, :]  # (4, K, dof)
+    k = grid.size - 1
+    x = np.stack([grid[:-1] - ss[seg], speed[:-1], 0.5 * u], -1)  # (K, 3)
+    powers = np.zeros((4, k, 7))
+    powers[0, :, 0] = 1.0
+    for p in range(1, 4):
+        for i in range(2 * p - 1):
+            for m in range(3):
+                powers[p, :, i + m] += powers[p - 1, :, i] * x[:, m]
+    coefficients = np.einsum("pkj,pkn->kjn", c, powers)
+    breakpoints = np.concatenate([[0.0], np.cumsum(dt)])
+    return PiecewisePolynomial(breakpoints, coefficients)
+
+
+def _promises(waypoints: FloatArray, times: FloatArray, limits: list[Limits1D]) -> Promises:
+    n, dof = waypoints.shape
+    boundary = []
+    for j in range(dof):
+        for i in (0, n - 1):
+            boundary.append(BoundaryCondition(float(times[i]), j, 0, float(waypoints[i, j])))
+            boundary.append(BoundaryCondition(float(times[i]), j, 1, 0.0))
+    vias = [
+        ViaPoint(float(times[i]), j, float(waypoints[i, j]))
+        for i in range(1, n - 1)
+        for j in range(dof)
+    ]
+    return Promises(
+        boundary=boundary,
+        vias=vias,
+        continuity_order=1,
+        limits={
+            1: np.array([lim.velocity for lim in limits]),
+            2: np.array([lim.acceleration for lim in limits]),
+        },
+    )

@@ -1,0 +1,232 @@
+"""time_optimal between two states: Ruckig's published cases, Ruckig as oracle, properties."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from solvers.errors import Infeasible, InvalidInput
+from solvers.trajectory._profiles import Limits1D, fixed_time_profile, minimum_time_profile
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from tests.solvers.trajectory._limits_checks import check_limits
+
+
+def _spec(start, goal, v=None, a=None, j=None, velocities=None, **kw) -> TrajectorySpec:
+    dof = len(start)
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.array([start, goal], dtype=float),
+        velocities=None if velocities is None else np.array(velocities, dtype=float),
+        max_velocity=np.full(dof, 1.0) if v is None else np.asarray(v, dtype=float),
+        max_acceleration=np.full(dof, 1.0) if a is None else np.asarray(a, dtype=float),
+        max_jerk=None if j is None else np.asarray(j, dtype=float),
+        **kw,
+    )
+
+
+def test_ruckig_published_one_joint_rest_to_rest() -> None:
+    result = plan_trajectory(_spec([0.0], [1.0], j=[1.0]))
+    assert result.trajectory.duration == pytest.approx(3.1748021039, abs=1e-9)
+    check_limits(result, {1: np.ones(1), 2: np.ones(1), 3: np.ones(1)})
+
+
+def test_ruckig_published_three_joints_goal_velocity() -> None:
+    spec = _spec(
+        [0.0, -2.0, 0.0],
+        [1.0, -3.0, 2.0],
+        j=[1.0, 1.0, 1.0],
+        velocities=[[0.0, 0.0, 0.0], [0.0, 0.3, 0.0]],
+    )
+    result = plan_trajectory(spec)
+    assert result.trajectory.duration == pytest.approx(4.0, abs=1e-9)
+    end = result.trajectory.evaluate([4.0], 1)[0]
+    np.testing.assert_allclose(end, [0.0, 0.3, 0.0], atol=1e-9)
+    np.testing.assert_allclose(result.trajectory.evaluate([4.0])[0], [1.0, -3.0, 2.0], atol=1e-9)
+    check_limits(result, {d: np.ones(3) for d in (1, 2, 3)})
+
+
+def test_acceleration_limited_closed_forms() -> None:
+    # triangle: 2 sqrt(D / a); trapezoid: D / v + v / a
+    tri = minimum_time_profile(Limits1D(10.0, 2.0), 0.0, 2.0)
+    assert tri.duration == pytest.approx(2.0 * math.sqrt(1.0), rel=1e-14)
+    trap = minimum_time_profile(Limits1D(1.0, 2.0), 0.0, 5.0)
+    assert trap.duration == pytest.approx(5.0 + 0.5, rel=1e-14)
+
+
+def test_sync_time_resolves_each_joint_instead_of_slowing_it() -> None:
+    result = plan_trajectory(_spec([0.0, 0.0], [4.0, 1.0], v=[1.0, 1.0], a=[1.0, 1.0]))
+    traj = result.trajectory
+    assert traj.duration == pytest.approx(5.0, rel=1e-12)
+    peaks, _ = traj.max_abs(2)
+    # joint 1 keeps ramping at its full acceleration (a uniform slow-down would
+    # scale it by (2 / 5)^2) and arrives together with joint 0
+    assert peaks[1] == pytest.approx(1.0, rel=1e-12)
+    np.testing.assert_allclose(traj.evaluate([5.0])[0], [4.0, 1.0], atol=1e-12)
+    check_limits(result, {1: np.ones(2), 2: np.ones(2)})
+
+
+def test_sync_none_pads_with_a_hold() -> None:
+    result = plan_trajectory(
+        _spec([0.0, 0.0], [4.0, 1.0], v=[1.0, 1.0], a=[1.0, 1.0], j=[2.0, 2.0], sync="none")
+    )
+    traj = result.trajectory
+    own = minimum_time_profile(Limits1D(1.0, 1.0, 2.0), 0.0, 1.0).duration
+    assert own < traj.duration
+    held = traj.evaluate(np.linspace(own, traj.duration, 7))
+    np.testing.assert_allclose(held[:, 1], 1.0, atol=1e-12)
+    check_limits(result, {1: np.ones(2), 2: np.ones(2), 3: np.full(2, 2.0)})
+
+
+def test_given_duration_too_short_names_joint_and_minimum() -> None:
+    spec = _spec([0.0, 0.0], [0.5, 1.0], j=[1.0, 1.0], durations=np.array([2.0]))
+    with pytest.raises(Infeasible) as err:
+        plan_trajectory(spec)
+    assert err.value.extras["joint"] == 1
+    assert err.value.extras["minimum_duration"] == pytest.approx(3.1748021039, abs=1e-9)
+    assert "joint 1" in err.value.detail
+
+
+def test_given_duration_long_enough_is_met_exactly() -> None:
+    spec = _spec([0.0, 0.0], [0.5, 1.0], j=[1.0, 1.0], times=np.array([1.0, 6.0]))
+    result = plan_trajectory(spec)
+    assert result.trajectory.start_time == 1.0
+    assert result.trajectory.end_time == pytest.approx(6.0, rel=1e-14)
+    check_limits(result, {d: np.ones(2) for d in (1, 2, 3)})
+
+
+def test_unreachable_goal_velocity_is_refused() -> None:
+    spec = _spec([0.0, 0.0], [1.0, 1.0], velocities=[[0.0, 0.0], [0.0, 1.5]])
+    with pytest.raises(Infeasible) as err:
+        plan_trajectory(spec)
+    assert err.value.loc == ("velocities", 1, 1)
+    assert "joint 1" in err.value.detail and "1.5" in err.value.detail
+
+
+def test_missing_limits_are_refused() -> None:
+    spec = TrajectorySpec(method="time_optimal", waypoints=np.array([[0.0], [1.0]]))
+    with pytest.raises(InvalidInput, match=r"limits\.velocity"):
+        plan_trajectory(spec)
+
+
+finite = st.floats(-5.0, 5.0, allow_nan=False)
+positive = st.floats(0.2, 5.0, allow_nan=False)
+
+
+@st.composite
+def two_state_cases(draw: st.DrawFn) -> dict[str, object]:
+    dof = draw(st.integers(1, 4))
+    v = np.array([draw(positive) for _ in range(dof)])
+    a = np.array([draw(positive) for _ in range(dof)])
+    jerk = draw(st.booleans())
+    j = np.array([draw(positive) for _ in range(dof)]) if jerk else None
+    start = [draw(finite) for _ in range(dof)]
+    goal = [draw(finite) for _ in range(dof)]
+    moving = draw(st.booleans())
+    fractions = [[draw(st.floats(-0.95, 0.95)) for _ in range(dof)] for _ in range(2)]
+    velocities = (np.array(fractions) * v) if moving else None
+    sync = draw(st.sampled_from(["time", "none"]))
+    return {"start": start, "goal": goal, "v": v, "a": a, "j": j, "vel": velocities, "sync": sync}
+
+
+@given(two_state_cases())
+def test_random_two_state_answers_hold_limits_and_end_states(case: dict) -> None:
+    spec = _spec(case["start"], case["goal"], case["v"], case["a"], case["j"], case["vel"])
+    spec = TrajectorySpec(**{**spec.__dict__, "sync": case["sync"]})
+    vel = np.zeros((2, len(case["start"]))) if case["vel"] is None else case["vel"]
+    jerk = case["j"] if case["j"] is not None else np.full(len(case["start"]), math.inf)
+    own = [
+        minimum_time_profile(Limits1D(v, a, j), p0, pf, v0, vf).duration
+        for v, a, j, p0, pf, v0, vf in zip(
+            case["v"], case["a"], jerk, case["start"], case["goal"], *vel, strict=True
+        )
+    ]
+    if max(own) < 1e-9:
+        with pytest.raises(InvalidInput, match="no motion"):
+            plan_trajectory(spec)
+        return
+    try:
+        result = plan_trajectory(spec)
+    except Infeasible as err:  # a blocked synchronization duration: say so, never lie
+        assert case["sync"] == "time" and "cannot arrive exactly" in err.detail
+        return
+    traj = result.trajectory
+    dof = len(case["start"])
+    velocities = np.zeros((2, dof)) if case["vel"] is None else case["vel"]
+    minimum = result.extras["minimum_durations"]
+    assert traj.duration == pytest.approx(max(minimum), rel=1e-12)
+    for j in range(dof):
+        t_end = minimum[j] if case["sync"] == "none" else traj.end_time
+        assert traj.evaluate([t_end])[0, j] == pytest.approx(case["goal"][j], abs=1e-8)
+        assert traj.evaluate([t_end], 1)[0, j] == pytest.approx(velocities[1, j], abs=1e-8)
+        assert traj.evaluate([0.0], 1)[0, j] == pytest.approx(velocities[0, j], abs=1e-12)
+    limits = {1: case["v"], 2: case["a"]}
+    if case["j"] is not None:
+        limits[3] = case["j"]
+    check_limits(result, limits)
+
+
+@given(
+    positive,
+    positive,
+    positive,
+    finite,
+    st.floats(1.0, 3.0),
+)
+def test_fixed_time_profile_meets_the_duration(v: float, a: float, j: float, d: float, k: float):
+    limits = Limits1D(v, a, j)
+    if abs(d) < 1e-6:
+        return
+    fastest = minimum_time_profile(limits, 0.0, d)
+    profile = fixed_time_profile(limits, 0.0, d, fastest.duration * k)
+    assert profile is not None
+    assert profile.duration == pytest.approx(fastest.duration * k, rel=1e-12)
+    breaks, coefficients = profile.pieces()
+    h = breaks[-1] - breaks[-2]
+    assert np.polyval(coefficients[-1][::-1], h) == pytest.approx(d, abs=1e-8)
+
+
+def _ruckig_duration(start, goal, v0, vf, v, a, j) -> float:
+    rk = pytest.importorskip("ruckig")
+    dof = len(start)
+    inp = rk.InputParameter(dof)
+    inp.current_position, inp.target_position = list(start), list(goal)
+    inp.current_velocity, inp.target_velocity = list(v0), list(vf)
+    inp.current_acceleration = inp.target_acceleration = [0.0] * dof
+    inp.max_velocity, inp.max_acceleration = list(v), list(a)
+    inp.max_jerk = list(j) if j is not None else [math.inf] * dof
+    otg = rk.Ruckig(dof)
+    trajectory = rk.Trajectory(dof)
+    otg.calculate(inp, trajectory)
+    return float(trajectory.duration)
+
+
+@pytest.mark.parametrize("jerk", [True, False])
+def test_rest_to_rest_durations_equal_ruckig(jerk: bool) -> None:
+    pytest.importorskip("ruckig")
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        start, goal = rng.uniform(-3, 3, (2, 6))
+        v, a, j = rng.uniform(0.3, 4.0, (3, 6))
+        spec = _spec(start, goal, v, a, j if jerk else None)
+        ours = plan_trajectory(spec).trajectory.duration
+        theirs = _ruckig_duration(start, goal, [0] * 6, [0] * 6, v, a, j if jerk else None)
+        assert ours == pytest.approx(theirs, rel=1e-6)
+
+
+def test_moving_start_and_goal_minimum_times_equal_ruckig() -> None:
+    pytest.importorskip("ruckig")
+    rng = np.random.default_rng(11)
+    for k in range(60):
+        v, a, j = rng.uniform(0.3, 3.0, 3)
+        jerk = j if k % 2 else None
+        p0, pf = rng.uniform(-3, 3, 2)
+        v0, vf = rng.uniform(-v, v, 2)
+        ours = minimum_time_profile(
+            Limits1D(v, a, jerk if jerk else math.inf), p0, pf, v0, vf
+        ).duration
+        theirs = _ruckig_duration([p0], [pf], [v0], [vf], [v], [a], None if jerk is None else [j])
+        assert ours == pytest.approx(theirs, rel=1e-6)
