@@ -27,7 +27,13 @@ from solvers.backends.linear import solve_equality_qp, solve_square
 from solvers.errors import Infeasible, SolverFailed
 from solvers.trajectory._ppoly import PiecewisePolynomial
 
-__all__ = ["LinearProblem", "PolynomialFormulation", "solve_linear_problem"]
+__all__ = [
+    "LinearProblem",
+    "PolynomialFormulation",
+    "equality_rows",
+    "solve_linear_problem",
+    "unscale_coefficients",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -169,13 +175,7 @@ def solve_linear_problem(
     results: list[SolveResult] = []
     for mask, joints in groups.items():
         rows = [r for r, keep in zip(problem.rows, mask, strict=True) if keep]
-        data, ri, ci = [], [], []
-        for i, row in enumerate(rows):
-            for col, val in row.entries.items():
-                ri.append(i)
-                ci.append(col)
-                data.append(val)
-        a = sp.csc_matrix((data, (ri, ci)), shape=(len(rows), n))
+        a = sp.csc_matrix(_matrix(rows, n))
         b = np.array([[r.values[j] for j in joints] for r in rows]).reshape(len(rows), len(joints))
         if problem.hessian is None:
             if len(rows) != n:
@@ -206,3 +206,26 @@ def solve_linear_problem(
 def durations_to_breakpoints(start: float, durations: Sequence[float]) -> FloatArray:
     """Absolute breakpoints from a start time and segment durations."""
     return np.concatenate([[start], start + np.cumsum(np.asarray(durations, dtype=float))])
+
+
+def equality_rows(problem: LinearProblem, joint: int) -> tuple[sp.csr_matrix, FloatArray]:
+    """The conditions that apply to ``joint`` as ``A y = b`` over its scaled unknowns."""
+    rows = [r for r in problem.rows if np.isfinite(r.values[joint])]
+    a = _matrix(rows, problem.unknowns)
+    return a, np.array([r.values[joint] for r in rows], dtype=float)
+
+
+def _matrix(rows: Sequence[_Row], unknowns: int) -> sp.csr_matrix:
+    """The rows' entries as a sparse matrix (one row per condition)."""
+    data, ri, ci = [], [], []
+    for i, row in enumerate(rows):
+        for col, val in row.entries.items():
+            ri.append(i)
+            ci.append(col)
+            data.append(val)
+    return sp.csr_matrix((data, (ri, ci)), shape=(len(rows), unknowns))
+
+
+def unscale_coefficients(problem: LinearProblem, scaled: FloatArray) -> FloatArray:
+    """Scaled unknowns (M (degree+1), dof) -> local-time coefficients (M, dof, degree+1)."""
+    return _unscale(problem, scaled)

@@ -64,7 +64,10 @@ Method = Callable[[TrajectorySpec], MotionResult]
 METHODS: dict[str, Method] = {}
 
 #: Modules that register methods with :func:`register_method` (imported on first use).
-_METHOD_MODULES: tuple[str, ...] = ("solvers.trajectory.time_optimal",)
+_METHOD_MODULES: tuple[str, ...] = (
+    "solvers.trajectory.time_optimal",
+    "solvers.trajectory.min_jerk",
+)
 
 #: Methods that place the times themselves from the limits (their promises carry them).
 LIMIT_DRIVEN = {"ptp", "time_optimal", "min_jerk"}

@@ -1,0 +1,181 @@
+"""Build, then solve: one joint's polynomial segments under derivative bounds (OSQP).
+
+Unknowns are the formulation's scaled coefficients ``y_k = c_k h^k`` of each
+segment, ``q(sigma) = sum y_k sigma^k`` with ``sigma = (t - t_m) / h`` in
+``[0, 1]``, so ``d^r q / dt^r = h^-r d^r q / d sigma^r``. For every segment,
+bounded derivative ``r`` and each of ``subintervals`` equal pieces of
+``[0, 1]``, the Bernstein coefficients of ``d^r q / d sigma^r`` on that piece
+are bounded by ``+-(1 - margin) L_r h^r``: by the convex-hull property the bound
+then holds on the whole piece, so the whole continuous trajectory stays within
+the limits (not only at constraint points).
+
+The equality conditions (positions, boundary values, continuity) are
+eliminated before OSQP sees the problem, so they hold to rounding; the small
+``margin`` absorbs OSQP's tolerance on the inequalities, and the caller checks
+the exact extrema afterwards.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.linalg import null_space
+
+from solvers.backends import SolveResult, SolveStatus
+from solvers.backends.lp import solve_lp
+from solvers.backends.qp import QuadraticProgram, solve_qp
+from solvers.errors import Infeasible
+from solvers.trajectory._bernstein import subinterval_matrix
+from solvers.trajectory._formulation import LinearProblem, equality_rows
+
+__all__ = [
+    "DerivativeBounds",
+    "LimitedQP",
+    "build_limited_qp",
+    "limits_feasible",
+    "solve_limited_qp",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DerivativeBounds:
+    """``|d^r q / dt^r| <= bounds[r]`` for one joint (only the orders present)."""
+
+    bounds: dict[int, float]
+    subintervals: int = 12
+    margin: float = 1e-4
+
+
+def _sigma_derivative(n: int, r: int) -> FloatArray:
+    """(n - r + 1, n + 1): power coefficients -> those of the r-th sigma-derivative."""
+    out = np.zeros((n - r + 1, n + 1))
+    for k in range(r, n + 1):
+        out[k - r, k] = math.perm(k, r)
+    return out
+
+
+def _bound_rows(
+    problem: LinearProblem, limits: DerivativeBounds
+) -> tuple[sp.csr_matrix, FloatArray]:
+    n = problem.degree
+    width = n + 1
+    blocks: list[sp.csr_matrix] = []
+    rhs: list[FloatArray] = []
+    edges = np.linspace(0.0, 1.0, limits.subintervals + 1)
+    for r, bound in sorted(limits.bounds.items()):
+        if not math.isfinite(bound) or r > n:
+            continue
+        deriv = _sigma_derivative(n, r)
+        local = np.vstack(
+            [subinterval_matrix(n - r, lo, hi) @ deriv for lo, hi in itertools.pairwise(edges)]
+        )
+        for m, h in enumerate(problem.durations):
+            block = sp.lil_matrix((local.shape[0], problem.unknowns))
+            block[:, m * width : (m + 1) * width] = local
+            cap = (1.0 - limits.margin) * bound * float(h) ** r
+            blocks.extend([sp.csr_matrix(block), -sp.csr_matrix(block)])
+            rhs.extend([np.full(local.shape[0], cap)] * 2)
+    if not blocks:
+        return sp.csr_matrix((0, problem.unknowns)), np.zeros(0)
+    return sp.csr_matrix(sp.vstack(blocks)), np.concatenate(rhs)
+
+
+def _slack(problem: LinearProblem, limits: DerivativeBounds) -> float:
+    caps = [
+        bound * float(h) ** r
+        for r, bound in limits.bounds.items()
+        if math.isfinite(bound) and r <= problem.degree
+        for h in problem.durations
+    ]
+    return limits.margin * min(caps) if caps else 0.0
+
+
+@dataclass(frozen=True)
+class LimitedQP:
+    """The reduced QP over ``z`` with ``y = particular + nullspace z`` (equalities exact)."""
+
+    qp: QuadraticProgram
+    particular: FloatArray
+    nullspace: FloatArray
+    slack: float = 0.0  # the smallest amount [row units] by which the margin tightened a bound
+
+    def coefficients(self, z: FloatArray) -> FloatArray:
+        """Scaled coefficients ``y`` of a solution ``z``."""
+        return self.particular + self.nullspace @ z
+
+
+def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBounds) -> LimitedQP:
+    """The QP of ``joint``: the formulation's objective and conditions, plus the bounds.
+
+    The equality conditions are eliminated (least-norm particular solution and
+    an orthonormal null-space basis), so they hold to rounding whatever OSQP's
+    tolerance; OSQP sees only the Bernstein inequalities.
+    """
+    if problem.hessian is None:
+        raise ValueError("the formulation needs an objective")
+    a, b = equality_rows(problem, joint)
+    dense = a.toarray()
+    particular, *_ = np.linalg.lstsq(dense, b, rcond=None)
+    if not np.allclose(dense @ particular, b, rtol=1e-10, atol=1e-10 * (1.0 + np.abs(b).max())):
+        raise Infeasible(
+            f"joint {joint}: the boundary and continuity conditions are contradictory",
+            extras={"joint": joint},
+        )
+    basis = null_space(dense)
+    hessian = problem.hessian.toarray()
+    g, h = _bound_rows(problem, limits)
+    reduced_g = sp.csc_matrix(g @ basis) if h.size else None
+    reduced_h = h - g @ particular if h.size else None
+    qp = QuadraticProgram(
+        sp.csc_matrix(basis.T @ hessian @ basis),
+        basis.T @ (hessian @ particular),
+        reduced_g,
+        reduced_h,
+    )
+    return LimitedQP(qp, particular, basis, _slack(problem, limits))
+
+
+def solve_limited_qp(
+    problem: LimitedQP, *, eps: float = 1e-5, max_iter: int = 20_000, time_limit: float = 10.0
+) -> tuple[SolveResult, FloatArray | None]:
+    """Solve with OSQP; on success also return the scaled coefficients ``y``.
+
+    When the conditions leave no freedom (an empty null space) the unique
+    solution is checked against the bounds instead.
+    """
+    if problem.nullspace.shape[1] == 0:
+        qp = problem.qp
+        excess = 0.0
+        if qp.h is not None and qp.h.size:
+            excess = max(0.0, float(np.max(-qp.h)))
+        status = SolveStatus.SOLVED if excess == 0.0 else SolveStatus.INFEASIBLE
+        found = problem.particular if status is SolveStatus.SOLVED else None
+        return SolveResult(status, "exact (no freedom)", x=found, residual=excess), found
+    tolerance = max(1e-9, 0.5 * problem.slack)  # still inside the limits, by half the margin
+    result = solve_qp(
+        problem.qp,
+        eps=eps,
+        max_iter=max_iter,
+        time_limit=time_limit,
+        feasibility_tolerance=tolerance,
+    )
+    if not result.found or result.x is None:
+        return result, None
+    return result, problem.coefficients(np.asarray(result.x, dtype=float))
+
+
+def limits_feasible(problem: LimitedQP) -> bool:
+    """Whether any ``y`` meets the conditions and the bounds (a HiGHS LP, objective zero)."""
+    qp = problem.qp
+    if qp.h is None or qp.G is None or not qp.h.size:
+        return True
+    if problem.nullspace.shape[1] == 0:
+        return bool(np.all(qp.h >= 0.0))
+    return solve_lp(np.zeros(problem.nullspace.shape[1]), qp.G, qp.h).found

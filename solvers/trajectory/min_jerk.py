@@ -1,0 +1,351 @@
+"""``method = "min_jerk"``: smoothest polynomial segments through the waypoints within limits.
+
+``objective = "jerk"``: degree 5, minimize ``int jerk^2 dt``, C2 at via points;
+``objective = "snap"``: degree 7, minimize ``int snap^2 dt``, C3 at via points
+(and zero jerk at the ends). Ends default to rest; interior velocities and
+accelerations are free unless given. With ``limits`` the bounds
+``|velocity|, |acceleration|, |jerk| <= limits`` hold for the whole continuous
+trajectory (Bernstein bounds, :mod:`solvers.trajectory._limited_qp`), solved per
+joint by OSQP.
+
+Segment times: given (``times``/``durations``), or free: the segment-time
+ratios come from a per-segment estimate (the slowest joint's distance over
+its limits) and the smallest common time scale for which every joint's QP is
+feasible is found by bisection (feasibility is monotone in the scale for
+motions from and to rest: a feasible motion slowed down stays feasible).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import BoundaryCondition, Promises, ViaPoint
+from solvers.errors import Infeasible, InvalidInput, SolverFailed
+from solvers.trajectory._formulation import (
+    LinearProblem,
+    PolynomialFormulation,
+    solve_linear_problem,
+    unscale_coefficients,
+)
+from solvers.trajectory._limited_qp import (
+    DerivativeBounds,
+    build_limited_qp,
+    limits_feasible,
+    solve_limited_qp,
+)
+from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory._result import MotionResult
+from solvers.trajectory.planner import TrajectorySpec, register_method
+
+__all__ = ["min_jerk"]
+
+FloatArray = NDArray[np.float64]
+
+_OBJECTIVES = {"jerk": (5, 3, 2), "snap": (7, 4, 3)}  # degree, minimized order, continuity
+_NAMES = {1: "velocity", 2: "acceleration", 3: "jerk"}
+
+#: relative tightening of the limits inside the QP (OSQP meets rows to ~1e-5);
+#: a joint whose exact extrema still exceed a limit is re-solved with the next
+MARGINS = (1e-4, 1e-3, 1e-2)
+
+
+@register_method("min_jerk")
+def _min_jerk(spec: TrajectorySpec) -> MotionResult:
+    objective = str(spec.options.get("objective", "jerk"))
+    times = None
+    if spec.times is not None or spec.durations is not None:
+        times = spec.absolute_times()
+    limits = {d: spec.limit(d) for d in (1, 2, 3) if spec.limit(d) is not None}
+    return min_jerk(
+        spec.waypoints,
+        times,
+        spec.velocities,
+        spec.accelerations,
+        {d: np.asarray(v, dtype=float) for d, v in limits.items() if v is not None},
+        objective,
+    )
+
+
+def _formulation(
+    waypoints: FloatArray, durations: FloatArray, v: FloatArray, a: FloatArray, objective: str
+) -> LinearProblem:
+    degree, order, continuity = _OBJECTIVES[objective]
+    n, dof = waypoints.shape
+    form = PolynomialFormulation(durations, degree, dof)
+    for m in range(n - 1):
+        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
+        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
+    form.set_value(0, False, 1, v[0], "start velocity")
+    form.set_value(0, False, 2, a[0], "start acceleration")
+    form.set_value(n - 2, True, 1, v[-1], "end velocity")
+    form.set_value(n - 2, True, 2, a[-1], "end acceleration")
+    if objective == "snap":
+        form.set_value(0, False, 3, np.zeros(dof), "start jerk")
+        form.set_value(n - 2, True, 3, np.zeros(dof), "end jerk")
+    for k in range(1, n - 1):
+        for d in range(1, continuity + 1):
+            form.continuity(k, d, f"derivative {d} continuity at waypoint {k}")
+        if not np.isnan(v[k]).all():
+            form.set_value(k - 1, True, 1, v[k], f"velocity at waypoint {k}")
+        if not np.isnan(a[k]).all():
+            form.set_value(k - 1, True, 2, a[k], f"acceleration at waypoint {k}")
+    form.minimize_derivative(order)
+    return form.build()
+
+
+class _Planner:
+    """One request: boundary values, limits and the QP per joint for given durations."""
+
+    def __init__(
+        self,
+        waypoints: FloatArray,
+        v: FloatArray,
+        a: FloatArray,
+        limits: dict[int, FloatArray],
+        objective: str,
+    ) -> None:
+        self.waypoints, self.v, self.a = waypoints, v, a
+        self.limits, self.objective = limits, objective
+        self.solves = 0
+        self.iterations = 0
+
+    def bounds(self, joint: int, margin: float = MARGINS[0]) -> DerivativeBounds:
+        return DerivativeBounds({d: float(b[joint]) for d, b in self.limits.items()}, margin=margin)
+
+    def problem(self, durations: FloatArray) -> LinearProblem:
+        return _formulation(self.waypoints, durations, self.v, self.a, self.objective)
+
+    def solve(
+        self,
+        durations: FloatArray,
+        joint: int,
+        margin: float = MARGINS[0],
+    ) -> FloatArray | None:
+        """Scaled coefficients of ``joint`` (M (degree+1),), or None when not solved."""
+        qp = build_limited_qp(self.problem(durations), joint, self.bounds(joint, margin))
+        result, x = solve_limited_qp(qp)
+        self.solves += 1
+        self.iterations += result.iterations or 0
+        return x
+
+    def feasible(self, durations: FloatArray, joint: int) -> bool:
+        """Whether ``joint`` can meet its bounds with these durations (an LP, no objective)."""
+        self.solves += 1
+        qp = build_limited_qp(self.problem(durations), joint, self.bounds(joint))
+        return limits_feasible(qp)
+
+    def scale_guess(self, durations: FloatArray, joint: int) -> float:
+        """Time scale at which the unconstrained optimum of ``joint`` just meets its limits."""
+        traj, _ = solve_linear_problem(self.problem(durations), _breakpoints(0.0, durations))
+        guess = 0.0
+        for d, bound in self.limits.items():
+            peak = float(traj.max_abs(d)[0][joint])
+            guess = max(guess, (peak / float(bound[joint])) ** (1.0 / d))
+        return guess if guess > 0.0 else 1.0
+
+
+def _smallest_scale(test: Callable[[float], bool], guess: float, relative: float = 1e-3) -> float:
+    """Smallest ``s`` with ``test(s)`` for a monotone ``test`` (false below, true above)."""
+    hi = guess
+    for _ in range(60):
+        if test(hi):
+            break
+        hi *= 1.5
+    else:
+        raise SolverFailed(f"no feasible time scale found up to {hi:.3g}")
+    lo = hi / 3.0
+    for _ in range(60):
+        if not test(lo):
+            break
+        hi, lo = lo, lo / 3.0
+    while hi / lo - 1.0 > relative:
+        mid = math.sqrt(lo * hi)
+        if test(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def _joint_scale(planner: _Planner, durations: FloatArray, joint: int, slack: float) -> float:
+    """Smallest factor on ``durations`` for which ``joint``'s QP is feasible (bisection)."""
+
+    def test(scale: float) -> bool:
+        return planner.feasible(durations * scale, joint)
+
+    guess = planner.scale_guess(durations, joint) * slack
+    return _smallest_scale(test, max(guess, 1.0) if slack == 1.0 else guess)
+
+
+def _segment_estimate(waypoints: FloatArray, limits: dict[int, FloatArray]) -> FloatArray:
+    """Segment-time ratios: the slowest joint's distance over its limits, per segment."""
+    steps = np.abs(np.diff(waypoints, axis=0))
+    estimate = np.zeros(steps.shape[0])
+    for d, bound in limits.items():
+        estimate = np.maximum(estimate, np.max((steps / bound) ** (1.0 / d), axis=1))
+    if not np.any(estimate > 0.0):
+        raise InvalidInput(
+            "the waypoints do not move: there is no motion to time", loc=("waypoints",)
+        )
+    return np.maximum(estimate, 1e-3 * float(np.max(estimate)))
+
+
+def _breakpoints(start: float, durations: FloatArray) -> FloatArray:
+    return np.concatenate([[start], start + np.cumsum(durations)])
+
+
+def _ends(values: FloatArray | None, n: int, dof: int) -> FloatArray:
+    out = np.full((n, dof), np.nan) if values is None else values.copy()
+    out[0] = np.nan_to_num(out[0], nan=0.0)
+    out[-1] = np.nan_to_num(out[-1], nan=0.0)
+    return out
+
+
+def min_jerk(
+    waypoints: FloatArray,
+    times: FloatArray | None,
+    velocities: FloatArray | None,
+    accelerations: FloatArray | None,
+    limits: dict[int, FloatArray],
+    objective: str = "jerk",
+) -> MotionResult:
+    """Minimum-jerk (``objective = "snap"``: minimum-snap) segments within ``limits``.
+
+    ``times`` (N,) absolute [s] or None (free: the smallest time scale that
+    meets the limits). ``limits[d]`` (dof,): bound on ``|d^d q / dt^d|``.
+    """
+    clock = time.perf_counter()
+    if objective not in _OBJECTIVES:
+        raise InvalidInput(f"objective = {objective!r} is not 'jerk' or 'snap'", loc=("objective",))
+    n, dof = waypoints.shape
+    v, a = _ends(velocities, n, dof), _ends(accelerations, n, dof)
+    planner = _Planner(waypoints, v, a, limits, objective)
+    if times is None:
+        if not limits:
+            raise InvalidInput(
+                "min_jerk without times or durations needs limits to choose the times",
+                loc=("limits",),
+            )
+        base = _segment_estimate(waypoints, limits)
+        scales = [_joint_scale(planner, base, j, 1.05) for j in range(dof)]
+        durations = base * max(scales)
+        start = 0.0
+    else:
+        durations = np.diff(times)
+        start = float(times[0])
+    if not limits:
+        breakpoints = _breakpoints(start, durations)
+        traj, _ = solve_linear_problem(planner.problem(durations), breakpoints)
+        solver = "exact KKT solve (no limits)"
+    else:
+        for _ in range(8):  # free times: stretch slightly when OSQP cannot settle at the edge
+            breakpoints = _breakpoints(start, durations)
+            answer = _limited(planner, planner.problem(durations), durations, breakpoints)
+            if isinstance(answer, PiecewisePolynomial):
+                break
+            if times is not None:
+                _refuse(planner, durations, answer)
+            durations = durations * 1.003
+        else:
+            raise SolverFailed("OSQP did not settle at the smallest feasible time scale")
+        traj = answer
+        solver = "osqp (per joint)"
+    degree, _order, continuity = _OBJECTIVES[objective]
+    return MotionResult(
+        trajectory=traj,
+        promises=_promises(waypoints, breakpoints, v, a, objective, continuity, limits),
+        formulation=(
+            f"minimum {objective}: degree {degree}, C{continuity} at via points, "
+            f"Bernstein bounds on {DerivativeBounds({}).subintervals} pieces per segment, "
+            + ("given times" if times is not None else "free times: bisection over a time scale")
+        ),
+        solver=solver,
+        iterations=planner.iterations or None,
+        timings={"solve": time.perf_counter() - clock},
+        notes=[f"{planner.solves} QP solves"] if planner.solves else [],
+    )
+
+
+def _limited(
+    planner: _Planner, problem: LinearProblem, durations: FloatArray, breakpoints: FloatArray
+) -> PiecewisePolynomial | int:
+    """Per-joint QPs (a joint over its exact limits is re-solved with a tighter margin).
+
+    Returns the trajectory, or the index of the first joint OSQP could not solve.
+    """
+    dof = planner.waypoints.shape[1]
+    scaled = np.zeros((problem.unknowns, dof))
+    powers = durations[:, None] ** np.arange(problem.degree + 1)[None, :]
+    for j in range(dof):
+        for margin in MARGINS:
+            x = planner.solve(durations, j, margin=margin)
+            if x is None:
+                return j
+            single = PiecewisePolynomial(breakpoints, (x.reshape(powers.shape) / powers)[:, None])
+            if all(
+                single.max_abs(d)[0][0] <= float(bound[j]) * (1.0 + 1e-10)
+                for d, bound in planner.limits.items()
+            ):
+                break
+        else:
+            raise SolverFailed(f"joint {j}: the QP solution exceeds its limits after tightening")
+        scaled[:, j] = x
+    return PiecewisePolynomial(breakpoints, unscale_coefficients(problem, scaled))
+
+
+def _refuse(planner: _Planner, durations: FloatArray, first: int) -> None:
+    """Raise :class:`Infeasible` naming the joint that needs the longest time scale."""
+    dof = planner.waypoints.shape[1]
+    infeasible = [first] + [j for j in range(first + 1, dof) if not planner.feasible(durations, j)]
+    scales = {j: _joint_scale(planner, durations, j, 1.0) for j in infeasible}
+    worst = max(scales, key=lambda j: scales[j])
+    total = float(np.sum(durations))
+    minimum = total * scales[worst]
+    quantities = ", ".join(
+        f"limits.{_NAMES[d]}[{worst}] = {float(b[worst]):g}"
+        for d, b in sorted(planner.limits.items())
+    )
+    raise Infeasible(
+        f"joint {worst} cannot meet {quantities} in the given duration {total:.6g} s;"
+        f" the same segment-time ratios need a total duration of at least {minimum:.6g} s",
+        loc=("times",),
+        extras={"joint": worst, "minimum_duration": minimum, "stretch_factor": scales[worst]},
+    )
+
+
+def _promises(
+    waypoints: FloatArray,
+    breakpoints: FloatArray,
+    v: FloatArray,
+    a: FloatArray,
+    objective: str,
+    continuity: int,
+    limits: dict[int, FloatArray],
+) -> Promises:
+    n, dof = waypoints.shape
+    boundary: list[BoundaryCondition] = []
+    for i in (0, n - 1):
+        t = float(breakpoints[i])
+        for j in range(dof):
+            boundary.append(BoundaryCondition(t, j, 0, float(waypoints[i, j])))
+            boundary.append(BoundaryCondition(t, j, 1, float(v[i, j])))
+            boundary.append(BoundaryCondition(t, j, 2, float(a[i, j])))
+            if objective == "snap":
+                boundary.append(BoundaryCondition(t, j, 3, 0.0))
+    for i in range(1, n - 1):
+        for derivative, values in ((1, v), (2, a)):
+            for j in range(dof):
+                if not math.isnan(values[i, j]):
+                    value = float(values[i, j])
+                    boundary.append(BoundaryCondition(float(breakpoints[i]), j, derivative, value))
+    vias = [
+        ViaPoint(float(breakpoints[i]), j, float(waypoints[i, j]))
+        for i in range(1, n - 1)
+        for j in range(dof)
+    ]
+    return Promises(boundary=boundary, vias=vias, continuity_order=continuity, limits=dict(limits))
