@@ -78,7 +78,16 @@ class TrajectoryRequest(StrictModel):
         | None
     ) = Field(default=None, description="blend acceleration magnitudes per joint, or N x dof")
     limits: JointLimits | None = None
-    sync: Literal["time", "none"] = "time"
+    sync: Literal["time", "none"] = Field(
+        default="time",
+        description="time_optimal: time = every joint arrives together; none = each at its own "
+        "minimum time, then holds (continues at its goal velocity)",
+    )
+    objective: Literal["jerk", "snap"] = Field(
+        default="jerk",
+        description="min_jerk: minimize the integral of squared jerk (degree 5, C2 at via points) "
+        "or of squared snap (degree 7, C3)",
+    )
     pass_through: bool = Field(default=False, description="multi_lspb: reach every via point")
     sample_rate: SampleRate = Field(default=0.0, description="samples per second [Hz], 0 = none")
     strict: bool = Field(

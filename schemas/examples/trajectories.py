@@ -58,4 +58,71 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
             "accelerations": [[0.0, 0.1], [0.0, 0.0]],
         },
     },
+    "time_optimal_jerk_limited": {
+        "summary": "time_optimal, jerk-limited rest to rest (Ruckig: T = 3.1748021039 s)",
+        "description": "One joint 0 -> 1 with velocity = acceleration = jerk = 1: the "
+        "seven-phase double-S profile.",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0], [1.0]],
+            "limits": {"velocity": [1.0], "acceleration": [1.0], "jerk": [1.0]},
+            "sample_rate": 20,
+        },
+    },
+    "time_optimal_goal_velocity": {
+        "summary": "time_optimal, three joints to a moving goal, synchronized (Ruckig: T = 4 s)",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0, -2.0, 0.0], [1.0, -3.0, 2.0]],
+            "velocities": [[0.0, 0.0, 0.0], [0.0, 0.3, 0.0]],
+            "limits": {
+                "velocity": [1.0, 1.0, 1.0],
+                "acceleration": [1.0, 1.0, 1.0],
+                "jerk": [1.0, 1.0, 1.0],
+            },
+            "sync": "time",
+        },
+    },
+    "time_optimal_trapezoid_unsynchronized": {
+        "summary": "time_optimal, trapezoid/triangle per joint, each at its own minimum time",
+        "description": "sync = none: a joint that arrives early holds its goal.",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0, 0.0], [2.0, -0.5]],
+            "limits": {"velocity": [1.0, 2.0], "acceleration": [2.0, 2.0]},
+            "sync": "none",
+        },
+    },
+    "time_optimal_through_waypoints": {
+        "summary": "time_optimal through waypoints: fastest timing of a smooth path",
+        "description": "Cubic spline through the waypoints, timed by reachability analysis; "
+        "the certificate bounds velocity and acceleration exactly.",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0, 0.0], [1.0, 0.5], [1.5, -0.5], [2.0, 0.0]],
+            "limits": {"velocity": [2.0, 2.0], "acceleration": [4.0, 4.0]},
+        },
+    },
+    "min_jerk_free_times": {
+        "summary": "min_jerk through waypoints, shortest duration within the limits",
+        "value": {
+            "method": "min_jerk",
+            "waypoints": [[0.0, 0.0], [1.0, 0.5], [2.0, -1.0], [1.5, 0.0]],
+            "limits": {
+                "velocity": [1.0, 1.0],
+                "acceleration": [1.0, 1.0],
+                "jerk": [1.0, 1.0],
+            },
+        },
+    },
+    "min_snap_given_times": {
+        "summary": "min_jerk with objective = snap, given times, limits checked exactly",
+        "value": {
+            "method": "min_jerk",
+            "objective": "snap",
+            "waypoints": [[0.0, 0.0], [1.0, 0.5], [2.0, -1.0], [1.5, 0.0]],
+            "durations": [4.0, 4.0, 4.0],
+            "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]},
+        },
+    },
 }

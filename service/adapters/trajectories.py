@@ -64,6 +64,7 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         sync=request.sync,
         pass_through=request.pass_through,
         sample_rate=request.sample_rate,
+        options={"objective": request.objective},
     )
 
 

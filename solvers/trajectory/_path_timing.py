@@ -106,7 +106,24 @@ def _constraints(
         np.broadcast_to(np.repeat(amax, 3), (k, 3 * amax.size)),
         np.broadcast_to(np.repeat(amax, 3), (k, 3 * amax.size)),
     ]
-    return np.hstack(alpha), np.hstack(beta), np.hstack(bound).copy()
+    return _normalized(np.hstack(alpha), np.hstack(beta), np.hstack(bound))
+
+
+def _normalized(
+    alpha: FloatArray, beta: FloatArray, bound: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Rows scaled to unit norm in ``(b, u)``; a ``u`` weight below 1e-12 becomes exactly 0.
+
+    Without this a row whose ``u`` weight is a rounding residue (a joint at a
+    turning point) would turn into a huge ratio ``bound / beta`` below.
+    """
+    norm = np.hypot(alpha, beta)
+    empty = norm == 0.0
+    norm[empty] = 1.0
+    alpha, beta, bound = alpha / norm, beta / norm, bound / norm
+    beta[np.abs(beta) < 1e-12] = 0.0
+    bound[empty] = 1.0
+    return alpha, beta, bound
 
 
 def _u_interval(
@@ -123,28 +140,80 @@ def _u_interval(
 def _largest_b(
     alpha: FloatArray, beta: FloatArray, bound: FloatArray, delta: float, reach: float
 ) -> float:
-    """Largest b s.t. the rows, ``b >= 0`` and ``0 <= b + 2 delta u <= reach`` (a 2-variable LP)."""
-    a = np.concatenate([alpha, [1.0, -1.0]])
-    bt = np.concatenate([beta, [2.0 * delta, -2.0 * delta]])
-    c = np.concatenate([bound, [reach, 0.0]])
+    """Largest b s.t. the rows, ``b >= 0`` and ``0 <= b + 2 delta u <= reach`` (a 2-variable LP).
+
+    The optimum is a crossing of an upper and a lower bound on ``u`` (or a row
+    without ``u``); every candidate is verified by its row residuals.
+    """
+    scale = math.hypot(1.0, 2.0 * delta)
+    a = np.concatenate([alpha, [1.0 / scale, -1.0 / scale]])
+    bt = np.concatenate([beta, [2.0 * delta / scale, -2.0 * delta / scale]])
+    c = np.concatenate([bound, [reach / scale, 0.0]])
     fixed = bt == 0.0
-    cap = math.inf
-    if np.any(fixed & (a > 0)):
-        cap = float(np.min(c[fixed & (a > 0)] / a[fixed & (a > 0)]))
-    pos, neg = ~fixed & (bt > 0), ~fixed & (bt < 0)
-    # u <= (c_i - a_i b) / bt_i (pos) and u >= (c_j - a_j b) / bt_j (neg): crossings in b
-    sp, tp = c[pos] / bt[pos], a[pos] / bt[pos]
-    sn, tn = c[neg] / bt[neg], a[neg] / bt[neg]
+    capped = fixed & (a > 0.0)
+    cap = float(np.min(c[capped] / a[capped])) if capped.any() else math.inf
+    found = _descend(a, bt, c, min(cap, 1e12))
+    if found is not None:
+        return found
+    return _enumerate(a, bt, c, cap)
+
+
+def _feasible_u(a: FloatArray, bt: FloatArray, c: FloatArray, b: float) -> float | None:
+    """A ``u`` that meets every row at ``b`` to 1e-12 (rows have unit norm), or None."""
+    lower, upper = _u_interval(a, bt, c, b)
+    u = upper if math.isfinite(upper) else lower
+    if math.isfinite(u) and np.max(a * b + bt * u - c) <= 1e-12:
+        return u
+    return None
+
+
+def _descend(a: FloatArray, bt: FloatArray, c: FloatArray, start: float) -> float | None:
+    """Newton steps on the concave gap ``min upper(b) - max lower(b)`` from above.
+
+    Each step moves ``b`` to the crossing of the active upper and lower rows;
+    the tangent of a concave function lies above it, so the steps decrease
+    monotonically to the largest feasible ``b`` (finitely many pieces).
+    """
+    pos, neg = bt > 0.0, bt < 0.0
+    b = start
+    for _ in range(60):
+        if b < 0.0:
+            return None
+        if _feasible_u(a, bt, c, b) is not None:
+            return b
+        slack = c - a * b
+        i = int(np.flatnonzero(pos)[np.argmin(slack[pos] / bt[pos])])
+        j = int(np.flatnonzero(neg)[np.argmax(slack[neg] / bt[neg])])
+        det = a[i] * bt[j] - a[j] * bt[i]
+        if det == 0.0:
+            return None
+        step = (c[i] * bt[j] - c[j] * bt[i]) / det
+        if not step < b:
+            return None
+        b = step
+    return None
+
+
+def _enumerate(a: FloatArray, bt: FloatArray, c: FloatArray, cap: float) -> float:
+    """Fallback: every crossing of an upper and a lower row, verified by residuals."""
+    pos, neg = np.flatnonzero(bt > 0.0), np.flatnonzero(bt < 0.0)
+    ci, cj = c[pos][:, None], c[neg][None, :]
+    ai, aj = a[pos][:, None], a[neg][None, :]
+    bi, bj = bt[pos][:, None], bt[neg][None, :]
     with np.errstate(divide="ignore", invalid="ignore"):
-        cross = (sp[:, None] - sn[None, :]) / (tp[:, None] - tn[None, :])
-    candidates = cross[np.isfinite(cross) & (cross >= 0.0)].ravel()
-    candidates = np.concatenate([candidates, [0.0], [cap] if math.isfinite(cap) else []])
-    candidates = candidates[candidates <= cap]
-    gap = np.min(sp[None, :] - tp[None, :] * candidates[:, None], axis=1) - np.max(
-        sn[None, :] - tn[None, :] * candidates[:, None], axis=1
-    )
-    scale = 1e-12 * (1.0 + np.abs(candidates) * (np.max(np.abs(tp)) + np.max(np.abs(tn))))
-    feasible = candidates[gap >= -scale]
+        cross = (ci * bj - cj * bi) / (ai * bj - aj * bi)
+    candidates = np.unique(cross[np.isfinite(cross) & (cross >= 0.0) & (cross <= cap)])
+    if math.isfinite(cap):
+        candidates = np.append(candidates, cap)
+    candidates = np.append(candidates, 0.0)
+    slack = c[None, :] - a[None, :] * candidates[:, None]  # (candidates, rows)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = slack / bt[None, :]
+    upper = np.min(np.where(bt > 0.0, ratio, np.inf), axis=1)
+    lower = np.max(np.where(bt < 0.0, ratio, -np.inf), axis=1)
+    u = np.where(np.isfinite(upper), upper, lower)
+    residual = np.max(a[None, :] * candidates[:, None] + bt[None, :] * u[:, None] - c, axis=1)
+    feasible = candidates[np.isfinite(u) & (residual <= 1e-12)]
     return float(np.max(feasible)) if feasible.size else 0.0
 
 

@@ -138,7 +138,13 @@ def _roots(fn: Callable[[float], float], speeds: FloatArray) -> list[float]:
             out.append(float(speeds[k]))
     for k in range(speeds.size - 1):
         lo, hi = values[k], values[k + 1]
-        if np.isfinite(lo) and np.isfinite(hi) and lo * hi < 0.0:
+        if (
+            np.isfinite(lo)
+            and np.isfinite(hi)
+            and lo != 0.0
+            and hi != 0.0
+            and (lo < 0.0) != (hi < 0.0)
+        ):
             out.append(float(brentq(fn, speeds[k], speeds[k + 1], xtol=1e-15, rtol=1e-15)))
     return out
 
@@ -210,9 +216,9 @@ def fixed_time_profile(
     if v0 == 0.0 and vf == 0.0:
         peak = math.copysign(min(_rest_to_rest_peak(limits, distance), limits.velocity), distance)
         at_peak = excess(peak)
-        if at_peak > 0.0:
+        if at_peak > 1e-12 * duration:
             return None
-        if at_peak == 0.0:
+        if at_peak >= 0.0:  # the minimum time itself (to rounding)
             return _solved(limits, start, v0, peak, vf, duration)
         tiny = peak * 1e-12
         if not excess(tiny) > 0.0:

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
@@ -230,3 +230,84 @@ def test_moving_start_and_goal_minimum_times_equal_ruckig() -> None:
         ).duration
         theirs = _ruckig_duration([p0], [pf], [v0], [vf], [v], [a], None if jerk is None else [j])
         assert ours == pytest.approx(theirs, rel=1e-6)
+
+
+# --- through waypoints: time-optimal path timing -----------------------------------------
+
+
+def _path_spec(waypoints, v, a, **kw) -> TrajectorySpec:
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.asarray(waypoints, dtype=float),
+        max_velocity=np.asarray(v, dtype=float),
+        max_acceleration=np.asarray(a, dtype=float),
+        **kw,
+    )
+
+
+def test_straight_path_matches_the_trapezoid_from_below_never_beats_it() -> None:
+    direction = np.array([1.0, -2.0, 0.5])
+    waypoints = np.outer([0.0, 0.3, 1.0, 1.7], direction)
+    v, a = np.array([1.0, 1.5, 2.0]), np.array([2.0, 1.0, 3.0])
+    result = plan_trajectory(_path_spec(waypoints, v, a))
+    length = np.linalg.norm(direction) * 1.7
+    unit = direction / np.linalg.norm(direction)
+    speed = float(np.min(v / np.abs(unit)))
+    accel = float(np.min(a / np.abs(unit)))
+    optimum = minimum_time_profile(Limits1D(speed, accel), 0.0, length).duration
+    assert optimum * (1 - 1e-9) <= result.trajectory.duration <= optimum * 1.005
+    check_limits(result, {1: v, 2: a})
+
+
+@st.composite
+def path_cases(draw: st.DrawFn) -> dict:
+    dof = draw(st.integers(1, 4))
+    n = draw(st.integers(3, 5))
+    waypoints = np.array([[draw(st.floats(-2, 2)) for _ in range(dof)] for _ in range(n)])
+    v = np.array([draw(st.floats(0.5, 3)) for _ in range(dof)])
+    a = np.array([draw(st.floats(0.5, 6)) for _ in range(dof)])
+    return {"waypoints": waypoints, "v": v, "a": a}
+
+
+@settings(max_examples=12)
+@given(path_cases())
+def test_random_paths_hold_limits_pass_waypoints_and_stop(case: dict) -> None:
+    steps = np.linalg.norm(np.diff(case["waypoints"], axis=0), axis=1)
+    if steps.min() < 1e-2:
+        return
+    result = plan_trajectory(_path_spec(case["waypoints"], case["v"], case["a"]))
+    check_limits(result, {1: case["v"], 2: case["a"]})
+    traj = result.trajectory
+    via_times = [v.time for v in result.promises.vias[:: traj.dof]]
+    times = [traj.start_time, *via_times, traj.end_time]
+    np.testing.assert_allclose(traj.evaluate(times), case["waypoints"], atol=1e-8)
+    np.testing.assert_allclose(traj.evaluate([traj.start_time, traj.end_time], 1), 0.0, atol=1e-8)
+
+
+def test_path_with_jerk_limits_is_refused() -> None:
+    spec = _path_spec([[0.0], [1.0], [0.0]], [1.0], [1.0], max_jerk=np.ones(1))
+    with pytest.raises(InvalidInput, match="min_jerk"):
+        plan_trajectory(spec)
+
+
+def test_path_duration_within_one_percent_of_toppra_const_accel() -> None:
+    ta = pytest.importorskip("toppra")
+    from solvers.trajectory._path_timing import geometric_path
+
+    ta.setup_logging("WARNING")
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        waypoints = rng.uniform(-2, 2, (5, 6))
+        ours = plan_trajectory(_path_spec(waypoints, np.full(6, 2.0), np.full(6, 4.0)))
+        ss, _ = geometric_path(waypoints)
+        path = ta.SplineInterpolator(ss, waypoints, bc_type="not-a-knot")
+        constraints = [
+            ta.constraint.JointVelocityConstraint(np.tile([-2.0, 2.0], (6, 1))),
+            ta.constraint.JointAccelerationConstraint(np.tile([-4.0, 4.0], (6, 1))),
+        ]
+        instance = ta.algorithm.TOPPRA(
+            constraints, path, solver_wrapper="seidel", parametrizer="ParametrizeConstAccel"
+        )
+        theirs = instance.compute_trajectory().duration
+        assert ours.trajectory.duration <= theirs * 1.01
+        check_limits(ours, {1: np.full(6, 2.0), 2: np.full(6, 4.0)})

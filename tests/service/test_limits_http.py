@@ -1,0 +1,102 @@
+"""time_optimal and min_jerk over real HTTP: named examples, certificates, refusals."""
+
+from __future__ import annotations
+
+import httpx
+import numpy as np
+import pytest
+
+from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
+
+pytestmark = pytest.mark.http
+
+LIMITED = [k for k, v in TRAJECTORY_EXAMPLES.items() if "limits" in v["value"]]
+
+
+def _limit_checks(body: dict) -> list[dict]:
+    return [c for c in body["verification"]["checks"] if c["kind"] == "limit"]
+
+
+@pytest.mark.parametrize("name", LIMITED)
+def test_named_examples_answer_with_a_true_certificate(http: httpx.Client, name: str) -> None:
+    request = TRAJECTORY_EXAMPLES[name]["value"]
+    response = http.post("/v1/trajectories", json=request)
+    assert response.status_code == 200, response.text
+    body = response.json()
+    assert body["verification"]["ok"] is True
+    dof = len(request["waypoints"][0])
+    quantities = [q for q in ("velocity", "acceleration", "jerk") if q in request["limits"]]
+    checks = _limit_checks(body)
+    assert sorted((c["quantity"], c["joint"]) for c in checks) == sorted(
+        (q, j) for q in quantities for j in range(dof)
+    )
+    for c in checks:
+        assert c["actual"] <= c["expected"] * (1 + 1e-9)
+    assert body["duration"] == pytest.approx(body["breakpoints"][-1] - body["breakpoints"][0])
+
+
+def test_ruckig_published_cases_over_http(http: httpx.Client) -> None:
+    one = TRAJECTORY_EXAMPLES["time_optimal_jerk_limited"]["value"]
+    assert http.post("/v1/trajectories", json=one).json()["duration"] == pytest.approx(
+        3.1748021039, abs=1e-9
+    )
+    three = TRAJECTORY_EXAMPLES["time_optimal_goal_velocity"]["value"]
+    body = http.post("/v1/trajectories", json=three).json()
+    assert body["duration"] == pytest.approx(4.0, abs=1e-9)
+    last = np.asarray(body["coefficients"][-1])  # (dof, K)
+    h = body["breakpoints"][-1] - body["breakpoints"][-2]
+    powers = h ** np.arange(last.shape[1])
+    np.testing.assert_allclose(last @ powers, [1.0, -3.0, 2.0], atol=1e-9)
+
+
+def test_too_short_duration_is_a_422_with_the_minimum(http: httpx.Client) -> None:
+    request = {
+        "method": "time_optimal",
+        "waypoints": [[0.0, 0.0], [0.5, 1.0]],
+        "durations": [2.0],
+        "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0], "jerk": [1.0, 1.0]},
+    }
+    response = http.post("/v1/trajectories", json=request)
+    assert response.status_code == 422
+    assert response.headers["content-type"].startswith("application/problem+json")
+    problem = response.json()
+    assert problem["type"] == "/problems/infeasible"
+    assert "joint 1" in problem["detail"]
+    assert problem["minimum_duration"] == pytest.approx(3.1748021039, abs=1e-9)
+
+
+def test_min_jerk_too_short_is_a_422_with_the_minimum(http: httpx.Client) -> None:
+    request = {
+        "method": "min_jerk",
+        "waypoints": [[0.0], [1.0], [0.0]],
+        "durations": [0.5, 0.5],
+        "limits": {"velocity": [1.0], "acceleration": [1.0]},
+    }
+    problem = http.post("/v1/trajectories", json=request).json()
+    assert problem["type"] == "/problems/infeasible"
+    assert "joint 0" in problem["detail"]
+    retry = dict(request, durations=[problem["minimum_duration"] / 2 * 1.002] * 2)
+    response = http.post("/v1/trajectories", json=retry)
+    assert response.status_code == 200, response.text
+    assert response.json()["verification"]["ok"] is True
+
+
+def test_unreachable_goal_velocity_names_the_joint(http: httpx.Client) -> None:
+    request = {
+        "method": "time_optimal",
+        "waypoints": [[0.0, 0.0], [1.0, 1.0]],
+        "velocities": [[0.0, 0.0], [0.0, 2.0]],
+        "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]},
+    }
+    response = http.post("/v1/trajectories", json=request)
+    assert response.status_code == 422
+    problem = response.json()
+    assert problem["type"] == "/problems/infeasible"
+    assert "joint 1" in problem["detail"] and "velocities[1][1]" in problem["detail"]
+
+
+def test_objective_must_be_jerk_or_snap(http: httpx.Client) -> None:
+    request = dict(TRAJECTORY_EXAMPLES["min_snap_given_times"]["value"], objective="crackle")
+    response = http.post("/v1/trajectories", json=request)
+    assert response.status_code == 422
+    assert response.json()["type"] == "/problems/validation"
