@@ -32,8 +32,11 @@ def derivative_coefficients(coefficients: FloatArray, order: int) -> FloatArray:
     return out
 
 
-def taylor_shift(coefficients: FloatArray, shift: float) -> FloatArray:
-    """Re-expand ``sum c_k tau^k`` around ``tau = shift``: coefficients of ``p(shift + s)`` in s."""
+def taylor_shift(coefficients: FloatArray, shift: float | FloatArray) -> FloatArray:
+    """Re-expand ``sum c_k tau^k`` around ``tau = shift``: coefficients of ``p(shift + s)`` in s.
+
+    ``shift`` may be an array broadcasting against ``coefficients.shape[:-1]``.
+    """
     c = np.asarray(coefficients, dtype=float)
     k = c.shape[-1]
     out = np.zeros_like(c)
@@ -208,7 +211,5 @@ class PiecewisePolynomial:
             c = np.asarray(c, dtype=float)
             mids = 0.5 * (knots[:-1] + knots[1:])
             seg = np.clip(np.searchsorted(b, mids, side="right") - 1, 0, c.shape[0] - 1)
-            for m, s in enumerate(seg):
-                shifted = taylor_shift(c[s], knots[m] - b[s])
-                out[m, j, : shifted.size] = shifted
+            out[:, j, : c.shape[1]] = taylor_shift(c[seg], knots[:-1] - b[seg])
         return PiecewisePolynomial(knots, out)

@@ -160,6 +160,26 @@ def _rest_to_rest_peak(limits: Limits1D, distance: float) -> float:
     return float((d * d * j / 4.0) ** (1.0 / 3.0))
 
 
+def _rest_to_rest_cruise(limits: Limits1D, distance: float, duration: float) -> float | None:
+    """Cruise speed of the rest-to-rest profile of exactly ``duration`` (closed forms).
+
+    ``duration = ramp_time(vc) + distance / vc``; the smaller root keeps the
+    cruise non-negative. None when the closed forms do not apply (the caller
+    then brackets the root numerically).
+    """
+    a, j = limits.acceleration, limits.jerk
+    if math.isinf(j):
+        disc = (a * duration) ** 2 - 4.0 * a * distance
+        return None if disc < 0.0 else 0.5 * (a * duration - math.sqrt(disc))
+    lead = duration - a / j  # vc^2 / a - lead vc + distance = 0 when vc >= a^2 / j
+    disc = lead * lead - 4.0 * distance / a
+    if disc >= 0.0 and lead > 0.0:
+        vc = 0.5 * a * (lead - math.sqrt(disc))
+        if vc >= a * a / j:
+            return vc
+    return None  # vc < a^2 / j: 2 x^3 / sqrt(j) - duration x^2 + distance = 0, x = sqrt(vc)
+
+
 def minimum_time_profile(
     limits: Limits1D, start: float, goal: float, v0: float = 0.0, vf: float = 0.0
 ) -> Profile:
@@ -220,11 +240,13 @@ def fixed_time_profile(
             return None
         if at_peak >= 0.0:  # the minimum time itself (to rounding)
             return _solved(limits, start, v0, peak, vf, duration)
-        tiny = peak * 1e-12
-        if not excess(tiny) > 0.0:
-            return None
-        vc = float(brentq(excess, tiny, peak, xtol=1e-15, rtol=1e-15))
-        return _solved(limits, start, v0, vc, vf, duration)
+        vc = _rest_to_rest_cruise(limits, abs(distance), duration)
+        if vc is None:
+            tiny = peak * 1e-12
+            if not excess(tiny) > 0.0:
+                return None
+            vc = float(brentq(excess, tiny, peak, xtol=1e-15, rtol=1e-15))
+        return _solved(limits, start, v0, math.copysign(vc, distance), vf, duration)
     speeds = _sample_speeds(limits, v0, vf, 64)
     speeds = np.unique(np.concatenate([speeds, np.geomspace(1e-9, 1.0, 40) * limits.velocity]))
     speeds = np.unique(np.concatenate([speeds, -speeds]))

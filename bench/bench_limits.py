@@ -1,0 +1,216 @@
+"""Limits: time-optimal and jerk-limited motion against ruckig, toppra and robotics-toolbox.
+
+- ruckig: random 6-joint rest-to-rest moves, durations (must agree) and time per
+  trajectory (ours in-process through the planner vs ruckig's Python call);
+- toppra (seidel; ``ParametrizeConstAccel`` and the default spline parametrizer):
+  random 6-joint paths through 5 waypoints with v <= 2, a <= 4, the same spline
+  path for both; duration, largest limit overshoot (toppra measured densely,
+  ours exactly from the polynomial roots), time per path;
+- robotics-toolbox ``mtraj(trapezoidal)`` for the ruckig moves: the duration it
+  needs to respect the same limits (its peak velocity/acceleration scale with
+  1/T and 1/T^2), and its time per call.
+
+Medians of several runs; ratios are ours / theirs.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from solvers.trajectory._path_timing import geometric_path
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+V_PATH, A_PATH = 2.0, 4.0
+
+
+def _median_time(fn: Callable[[], object], repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def _moves(count: int, seed: int = 0) -> list[dict[str, np.ndarray]]:
+    rng = np.random.default_rng(seed)
+    return [
+        {
+            "start": rng.uniform(-3, 3, 6),
+            "goal": rng.uniform(-3, 3, 6),
+            "v": rng.uniform(0.5, 3.0, 6),
+            "a": rng.uniform(0.5, 5.0, 6),
+            "j": rng.uniform(2.0, 20.0, 6),
+        }
+        for _ in range(count)
+    ]
+
+
+def _ours(move: dict[str, np.ndarray], jerk: bool) -> TrajectorySpec:
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.vstack([move["start"], move["goal"]]),
+        max_velocity=move["v"],
+        max_acceleration=move["a"],
+        max_jerk=move["j"] if jerk else None,
+    )
+
+
+def _ruckig_call(move: dict[str, np.ndarray], jerk: bool) -> Callable[[], float]:
+    import ruckig
+
+    inp = ruckig.InputParameter(6)
+    inp.current_position, inp.target_position = list(move["start"]), list(move["goal"])
+    inp.current_velocity = inp.target_velocity = [0.0] * 6
+    inp.current_acceleration = inp.target_acceleration = [0.0] * 6
+    inp.max_velocity, inp.max_acceleration = list(move["v"]), list(move["a"])
+    inp.max_jerk = list(move["j"]) if jerk else [math.inf] * 6
+    otg = ruckig.Ruckig(6)
+    trajectory = ruckig.Trajectory(6)
+
+    def call() -> float:
+        otg.calculate(inp, trajectory)
+        return float(trajectory.duration)
+
+    return call
+
+
+def _rtb_duration(move: dict[str, np.ndarray]) -> tuple[float, Callable[[], object]]:
+    from roboticstoolbox import mtraj, trapezoidal
+
+    t = np.linspace(0.0, 1.0, 2001)
+    run = mtraj(trapezoidal, move["start"], move["goal"], t)
+    v_peak = np.abs(run.qd).max(axis=0)
+    a_peak = np.abs(run.qdd).max(axis=0)
+    needed = float(max(np.max(v_peak / move["v"]), np.max(np.sqrt(a_peak / move["a"]))))
+    return needed, lambda: mtraj(trapezoidal, move["start"], move["goal"], t)
+
+
+def _ruckig_table(quick: bool) -> list[str]:
+    moves = _moves(10 if quick else 40)
+    repeats = 5 if quick else 15
+    rows = [
+        "| profile | moves | max rel. duration diff vs ruckig | ours [ms] | ruckig [ms] | ratio |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for jerk in (False, True):
+        diffs, ours_t, theirs_t = [], [], []
+        for move in moves:
+            spec = _ours(move, jerk)
+            call = _ruckig_call(move, jerk)
+            ours = plan_trajectory(spec).trajectory.duration
+            theirs = call()
+            diffs.append(abs(ours - theirs) / theirs)
+            ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
+            theirs_t.append(_median_time(call, repeats))
+        o, r = statistics.median(ours_t) * 1e3, statistics.median(theirs_t) * 1e3
+        name = "double-S (v, a, j)" if jerk else "trapezoid (v, a)"
+        rows.append(
+            f"| {name} | {len(moves)} | {max(diffs):.2e} | {o:.3f} | {r:.4f} | {o / r:.0f}x |"
+        )
+    rtb_ratio, rtb_t, ours_t = [], [], []
+    for move in moves:
+        needed, call = _rtb_duration(move)
+        spec = _ours(move, False)
+        rtb_ratio.append(needed / plan_trajectory(spec).trajectory.duration)
+        rtb_t.append(_median_time(call, 3))
+        ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), 3))
+    rows += [
+        "",
+        "| robotics-toolbox `mtraj(trapezoidal)` | value |",
+        "| --- | ---: |",
+        f"| duration it needs to respect v, a / our time-optimal (median) | "
+        f"{statistics.median(rtb_ratio):.3f} |",
+        f"| its time per call [ms] (2001 samples) | {statistics.median(rtb_t) * 1e3:.3f} |",
+        f"| our time per call [ms] (piecewise polynomial) | "
+        f"{statistics.median(ours_t) * 1e3:.3f} |",
+    ]
+    return rows
+
+
+def _toppra_run(waypoints: np.ndarray, parametrizer: str) -> tuple[float, float, float, float]:
+    import toppra as ta
+
+    def solve() -> object:
+        ss, _ = geometric_path(waypoints)
+        path = ta.SplineInterpolator(ss, waypoints, bc_type="not-a-knot")
+        constraints = [
+            ta.constraint.JointVelocityConstraint(np.tile([-V_PATH, V_PATH], (6, 1))),
+            ta.constraint.JointAccelerationConstraint(np.tile([-A_PATH, A_PATH], (6, 1))),
+        ]
+        instance = ta.algorithm.TOPPRA(
+            constraints, path, solver_wrapper="seidel", parametrizer=parametrizer
+        )
+        return instance.compute_trajectory()
+
+    elapsed = _median_time(solve, 3)
+    trajectory = solve()
+    t = np.linspace(0.0, trajectory.duration, 50001)
+    v_over = float(np.abs(trajectory(t, 1)).max() / V_PATH - 1.0)
+    a_over = float(np.abs(trajectory(t, 2)).max() / A_PATH - 1.0)
+    return float(trajectory.duration), max(v_over, 0.0), max(a_over, 0.0), elapsed
+
+
+def _toppra_table(quick: bool) -> list[str]:
+    import toppra as ta
+
+    ta.setup_logging("WARNING")
+    rng = np.random.default_rng(5)
+    paths = [rng.uniform(-2, 2, (5, 6)) for _ in range(4 if quick else 12)]
+    ours_d, over_v, over_a, ours_t = [], [], [], []
+    peers: dict[str, list[tuple[float, float, float, float]]] = {
+        "ParametrizeConstAccel": [],
+        "ParametrizeSpline": [],
+    }
+    for waypoints in paths:
+        spec = TrajectorySpec(
+            method="time_optimal",
+            waypoints=waypoints,
+            max_velocity=np.full(6, V_PATH),
+            max_acceleration=np.full(6, A_PATH),
+        )
+        traj = plan_trajectory(spec).trajectory
+        ours_d.append(traj.duration)
+        over_v.append(max(traj.max_abs(1)[0].max() / V_PATH - 1.0, 0.0))
+        over_a.append(max(traj.max_abs(2)[0].max() / A_PATH - 1.0, 0.0))
+        ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), 3))
+        for name, runs in peers.items():
+            runs.append(_toppra_run(waypoints, name))
+    const = [r[0] for r in peers["ParametrizeConstAccel"]]
+    rows = [
+        f"Paths: {len(paths)} random 6-joint paths through 5 waypoints (not-a-knot cubic spline "
+        f"over chord length, the same path for all), |v| <= {V_PATH}, |a| <= {A_PATH}.",
+        "",
+        "| planner | median duration / toppra ConstAccel | worst duration / ConstAccel | "
+        "largest v overshoot | largest a overshoot | time per path [ms] |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    ratios = [o / c for o, c in zip(ours_d, const, strict=True)]
+    rows.append(
+        f"| waypath time_optimal (exact check) | {statistics.median(ratios):.4f} | "
+        f"{max(ratios):.4f} | {max(over_v):.1e} | {max(over_a):.1e} | "
+        f"{statistics.median(ours_t) * 1e3:.1f} |"
+    )
+    for name, runs in peers.items():
+        r = [run[0] / c for run, c in zip(runs, const, strict=True)]
+        rows.append(
+            f"| toppra seidel + {name} (dense, 50001 samples) | {statistics.median(r):.4f} | "
+            f"{max(r):.4f} | {max(run[1] for run in runs):.2e} | "
+            f"{max(run[2] for run in runs):.2e} | "
+            f"{statistics.median(run[3] for run in runs) * 1e3:.1f} |"
+        )
+    return rows
+
+
+def main(quick: bool = False) -> str:
+    """Markdown tables (see the module docstring)."""
+    lines = ["### Two states: ruckig and robotics-toolbox", ""]
+    lines += _ruckig_table(quick)
+    lines += ["", "### Through waypoints: toppra", ""]
+    lines += _toppra_table(quick)
+    return "\n".join(lines)
