@@ -8,10 +8,14 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
+from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
+from service.guards import JsonBodyGuard
+from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
-from service.routes import health, trajectories
+from service.routes import health, metrics, programs, stored_trajectories, trajectories
 from service.settings import Settings, get_settings
+from service.stored import storage_lifespan
 
 __all__ = ["app", "create_app"]
 
@@ -30,13 +34,20 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="waypath",
         version="0.1.0",
         description=DESCRIPTION,
-        max_body_size=settings.max_body_bytes,
+        lifespan=storage_lifespan,
     )
+    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
+    app.state.metrics = ServiceMetrics(app.state.pool)
     install_error_handlers(app)
+    app.add_middleware(JsonBodyGuard)
+    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)  # outermost: sees all
     app.include_router(health.router)
+    app.include_router(metrics.router)
     app.include_router(trajectories.router)
+    app.include_router(stored_trajectories.router)
+    app.include_router(programs.router)
     return app
 
 
