@@ -139,6 +139,14 @@ class _Planner:
         qp = build_limited_qp(self.problem(durations), joint, self.bounds(joint))
         return limits_feasible(qp)
 
+    def stationary(self, joint: int) -> bool:
+        """The joint stays at one position at rest: any time scale suits it."""
+        column = self.waypoints[:, joint]
+        still = [self.v[:, joint], self.a[:, joint]]
+        return bool(np.all(column == column[0])) and all(
+            np.all(np.nan_to_num(x, nan=0.0) == 0.0) for x in still
+        )
+
     def scale_guess(self, durations: FloatArray, joint: int) -> float:
         """Time scale at which the unconstrained optimum of ``joint`` just meets its limits."""
         traj, _ = solve_linear_problem(self.problem(durations), _breakpoints(0.0, durations))
@@ -149,8 +157,10 @@ class _Planner:
         return guess if guess > 0.0 else 1.0
 
 
-def _smallest_scale(test: Callable[[float], bool], guess: float, relative: float = 1e-3) -> float:
-    """Smallest ``s`` with ``test(s)`` for a monotone ``test`` (false below, true above)."""
+def _smallest_scale(
+    test: Callable[[float], bool], guess: float, relative: float = 1e-3, floor: float = 1e-3
+) -> float:
+    """Smallest ``s >= floor / 3`` with ``test(s)`` for a monotone ``test`` (false, then true)."""
     hi = guess
     for _ in range(60):
         if test(hi):
@@ -159,9 +169,9 @@ def _smallest_scale(test: Callable[[float], bool], guess: float, relative: float
     else:
         raise SolverFailed(f"no feasible time scale found up to {hi:.3g}")
     lo = hi / 3.0
-    for _ in range(60):
-        if not test(lo):
-            break
+    while test(lo):
+        if lo < floor:  # feasible far faster than any joint that matters: take it
+            return lo
         hi, lo = lo, lo / 3.0
     while hi / lo - 1.0 > relative:
         mid = math.sqrt(lo * hi)
@@ -174,12 +184,14 @@ def _smallest_scale(test: Callable[[float], bool], guess: float, relative: float
 
 def _joint_scale(planner: _Planner, durations: FloatArray, joint: int, slack: float) -> float:
     """Smallest factor on ``durations`` for which ``joint``'s QP is feasible (bisection)."""
+    if planner.stationary(joint):
+        return 0.0
 
     def test(scale: float) -> bool:
         return planner.feasible(durations * scale, joint)
 
     guess = planner.scale_guess(durations, joint) * slack
-    return _smallest_scale(test, max(guess, 1.0) if slack == 1.0 else guess)
+    return _smallest_scale(test, max(guess, 1.0) if slack == 1.0 else max(guess, 1e-2))
 
 
 def _segment_estimate(waypoints: FloatArray, limits: dict[int, FloatArray]) -> FloatArray:
@@ -192,7 +204,7 @@ def _segment_estimate(waypoints: FloatArray, limits: dict[int, FloatArray]) -> F
         raise InvalidInput(
             "the waypoints do not move: there is no motion to time", loc=("waypoints",)
         )
-    return np.maximum(estimate, 1e-3 * float(np.max(estimate)))
+    return np.maximum(estimate, 0.1 * float(np.max(estimate)))  # no near-empty segment
 
 
 def _breakpoints(start: float, durations: FloatArray) -> FloatArray:
