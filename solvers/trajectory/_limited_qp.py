@@ -63,11 +63,13 @@ def _sigma_derivative(n: int, r: int) -> FloatArray:
 
 def _bound_rows(
     problem: LinearProblem, limits: DerivativeBounds
-) -> tuple[sp.csr_matrix, FloatArray]:
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Rows ``G y <= h`` of the Bernstein bounds, and by how much each was tightened."""
     n = problem.degree
     width = n + 1
-    blocks: list[sp.csr_matrix] = []
+    blocks: list[FloatArray] = []
     rhs: list[FloatArray] = []
+    slack: list[FloatArray] = []
     edges = np.linspace(0.0, 1.0, limits.subintervals + 1)
     for r, bound in sorted(limits.bounds.items()):
         if not math.isfinite(bound) or r > n:
@@ -77,34 +79,30 @@ def _bound_rows(
             [subinterval_matrix(n - r, lo, hi) @ deriv for lo, hi in itertools.pairwise(edges)]
         )
         for m, h in enumerate(problem.durations):
-            block = sp.lil_matrix((local.shape[0], problem.unknowns))
+            block = np.zeros((local.shape[0], problem.unknowns))
             block[:, m * width : (m + 1) * width] = local
-            cap = (1.0 - limits.margin) * bound * float(h) ** r
-            blocks.extend([sp.csr_matrix(block), -sp.csr_matrix(block)])
-            rhs.extend([np.full(local.shape[0], cap)] * 2)
+            full = bound * float(h) ** r
+            blocks.extend([block, -block])
+            rhs.extend([np.full(local.shape[0], (1.0 - limits.margin) * full)] * 2)
+            slack.extend([np.full(local.shape[0], limits.margin * full)] * 2)
     if not blocks:
-        return sp.csr_matrix((0, problem.unknowns)), np.zeros(0)
-    return sp.csr_matrix(sp.vstack(blocks)), np.concatenate(rhs)
-
-
-def _slack(problem: LinearProblem, limits: DerivativeBounds) -> float:
-    caps = [
-        bound * float(h) ** r
-        for r, bound in limits.bounds.items()
-        if math.isfinite(bound) and r <= problem.degree
-        for h in problem.durations
-    ]
-    return limits.margin * min(caps) if caps else 0.0
+        return np.zeros((0, problem.unknowns)), np.zeros(0), np.zeros(0)
+    return np.vstack(blocks), np.concatenate(rhs), np.concatenate(slack)
 
 
 @dataclass(frozen=True)
 class LimitedQP:
-    """The reduced QP over ``z`` with ``y = particular + nullspace z`` (equalities exact)."""
+    """The reduced QP over ``z`` with ``y = particular + nullspace z`` (equalities exact).
+
+    Rows of the bounds that do not depend on ``z`` are not passed on; if one of
+    them is violated, ``contradicted`` is set and the problem is infeasible.
+    """
 
     qp: QuadraticProgram
     particular: FloatArray
     nullspace: FloatArray
-    slack: float = 0.0  # the smallest amount [row units] by which the margin tightened a bound
+    slack: float = 0.0  # the smallest tightening of a (unit-norm) row by the margin
+    contradicted: bool = False
 
     def coefficients(self, z: FloatArray) -> FloatArray:
         """Scaled coefficients ``y`` of a solution ``z``."""
@@ -116,7 +114,9 @@ def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBound
 
     The equality conditions are eliminated (least-norm particular solution and
     an orthonormal null-space basis), so they hold to rounding whatever OSQP's
-    tolerance; OSQP sees only the Bernstein inequalities.
+    tolerance; OSQP sees only the Bernstein inequalities, scaled to unit norm,
+    without the rows the null space does not reach (those would wreck OSQP's
+    equilibration).
     """
     if problem.hessian is None:
         raise ValueError("the formulation needs an objective")
@@ -130,16 +130,21 @@ def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBound
         )
     basis = null_space(dense)
     hessian = problem.hessian.toarray()
-    g, h = _bound_rows(problem, limits)
-    reduced_g = sp.csc_matrix(g @ basis) if h.size else None
-    reduced_h = h - g @ particular if h.size else None
+    g, h, slack = _bound_rows(problem, limits)
+    reduced_g = g @ basis
+    reduced_h = h - g @ particular
+    norms = np.linalg.norm(reduced_g, axis=1)
+    constant = norms <= 1e-10 * np.maximum(np.linalg.norm(g, axis=1), 1e-300)
+    contradicted = bool(np.any(reduced_h[constant] < -slack[constant]))
+    keep = ~constant
     qp = QuadraticProgram(
         sp.csc_matrix(basis.T @ hessian @ basis),
         basis.T @ (hessian @ particular),
-        reduced_g,
-        reduced_h,
+        sp.csc_matrix(reduced_g[keep] / norms[keep, None]) if keep.any() else None,
+        reduced_h[keep] / norms[keep] if keep.any() else None,
     )
-    return LimitedQP(qp, particular, basis, _slack(problem, limits))
+    tightened = float(np.min(slack[keep] / norms[keep])) if keep.any() else 0.0
+    return LimitedQP(qp, particular, basis, tightened, contradicted)
 
 
 def solve_limited_qp(
@@ -150,14 +155,11 @@ def solve_limited_qp(
     When the conditions leave no freedom (an empty null space) the unique
     solution is checked against the bounds instead.
     """
+    if problem.contradicted:
+        return SolveResult(SolveStatus.INFEASIBLE, "bounds on fixed coefficients"), None
     if problem.nullspace.shape[1] == 0:
-        qp = problem.qp
-        excess = 0.0
-        if qp.h is not None and qp.h.size:
-            excess = max(0.0, float(np.max(-qp.h)))
-        status = SolveStatus.SOLVED if excess == 0.0 else SolveStatus.INFEASIBLE
-        found = problem.particular if status is SolveStatus.SOLVED else None
-        return SolveResult(status, "exact (no freedom)", x=found, residual=excess), found
+        fixed = problem.particular
+        return SolveResult(SolveStatus.SOLVED, "exact (no freedom)", x=fixed), fixed
     tolerance = max(1e-9, 0.5 * problem.slack)  # still inside the limits, by half the margin
     result = solve_qp(
         problem.qp,
@@ -174,8 +176,8 @@ def solve_limited_qp(
 def limits_feasible(problem: LimitedQP) -> bool:
     """Whether any ``y`` meets the conditions and the bounds (a HiGHS LP, objective zero)."""
     qp = problem.qp
-    if qp.h is None or qp.G is None or not qp.h.size:
+    if problem.contradicted:
+        return False
+    if qp.h is None or qp.G is None or not qp.h.size or problem.nullspace.shape[1] == 0:
         return True
-    if problem.nullspace.shape[1] == 0:
-        return bool(np.all(qp.h >= 0.0))
     return solve_lp(np.zeros(problem.nullspace.shape[1]), qp.G, qp.h).found

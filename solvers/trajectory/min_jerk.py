@@ -53,6 +53,9 @@ _NAMES = {1: "velocity", 2: "acceleration", 3: "jerk"}
 #: a joint whose exact extrema still exceed a limit is re-solved with the next
 MARGINS = (1e-4, 1e-3, 1e-2)
 
+#: time-scale factors above the feasibility edge tried in turn when OSQP does not converge
+_STRETCHES = (1.0, 1.003, 1.01, 1.03, 1.1, 1.3, 2.0)
+
 
 @register_method("min_jerk")
 def _min_jerk(spec: TrajectorySpec) -> MotionResult:
@@ -113,6 +116,7 @@ class _Planner:
         self.limits, self.objective = limits, objective
         self.solves = 0
         self.iterations = 0
+        self.notes: list[str] = []
 
     def bounds(self, joint: int, margin: float = MARGINS[0]) -> DerivativeBounds:
         return DerivativeBounds({d: float(b[joint]) for d, b in self.limits.items()}, margin=margin)
@@ -255,16 +259,28 @@ def min_jerk(
         traj, _ = solve_linear_problem(planner.problem(durations), breakpoints)
         solver = "exact KKT solve (no limits)"
     else:
-        for _ in range(8):  # free times: stretch slightly when OSQP cannot settle at the edge
+        edge = durations
+        for stretch in _STRETCHES:  # free times: OSQP may not settle at the very edge
+            durations = edge * stretch
             breakpoints = _breakpoints(start, durations)
             answer = _limited(planner, planner.problem(durations), durations, breakpoints)
             if isinstance(answer, PiecewisePolynomial):
                 break
             if times is not None:
+                if planner.feasible(durations, answer):
+                    raise SolverFailed(
+                        f"joint {answer}: the limits can hold with the given times, but OSQP did "
+                        "not converge on the minimum-jerk QP",
+                        extras={"joint": answer},
+                    )
                 _refuse(planner, durations, answer)
-            durations = durations * 1.003
         else:
-            raise SolverFailed("OSQP did not settle at the smallest feasible time scale")
+            raise SolverFailed("OSQP did not settle even 2x above the smallest feasible time scale")
+        if stretch > 1.0:
+            planner.notes.append(
+                f"durations stretched by {stretch:g} above the feasibility edge "
+                "for OSQP to converge"
+            )
         traj = answer
         solver = "osqp (per joint)"
     degree, _order, continuity = _OBJECTIVES[objective]
@@ -279,7 +295,7 @@ def min_jerk(
         solver=solver,
         iterations=planner.iterations or None,
         timings={"solve": time.perf_counter() - clock},
-        notes=[f"{planner.solves} QP solves"] if planner.solves else [],
+        notes=([f"{planner.solves} QP/LP solves"] if planner.solves else []) + planner.notes,
     )
 
 
