@@ -54,7 +54,7 @@ _NAMES = {1: "velocity", 2: "acceleration", 3: "jerk"}
 MARGINS = (1e-4, 1e-3, 1e-2)
 
 #: time-scale factors above the feasibility edge tried in turn when OSQP does not converge
-_STRETCHES = (1.0, 1.003, 1.01, 1.03, 1.1, 1.3, 2.0)
+_STRETCHES = (1.0, 1.002, 1.005, 1.01, 1.02, 1.05, 1.1, 1.2, 1.5, 2.0)
 
 
 @register_method("min_jerk")
