@@ -58,39 +58,6 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
             "accelerations": [[0.0, 0.1], [0.0, 0.0]],
         },
     },
-<<<<<<< HEAD
-    "time_optimal_jerk_limited": {
-        "summary": "time_optimal, jerk-limited rest to rest (Ruckig: T = 3.1748021039 s)",
-        "description": "One joint 0 -> 1 with velocity = acceleration = jerk = 1: the "
-        "seven-phase double-S profile.",
-        "value": {
-            "method": "time_optimal",
-            "waypoints": [[0.0], [1.0]],
-            "limits": {"velocity": [1.0], "acceleration": [1.0], "jerk": [1.0]},
-            "sample_rate": 20,
-        },
-    },
-    "time_optimal_goal_velocity": {
-        "summary": "time_optimal, three joints to a moving goal, synchronized (Ruckig: T = 4 s)",
-        "value": {
-            "method": "time_optimal",
-            "waypoints": [[0.0, -2.0, 0.0], [1.0, -3.0, 2.0]],
-            "velocities": [[0.0, 0.0, 0.0], [0.0, 0.3, 0.0]],
-            "limits": {
-                "velocity": [1.0, 1.0, 1.0],
-                "acceleration": [1.0, 1.0, 1.0],
-                "jerk": [1.0, 1.0, 1.0],
-            },
-            "sync": "time",
-        },
-    },
-    "time_optimal_trapezoid_unsynchronized": {
-        "summary": "time_optimal, trapezoid/triangle per joint, each at its own minimum time",
-        "description": "sync = none: a joint that arrives early holds its goal.",
-        "value": {
-            "method": "time_optimal",
-            "waypoints": [[0.0, 0.0], [2.0, -0.5]],
-=======
     "ptp_two_joints_sync": {
         "summary": "ptp: trapezoids from the limits, 2 joints ending together",
         "description": "Joint 0 sets the time (2 / 1 + 1 / 1 = 3 s); joint 1 is stretched to it.",
@@ -138,12 +105,66 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
         "value": {
             "method": "lspb",
             "waypoints": [[0.0, 0.0], [3.0, 0.5]],
->>>>>>> main
             "limits": {"velocity": [1.0, 2.0], "acceleration": [2.0, 2.0]},
             "sync": "none",
         },
     },
-<<<<<<< HEAD
+    "multi_lspb_course": {
+        "summary": "multi_lspb (Craig), course: 5 -> 15 -> 40 deg, durations 1, 1, |a| = 80",
+        "description": "Linear speeds 10.718, 31.010; blend times 0.134, 0.254, 0.388. Passes "
+        "near the via point (certificate states where), not through it.",
+        "value": {
+            "method": "multi_lspb",
+            "waypoints": [[5.0], [15.0], [40.0]],
+            "durations": [1.0, 1.0],
+            "blend_acceleration": [80.0],
+        },
+    },
+    "multi_lspb_pass_through": {
+        "summary": "multi_lspb through every via point (pseudo via points), 2 joints",
+        "value": {
+            "method": "multi_lspb",
+            "waypoints": [[5.0, 0.0], [15.0, 1.0], [40.0, -1.0], [10.0, 0.0]],
+            "durations": [1.0, 1.0, 1.0],
+            "blend_acceleration": [[400.0, 80.0], [400.0, 80.0], [400.0, 80.0], [400.0, 80.0]],
+            "pass_through": True,
+        },
+    },
+    "time_optimal_jerk_limited": {
+        "summary": "time_optimal, jerk-limited rest to rest (Ruckig: T = 3.1748021039 s)",
+        "description": "One joint 0 -> 1 with velocity = acceleration = jerk = 1: the "
+        "seven-phase double-S profile.",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0], [1.0]],
+            "limits": {"velocity": [1.0], "acceleration": [1.0], "jerk": [1.0]},
+            "sample_rate": 20,
+        },
+    },
+    "time_optimal_goal_velocity": {
+        "summary": "time_optimal, three joints to a moving goal, synchronized (Ruckig: T = 4 s)",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0, -2.0, 0.0], [1.0, -3.0, 2.0]],
+            "velocities": [[0.0, 0.0, 0.0], [0.0, 0.3, 0.0]],
+            "limits": {
+                "velocity": [1.0, 1.0, 1.0],
+                "acceleration": [1.0, 1.0, 1.0],
+                "jerk": [1.0, 1.0, 1.0],
+            },
+            "sync": "time",
+        },
+    },
+    "time_optimal_trapezoid_unsynchronized": {
+        "summary": "time_optimal, trapezoid/triangle per joint, each at its own minimum time",
+        "description": "sync = none: a joint that arrives early holds its goal.",
+        "value": {
+            "method": "time_optimal",
+            "waypoints": [[0.0, 0.0], [2.0, -0.5]],
+            "limits": {"velocity": [1.0, 2.0], "acceleration": [2.0, 2.0]},
+            "sync": "none",
+        },
+    },
     "time_optimal_through_waypoints": {
         "summary": "time_optimal through waypoints: fastest timing of a smooth path",
         "description": "Cubic spline through the waypoints, timed by reachability analysis; "
@@ -174,27 +195,6 @@ TRAJECTORY_EXAMPLES: dict[str, dict[str, Any]] = {
             "waypoints": [[0.0, 0.0], [1.0, 0.5], [2.0, -1.0], [1.5, 0.0]],
             "durations": [4.0, 4.0, 4.0],
             "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]},
-=======
-    "multi_lspb_course": {
-        "summary": "multi_lspb (Craig), course: 5 -> 15 -> 40 deg, durations 1, 1, |a| = 80",
-        "description": "Linear speeds 10.718, 31.010; blend times 0.134, 0.254, 0.388. Passes "
-        "near the via point (certificate states where), not through it.",
-        "value": {
-            "method": "multi_lspb",
-            "waypoints": [[5.0], [15.0], [40.0]],
-            "durations": [1.0, 1.0],
-            "blend_acceleration": [80.0],
-        },
-    },
-    "multi_lspb_pass_through": {
-        "summary": "multi_lspb through every via point (pseudo via points), 2 joints",
-        "value": {
-            "method": "multi_lspb",
-            "waypoints": [[5.0, 0.0], [15.0, 1.0], [40.0, -1.0], [10.0, 0.0]],
-            "durations": [1.0, 1.0, 1.0],
-            "blend_acceleration": [[400.0, 80.0], [400.0, 80.0], [400.0, 80.0], [400.0, 80.0]],
-            "pass_through": True,
->>>>>>> main
         },
     },
 }
