@@ -118,11 +118,11 @@ def _normalized(
     turning point) would turn into a huge ratio ``bound / beta`` below.
     """
     norm = np.hypot(alpha, beta)
-    empty = norm == 0.0
+    empty = norm <= 1e-14 * max(float(norm.max()), 1e-300)  # no (b, u) dependence left
     norm[empty] = 1.0
     alpha, beta, bound = alpha / norm, beta / norm, bound / norm
     beta[np.abs(beta) < 1e-12] = 0.0
-    bound[empty] = 1.0
+    alpha[empty], beta[empty], bound[empty] = 0.0, 0.0, 1.0
     return alpha, beta, bound
 
 

@@ -154,34 +154,32 @@ def time_optimal_two_state(
             "start equals goal, there is no motion to time",
             loc=("waypoints", 1),
         )
-    total = minimum[slowest] if given is None else given[1]
-    profiles: list[Profile] = []
-    arrival: list[float] = []
-    for j in range(dof):
-        if sync == "none" and given is None:
-            profiles.append(fastest[j])
-            arrival.append(minimum[j])
-            continue
-        if total == minimum[j]:
-            profile: Profile | None = fastest[j]
-        else:
-            profile = fixed_time_profile(
-                limits[j],
-                float(start[j]),
-                float(goal[j]),
-                total,
-                float(start_velocity[j]),
-                float(goal_velocity[j]),
+    notes: list[str] = []
+    if sync == "none" and given is None:
+        profiles, arrival = fastest, minimum
+    else:
+        total = minimum[slowest] if given is None else given[1]
+        found = _at_duration(fastest, limits, start, goal, start_velocity, goal_velocity, total)
+        if isinstance(found, int) and given is None:  # a blocked duration: the next one that works
+            later = _next_common_duration(
+                fastest, limits, start, goal, start_velocity, goal_velocity, total
             )
-        if profile is None:
+            if later is not None:
+                notes.append(
+                    f"joint {found} cannot arrive exactly at the slowest joint's minimum "
+                    f"{total:.9g} s (a blocked duration of this profile family); all joints "
+                    f"arrive at {later[0]:.9g} s instead"
+                )
+                total, found = later
+        if isinstance(found, int):
             raise Infeasible(
-                f"joint {j} cannot arrive exactly at t = {total:.9g} s with its limits and "
-                f"boundary velocities (its own minimum is {minimum[j]:.9g} s); use sync = 'none'",
+                f"joint {found} cannot arrive exactly at t = {total:.9g} s with its limits and "
+                f"boundary velocities (its own minimum is {minimum[found]:.9g} s); "
+                "use sync = 'none'",
                 loc=("sync",),
-                extras={"joint": j, "duration": total, "minimum_duration": minimum[j]},
+                extras={"joint": found, "duration": total, "minimum_duration": minimum[found]},
             )
-        profiles.append(profile)
-        arrival.append(total)
+        profiles, arrival = found, [total] * dof
     traj = _stack(profiles, arrival, t0)
     promises = _promises(start, goal, start_velocity, goal_velocity, arrival, t0, limits)
     jerk = not math.isinf(limits[0].jerk)
@@ -193,6 +191,7 @@ def time_optimal_two_state(
         solver="closed form (per-joint profiles, cruise speed by Brent's method)",
         timings={"solve": time.perf_counter() - clock},
         notes=[f"joint {j}: minimum duration {m:.9g} s" for j, m in enumerate(minimum)]
+        + notes
         + (
             ["sync = none: a joint that arrives early continues at its goal velocity"]
             if sync == "none" and given is None
@@ -200,6 +199,69 @@ def time_optimal_two_state(
         ),
         extras={"minimum_durations": minimum},
     )
+
+
+def _at_duration(
+    fastest: list[Profile],
+    limits: list[Limits1D],
+    start: FloatArray,
+    goal: FloatArray,
+    start_velocity: FloatArray,
+    goal_velocity: FloatArray,
+    total: float,
+) -> list[Profile] | int:
+    """Every joint re-solved to arrive at ``total`` [s], or the first joint that cannot."""
+    out: list[Profile] = []
+    for j, own in enumerate(fastest):
+        if own.duration == total:
+            out.append(own)
+            continue
+        profile = fixed_time_profile(
+            limits[j],
+            float(start[j]),
+            float(goal[j]),
+            total,
+            float(start_velocity[j]),
+            float(goal_velocity[j]),
+        )
+        if profile is None:
+            return j
+        out.append(profile)
+    return out
+
+
+def _next_common_duration(
+    fastest: list[Profile],
+    limits: list[Limits1D],
+    start: FloatArray,
+    goal: FloatArray,
+    start_velocity: FloatArray,
+    goal_velocity: FloatArray,
+    total: float,
+) -> tuple[float, list[Profile]] | None:
+    """The earliest duration after ``total`` (to 1e-9 relative) that every joint can meet.
+
+    Scans ``total 1.01^k`` up to ten times ``total``, then bisects between the
+    last blocked and the first common duration.
+    """
+    args = (fastest, limits, start, goal, start_velocity, goal_velocity)
+    blocked = total
+    for k in range(1, 233):
+        trial = total * 1.01**k
+        found = _at_duration(*args, trial)
+        if not isinstance(found, int):
+            break
+        blocked = trial
+    else:
+        return None
+    while trial - blocked > 1e-9 * trial:
+        mid = 0.5 * (blocked + trial)
+        attempt = _at_duration(*args, mid)
+        if isinstance(attempt, int):
+            blocked = mid
+        else:
+            trial, found = mid, attempt
+    return trial, found
 
 
 def _stack(profiles: list[Profile], arrival: list[float], t0: float) -> PiecewisePolynomial:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import math
 
 import numpy as np
@@ -81,6 +82,23 @@ def test_sync_none_pads_with_a_hold() -> None:
     check_limits(result, {1: np.ones(2), 2: np.ones(2), 3: np.full(2, 2.0)})
 
 
+def test_blocked_synchronization_moves_to_the_next_common_duration() -> None:
+    # joint 1 (moving start and goal) cannot take any duration in [2.16, 6.70) s
+    start, goal = [0.0, 0.9168169047908936], [1.160279139202693, -1.9271385436617872]
+    velocities = [[0.0, -1.5123351389245114], [0.0, -2.443880628511562]]
+    v, a = [1.0, 2.9966269908789243], [1.0, 0.9476526996694408]
+    result = plan_trajectory(_spec(start, goal, v, a, velocities=velocities))
+    traj = result.trajectory
+    assert any("blocked duration" in note for note in result.notes)
+    assert traj.duration > 6.7
+    np.testing.assert_allclose(traj.evaluate([traj.end_time])[0], goal, atol=1e-8)
+    np.testing.assert_allclose(traj.evaluate([traj.end_time], 1)[0], velocities[1], atol=1e-8)
+    check_limits(result, {1: np.array(v), 2: np.array(a)})
+    if importlib.util.find_spec("ruckig") is not None:
+        theirs = _ruckig_duration(start, goal, velocities[0], velocities[1], v, a, None)
+        assert theirs * (1 - 1e-9) <= traj.duration <= theirs * (1 + 1e-3)
+
+
 def test_given_duration_too_short_names_joint_and_minimum() -> None:
     spec = _spec([0.0, 0.0], [0.5, 1.0], j=[1.0, 1.0], durations=np.array([2.0]))
     with pytest.raises(Infeasible) as err:
@@ -157,7 +175,10 @@ def test_random_two_state_answers_hold_limits_and_end_states(case: dict) -> None
     dof = len(case["start"])
     velocities = np.zeros((2, dof)) if case["vel"] is None else case["vel"]
     minimum = result.extras["minimum_durations"]
-    assert traj.duration == pytest.approx(max(minimum), rel=1e-12)
+    if any("blocked duration" in note for note in result.notes):
+        assert traj.duration > max(minimum)
+    else:
+        assert traj.duration == pytest.approx(max(minimum), rel=1e-12)
     for j in range(dof):
         t_end = minimum[j] if case["sync"] == "none" else traj.end_time
         assert traj.evaluate([t_end])[0, j] == pytest.approx(case["goal"][j], abs=1e-8)
