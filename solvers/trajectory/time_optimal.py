@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -159,11 +160,10 @@ def time_optimal_two_state(
         profiles, arrival = fastest, minimum
     else:
         total = minimum[slowest] if given is None else given[1]
-        found = _at_duration(fastest, limits, start, goal, start_velocity, goal_velocity, total)
+        move = _Move(limits, start, goal, start_velocity, goal_velocity, fastest)
+        found = move.at_duration(total)
         if isinstance(found, int) and given is None:  # a blocked duration: the next one that works
-            later = _next_common_duration(
-                fastest, limits, start, goal, start_velocity, goal_velocity, total
-            )
+            later = move.next_common_duration(total)
             if later is not None:
                 notes.append(
                     f"joint {found} cannot arrive exactly at the slowest joint's minimum "
@@ -201,67 +201,60 @@ def time_optimal_two_state(
     )
 
 
-def _at_duration(
-    fastest: list[Profile],
-    limits: list[Limits1D],
-    start: FloatArray,
-    goal: FloatArray,
-    start_velocity: FloatArray,
-    goal_velocity: FloatArray,
-    total: float,
-) -> list[Profile] | int:
-    """Every joint re-solved to arrive at ``total`` [s], or the first joint that cannot."""
-    out: list[Profile] = []
-    for j, own in enumerate(fastest):
-        if own.duration == total:
-            out.append(own)
-            continue
-        profile = fixed_time_profile(
-            limits[j],
-            float(start[j]),
-            float(goal[j]),
-            total,
-            float(start_velocity[j]),
-            float(goal_velocity[j]),
-        )
-        if profile is None:
-            return j
-        out.append(profile)
-    return out
+@dataclass(frozen=True)
+class _Move:
+    """One two-state request: per-joint limits, states and fastest profiles."""
 
+    limits: list[Limits1D]
+    start: FloatArray
+    goal: FloatArray
+    start_velocity: FloatArray
+    goal_velocity: FloatArray
+    fastest: list[Profile]
 
-def _next_common_duration(
-    fastest: list[Profile],
-    limits: list[Limits1D],
-    start: FloatArray,
-    goal: FloatArray,
-    start_velocity: FloatArray,
-    goal_velocity: FloatArray,
-    total: float,
-) -> tuple[float, list[Profile]] | None:
-    """The earliest duration after ``total`` (to 1e-9 relative) that every joint can meet.
+    def at_duration(self, total: float) -> list[Profile] | int:
+        """Every joint re-solved to arrive at ``total`` [s], or the first joint that cannot."""
+        out: list[Profile] = []
+        for j, own in enumerate(self.fastest):
+            if own.duration == total:
+                out.append(own)
+                continue
+            profile = fixed_time_profile(
+                self.limits[j],
+                float(self.start[j]),
+                float(self.goal[j]),
+                total,
+                float(self.start_velocity[j]),
+                float(self.goal_velocity[j]),
+            )
+            if profile is None:
+                return j
+            out.append(profile)
+        return out
 
-    Scans ``total 1.01^k`` up to ten times ``total``, then bisects between the
-    last blocked and the first common duration.
-    """
-    args = (fastest, limits, start, goal, start_velocity, goal_velocity)
-    blocked = total
-    for k in range(1, 233):
-        trial = total * 1.01**k
-        found = _at_duration(*args, trial)
-        if not isinstance(found, int):
-            break
-        blocked = trial
-    else:
-        return None
-    while trial - blocked > 1e-9 * trial:
-        mid = 0.5 * (blocked + trial)
-        attempt = _at_duration(*args, mid)
-        if isinstance(attempt, int):
-            blocked = mid
+    def next_common_duration(self, total: float) -> tuple[float, list[Profile]] | None:
+        """The earliest duration after ``total`` (to 1e-9 relative) that every joint can meet.
+
+        Scans ``total 1.01^k`` up to ten times ``total``, then bisects between the
+        last blocked and the first common duration.
+        """
+        blocked = total
+        for k in range(1, 233):
+            trial = total * 1.01**k
+            found = self.at_duration(trial)
+            if not isinstance(found, int):
+                break
+            blocked = trial
         else:
-            trial, found = mid, attempt
-    return trial, found
+            return None
+        while trial - blocked > 1e-9 * trial:
+            mid = 0.5 * (blocked + trial)
+            attempt = self.at_duration(mid)
+            if isinstance(attempt, int):
+                blocked = mid
+            else:
+                trial, found = mid, attempt
+        return trial, found
 
 
 def _stack(profiles: list[Profile], arrival: list[float], t0: float) -> PiecewisePolynomial:
