@@ -43,6 +43,9 @@ FloatArray = NDArray[np.float64]
 #: grid intervals per path segment (between two waypoints)
 DEFAULT_INTERVALS = 32
 
+#: relative tightening of the limits against floating-point rounding
+ROUNDING_MARGIN = 1e-12
+
 
 def geometric_path(waypoints: FloatArray) -> tuple[FloatArray, CubicSpline]:
     """Chord-length parameters ``s_i`` and the not-a-knot cubic spline ``q(s)``."""
@@ -88,8 +91,9 @@ def _constraints(
     vel_b = np.concatenate([qs2, np.zeros((*qs2.shape[:2], 1))], -1)
     vel_u = 2.0 * d[..., None] * np.concatenate([np.zeros((*qs2.shape[:2], 1)), qs2], -1)
     b2, b5 = bernstein_matrix(2), bernstein_matrix(5)
-    vmax = np.array([lim.velocity for lim in limits])
-    amax = np.array([lim.acceleration for lim in limits])
+    # 1e-12 below the limits, so that rounding in the composition q(s(t)) cannot cross them
+    vmax = np.array([lim.velocity for lim in limits]) * (1.0 - ROUNDING_MARGIN)
+    amax = np.array([lim.acceleration for lim in limits]) * (1.0 - ROUNDING_MARGIN)
     k = grid.size - 1
     alpha = [
         (vel_b @ b5.T).reshape(k, -1),
