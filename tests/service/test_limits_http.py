@@ -10,7 +10,11 @@ from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 
 pytestmark = pytest.mark.http
 
-LIMITED = [k for k, v in TRAJECTORY_EXAMPLES.items() if "limits" in v["value"]]
+LIMITED = [
+    k
+    for k, v in TRAJECTORY_EXAMPLES.items()
+    if v["value"]["method"] in ("time_optimal", "min_jerk")
+]
 
 
 def _limit_checks(body: dict) -> list[dict]:
