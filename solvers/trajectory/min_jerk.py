@@ -151,33 +151,42 @@ class _Planner:
             np.all(np.nan_to_num(x, nan=0.0) == 0.0) for x in still
         )
 
-    def scale_guess(self, durations: FloatArray, joint: int) -> float:
-        """Time scale at which the unconstrained optimum of ``joint`` just meets its limits."""
+    def scale_guesses(self, durations: FloatArray) -> FloatArray:
+        """Per joint: the time scale at which the unconstrained optimum just meets its limits.
+
+        Exact for motions from and to rest (the optimum scales with time); 1 where
+        a joint has no limit or does not move.
+        """
         traj, _ = solve_linear_problem(self.problem(durations), _breakpoints(0.0, durations))
-        guess = 0.0
+        guess = np.zeros(traj.dof)
         for d, bound in self.limits.items():
-            peak = float(traj.max_abs(d)[0][joint])
-            guess = max(guess, (peak / float(bound[joint])) ** (1.0 / d))
-        return guess if guess > 0.0 else 1.0
+            guess = np.maximum(guess, (traj.max_abs(d)[0] / bound) ** (1.0 / d))
+        return np.where(guess > 0.0, guess, 1.0)
 
 
 def _smallest_scale(
-    test: Callable[[float], bool], guess: float, relative: float = 1e-3, floor: float = 1e-3
+    test: Callable[[float], bool], guess: float, infeasible: float = 0.0, floor: float = 1e-3
 ) -> float:
-    """Smallest ``s >= floor / 3`` with ``test(s)`` for a monotone ``test`` (false, then true)."""
-    hi = guess
+    """Smallest ``s`` with ``test(s)`` for a monotone ``test`` (false, then true), to 0.1%.
+
+    ``infeasible``: a scale known to fail (0: none known; then the search goes
+    down from the guess, but not below ``floor / 3``).
+    """
+    hi = max(guess, infeasible * 1.05)
     for _ in range(60):
         if test(hi):
             break
-        hi *= 1.5
+        infeasible, hi = hi, hi * 1.5
     else:
         raise SolverFailed(f"no feasible time scale found up to {hi:.3g}")
-    lo = hi / 3.0
-    while test(lo):
-        if lo < floor:  # feasible far faster than any joint that matters: take it
-            return lo
-        hi, lo = lo, lo / 3.0
-    while hi / lo - 1.0 > relative:
+    lo = infeasible
+    if lo <= 0.0:
+        lo = hi / 3.0
+        while test(lo):
+            if lo < floor:  # feasible far faster than any joint that matters: take it
+                return lo
+            hi, lo = lo, lo / 3.0
+    while hi / lo - 1.0 > 1e-3:
         mid = math.sqrt(lo * hi)
         if test(mid):
             hi = mid
@@ -186,16 +195,38 @@ def _smallest_scale(
     return hi
 
 
-def _joint_scale(planner: _Planner, durations: FloatArray, joint: int, slack: float) -> float:
+def _joint_scale(
+    planner: _Planner, durations: FloatArray, joint: int, guess: float, infeasible: float
+) -> float:
     """Smallest factor on ``durations`` for which ``joint``'s QP is feasible (bisection)."""
-    if planner.stationary(joint):
-        return 0.0
 
     def test(scale: float) -> bool:
         return planner.feasible(durations * scale, joint)
 
-    guess = planner.scale_guess(durations, joint) * slack
-    return _smallest_scale(test, max(guess, 1.0) if slack == 1.0 else max(guess, 1e-2))
+    return _smallest_scale(test, guess, infeasible)
+
+
+def _common_scale(planner: _Planner, durations: FloatArray) -> float:
+    """Smallest factor on ``durations`` for which every joint's QP is feasible.
+
+    Joints in order of their unconstrained guess; a joint already feasible at
+    the scale so far costs one LP (monotone feasibility), the others raise it.
+    """
+    guesses = planner.scale_guesses(durations)
+    scale = 0.0
+    for j in np.argsort(-guesses):
+        joint = int(j)
+        if planner.stationary(joint):
+            continue
+        if scale > 0.0 and planner.feasible(durations * scale, joint):
+            continue
+        guess = max(float(guesses[joint]) * 1.05, 1e-2)
+        scale = _joint_scale(planner, durations, joint, guess, scale)
+    if scale == 0.0:
+        raise InvalidInput(
+            "the waypoints do not move: there is no motion to time", loc=("waypoints",)
+        )
+    return scale
 
 
 def _segment_estimate(waypoints: FloatArray, limits: dict[int, FloatArray]) -> FloatArray:
@@ -248,8 +279,7 @@ def min_jerk(
                 loc=("limits",),
             )
         base = _segment_estimate(waypoints, limits)
-        scales = [_joint_scale(planner, base, j, 1.05) for j in range(dof)]
-        durations = base * max(scales)
+        durations = base * _common_scale(planner, base)
         start = 0.0
     else:
         durations = np.diff(times)
@@ -330,7 +360,10 @@ def _refuse(planner: _Planner, durations: FloatArray, first: int) -> None:
     """Raise :class:`Infeasible` naming the joint that needs the longest time scale."""
     dof = planner.waypoints.shape[1]
     infeasible = [first] + [j for j in range(first + 1, dof) if not planner.feasible(durations, j)]
-    scales = {j: _joint_scale(planner, durations, j, 1.0) for j in infeasible}
+    guesses = planner.scale_guesses(durations)
+    scales = {
+        j: _joint_scale(planner, durations, j, max(float(guesses[j]), 1.0), 1.0) for j in infeasible
+    }
     worst = max(scales, key=lambda j: scales[j])
     total = float(np.sum(durations))
     minimum = total * scales[worst]
