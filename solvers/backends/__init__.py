@@ -29,7 +29,7 @@ _BACKENDS = [
     ("casadi", "casadi", "nonlinear programs with IPOPT (time-optimal, IK)", True),
     ("python-fcl", "fcl", "collision and distance queries", True),
     ("shapely", "shapely", "planar geometry", True),
-    ("scipy", "scipy", "sparse exact (KKT) solves, graph search", True),
+    ("scipy", "scipy", "sparse exact (KKT) solves, HiGHS linear programs, graph search", True),
     ("numpy", "numpy", "arrays and polynomial roots", True),
 ]
 
