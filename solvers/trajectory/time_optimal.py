@@ -172,12 +172,21 @@ def time_optimal_two_state(
                 )
                 total, found = later
         if isinstance(found, int):
+            extras: dict[str, object] = {
+                "joint": found,
+                "duration": total,
+                "joint_minimum_duration": minimum[found],
+            }
+            hint = "use sync = 'none'"
+            later = move.next_common_duration(total) if given is not None else None
+            if later is not None:
+                extras["next_common_duration"] = later[0]
+                hint = f"the next duration every joint can meet is {later[0]:.9g} s"
             raise Infeasible(
                 f"joint {found} cannot arrive exactly at t = {total:.9g} s with its limits and "
-                f"boundary velocities (its own minimum is {minimum[found]:.9g} s); "
-                "use sync = 'none'",
-                loc=("sync",),
-                extras={"joint": found, "duration": total, "minimum_duration": minimum[found]},
+                f"boundary velocities (its own minimum is {minimum[found]:.9g} s); {hint}",
+                loc=("times",) if given is not None else ("sync",),
+                extras=extras,
             )
         profiles, arrival = found, [total] * dof
     traj = _stack(profiles, arrival, t0)

@@ -332,3 +332,20 @@ def test_path_duration_within_one_percent_of_toppra_const_accel() -> None:
         theirs = instance.compute_trajectory().duration
         assert ours.trajectory.duration <= theirs * 1.01
         check_limits(ours, {1: np.full(6, 2.0), 2: np.full(6, 4.0)})
+
+
+def test_blocked_given_duration_names_the_joint_and_the_next_common_duration() -> None:
+    start, goal = [0.0, 0.9168169047908936], [1.160279139202693, -1.9271385436617872]
+    velocities = [[0.0, -1.5123351389245114], [0.0, -2.443880628511562]]
+    v, a = [1.0, 2.9966269908789243], [1.0, 0.9476526996694408]
+    spec = _spec(start, goal, v, a, velocities=velocities, durations=np.array([4.0]))
+    with pytest.raises(Infeasible) as err:
+        plan_trajectory(spec)
+    assert err.value.extras["joint"] == 1 and "joint 1" in err.value.detail
+    later = err.value.extras["next_common_duration"]
+    assert later > 6.7
+    ok = plan_trajectory(
+        _spec(start, goal, v, a, velocities=velocities, durations=np.array([later]))
+    )
+    assert ok.trajectory.duration == pytest.approx(later, rel=1e-12)
+    check_limits(ok, {1: np.array(v), 2: np.array(a)})
