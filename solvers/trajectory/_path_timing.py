@@ -222,9 +222,17 @@ def _enumerate(a: FloatArray, bt: FloatArray, c: FloatArray, cap: float) -> floa
 
 
 def time_optimal_path(
-    waypoints: FloatArray, limits: list[Limits1D], intervals: int = DEFAULT_INTERVALS
+    waypoints: FloatArray,
+    limits: list[Limits1D],
+    intervals: int = DEFAULT_INTERVALS,
+    given: tuple[float, float] | None = None,
 ) -> MotionResult:
-    """Fastest rest-to-rest timing of the spline through ``waypoints`` (N >= 3) within limits."""
+    """Fastest rest-to-rest timing of the spline through ``waypoints`` (N >= 3) within limits.
+
+    ``given = (t_0, duration)`` [s]: the fastest timing slowed down uniformly to
+    that duration (velocity scales by ``1/k``, acceleration by ``1/k^2``); a
+    duration below the minimum is refused, naming the binding joint.
+    """
     clock = time.perf_counter()
     if any(not math.isinf(lim.jerk) for lim in limits):
         raise InvalidInput(
@@ -268,6 +276,10 @@ def time_optimal_path(
         )
     u = (b[1:] - b[:-1]) / (2.0 * delta)
     traj = _compose(spline, ss, grid, speed, u, dt)
+    notes: list[str] = []
+    if given is not None:
+        traj = _slowed(traj, limits, *given)
+        notes.append(f"the fastest timing slowed down uniformly to the given {given[1]:.9g} s")
     times = traj.breakpoints[knots]
     return MotionResult(
         trajectory=traj,
@@ -279,8 +291,36 @@ def time_optimal_path(
         ),
         solver="reachability analysis (2-variable LPs by enumeration)",
         timings={"solve": time.perf_counter() - clock},
+        notes=notes,
         extras={"grid_intervals": k},
     )
+
+
+def _slowed(
+    fastest: PiecewisePolynomial, limits: list[Limits1D], start: float, duration: float
+) -> PiecewisePolynomial:
+    """``fastest`` stretched to ``duration`` from ``start``, or Infeasible when too short."""
+    minimum = fastest.duration
+    if duration < minimum * (1.0 - 1e-12):
+        peaks_v, peaks_a = fastest.max_abs(1)[0], fastest.max_abs(2)[0]
+        need = [
+            max(pv / lim.velocity, math.sqrt(pa / lim.acceleration))
+            for pv, pa, lim in zip(peaks_v, peaks_a, limits, strict=True)
+        ]
+        joint = int(np.argmax(need))
+        raise Infeasible(
+            f"duration {duration:.6g} s is too short: along this path joint {joint} reaches "
+            f"its limits (limits.velocity[{joint}] = {limits[joint].velocity:g}, "
+            f"limits.acceleration[{joint}] = {limits[joint].acceleration:g}) in the fastest "
+            f"timing, which takes {minimum:.9g} s",
+            loc=("times",),
+            extras={"joint": joint, "minimum_duration": minimum},
+        )
+    factor = duration / minimum
+    powers = factor ** -np.arange(fastest.order)
+    breakpoints = start + (fastest.breakpoints - fastest.start_time) * factor
+    breakpoints[-1] = start + duration
+    return PiecewisePolynomial(breakpoints, fastest.coefficients * powers)
 
 
 def _compose(

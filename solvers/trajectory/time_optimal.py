@@ -90,12 +90,13 @@ def _time_optimal(spec: TrajectorySpec) -> MotionResult:
                 "starts and ends at rest",
                 loc=("velocities", int(i), int(j)),
             )
-        if given is not None:
-            raise InvalidInput(
-                "time_optimal through waypoints chooses the times itself; drop times/durations",
-                loc=("times",),
+        result = time_optimal_path(spec.waypoints, limits, given=given)
+        if given is not None and spec.waypoints.shape[0] > 2:
+            result.notes.append(
+                "times/durations: only the total duration is used; the via times follow from "
+                "the path timing"
             )
-        return time_optimal_path(spec.waypoints, limits)
+        return result
     return time_optimal_two_state(
         spec.waypoints[0], spec.waypoints[1], velocities[0], velocities[1], limits, spec.sync, given
     )

@@ -104,3 +104,13 @@ def test_objective_must_be_jerk_or_snap(http: httpx.Client) -> None:
     response = http.post("/v1/trajectories", json=request)
     assert response.status_code == 422
     assert response.json()["type"] == "/problems/validation"
+
+
+def test_path_duration_too_short_is_a_422_with_the_minimum(http: httpx.Client) -> None:
+    request = dict(TRAJECTORY_EXAMPLES["time_optimal_through_waypoints"]["value"])
+    fastest = http.post("/v1/trajectories", json=request).json()["duration"]
+    request["durations"] = [fastest / 4] * (len(request["waypoints"]) - 1)
+    problem = http.post("/v1/trajectories", json=request).json()
+    assert problem["type"] == "/problems/infeasible"
+    assert problem["minimum_duration"] == pytest.approx(fastest, rel=1e-12)
+    assert f"joint {problem['joint']}" in problem["detail"]

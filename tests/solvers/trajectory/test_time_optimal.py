@@ -349,3 +349,20 @@ def test_blocked_given_duration_names_the_joint_and_the_next_common_duration() -
     )
     assert ok.trajectory.duration == pytest.approx(later, rel=1e-12)
     check_limits(ok, {1: np.array(v), 2: np.array(a)})
+
+
+def test_path_with_a_given_duration_is_slowed_uniformly_or_refused() -> None:
+    waypoints = [[0.0, 0.0], [1.0, 0.5], [1.5, -0.5], [2.0, 0.0]]
+    v, a = [2.0, 2.0], [4.0, 4.0]
+    fastest = plan_trajectory(_path_spec(waypoints, v, a)).trajectory
+    total = fastest.duration * 1.5
+    slowed = plan_trajectory(_path_spec(waypoints, v, a, times=np.array([1.0, 2, 3, 1 + total])))
+    traj = slowed.trajectory
+    assert traj.start_time == 1.0 and traj.end_time == pytest.approx(1.0 + total, rel=1e-14)
+    peaks = traj.max_abs(2)[0]
+    np.testing.assert_allclose(peaks, fastest.max_abs(2)[0] / 1.5**2, rtol=1e-9)
+    check_limits(slowed, {1: np.array(v), 2: np.array(a)})
+    with pytest.raises(Infeasible) as err:
+        plan_trajectory(_path_spec(waypoints, v, a, durations=np.full(3, fastest.duration / 4)))
+    assert err.value.extras["minimum_duration"] == pytest.approx(fastest.duration, rel=1e-12)
+    assert f"joint {err.value.extras['joint']}" in err.value.detail
