@@ -14,8 +14,10 @@ Bounding their Bernstein coefficients (convex-hull property) bounds the whole
 interval, not just the grid points, so the limits hold for the continuous
 motion. The time-optimal ``(b, u)`` for these linear constraints is found by
 reachability analysis (TOPP-RA): a backward pass computes the largest
-controllable ``b_k`` (a two-variable LP per step, solved by enumerating line
-crossings), a forward pass takes the largest admissible ``u_k``. Each interval
+controllable ``b_k`` (a two-variable LP per step: Newton steps on the concave
+gap between the tightest upper and lower bound on ``u``, every candidate
+verified by its row residuals, all line crossings as a fallback), a forward
+pass takes the largest admissible ``u_k``. Each interval
 then maps to a degree-6 polynomial in time, ``q(s(t))``.
 """
 
@@ -289,7 +291,7 @@ def time_optimal_path(
             f"{k} grid intervals, constant path acceleration per interval, Bernstein bounds on "
             "the whole interval, reachability analysis (TOPP-RA)"
         ),
-        solver="reachability analysis (2-variable LPs by enumeration)",
+        solver="reachability analysis (2-variable LPs, Newton steps on the bound envelopes)",
         timings={"solve": time.perf_counter() - clock},
         notes=notes,
         extras={"grid_intervals": k},
