@@ -177,7 +177,22 @@ def _rest_to_rest_cruise(limits: Limits1D, distance: float, duration: float) -> 
         vc = 0.5 * a * (lead - math.sqrt(disc))
         if vc >= a * a / j:
             return vc
-    return None  # vc < a^2 / j: 2 x^3 / sqrt(j) - duration x^2 + distance = 0, x = sqrt(vc)
+    # vc < a^2 / j: g(x) = 2 x^3 / sqrt(j) - duration x^2 + distance = 0 with x = sqrt(vc);
+    # g(x) = x^2 (T(vc) - duration) is concave and decreasing left of the fastest
+    # peak, so Newton steps from x0 (where g <= 0) decrease monotonically to the root
+    root_j = math.sqrt(j)
+    x = min(math.sqrt(_rest_to_rest_peak(limits, distance)), a / root_j)
+    for _ in range(60):
+        g = 2.0 * x**3 / root_j - duration * x * x + distance
+        slope = 6.0 * x * x / root_j - 2.0 * duration * x
+        if slope >= 0.0 or x <= 0.0:
+            return None
+        step = g / slope
+        x -= step
+        if abs(step) <= 1e-13 * x:
+            break
+    residual = 2.0 * x**3 / root_j - duration * x * x + distance
+    return x * x if abs(residual) <= 1e-12 * (distance + duration * x * x) else None
 
 
 def minimum_time_profile(
