@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,6 +39,7 @@ from solvers.trajectory._limited_qp import (
 )
 from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
+from solvers.trajectory._time_scale import smallest_scale
 from solvers.trajectory.planner import TrajectorySpec, register_method
 
 __all__ = ["min_jerk"]
@@ -164,37 +164,6 @@ class _Planner:
         return np.where(guess > 0.0, guess, 1.0)
 
 
-def _smallest_scale(
-    test: Callable[[float], bool], guess: float, infeasible: float = 0.0, floor: float = 1e-3
-) -> float:
-    """Smallest ``s`` with ``test(s)`` for a monotone ``test`` (false, then true), to 0.1%.
-
-    ``infeasible``: a scale known to fail (0: none known; then the search goes
-    down from the guess, but not below ``floor / 3``).
-    """
-    hi = max(guess, infeasible * 1.05)
-    for _ in range(60):
-        if test(hi):
-            break
-        infeasible, hi = hi, hi * 1.5
-    else:
-        raise SolverFailed(f"no feasible time scale found up to {hi:.3g}")
-    lo = infeasible
-    if lo <= 0.0:
-        lo = hi / 3.0
-        while test(lo):
-            if lo < floor:  # feasible far faster than any joint that matters: take it
-                return lo
-            hi, lo = lo, lo / 3.0
-    while hi / lo - 1.0 > 1e-3:
-        mid = math.sqrt(lo * hi)
-        if test(mid):
-            hi = mid
-        else:
-            lo = mid
-    return hi
-
-
 def _joint_scale(
     planner: _Planner, durations: FloatArray, joint: int, guess: float, infeasible: float
 ) -> float:
@@ -203,7 +172,7 @@ def _joint_scale(
     def test(scale: float) -> bool:
         return planner.feasible(durations * scale, joint)
 
-    return _smallest_scale(test, guess, infeasible)
+    return smallest_scale(test, guess, infeasible)
 
 
 def _common_scale(planner: _Planner, durations: FloatArray) -> float:

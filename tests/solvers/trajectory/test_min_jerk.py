@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from solvers.certificate import certify
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory._bernstein import bernstein_matrix, subinterval_matrix
+from solvers.trajectory._time_scale import smallest_scale
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._limits_checks import check_limits
 
@@ -143,3 +144,9 @@ def test_random_min_jerk_answers_hold_limits_and_end_states(case: dict) -> None:
     traj = result.trajectory
     for i, t in enumerate(traj.breakpoints):
         np.testing.assert_allclose(traj.evaluate([t])[0], case["waypoints"][i], atol=1e-8)
+
+
+@given(st.floats(0.01, 100.0), st.floats(0.01, 100.0))
+def test_smallest_scale_brackets_the_edge_from_above(edge: float, guess: float) -> None:
+    found = smallest_scale(lambda s: s >= edge, guess)
+    assert edge <= found <= edge * 1.001
