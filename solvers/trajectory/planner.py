@@ -69,6 +69,8 @@ _METHOD_MODULES: tuple[str, ...] = (
     "solvers.trajectory.lspb",
     "solvers.trajectory.linear",
     "solvers.trajectory.multi_lspb",
+    "solvers.trajectory.time_optimal",
+    "solvers.trajectory.min_jerk",
 )
 
 #: Methods that place the times themselves from the limits (their promises carry them).
