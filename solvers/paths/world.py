@@ -1,0 +1,352 @@
+"""The workspace: rectangular bounds, obstacles and the robot's real shape.
+
+Everything here is in workspace coordinates [m]. Obstacles come in three kinds
+(polygons, circles, rotated boxes) or from an occupancy grid (Moving AI
+characters). Each :class:`Obstacle` keeps its *exact* description (a circle is
+a centre and a radius, never only a polygon) so that clearances measured by
+:mod:`solvers.paths.collision` are exact; ``region`` is a shapely polygon that
+*contains* the obstacle (for circles a circumscribed polygon), which is what the
+configuration space grows, so every approximation errs on the safe side.
+
+The workspace boundary is a wall: :func:`frame_obstacles` turns the outside of
+``bounds`` into four box obstacles, so the robot's body must stay inside.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from solvers.errors import InvalidInput, TooLarge
+
+__all__ = [
+    "ARC_SEGMENTS",
+    "FREE_CHARACTERS",
+    "Bounds",
+    "Obstacle",
+    "OccupancyGrid",
+    "Robot",
+    "World",
+    "box_obstacle",
+    "circle_obstacle",
+    "circumscribed_disc",
+    "frame_obstacles",
+    "occupancy_from_rows",
+    "polygon_obstacle",
+    "safe_buffer",
+]
+
+#: Segments per quarter circle when a circle or a rounded corner becomes a polygon.
+ARC_SEGMENTS = 8
+#: Moving AI characters of passable cells; every other character is blocked.
+FREE_CHARACTERS = frozenset(".GS")
+
+Bounds = tuple[float, float, float, float]
+"""``(xmin, ymin, xmax, ymax)`` [m]."""
+
+ObstacleKind = Literal["polygon", "circle", "box", "cells", "bounds"]
+
+
+def _inflate(distance: float) -> float:
+    """Buffer distance whose polygonal arcs lie *outside* the true circle of ``distance``.
+
+    Shapely puts the arc vertices on the circle, so its chords cut inside by
+    ``d (1 - cos(pi / (4 q)))``; buffering by ``d / cos(pi / (4 q))`` makes every
+    chord at least ``d`` away from the centre.
+    """
+    return distance / math.cos(math.pi / (4 * ARC_SEGMENTS))
+
+
+def safe_buffer(geometry: BaseGeometry, distance: float) -> BaseGeometry:
+    """Polygonal buffer that contains the exact Minkowski sum with a disc of ``distance``."""
+    if distance <= 0.0:
+        return geometry
+    return geometry.buffer(_inflate(distance), quad_segs=ARC_SEGMENTS)
+
+
+def circumscribed_disc(center: Sequence[float], radius: float) -> Polygon:
+    """Return a polygon containing the disc of ``radius`` [m] about ``center``."""
+    return Polygon(Point(center[0], center[1]).buffer(_inflate(radius), quad_segs=ARC_SEGMENTS))
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """One obstacle: its exact shape and a polygon region containing it.
+
+    ``index`` is the position in the request's ``obstacles`` list (``-1`` for the
+    workspace frame and for occupancy cells, whose ``index`` is ``-1`` too and
+    whose ``cell`` names the first cell of the run). For ``kind == "circle"``,
+    ``center`` and ``radius`` are the exact shape and ``region`` circumscribes it;
+    for every other kind ``region`` is the exact shape.
+    """
+
+    kind: ObstacleKind
+    index: int
+    region: Polygon
+    center: tuple[float, float] | None = None
+    radius: float | None = None
+    cell: tuple[int, int] | None = None
+
+    def distance(self, geometry: BaseGeometry) -> float:
+        """Exact planar distance [m] from ``geometry`` to this obstacle (0 if they meet)."""
+        if self.kind == "circle":
+            assert self.center is not None and self.radius is not None
+            return max(0.0, float(geometry.distance(Point(self.center))) - self.radius)
+        return float(geometry.distance(self.region))
+
+    @property
+    def label(self) -> str:
+        """Human name used in messages: ``obstacles[3]``, ``occupancy cell (4, 7)``, ``bounds``."""
+        if self.kind == "bounds":
+            return "the workspace bounds"
+        if self.kind == "cells" and self.cell is not None:
+            return f"occupancy cell (row {self.cell[0]}, col {self.cell[1]})"
+        return f"obstacles[{self.index}]"
+
+
+def polygon_obstacle(vertices: NDArray[np.float64], index: int) -> Obstacle:
+    """Build a polygon obstacle from its vertices (either orientation, convex or not).
+
+    Raises :class:`InvalidInput` (``loc = ("obstacles", index, "vertices")``) for
+    fewer than three distinct vertices, zero area or a self-intersecting ring.
+    """
+    loc = ("obstacles", index, "vertices")
+    pts = np.asarray(vertices, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 3:
+        raise InvalidInput(
+            f"obstacles[{index}].vertices has {pts.shape[0]} points; a polygon needs at least 3",
+            loc=loc,
+        )
+    if np.allclose(pts[0], pts[-1]) and pts.shape[0] > 3:
+        pts = pts[:-1]
+    polygon = Polygon(pts)
+    if not polygon.is_valid:
+        reason = shapely.is_valid_reason(polygon)
+        raise InvalidInput(
+            f"obstacles[{index}] is not a simple polygon ({reason}); "
+            "vertices must form a ring that does not cross itself",
+            loc=loc,
+        )
+    if polygon.area <= 0.0:
+        raise InvalidInput(f"obstacles[{index}] has zero area", loc=loc)
+    return Obstacle("polygon", index, shapely.normalize(polygon))
+
+
+def circle_obstacle(center: Sequence[float], radius: float, index: int) -> Obstacle:
+    """Build a disc obstacle; ``region`` is a circumscribed polygon."""
+    if not radius > 0.0:
+        raise InvalidInput(
+            f"obstacles[{index}].radius = {radius} must be positive", loc=("obstacles", index)
+        )
+    c = (float(center[0]), float(center[1]))
+    return Obstacle("circle", index, circumscribed_disc(c, radius), center=c, radius=float(radius))
+
+
+def box_obstacle(
+    center: Sequence[float], size: Sequence[float], angle: float, index: int
+) -> Obstacle:
+    """Build a rectangle of ``size = (w, h)`` [m] about ``center``, turned ``angle`` [rad] CCW."""
+    w, h = float(size[0]), float(size[1])
+    if not (w > 0.0 and h > 0.0):
+        raise InvalidInput(
+            f"obstacles[{index}].size = [{w}, {h}] must be positive", loc=("obstacles", index)
+        )
+    c, s = math.cos(angle), math.sin(angle)
+    corners = [(-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2)]
+    pts = [(center[0] + c * x - s * y, center[1] + s * x + c * y) for x, y in corners]
+    return Obstacle("box", index, Polygon(pts))
+
+
+def frame_obstacles(bounds: Bounds, margin: float) -> list[Obstacle]:
+    """Four boxes of thickness ``margin`` [m] just outside ``bounds``: the walls."""
+    x0, y0, x1, y1 = bounds
+    m = margin
+    boxes = [
+        shapely.box(x0 - m, y0 - m, x1 + m, y0),
+        shapely.box(x0 - m, y1, x1 + m, y1 + m),
+        shapely.box(x0 - m, y0, x0, y1),
+        shapely.box(x1, y0, x1 + m, y1),
+    ]
+    return [Obstacle("bounds", -1, Polygon(b)) for b in boxes]
+
+
+@dataclass(frozen=True)
+class OccupancyGrid:
+    """A boolean occupancy grid of square cells of side ``resolution`` [m].
+
+    ``blocked[i, j]`` is the cell with centre ``origin + ((j + .5) r, (i + .5) r)``.
+
+    Row ``i`` grows with y (row 0 sits at the origin's y).
+    """
+
+    blocked: NDArray[np.bool_]
+    resolution: float
+    origin: tuple[float, float]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(rows, cols)``."""
+        return (int(self.blocked.shape[0]), int(self.blocked.shape[1]))
+
+    @property
+    def bounds(self) -> Bounds:
+        """The rectangle the cells cover."""
+        rows, cols = self.shape
+        ox, oy = self.origin
+        return (ox, oy, ox + cols * self.resolution, oy + rows * self.resolution)
+
+    def obstacles(self) -> list[Obstacle]:
+        """Blocked cells as boxes, merged along each row into maximal runs."""
+        out: list[Obstacle] = []
+        r = self.resolution
+        ox, oy = self.origin
+        padded = np.zeros((self.blocked.shape[0], self.blocked.shape[1] + 2), dtype=np.int8)
+        padded[:, 1:-1] = self.blocked
+        edges = np.diff(padded, axis=1)
+        rows_s, cols_s = np.nonzero(edges == 1)
+        _, cols_e = np.nonzero(edges == -1)
+        for i, j0, j1 in zip(rows_s, cols_s, cols_e, strict=True):
+            region = shapely.box(ox + j0 * r, oy + i * r, ox + j1 * r, oy + (i + 1) * r)
+            out.append(Obstacle("cells", -1, Polygon(region), cell=(int(i), int(j0))))
+        return out
+
+
+def occupancy_from_rows(
+    rows: Sequence[str], resolution: float, origin: Sequence[float], max_cells: int
+) -> OccupancyGrid:
+    r"""Parse Moving AI rows (``.`` ``G`` ``S`` free, anything else blocked).
+
+    A trailing ``\r`` (CRLF files) is stripped. Rows must all have one length.
+    """
+    if not rows:
+        raise InvalidInput("occupancy.rows is empty", loc=("occupancy", "rows"))
+    clean = [row.rstrip("\r\n") for row in rows]
+    width = len(clean[0])
+    if width == 0:
+        raise InvalidInput("occupancy.rows[0] is empty", loc=("occupancy", "rows", 0))
+    if len(clean) * width > max_cells:
+        raise TooLarge(
+            f"occupancy has {len(clean)} x {width} = {len(clean) * width} cells; "
+            f"the limit is {max_cells} (max_cells)",
+            loc=("occupancy", "rows"),
+            extras={"limit": max_cells, "cells": len(clean) * width},
+        )
+    for i, row in enumerate(clean):
+        if len(row) != width:
+            raise InvalidInput(
+                f"occupancy.rows[{i}] has {len(row)} characters; rows[0] has {width}",
+                loc=("occupancy", "rows", i),
+            )
+    try:
+        data = np.frombuffer("".join(clean).encode("ascii"), dtype=np.uint8)
+    except UnicodeEncodeError as exc:
+        raise InvalidInput(
+            "occupancy.rows must be ASCII (Moving AI characters)", loc=("occupancy", "rows")
+        ) from exc
+    free = np.zeros(256, dtype=bool)
+    for ch in FREE_CHARACTERS:
+        free[ord(ch)] = True
+    blocked = ~free[data].reshape(len(clean), width)
+    return OccupancyGrid(blocked, float(resolution), (float(origin[0]), float(origin[1])))
+
+
+@dataclass(frozen=True)
+class Robot:
+    """The robot's real shape; its reference point is the shape's centre.
+
+    ``shape``: ``point``; ``circle`` (``radius``); ``rod`` (a segment of
+    ``length`` along its heading); ``rectangle`` (``length`` along its heading,
+    ``width`` across). ``turns`` is true when the configuration is
+    ``(x, y, theta)``; otherwise the heading stays ``heading`` [rad].
+    """
+
+    shape: Literal["point", "circle", "rectangle", "rod"]
+    radius: float = 0.0
+    width: float = 0.0
+    length: float = 0.0
+    turns: bool = False
+    heading: float = 0.0
+
+    @property
+    def elongated(self) -> bool:
+        """True for a rod or a rectangle: its footprint depends on the heading."""
+        return self.shape in ("rod", "rectangle")
+
+    @property
+    def reach(self) -> float:
+        """Largest distance [m] from the reference point to a point of the robot."""
+        if self.shape == "circle":
+            return self.radius
+        if self.shape == "rod":
+            return self.length / 2
+        if self.shape == "rectangle":
+            return math.hypot(self.length / 2, self.width / 2)
+        return 0.0
+
+    def footprint(self, x: float, y: float, theta: float | None = None) -> BaseGeometry:
+        """Return the exact shape at a configuration (a circle as its centre, see ``inflation``)."""
+        heading = self.heading if theta is None else theta
+        if self.shape in ("point", "circle"):
+            return Point(x, y)
+        c, s = math.cos(heading), math.sin(heading)
+        half = self.length / 2
+        if self.shape == "rod":
+            return LineString([(x - c * half, y - s * half), (x + c * half, y + s * half)])
+        hw = self.width / 2
+        corners = [(-half, -hw), (half, -hw), (half, hw), (-half, hw)]
+        return Polygon([(x + c * u - s * v, y + s * u + c * v) for u, v in corners])
+
+    @property
+    def inflation(self) -> float:
+        """Distance [m] by which :meth:`footprint` must be grown to be the real shape."""
+        return self.radius if self.shape == "circle" else 0.0
+
+
+@dataclass(frozen=True)
+class World:
+    """Bounds and obstacles; ``occupancy`` is set when the obstacles came from a grid."""
+
+    bounds: Bounds
+    obstacles: tuple[Obstacle, ...]
+    occupancy: OccupancyGrid | None = None
+    frame: tuple[Obstacle, ...] = field(default=())
+
+    @property
+    def all_obstacles(self) -> tuple[Obstacle, ...]:
+        """Request obstacles (or occupancy runs) followed by the four walls."""
+        return self.obstacles + self.frame
+
+    @classmethod
+    def build(
+        cls,
+        bounds: Bounds,
+        obstacles: Sequence[Obstacle],
+        occupancy: OccupancyGrid | None = None,
+    ) -> World:
+        """Assemble a world; checks the bounds and adds the walls."""
+        x0, y0, x1, y1 = bounds
+        if not (x1 > x0 and y1 > y0):
+            raise InvalidInput(
+                f"bounds = [{x0}, {y0}, {x1}, {y1}] must satisfy xmin < xmax and ymin < ymax",
+                loc=("bounds",),
+            )
+        margin = max(x1 - x0, y1 - y0)
+        return cls(
+            bounds=(float(x0), float(y0), float(x1), float(y1)),
+            obstacles=tuple(obstacles),
+            occupancy=occupancy,
+            frame=tuple(frame_obstacles(bounds, margin)),
+        )
+
+    def contains(self, point: Sequence[float]) -> bool:
+        """Tell whether ``(x, y)`` lies in the closed bounds."""
+        x0, y0, x1, y1 = self.bounds
+        return x0 <= point[0] <= x1 and y0 <= point[1] <= y1
