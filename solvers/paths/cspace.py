@@ -22,7 +22,8 @@ Interface (what every path method builds on)
   :class:`ThetaSlice`; slice ``k`` has centre ``theta = 2 pi k / n`` and covers
   ``[theta - pi / n, theta + pi / n]``; its ``obstacles`` is the union of the
   C-obstacles of **every** heading in that interval (the robot at the centre
-  heading grown by ``2 reach sin(pi / (2 n))`` contains the robot at every
+  heading grown by ``2 reach sin(pi / (2 n))`` (plus the certificate's sweep
+  tolerance) contains the robot at every
   heading of the slice). Slice ``k`` neighbours ``k - 1`` and ``k + 1`` modulo
   ``n``. ``cspace.slice_of(theta)`` gives the index; ``is_free(x, y, theta)``
   checks the slice of ``theta``.
@@ -55,6 +56,7 @@ import shapely
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
+from solvers.paths.verify import sweep_tolerance
 from solvers.paths.world import (
     Bounds,
     Obstacle,
@@ -194,8 +196,14 @@ class ConfigurationSpace:
 
     @cached_property
     def slice_margin(self) -> float:
-        """Growth [m] that covers every heading of a slice: ``2 reach sin(half_width / 2)``."""
-        return 2.0 * self.robot.reach * math.sin(self.slice_width / 4.0)
+        """Growth [m] that covers every heading of a slice.
+
+        ``2 reach sin(half_width / 2)`` (no point of the robot moves farther
+        when it turns by ``half_width``) plus the certificate's sweep tolerance,
+        so that a path through the slices passes :func:`verify_path`.
+        """
+        sweep = sweep_tolerance(self.world)
+        return 2.0 * self.robot.reach * math.sin(self.slice_width / 4.0) + sweep
 
     @cached_property
     def slices(self) -> tuple[ThetaSlice, ...]:

@@ -17,7 +17,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from functools import cached_property
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import shapely
@@ -26,6 +27,9 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from solvers.errors import InvalidInput, TooLarge
+
+if TYPE_CHECKING:
+    from solvers.paths.collision import PlanarDistances
 
 __all__ = [
     "ARC_SEGMENTS",
@@ -324,6 +328,13 @@ class World:
         """Request obstacles (or occupancy runs) followed by the four walls."""
         return self.obstacles + self.frame
 
+    @cached_property
+    def distances(self) -> PlanarDistances:
+        """Exact distance queries against :attr:`all_obstacles` (built once per world)."""
+        from solvers.paths.collision import PlanarDistances
+
+        return PlanarDistances(self.all_obstacles)
+
     @classmethod
     def build(
         cls,
@@ -346,7 +357,7 @@ class World:
             frame=tuple(frame_obstacles(bounds, margin)),
         )
 
-    def contains(self, point: Sequence[float]) -> bool:
+    def contains(self, point: Sequence[float] | NDArray[np.float64]) -> bool:
         """Tell whether ``(x, y)`` lies in the closed bounds."""
         x0, y0, x1, y1 = self.bounds
         return x0 <= point[0] <= x1 and y0 <= point[1] <= y1

@@ -1,0 +1,186 @@
+"""Collision and clearance in the plane: the one python-fcl wrapper, and exact shapely distances.
+
+Two independent measurements of the gap between the robot and the obstacles:
+
+* :class:`PlanarDistances` (shapely/GEOS): exact planar distances to the exact
+  obstacles (a circle obstacle is its centre and radius, not a polygon);
+* :class:`FclScene` (python-fcl): every obstacle is a prism tall in z (a
+  convex polygon as one prism, a non-convex one as the prisms of its
+  constrained Delaunay triangles, a circle as a cylinder), the robot a thin
+  slab or a capsule at z = 0. With tall prisms FCL's 3-D penetration depth
+  is the planar one. FCL's ``distance()`` returns ``-1.0`` both for
+  penetration and for a NaN transform: :meth:`FclScene.signed_distance`
+  rejects non-finite input first and asks ``collide()`` for the depth when
+  ``distance()`` answers ``-1``.
+
+Queries are planar shapes: a point, a segment (a capsule when the robot is a
+disc), or a convex polygon (a rectangle robot or its sweep).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import fcl
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from solvers.errors import SolverFailed
+from solvers.paths.world import Obstacle
+
+__all__ = ["FclScene", "PlanarDistances"]
+
+
+class PlanarDistances:
+    """Exact planar distances from query shapes to a set of obstacles (shapely)."""
+
+    def __init__(self, obstacles: Sequence[Obstacle]) -> None:
+        self.obstacles = tuple(obstacles)
+        self._polygons = [o for o in self.obstacles if o.kind != "circle"]
+        self._circles = [o for o in self.obstacles if o.kind == "circle"]
+        self._polygon_pos = np.array(
+            [i for i, o in enumerate(self.obstacles) if o.kind != "circle"], dtype=int
+        )
+        self._circle_pos = np.array(
+            [i for i, o in enumerate(self.obstacles) if o.kind == "circle"], dtype=int
+        )
+        self._tree = shapely.STRtree([o.region for o in self._polygons])
+        self._centers = shapely.points(
+            np.array([o.center for o in self._circles], dtype=float).reshape(-1, 2)
+        )
+        self._radii = np.array([o.radius for o in self._circles], dtype=float)
+
+    def nearest(self, shapes: Sequence[BaseGeometry]) -> tuple[NDArray[np.float64], list[int]]:
+        """Distance [m] from each shape to its nearest obstacle, and that obstacle's position.
+
+        The position indexes ``self.obstacles``; a distance of 0 means contact or overlap.
+        """
+        queries = np.asarray(shapes, dtype=object)
+        n = len(queries)
+        best = np.full(n, np.inf)
+        which = np.full(n, -1, dtype=int)
+        if self._polygons:
+            pairs, dist = self._tree.query_nearest(queries, return_distance=True, all_matches=False)
+            # one row per query (ties dropped): keep the first match of each
+            q_idx, t_idx = pairs
+            order = np.unique(q_idx, return_index=True)[1]
+            best[q_idx[order]] = dist[order]
+            which[q_idx[order]] = self._polygon_pos[t_idx[order]]
+        chunk = max(1, 2_000_000 // max(1, len(self._circles)))
+        for lo in range(0, n if self._circles else 0, chunk):
+            block = queries[lo : lo + chunk]
+            gaps = shapely.distance(block[:, None], self._centers[None, :]) - self._radii[None, :]
+            arg = np.argmin(gaps, axis=1)
+            gap = np.maximum(gaps[np.arange(len(block)), arg], 0.0)
+            closer = gap < best[lo : lo + chunk]
+            best[lo : lo + chunk][closer] = gap[closer]
+            which[lo : lo + chunk][closer] = self._circle_pos[arg][closer]
+        return best, [int(w) for w in which]
+
+
+def _prism(ring: NDArray[np.float64], z0: float, z1: float) -> fcl.Convex:
+    """Convex prism over a convex counter-clockwise ring (without the closing point)."""
+    n = len(ring)
+    vertices = np.vstack(
+        [np.column_stack([ring, np.full(n, z0)]), np.column_stack([ring, np.full(n, z1)])]
+    )
+    faces: list[int] = [n, *range(n - 1, -1, -1), n, *range(n, 2 * n)]
+    for i in range(n):
+        j = (i + 1) % n
+        faces += [4, i, j, n + j, n + i]
+    return fcl.Convex(vertices, n + 2, np.array(faces, dtype=np.int32))
+
+
+def _ccw_ring(polygon: Polygon) -> NDArray[np.float64]:
+    ring = shapely.geometry.polygon.orient(polygon, 1.0).exterior.coords
+    return np.asarray(ring, dtype=float)[:-1, :2]
+
+
+def _convex_pieces(polygon: Polygon) -> list[Polygon]:
+    """Split a polygon into convex pieces (itself, or its constrained Delaunay triangles)."""
+    if abs(polygon.convex_hull.area - polygon.area) <= 1e-12 * max(1.0, polygon.area):
+        return [polygon]
+    triangles = shapely.constrained_delaunay_triangles(polygon)
+    return [t for t in triangles.geoms if isinstance(t, Polygon) and t.area > 0.0]
+
+
+def _segment_transform(a: NDArray[np.float64], b: NDArray[np.float64]) -> fcl.Transform:
+    """Rotation taking FCL's capsule axis (z) onto the planar segment ``a -> b``."""
+    d = b - a
+    length = float(np.hypot(d[0], d[1]))
+    centre = np.array([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, 0.0])
+    if length == 0.0:
+        return fcl.Transform(centre)
+    ux, uy = d[0] / length, d[1] / length
+    # a proper rotation (det +1) whose third column is (ux, uy, 0)
+    rotation = np.array([[0.0, -uy, ux], [0.0, ux, uy], [-1.0, 0.0, 0.0]])
+    return fcl.Transform(rotation, centre)
+
+
+class FclScene:
+    """The obstacles as tall prisms in an FCL broad-phase manager."""
+
+    def __init__(self, obstacles: Sequence[Obstacle], half_height: float) -> None:
+        self.half_height = float(half_height)
+        self._objects: list[fcl.CollisionObject] = []
+        h = self.half_height
+        for obstacle in obstacles:
+            if obstacle.kind == "circle":
+                assert obstacle.center is not None and obstacle.radius is not None
+                cx, cy = obstacle.center
+                geom = fcl.Cylinder(obstacle.radius, 2.0 * h)
+                self._objects.append(
+                    fcl.CollisionObject(geom, fcl.Transform(np.array([cx, cy, 0.0])))
+                )
+                continue
+            for piece in _convex_pieces(obstacle.region):
+                self._objects.append(fcl.CollisionObject(_prism(_ccw_ring(piece), -h, h)))
+        self._manager = fcl.DynamicAABBTreeCollisionManager()
+        self._manager.registerObjects(self._objects)
+        self._manager.setup()
+
+    def _query_object(self, shape: BaseGeometry, inflation: float) -> fcl.CollisionObject:
+        coords = np.asarray(shapely.get_coordinates(shape), dtype=float)
+        if not np.all(np.isfinite(coords)) or not math.isfinite(inflation):
+            raise SolverFailed("a collision query had a non-finite coordinate", loc=("path",))
+        if isinstance(shape, Point):
+            centre = np.array([coords[0, 0], coords[0, 1], 0.0])
+            return fcl.CollisionObject(fcl.Sphere(inflation), fcl.Transform(centre))
+        if isinstance(shape, LineString) and len(coords) == 2:
+            a, b = coords[0], coords[1]
+            length = float(np.hypot(*(b - a)))
+            geom = fcl.Capsule(inflation, length)
+            return fcl.CollisionObject(geom, _segment_transform(a, b))
+        if isinstance(shape, Polygon) and inflation == 0.0:
+            hull = shape.convex_hull
+            if isinstance(hull, Polygon) and hull.area > 0.0:
+                slab = min(1.0, self.half_height / 2)
+                return fcl.CollisionObject(_prism(_ccw_ring(hull), -slab, slab))
+            line = np.asarray(shapely.get_coordinates(hull), dtype=float)
+            return self._query_object(LineString([line[0], line[-1]]), 0.0)
+        raise SolverFailed(f"unsupported collision query {shape.geom_type}", loc=("path",))
+
+    def signed_distance(self, shape: BaseGeometry, inflation: float = 0.0) -> float:
+        """Planar distance [m] from ``shape`` grown by ``inflation`` to the nearest obstacle.
+
+        Negative values are the penetration depth; 0 means touching.
+        """
+        query = self._query_object(shape, inflation)
+        data = fcl.DistanceData()
+        self._manager.distance(query, data, fcl.defaultDistanceCallback)
+        distance = float(data.result.min_distance)
+        if distance >= 0.0 and math.isfinite(distance):
+            return distance
+        request = fcl.CollisionRequest(num_max_contacts=64, enable_contact=True)
+        collision = fcl.CollisionData(request=request)
+        self._manager.collide(query, collision, fcl.defaultCollisionCallback)
+        if not collision.result.is_collision:
+            raise SolverFailed(
+                f"python-fcl distance() returned {distance} without a collision", loc=("path",)
+            )
+        depths = [float(c.penetration_depth) for c in collision.result.contacts]
+        return -max(depths) if depths else 0.0

@@ -1,0 +1,302 @@
+"""The ``grid`` method: occupancy at a resolution, A* with octile costs.
+
+Cells are squares of side ``r = resolution`` laid from the lower-left corner of
+the bounds (or the occupancy grid's origin); cell ``(i, j)`` has centre
+``origin + ((j + 1/2) r, (i + 1/2) r)``. A cell is blocked when its open square
+meets a C-obstacle (:mod:`solvers.paths.raster`); for an occupancy world at
+its own resolution the blocked cells are the occupancy's, dilated exactly by
+the robot's radius plus the clearance.
+
+Moves go between free cell centres: straight (cost ``r``) and, with
+``connectivity = 8``, diagonal (cost ``sqrt(2) r``) when both side cells are
+free (unless ``corner_cutting``). A turning robot searches (slice, row, col):
+turning by one slice in place costs ``TURN_WEIGHT * reach * 2 pi / n``. The
+search is A* with the octile heuristic ``(dx + dy) + (sqrt 2 - 2) min(dx, dy)``
+(admissible and consistent), compiled with numba (:mod:`solvers.paths._astar`).
+
+A start or goal off a cell centre joins the lattice by a straight piece to the
+centre of its own cell or of one of the 8 around it, whichever is clear with
+the robot's real shape (turning robots first turn in place to the slice
+heading). Collinear steps are merged, so the returned path has a vertex only
+where the direction changes; its length equals the lattice cost times ``r``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from solvers.errors import GoalInCollision, NoPath, StartInCollision
+from solvers.paths._astar import astar
+from solvers.paths.cspace import ConfigurationSpace
+from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.raster import rasterize
+from solvers.paths.verify import segment_clearances, sweep_tolerance
+
+__all__ = ["GridLattice", "build_lattice", "plan_grid"]
+
+#: Weight of turning in place against moving, per metre of the robot's farthest point.
+TURN_WEIGHT = 0.1
+#: Cells per side of the default grid when neither a resolution nor an occupancy is given.
+DEFAULT_CELLS = 200
+
+
+class GridLattice:
+    """Blocked cells ``(slices, rows, cols)`` at ``resolution`` [m] from ``origin``."""
+
+    def __init__(
+        self,
+        blocked: NDArray[np.bool_],
+        origin: tuple[float, float],
+        resolution: float,
+        cspace: ConfigurationSpace,
+    ) -> None:
+        self.blocked = blocked
+        self.origin = origin
+        self.resolution = resolution
+        self.cspace = cspace
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """``(slices, rows, cols)``."""
+        s, r, c = self.blocked.shape
+        return int(s), int(r), int(c)
+
+    def centre(self, i: int, j: int) -> tuple[float, float]:
+        """Centre [m] of cell ``(i, j)``."""
+        r = self.resolution
+        return (self.origin[0] + (j + 0.5) * r, self.origin[1] + (i + 0.5) * r)
+
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """Cell containing ``(x, y)`` (points on the far edges go to the last cell)."""
+        _, rows, cols = self.shape
+        j = min(cols - 1, max(0, math.floor((x - self.origin[0]) / self.resolution)))
+        i = min(rows - 1, max(0, math.floor((y - self.origin[1]) / self.resolution)))
+        return int(i), int(j)
+
+
+def _resolution(problem: PathProblem) -> float:
+    occupancy = problem.world.occupancy
+    if problem.resolution is not None:
+        return float(problem.resolution)
+    if occupancy is not None:
+        return occupancy.resolution
+    x0, y0, x1, y1 = problem.world.bounds
+    return max(x1 - x0, y1 - y0) / DEFAULT_CELLS
+
+
+def _dilate_occupancy(blocked: NDArray[np.bool_], reach_cells: float) -> NDArray[np.bool_]:
+    """Cells whose open square comes closer than ``reach_cells`` to a blocked square or a wall.
+
+    Two cells ``(di, dj)`` apart are ``hypot(max(|di| - 1, 0), max(|dj| - 1, 0))``
+    cells apart; a wall is ``i`` cells below row ``i`` (and so on).
+    """
+    if reach_cells <= 0.0:
+        return blocked.copy()
+    k = math.ceil(reach_cells) + 1
+    offsets = np.arange(-k, k + 1)
+    gap_i = np.maximum(np.abs(offsets) - 1, 0)
+    gap = np.hypot(gap_i[:, None], gap_i[None, :])
+    out = ndimage.binary_dilation(blocked, structure=gap < reach_cells)
+    rows, cols = blocked.shape
+    wall_i = np.minimum(np.arange(rows), np.arange(rows)[::-1])
+    wall_j = np.minimum(np.arange(cols), np.arange(cols)[::-1])
+    out[wall_i < reach_cells, :] = True
+    out[:, wall_j < reach_cells] = True
+    return np.asarray(out, dtype=bool)
+
+
+def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> GridLattice:
+    """Rasterize the C-space at the problem's resolution (see the module docstring)."""
+    world = problem.world
+    r = _resolution(problem)
+    occupancy = world.occupancy
+    x0, y0, x1, y1 = world.bounds
+    origin = (x0, y0) if occupancy is None else occupancy.origin
+    rows = max(1, math.ceil((y1 - origin[1]) / r - 1e-9))
+    cols = max(1, math.ceil((x1 - origin[0]) / r - 1e-9))
+    slices = cspace.theta_slices if cspace.turning else 1
+    problem.limits.check_cells(
+        rows * cols * slices,
+        f"grid at resolution {r:g} m ({rows} x {cols} cells x {slices} slices)",
+        ("resolution",),
+    )
+    aligned = (
+        occupancy is not None
+        and r == occupancy.resolution
+        and occupancy.shape == (rows, cols)
+        and not cspace.turning
+        and not problem.robot.elongated
+    )
+    if aligned:
+        assert occupancy is not None
+        reach = problem.robot.inflation + problem.clearance
+        blocked = _dilate_occupancy(occupancy.blocked, reach / r)[None]
+    else:
+        layers = []
+        for k in range(slices):
+            budget.check("rasterizing the grid")
+            layers.append(
+                rasterize(cspace.region(k if cspace.turning else None), origin, r, (rows, cols))
+            )
+        blocked = np.stack(layers)
+    return GridLattice(blocked, origin, r, cspace)
+
+
+def _theta_unwrapped(slices: NDArray[np.int64], first: float, n: int) -> NDArray[np.float64]:
+    """Continuous headings along a slice sequence: one slice step is one ``2 pi / n`` turn."""
+    steps = np.diff(slices)
+    steps = (steps + n // 2) % n - n // 2 if n > 2 else steps
+    return first + np.concatenate([[0.0], np.cumsum(steps)]) * (2.0 * math.pi / n)
+
+
+def _nearest_angle(theta: float, reference: float) -> float:
+    """Shift ``reference`` by a multiple of 2 pi to lie within pi of ``theta``."""
+    return reference + 2.0 * math.pi * round((theta - reference) / (2.0 * math.pi))
+
+
+def _connect(
+    problem: PathProblem, lattice: GridLattice, point: NDArray[np.float64], which: str
+) -> tuple[tuple[int, int, int], list[NDArray[np.float64]]]:
+    """Lattice node joined to ``point`` and the pieces from ``point`` to its centre.
+
+    Tries the point's own cell first, then the 8 around it by distance.
+    """
+    cspace = lattice.cspace
+    _, rows, cols = lattice.shape
+    ci, cj = lattice.cell_of(point[0], point[1])
+    k = cspace.slice_of(float(point[2])) if cspace.turning else 0
+    candidates = [
+        (ci + a, cj + b)
+        for a in (-1, 0, 1)
+        for b in (-1, 0, 1)
+        if 0 <= ci + a < rows and 0 <= cj + b < cols and not lattice.blocked[k, ci + a, cj + b]
+    ]
+    candidates.sort(key=lambda c: math.dist(lattice.centre(*c), (point[0], point[1])))
+    for i, j in candidates:
+        cx, cy = lattice.centre(i, j)
+        if cspace.turning:
+            theta_k = _nearest_angle(float(point[2]), cspace.slice_theta(k))
+            turned = np.array([point[0], point[1], theta_k])
+            pieces = [point, turned, np.array([cx, cy, theta_k])]
+        else:
+            pieces = [point, np.array([cx, cy])]
+        chain = np.array(pieces)
+        if np.all(segment_clearances(chain, problem.world, problem.robot) > problem.clearance):
+            return (k, i, j), pieces
+    error = StartInCollision if which == "start" else GoalInCollision
+    where = [float(v) for v in point]
+    raise error(
+        f"{which} = {where} is free, but no free grid cell at resolution "
+        f"{lattice.resolution:g} m can be reached from it in a straight line; "
+        "use a finer resolution",
+        loc=(which,),
+    )
+
+
+def _merge_collinear(path: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop interior vertices whose incoming and outgoing steps are equal."""
+    if len(path) < 3:
+        return path
+    steps = np.diff(path, axis=0)
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:-1] = np.any(steps[1:] != steps[:-1], axis=1)
+    return path[keep]
+
+
+@register_method("grid")
+def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
+    """Plan on the occupancy lattice (see the module docstring)."""
+    t0 = time.perf_counter()
+    lattice = build_lattice(problem, cspace, budget)
+    t1 = time.perf_counter()
+    start_node, start_pieces = _connect(problem, lattice, problem.start, "start")
+    goal_node, _ = _connect(problem, lattice, problem.goal, "goal")
+    budget.check("connecting the start and goal")
+    reach = problem.robot.reach if cspace.turning else 0.0
+    turn_cost = TURN_WEIGHT * reach * cspace.slice_width / lattice.resolution
+    nodes, expanded, cost = astar(
+        ~lattice.blocked,
+        start_node,
+        goal_node,
+        diagonal=problem.connectivity == 8,
+        corner_cutting=problem.corner_cutting,
+        turn_cost=max(turn_cost, 1e-6) if cspace.turning else 1.0,
+    )
+    t2 = time.perf_counter()
+    slices, rows, cols = lattice.shape
+    if len(nodes) == 0:
+        raise NoPath(
+            f"no path on the {rows} x {cols} grid at resolution {lattice.resolution:g} m "
+            f"({connectivity_text(problem)}): the start's free region does not reach the goal "
+            f"after expanding {expanded} cells",
+            loc=("goal",),
+            extras={"expanded": expanded},
+        )
+    r = lattice.resolution
+    xs = lattice.origin[0] + (nodes[:, 2] + 0.5) * r
+    ys = lattice.origin[1] + (nodes[:, 1] + 0.5) * r
+    if cspace.turning:
+        first = float(start_pieces[-1][2])
+        thetas = _theta_unwrapped(nodes[:, 0], first, slices)
+        body = np.column_stack([xs, ys, thetas])
+        arrive = np.array([problem.goal[0], problem.goal[1], float(thetas[-1])])
+        tail = [arrive, problem.goal]
+    else:
+        body = np.column_stack([xs, ys])
+        tail = [problem.goal]
+    rows_out = [*start_pieces[:-1], *body, *tail]
+    path = np.array(rows_out, dtype=float)
+    path = _dedupe(path)
+    path = _merge_collinear(path)
+    path[0] = problem.start
+    path[-1] = problem.goal
+    notes = [
+        f"{rows} x {cols} cells of {r:g} m" + (f" x {slices} heading slices" if slices > 1 else ""),
+        f"lattice cost {cost * r:.12g} m",
+    ]
+    if cspace.turning:
+        notes.append(f"sweep tolerance {sweep_tolerance(problem.world):.3g} m kept as margin")
+    debug = None
+    if problem.debug:
+        debug = {
+            "cells": {
+                "origin": list(lattice.origin),
+                "resolution": r,
+                "rows": rows,
+                "cols": cols,
+                "blocked": ["".join("@" if b else "." for b in row) for row in lattice.blocked[0]]
+                if rows * cols <= 250_000
+                else [],
+            },
+            "expanded": expanded,
+        }
+    return PlannedPath(
+        path=path,
+        formulation=f"A* on a {problem.connectivity}-connected grid, octile costs, "
+        + ("corner cutting allowed" if problem.corner_cutting else "no corner cutting"),
+        solver="waypath A* (numba)",
+        iterations=expanded,
+        notes=notes,
+        timings={"rasterize": t1 - t0, "search": t2 - t1},
+        debug=debug,
+    )
+
+
+def connectivity_text(problem: PathProblem) -> str:
+    """Human summary of the move set."""
+    cut = "corner cutting" if problem.corner_cutting else "no corner cutting"
+    return f"{problem.connectivity}-connected, {cut}"
+
+
+def _dedupe(path: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop consecutive repeated rows."""
+    if len(path) < 2:
+        return path
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:] = np.any(np.diff(path, axis=0) != 0.0, axis=1)
+    return path[keep]

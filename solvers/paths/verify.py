@@ -1,0 +1,266 @@
+"""The certificate of a path: start and goal exact, and the clearance along every piece.
+
+:func:`verify_path` looks only at the returned waypoints, the world's exact
+obstacles and the robot's real shape; it shares no arithmetic with the
+planners (no C-space, no grid). The path is the polyline through its rows in
+configuration space: a piece from ``q_k`` to ``q_(k+1)`` moves the reference
+point along the straight segment and, for a turning robot, the heading
+linearly from ``theta_k`` to ``theta_(k+1)`` (theta is not wrapped: a path that
+turns by more than pi says so in its numbers).
+
+* Translating robot: the region swept by a convex shape moving along a segment
+  is the convex hull of the shape at both ends, so its distance to the
+  obstacles is exact (a disc robot: the segment's distance minus the radius).
+* Turning robot: the piece is cut into ``m`` sub-steps; every point of the robot
+  moves at most ``|dc| + reach |dtheta|`` along the whole piece, so at any
+  heading in between it is within ``eps = (|dc| + reach |dtheta|) / (2 m)`` of
+  the shape at the nearest sample: ``min over samples - eps`` is a proven lower
+  bound of the clearance. ``m`` is chosen so that ``eps <= sweep_tolerance``.
+
+Two independent distance computations are reported: shapely/GEOS (exact, the
+``min_clearance``) and python-fcl on tall prisms (a cross-check within FCL's
+own tolerance). Either one below the requested clearance fails the
+certificate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import LineString, Point
+from shapely.geometry.base import BaseGeometry
+
+from solvers.errors import TooLarge
+from solvers.paths.collision import FclScene
+from solvers.paths.world import Robot, World
+
+__all__ = [
+    "CertificateCheck",
+    "PathCertificate",
+    "path_length",
+    "segment_clearances",
+    "sweep_tolerance",
+    "verify_path",
+]
+
+#: Relative tolerance of the exact (shapely) clearance check, times the world's size.
+CLEARANCE_TOLERANCE = 1e-9
+#: Relative tolerance of FCL's distance (GJK/EPA), times the world's size.
+FCL_TOLERANCE = 1e-6
+#: Most sub-steps the sweep of all turning pieces may take in total.
+MAX_SWEEP_SAMPLES = 400_000
+
+
+@dataclass(frozen=True)
+class CertificateCheck:
+    """One recomputed promise (mirrors ``schemas._base.Check``)."""
+
+    kind: str
+    quantity: str
+    expected: float
+    actual: float
+    residual: float
+    ok: bool
+    joint: int | None = None
+    segment: int | None = None
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class PathCertificate:
+    """All checks of one path, the proven smallest clearance [m] and the planar length [m]."""
+
+    ok: bool
+    tolerance: float
+    checks: tuple[CertificateCheck, ...]
+    min_clearance: float
+    length: float
+
+
+def world_scale(world: World) -> float:
+    """Size of the workspace [m] (at least 1), the unit of the tolerances."""
+    x0, y0, x1, y1 = world.bounds
+    return max(1.0, x1 - x0, y1 - y0)
+
+
+def sweep_tolerance(world: World) -> float:
+    """Largest ``eps`` [m] of a turning piece's clearance bound; planners keep this margin."""
+    return 1e-4 * world_scale(world)
+
+
+def path_length(path: NDArray[np.float64]) -> float:
+    """Sum of the lengths [m] of the path's straight pieces in the plane."""
+    if len(path) < 2:
+        return 0.0
+    steps = np.diff(path[:, :2], axis=0)
+    return float(np.sum(np.hypot(steps[:, 0], steps[:, 1])))
+
+
+def _pieces(
+    path: NDArray[np.float64], robot: Robot, eps: float
+) -> tuple[list[BaseGeometry], NDArray[np.int64], NDArray[np.float64]]:
+    """Query shapes, the piece each belongs to, and the slack to subtract from its distance."""
+    shapes: list[BaseGeometry] = []
+    owner: list[int] = []
+    slack: list[float] = []
+    turning = path.shape[1] == 3
+    if len(path) == 1:
+        theta = float(path[0, 2]) if turning else None
+        return [robot.footprint(path[0, 0], path[0, 1], theta)], np.zeros(1, int), np.zeros(1)
+    for k in range(len(path) - 1):
+        a, b = path[k], path[k + 1]
+        dtheta = float(b[2] - a[2]) if turning else 0.0
+        if dtheta == 0.0:
+            theta = float(a[2]) if turning else None
+            ends = [robot.footprint(a[0], a[1], theta), robot.footprint(b[0], b[1], theta)]
+            if robot.shape in ("point", "circle"):
+                shape: BaseGeometry = (
+                    LineString([a[:2], b[:2]]) if np.any(a[:2] != b[:2]) else Point(a[:2])
+                )
+            else:
+                shape = shapely.union_all(ends).convex_hull
+            shapes.append(shape)
+            owner.append(k)
+            slack.append(0.0)
+            continue
+        motion = math.hypot(b[0] - a[0], b[1] - a[1]) + robot.reach * abs(dtheta)
+        steps = max(1, math.ceil(motion / (2.0 * eps)))
+        if len(shapes) + steps > MAX_SWEEP_SAMPLES:
+            raise TooLarge(
+                f"checking the turning path needs more than {MAX_SWEEP_SAMPLES} sweep samples "
+                f"(max_sweep_samples) at sweep tolerance {eps:.3g} m",
+                loc=("path",),
+                extras={"limit": MAX_SWEEP_SAMPLES},
+            )
+        for s in np.linspace(0.0, 1.0, steps + 1):
+            q = a + s * (b - a)
+            shapes.append(robot.footprint(q[0], q[1], float(q[2])))
+            owner.append(k)
+            slack.append(motion / (2.0 * steps))
+    return shapes, np.asarray(owner, dtype=np.int64), np.asarray(slack)
+
+
+def segment_clearances(
+    path: NDArray[np.float64], world: World, robot: Robot
+) -> NDArray[np.float64]:
+    """Proven smallest clearance [m] along each piece of ``path`` (one entry for one point)."""
+    path = np.asarray(path, dtype=float)
+    shapes, owner, slack = _pieces(path, robot, sweep_tolerance(world))
+    raw, _ = world.distances.nearest(shapes)
+    gaps = raw - robot.inflation - slack
+    out = np.full(max(1, len(path) - 1), np.inf)
+    np.minimum.at(out, owner, gaps)
+    return out
+
+
+def _boundary_checks(
+    path: NDArray[np.float64], start: NDArray[np.float64], goal: NDArray[np.float64]
+) -> list[CertificateCheck]:
+    checks = []
+    for name, row, target in (("start", path[0], start), ("goal", path[-1], goal)):
+        for j, (want, got) in enumerate(zip(target, row, strict=False)):
+            residual = abs(float(got) - float(want))
+            checks.append(
+                CertificateCheck(
+                    "boundary",
+                    "position",
+                    float(want),
+                    float(got),
+                    residual,
+                    residual == 0.0 and len(row) == len(target),
+                    joint=j,
+                    segment=0 if name == "start" else len(path) - 1,
+                    note=f"path[{0 if name == 'start' else -1}] equals the {name} exactly",
+                )
+            )
+    return checks
+
+
+def verify_path(
+    path: NDArray[np.float64],
+    world: World,
+    robot: Robot,
+    clearance: float,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+) -> PathCertificate:
+    """Check a path against the world with the robot's real shape (see the module docstring)."""
+    path = np.asarray(path, dtype=float)
+    scale = world_scale(world)
+    tolerance = CLEARANCE_TOLERANCE * scale
+    fcl_tolerance = FCL_TOLERANCE * scale
+    checks = _boundary_checks(path, start, goal)
+    finite = bool(np.all(np.isfinite(path)))
+    checks.append(
+        CertificateCheck(
+            "feasibility",
+            "finite",
+            1.0,
+            1.0 if finite else 0.0,
+            0.0 if finite else 1.0,
+            finite,
+            note=f"{len(path)} waypoints, all coordinates finite",
+        )
+    )
+    if not finite:
+        return PathCertificate(False, tolerance, tuple(checks), -math.inf, math.nan)
+    eps = sweep_tolerance(world)
+    shapes, owner, slack = _pieces(path, robot, eps)
+    obstacles = world.all_obstacles
+    raw, nearest = world.distances.nearest(shapes)
+    gaps = raw - robot.inflation - slack
+    worst = int(np.argmin(gaps))
+    min_clearance = float(gaps[worst])
+    sampled = bool(np.any(slack > 0.0))
+    how = (
+        f"lower bound from {len(shapes)} swept shapes and samples (sweep eps <= {eps:.3g} m)"
+        if sampled
+        else f"exact planar distance of the swept robot over {len(shapes)} pieces"
+    )
+    checks.append(
+        CertificateCheck(
+            "clearance",
+            "distance",
+            float(clearance),
+            min_clearance,
+            max(0.0, float(clearance) - min_clearance),
+            min_clearance >= clearance - tolerance,
+            segment=int(owner[worst]),
+            note=f"shapely: {how}; nearest: {obstacles[nearest[worst]].label}",
+        )
+    )
+    # FCL cross-check on the obstacles near the path (farther ones cannot be the minimum).
+    cutoff = max(0.0, float(np.min(raw))) + float(np.max(slack)) + fcl_tolerance
+    tree = shapely.STRtree([o.region for o in obstacles])
+    near = np.unique(tree.query(np.asarray(shapes, dtype=object), "dwithin", cutoff)[1])
+    scene = FclScene([obstacles[i] for i in near], half_height=10.0 * scale)
+    if len(near):
+        fcl_gaps = (
+            np.array([scene.signed_distance(s, robot.inflation) for s in shapes], dtype=float)
+            - slack
+        )
+        fcl_worst = int(np.argmin(fcl_gaps))
+        fcl_clearance = float(fcl_gaps[fcl_worst])
+    else:
+        fcl_worst, fcl_clearance = worst, min_clearance
+    checks.append(
+        CertificateCheck(
+            "clearance",
+            "distance (fcl)",
+            float(clearance),
+            fcl_clearance,
+            max(0.0, float(clearance) - fcl_clearance),
+            fcl_clearance >= clearance - fcl_tolerance,
+            segment=int(owner[fcl_worst]),
+            note=(
+                f"python-fcl on {len(near)} obstacle prisms within {cutoff:.6g} m "
+                f"of the path (tolerance {fcl_tolerance:.3g} m)"
+            ),
+        )
+    )
+    ok = all(c.ok for c in checks)
+    return PathCertificate(ok, tolerance, tuple(checks), min_clearance, path_length(path))
