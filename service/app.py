@@ -11,7 +11,7 @@ from fastapi import FastAPI
 from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.pool import PlannerPool
-from service.routes import health, trajectories
+from service.routes import health, paths, trajectories
 from service.settings import Settings, get_settings
 
 __all__ = ["app", "create_app"]
@@ -38,6 +38,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_error_handlers(app)
     app.include_router(health.router)
     app.include_router(trajectories.router)
+    app.include_router(paths.router)
     return app
 
 

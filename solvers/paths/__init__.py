@@ -21,7 +21,7 @@ from solvers.paths.problem import (
     method_names,
     register_method,
 )
-from solvers.paths.verify import CertificateCheck, PathCertificate, path_length, verify_path
+from solvers.paths.verify import PathCertificate, path_length, verify_path
 from solvers.paths.world import (
     Obstacle,
     OccupancyGrid,
@@ -35,7 +35,6 @@ from solvers.paths.world import (
 
 __all__ = [
     "Budget",
-    "CertificateCheck",
     "ConfigurationSpace",
     "Obstacle",
     "OccupancyGrid",

@@ -34,12 +34,12 @@ from numpy.typing import NDArray
 from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 
+from solvers.certificate import Certificate, CheckResult
 from solvers.errors import TooLarge
 from solvers.paths.collision import FclScene
 from solvers.paths.world import Robot, World
 
 __all__ = [
-    "CertificateCheck",
     "PathCertificate",
     "path_length",
     "segment_clearances",
@@ -56,29 +56,19 @@ MAX_SWEEP_SAMPLES = 400_000
 
 
 @dataclass(frozen=True)
-class CertificateCheck:
-    """One recomputed promise (mirrors ``schemas._base.Check``)."""
-
-    kind: str
-    quantity: str
-    expected: float
-    actual: float
-    residual: float
-    ok: bool
-    joint: int | None = None
-    segment: int | None = None
-    note: str | None = None
-
-
-@dataclass(frozen=True)
 class PathCertificate:
     """All checks of one path, the proven smallest clearance [m] and the planar length [m]."""
 
     ok: bool
     tolerance: float
-    checks: tuple[CertificateCheck, ...]
+    checks: tuple[CheckResult, ...]
     min_clearance: float
     length: float
+
+    @property
+    def certificate(self) -> Certificate:
+        """The checks as the service-wide :class:`solvers.certificate.Certificate`."""
+        return Certificate(ok=self.ok, tolerance=self.tolerance, checks=self.checks)
 
 
 def world_scale(world: World) -> float:
@@ -159,13 +149,13 @@ def segment_clearances(
 
 def _boundary_checks(
     path: NDArray[np.float64], start: NDArray[np.float64], goal: NDArray[np.float64]
-) -> list[CertificateCheck]:
+) -> list[CheckResult]:
     checks = []
     for name, row, target in (("start", path[0], start), ("goal", path[-1], goal)):
         for j, (want, got) in enumerate(zip(target, row, strict=False)):
             residual = abs(float(got) - float(want))
             checks.append(
-                CertificateCheck(
+                CheckResult(
                     "boundary",
                     "position",
                     float(want),
@@ -196,7 +186,7 @@ def verify_path(
     checks = _boundary_checks(path, start, goal)
     finite = bool(np.all(np.isfinite(path)))
     checks.append(
-        CertificateCheck(
+        CheckResult(
             "feasibility",
             "finite",
             1.0,
@@ -222,7 +212,7 @@ def verify_path(
         else f"exact planar distance of the swept robot over {len(shapes)} pieces"
     )
     checks.append(
-        CertificateCheck(
+        CheckResult(
             "clearance",
             "distance",
             float(clearance),
@@ -248,7 +238,7 @@ def verify_path(
     else:
         fcl_worst, fcl_clearance = worst, min_clearance
     checks.append(
-        CertificateCheck(
+        CheckResult(
             "clearance",
             "distance (fcl)",
             float(clearance),

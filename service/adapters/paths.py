@@ -1,0 +1,108 @@
+"""``POST /v1/paths``: request model -> :class:`PathProblem` -> response model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from schemas._base import Diagnostics
+from schemas.paths import PathRequest, PathResponse
+from service.adapters.motion import verification_model
+from service.settings import Settings
+from solvers.paths import (
+    Obstacle,
+    PathLimits,
+    PathProblem,
+    PathResult,
+    Robot,
+    World,
+    box_obstacle,
+    circle_obstacle,
+    occupancy_from_rows,
+    plan_path,
+    polygon_obstacle,
+)
+
+__all__ = ["plan_request", "to_problem", "to_response"]
+
+
+def _obstacles(request: PathRequest) -> list[Obstacle]:
+    out: list[Obstacle] = []
+    for index, spec in enumerate(request.obstacles):
+        if spec.type == "polygon":
+            out.append(polygon_obstacle(np.asarray(spec.vertices, dtype=float), index))
+        elif spec.type == "circle":
+            out.append(circle_obstacle(spec.center, spec.radius, index))
+        else:
+            out.append(box_obstacle(spec.center, spec.size, spec.angle, index))
+    return out
+
+
+def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
+    """Translate the request into plain inputs (obstacles checked, occupancy parsed)."""
+    budget = settings.solve_timeout
+    if request.time_budget is not None:
+        budget = min(budget, request.time_budget)
+    limits = PathLimits(time_budget=budget)
+    occupancy = None
+    if request.occupancy is not None:
+        spec = request.occupancy
+        occupancy = occupancy_from_rows(spec.rows, spec.resolution, spec.origin, limits.max_cells)
+    if request.bounds is not None:
+        x0, y0, x1, y1 = request.bounds
+        bounds = (x0, y0, x1, y1)
+    else:
+        assert occupancy is not None  # the request model demands one of them
+        bounds = occupancy.bounds
+    obstacles = occupancy.obstacles() if occupancy is not None else _obstacles(request)
+    world = World.build(bounds, obstacles, occupancy)
+    r = request.robot
+    robot = Robot(
+        shape=r.shape,
+        radius=r.radius,
+        width=r.width,
+        length=r.length,
+        turns=len(request.start) == 3,
+        heading=r.heading,
+    )
+    return PathProblem(
+        method=request.method,
+        world=world,
+        robot=robot,
+        start=np.asarray(request.start, dtype=float),
+        goal=np.asarray(request.goal, dtype=float),
+        resolution=request.resolution,
+        clearance=request.clearance,
+        connectivity=request.connectivity,
+        corner_cutting=request.corner_cutting,
+        debug=request.debug,
+        strict=request.strict,
+        theta_slices=request.theta_slices,
+        limits=limits,
+        options=dict(request.options),
+    )
+
+
+def to_response(result: PathResult) -> PathResponse:
+    """Translate a verified result to the wire."""
+    planned = result.planned
+    return PathResponse(
+        method=result.method,
+        path=result.path.tolist(),
+        length=result.length,
+        min_clearance=result.min_clearance,
+        verification=verification_model(result.certificate.certificate),
+        diagnostics=Diagnostics(
+            formulation=planned.formulation,
+            solver=planned.solver,
+            status=planned.status,
+            timings=result.timings,
+            iterations=planned.iterations,
+            notes=planned.notes,
+        ),
+        debug=planned.debug,
+    )
+
+
+def plan_request(request: PathRequest, settings: Settings) -> PathResponse:
+    """Run one path request end to end (in a worker thread)."""
+    return to_response(plan_path(to_problem(request, settings)))

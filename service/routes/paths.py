@@ -1,0 +1,39 @@
+"""``POST /v1/paths``: collision-free paths in the plane, each verified."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Request
+
+from schemas._base import Problem
+from schemas.examples.paths import PATH_EXAMPLES
+from schemas.paths import PathRequest, PathResponse
+from service.adapters.paths import plan_request
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/v1", tags=["paths"])
+
+PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
+    413: {"model": Problem, "description": "A size cap was exceeded (cells, vertices, ...)"},
+    422: {
+        "model": Problem,
+        "description": "Invalid input, start or goal in collision, no path, timeout, failed check",
+    },
+    503: {"model": Problem, "description": "Overloaded"},
+}
+
+
+@router.post(
+    "/paths",
+    summary="Plan a collision-free path in the plane",
+    responses=PROBLEM_RESPONSES,
+)
+async def create_path(
+    request: Request,
+    body: Annotated[PathRequest, Body(openapi_examples=PATH_EXAMPLES)],
+) -> PathResponse:
+    """Plan with the requested method; the path is checked again with the robot's real shape."""
+    settings = request.app.state.settings
+    return await request.app.state.pool.run(plan_request, body, settings)
