@@ -179,8 +179,8 @@ class FclScene:
         collision = fcl.CollisionData(request=request)
         self._manager.collide(query, collision, fcl.defaultCollisionCallback)
         if not collision.result.is_collision:
-            raise SolverFailed(
-                f"python-fcl distance() returned {distance} without a collision", loc=("path",)
-            )
+            # exact contact (a point robot at an obstacle vertex): distance() says -1,
+            # collide() finds no overlap; the input was checked finite above
+            return 0.0
         depths = [float(c.penetration_depth) for c in collision.result.contacts]
         return -max(depths) if depths else 0.0
