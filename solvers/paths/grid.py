@@ -147,11 +147,11 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
     return GridLattice(blocked, origin, r, cspace)
 
 
-def _theta_unwrapped(slices: NDArray[np.int64], first: float, n: int) -> NDArray[np.float64]:
-    """Continuous headings along a slice sequence: one slice step is one ``2 pi / n`` turn."""
+def _unwrap_slices(slices: NDArray[np.int64], n: int) -> NDArray[np.int64]:
+    """Slice indices made continuous: a step from ``n - 1`` to ``0`` is one step up."""
     steps = np.diff(slices)
     steps = (steps + n // 2) % n - n // 2 if n > 2 else steps
-    return first + np.concatenate([[0.0], np.cumsum(steps)]) * (2.0 * math.pi / n)
+    return np.concatenate([[slices[0]], slices[0] + np.cumsum(steps)]).astype(np.int64)
 
 
 def _nearest_angle(theta: float, reference: float) -> float:
@@ -159,53 +159,72 @@ def _nearest_angle(theta: float, reference: float) -> float:
     return reference + 2.0 * math.pi * round((theta - reference) / (2.0 * math.pi))
 
 
-def _connect(
-    problem: PathProblem, lattice: GridLattice, point: NDArray[np.float64], which: str
-) -> tuple[tuple[int, int, int], list[NDArray[np.float64]]]:
-    """Lattice node joined to ``point`` and the pieces from ``point`` to its centre.
+Joint = tuple[tuple[int, int, int], float, list[NDArray[np.float64]]]
+"""A lattice node, the cost [cells] of joining it, and the pieces from the point to its centre."""
 
-    Tries the point's own cell first, then the 8 around it by distance.
+
+def _joints(
+    problem: PathProblem, lattice: GridLattice, point: NDArray[np.float64], which: str
+) -> list[Joint]:
+    """Lattice nodes that ``point`` joins by clear straight pieces.
+
+    Candidates are the point's own cell and, unless the point is that free
+    cell's centre, the 8 around it (a turning robot
+    first turns in place to the heading of its slice); each piece is checked
+    with the robot's real shape. Raises when none is clear.
     """
     cspace = lattice.cspace
     _, rows, cols = lattice.shape
+    r = lattice.resolution
     ci, cj = lattice.cell_of(point[0], point[1])
     k = cspace.slice_of(float(point[2])) if cspace.turning else 0
-    candidates = [
-        (ci + a, cj + b)
-        for a in (-1, 0, 1)
-        for b in (-1, 0, 1)
-        if 0 <= ci + a < rows and 0 <= cj + b < cols and not lattice.blocked[k, ci + a, cj + b]
-    ]
-    candidates.sort(key=lambda c: math.dist(lattice.centre(*c), (point[0], point[1])))
-    for i, j in candidates:
-        cx, cy = lattice.centre(i, j)
-        if cspace.turning:
-            theta_k = _nearest_angle(float(point[2]), cspace.slice_theta(k))
-            turned = np.array([point[0], point[1], theta_k])
-            pieces = [point, turned, np.array([cx, cy, theta_k])]
-        else:
-            pieces = [point, np.array([cx, cy])]
-        chain = np.array(pieces)
-        if np.all(segment_clearances(chain, problem.world, problem.robot) > problem.clearance):
-            return (k, i, j), pieces
+    joints: list[Joint] = []
+    at_centre = lattice.centre(ci, cj) == (point[0], point[1]) and not lattice.blocked[k, ci, cj]
+    reach = 0 if at_centre else 1  # a point at a free centre is on the lattice already
+    for i in range(max(0, ci - reach), min(rows, ci + reach + 1)):
+        for j in range(max(0, cj - reach), min(cols, cj + reach + 1)):
+            if lattice.blocked[k, i, j]:
+                continue
+            cx, cy = lattice.centre(i, j)
+            cost = math.dist((cx, cy), (point[0], point[1])) / r
+            if cspace.turning:
+                theta_k = _nearest_angle(float(point[2]), cspace.slice_theta(k))
+                turned = np.array([point[0], point[1], theta_k])
+                pieces = [point, turned, np.array([cx, cy, theta_k])]
+                cost += _turn_cost(problem, cspace) * abs(theta_k - point[2]) / cspace.slice_width
+            else:
+                pieces = [point, np.array([cx, cy])]
+            chain = np.array(pieces)
+            if np.all(segment_clearances(chain, problem.world, problem.robot) > problem.clearance):
+                joints.append(((k, i, j), cost, pieces))
+    if joints:
+        joints.sort(key=lambda joint: joint[1])
+        return joints
     error = StartInCollision if which == "start" else GoalInCollision
     where = [float(v) for v in point]
     raise error(
         f"{which} = {where} is free, but no free grid cell at resolution "
-        f"{lattice.resolution:g} m can be reached from it in a straight line; "
-        "use a finer resolution",
+        f"{r:g} m can be reached from it in a straight line; use a finer resolution",
         loc=(which,),
     )
 
 
-def _merge_collinear(path: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Drop interior vertices whose incoming and outgoing steps are equal."""
-    if len(path) < 3:
-        return path
-    steps = np.diff(path, axis=0)
-    keep = np.ones(len(path), dtype=bool)
+def _turn_cost(problem: PathProblem, cspace: ConfigurationSpace) -> float:
+    """Cost [cells] of turning by one slice in place."""
+    if not cspace.turning:
+        return 1.0
+    step = TURN_WEIGHT * problem.robot.reach * cspace.slice_width / _resolution(problem)
+    return max(step, 1e-6)
+
+
+def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Drop interior lattice nodes whose incoming and outgoing moves are the same move."""
+    if len(nodes) < 3:
+        return nodes
+    steps = np.diff(nodes, axis=0)
+    keep = np.ones(len(nodes), dtype=bool)
     keep[1:-1] = np.any(steps[1:] != steps[:-1], axis=1)
-    return path[keep]
+    return nodes[keep]
 
 
 @register_method("grid")
@@ -214,18 +233,16 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     t0 = time.perf_counter()
     lattice = build_lattice(problem, cspace, budget)
     t1 = time.perf_counter()
-    start_node, start_pieces = _connect(problem, lattice, problem.start, "start")
-    goal_node, _ = _connect(problem, lattice, problem.goal, "goal")
+    starts = _joints(problem, lattice, problem.start, "start")
+    goals = _joints(problem, lattice, problem.goal, "goal")
     budget.check("connecting the start and goal")
-    reach = problem.robot.reach if cspace.turning else 0.0
-    turn_cost = TURN_WEIGHT * reach * cspace.slice_width / lattice.resolution
     nodes, expanded, cost = astar(
         ~lattice.blocked,
-        start_node,
-        goal_node,
+        [(node, c) for node, c, _ in starts],
+        [(node, c) for node, c, _ in goals],
         diagonal=problem.connectivity == 8,
         corner_cutting=problem.corner_cutting,
-        turn_cost=max(turn_cost, 1e-6) if cspace.turning else 1.0,
+        turn_cost=_turn_cost(problem, cspace),
     )
     t2 = time.perf_counter()
     slices, rows, cols = lattice.shape
@@ -238,11 +255,14 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
             extras={"expanded": expanded},
         )
     r = lattice.resolution
-    xs = lattice.origin[0] + (nodes[:, 2] + 0.5) * r
-    ys = lattice.origin[1] + (nodes[:, 1] + 0.5) * r
+    start_pieces = next(p for node, _, p in starts if node == tuple(nodes[0]))
+    walk = np.column_stack([_unwrap_slices(nodes[:, 0], slices), nodes[:, 1:]])
+    walk = _merge_straight_runs(walk)
+    xs = lattice.origin[0] + (walk[:, 2] + 0.5) * r
+    ys = lattice.origin[1] + (walk[:, 1] + 0.5) * r
     if cspace.turning:
         first = float(start_pieces[-1][2])
-        thetas = _theta_unwrapped(nodes[:, 0], first, slices)
+        thetas = first + (walk[:, 0] - walk[0, 0]) * cspace.slice_width
         body = np.column_stack([xs, ys, thetas])
         arrive = np.array([problem.goal[0], problem.goal[1], float(thetas[-1])])
         tail = [arrive, problem.goal]
@@ -252,12 +272,13 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     rows_out = [*start_pieces[:-1], *body, *tail]
     path = np.array(rows_out, dtype=float)
     path = _dedupe(path)
-    path = _merge_collinear(path)
+    if len(path) == 1:  # start == goal: one piece of length 0
+        path = np.vstack([path, path])
     path[0] = problem.start
     path[-1] = problem.goal
     notes = [
         f"{rows} x {cols} cells of {r:g} m" + (f" x {slices} heading slices" if slices > 1 else ""),
-        f"lattice cost {cost * r:.12g} m",
+        f"lattice cost {cost * r:.12g} m (joining pieces included)",
     ]
     if cspace.turning:
         notes.append(f"sweep tolerance {sweep_tolerance(problem.world):.3g} m kept as margin")
