@@ -3,7 +3,9 @@
 * :func:`planar_space`: the C-space a polygonal method plans in. A translating
   robot uses its own; a turning robot (rod, rectangle) is planned as its
   *enclosing disc* of radius ``reach``, which contains the robot at every
-  heading, so the heading may change anywhere along the path.
+  heading, so the heading may change anywhere along the path. The disc is
+  grown by the certificate's sweep tolerance, the margin by which its sampled
+  bound of a turning piece may undershoot.
 * :func:`attach`: C-obstacles are conservative polygons (arcs circumscribed,
   :func:`solvers.paths.world.safe_buffer`), slightly larger than the exact
   grown obstacles. A start or goal that keeps the clearance exactly may lie in
@@ -18,6 +20,10 @@
 
 from __future__ import annotations
 
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import NDArray
 from shapely.geometry import Point
@@ -26,16 +32,19 @@ from shapely.ops import nearest_points
 
 from solvers.errors import NoPath
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import PathProblem
-from solvers.paths.verify import segment_clearances, world_scale
+from solvers.paths.problem import Budget, PathProblem
+from solvers.paths.verify import segment_clearances, sweep_tolerance, world_scale
 from solvers.paths.world import Robot
 
 __all__ = [
+    "PlanarSetup",
     "attach",
     "component_of",
+    "join_pieces",
     "no_path_between",
     "planar_robot",
     "planar_space",
+    "prepare_planar",
     "with_heading",
 ]
 
@@ -46,7 +55,7 @@ _JOIN_TOLERANCE = 1e-9
 def planar_robot(problem: PathProblem, cspace: ConfigurationSpace) -> Robot:
     """Return the robot a polygonal method plans for: itself, or its enclosing disc if it turns."""
     if cspace.turning:
-        return Robot("circle", radius=problem.robot.reach)
+        return Robot("circle", radius=problem.robot.reach + sweep_tolerance(problem.world))
     return problem.robot
 
 
@@ -108,6 +117,15 @@ def attach(
     )
 
 
+def join_pieces(points: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
+    """Stack planar points into a path, dropping exact repeats (at least two rows)."""
+    rows = np.asarray([np.asarray(p, dtype=float)[:2] for p in points], dtype=float).reshape(-1, 2)
+    keep = np.ones(rows.shape[0], dtype=bool)
+    keep[1:] = np.any(rows[1:] != rows[:-1], axis=1)
+    rows = rows[keep]
+    return rows if rows.shape[0] > 1 else np.concatenate([rows, rows])
+
+
 def with_heading(
     planar: NDArray[np.float64], start: NDArray[np.float64], goal: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -147,4 +165,67 @@ def no_path_between(
         f"size plus clearance = {problem.clearance:g} m",
         loc=("goal",),
         extras={"free_space_parts": parts},
+    )
+
+
+@dataclass(frozen=True)
+class PlanarSetup:
+    """The polygonal free region of one request and its ends joined to it.
+
+    ``head`` is the request's start followed by its entry point into ``free``
+    when it lies in the conservative margin (see :func:`attach`); ``tail`` the
+    goal's entry point (if any) followed by the goal. ``seconds`` [s] is the
+    time spent building the region.
+    """
+
+    problem: PathProblem
+    turning: bool
+    space: ConfigurationSpace
+    free: BaseGeometry
+    head: list[NDArray[np.float64]]
+    tail: list[NDArray[np.float64]]
+    seconds: float
+
+    @property
+    def start(self) -> NDArray[np.float64]:
+        """Planar start inside the free region [m]."""
+        return self.head[-1]
+
+    @property
+    def goal(self) -> NDArray[np.float64]:
+        """Planar goal inside the free region [m]."""
+        return self.tail[0]
+
+    def finish(self, planar: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
+        """The request's path: joining pieces around ``planar``, headings for a turning robot."""
+        rows = join_pieces([*self.head[:-1], *planar, *self.tail[1:]])
+        return with_heading(rows, self.problem.start, self.problem.goal)
+
+    def notes(self) -> list[str]:
+        """What a user should know about how the ends and the heading were handled."""
+        out = []
+        if len(self.head) > 1 or len(self.tail) > 1:
+            out.append(
+                "an end in the conservative margin of the C-obstacles joins by a short piece"
+            )
+        if self.turning:
+            out.append(
+                f"turning robot planned as its enclosing disc (radius {self.problem.robot.reach:g}"
+                " m plus the sweep tolerance); heading interpolated along the path"
+            )
+        return out
+
+
+def prepare_planar(
+    problem: PathProblem, cspace: ConfigurationSpace, budget: Budget, method: str
+) -> PlanarSetup:
+    """Build the free region of :func:`planar_space` and join the start and goal to it."""
+    began = time.perf_counter()
+    space = planar_space(problem, cspace)
+    free = space.free
+    head = attach(problem, space, free, "start")
+    tail = attach(problem, space, free, "goal")
+    budget.check(f"{method}: building the free space")
+    return PlanarSetup(
+        problem, cspace.turning, space, free, head, tail, time.perf_counter() - began
     )

@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
 from solvers.paths._boundary import Boundary
-from solvers.paths._freespace import attach, no_path_between, planar_space, with_heading
+from solvers.paths._freespace import no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
@@ -188,46 +188,25 @@ def build_visibility_graph(free: BaseGeometry) -> VisibilityGraph:
     )
 
 
-def _join(*parts: list[NDArray[np.float64]] | NDArray[np.float64]) -> NDArray[np.float64]:
-    rows = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 2) for p in parts])
-    keep = np.ones(rows.shape[0], dtype=bool)
-    keep[1:] = np.any(rows[1:] != rows[:-1], axis=1)
-    keep[-1] = True
-    return rows[keep] if rows.shape[0] > 1 else np.concatenate([rows, rows])
-
-
 @register_method("visibility")
 def plan_visibility(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
 ) -> PlannedPath:
     """Shortest path by the reduced visibility graph (see the module docstring)."""
-    space = planar_space(problem, cspace)
-    t0 = time.perf_counter()
-    free = space.free
-    head = attach(problem, space, free, "start")
-    tail = attach(problem, space, free, "goal")
-    budget.check("visibility: building the free space")
+    setup = prepare_planar(problem, cspace, budget, "visibility")
     t1 = time.perf_counter()
-    graph = build_visibility_graph(free)
+    graph = build_visibility_graph(setup.free)
     budget.check("visibility: building the graph")
     t2 = time.perf_counter()
-    found = graph.shortest_path(head[-1], tail[0])
+    found = graph.shortest_path(setup.start, setup.goal)
     t3 = time.perf_counter()
     if found is None:
-        raise no_path_between(free, head[-1], tail[0], problem, "visibility graph")
-    planar = _join(head[:-1], found.points, tail[1:])
-    path = with_heading(planar, problem.start, problem.goal)
+        raise no_path_between(setup.free, setup.start, setup.goal, problem, "visibility graph")
     notes = [
         f"{graph.node_count} reflex C-obstacle vertices, {graph.edges.shape[0]} bitangent "
         f"edges of {graph.candidates} tangent candidate pairs",
+        *setup.notes(),
     ]
-    if len(head) > 1 or len(tail) > 1:
-        notes.append("an end in the conservative margin of the C-obstacles joins by a short piece")
-    if cspace.turning:
-        notes.append(
-            f"turning robot planned as its enclosing disc (radius {problem.robot.reach:g} m); "
-            "heading interpolated along the path"
-        )
     debug = None
     if problem.debug:
         debug = {
@@ -236,12 +215,12 @@ def plan_visibility(
             "route": found.nodes,
         }
     return PlannedPath(
-        path=path,
+        path=setup.finish(list(found.points)),
         formulation="reduced visibility graph: bitangent edges between reflex C-obstacle "
         "vertices, exact lengths",
         solver="waypath A* (straight-line heuristic)",
         iterations=found.expanded,
         notes=notes,
-        timings={"free_space": t1 - t0, "build": t2 - t1, "query": t3 - t2},
+        timings={"free_space": setup.seconds, "build": t2 - t1, "query": t3 - t2},
         debug=debug,
     )

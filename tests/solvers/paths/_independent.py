@@ -18,9 +18,16 @@ from numpy.typing import NDArray
 from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from solvers.paths import Robot, World
+from solvers.paths import Obstacle, PathProblem, Robot, World
 
-__all__ = ["assert_path_clear", "brute_force_length", "footprint"]
+__all__ = [
+    "assert_path_clear",
+    "brute_force_length",
+    "footprint",
+    "free_point",
+    "make_problem",
+    "random_polygons",
+]
 
 
 def footprint(robot: Robot, x: float, y: float, theta: float) -> BaseGeometry:
@@ -132,3 +139,57 @@ def brute_force_length(
                 dist[v] = d + w
                 heapq.heappush(heap, (d + w, v))
     return dist[1]
+
+
+def random_polygons(rng: np.random.Generator, lattice: bool = False) -> list[Polygon]:
+    """1 to 8 polygons in [0, 100]^2: star-shaped (non-convex, overlapping) or lattice boxes."""
+    polygons = []
+    for _ in range(int(rng.integers(1, 9))):
+        if lattice:
+            x, y = rng.integers(5, 85, 2)
+            w, h = rng.integers(1, 20, 2)
+            polygons.append(shapely.box(float(x), float(y), float(x + w), float(y + h)))
+            continue
+        center = rng.uniform(10, 90, 2)
+        count = int(rng.integers(3, 9))
+        angles = np.sort(rng.uniform(0, 2 * np.pi, count))
+        radii = rng.uniform(1, 15, count)
+        poly = Polygon(
+            np.c_[center[0] + radii * np.cos(angles), center[1] + radii * np.sin(angles)]
+        )
+        if poly.is_valid and poly.area > 1e-2:
+            polygons.append(poly)
+    return polygons
+
+
+def free_point(
+    rng: np.random.Generator, free: BaseGeometry, lattice: bool = False
+) -> NDArray[np.float64]:
+    """A random point of ``free`` in [0, 100]^2 (on the integer lattice if asked)."""
+    for _ in range(10_000):
+        p = rng.uniform(0, 100, 2)
+        if lattice:
+            p = np.round(p)
+        if free.covers(Point(p)):
+            return p
+    raise AssertionError("no free point")
+
+
+def make_problem(
+    method: str,
+    obstacles: list[Obstacle],
+    robot: Robot,
+    start: list[float],
+    goal: list[float],
+    **settings: object,
+) -> PathProblem:
+    """A request in the 10 m x 10 m room ``[0, 10]^2`` (``settings``: PathProblem fields)."""
+    world = World.build((0.0, 0.0, 10.0, 10.0), obstacles)
+    return PathProblem(
+        method,
+        world,
+        robot,
+        np.array(start, float),
+        np.array(goal, float),
+        **settings,  # type: ignore[arg-type]
+    )

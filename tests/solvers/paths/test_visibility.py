@@ -10,62 +10,37 @@ import pytest
 import shapely
 from hypothesis import given
 from hypothesis import strategies as st
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
 from solvers.errors import GoalInCollision, NoPath, StartInCollision
 from solvers.paths import (
     PathProblem,
     Robot,
-    World,
     box_obstacle,
     circle_obstacle,
     plan_path,
     polygon_obstacle,
 )
 from solvers.paths.visibility import build_visibility_graph
-from tests.solvers.paths._independent import assert_path_clear, brute_force_length
+from tests.solvers.paths._independent import (
+    assert_path_clear,
+    brute_force_length,
+    free_point,
+    make_problem,
+    random_polygons,
+)
 
 BOX = shapely.box(0.0, 0.0, 100.0, 100.0)
-
-
-def _random_polygons(rng: np.random.Generator, lattice: bool) -> list[Polygon]:
-    polygons = []
-    for _ in range(int(rng.integers(1, 9))):
-        if lattice:
-            x, y = rng.integers(5, 85, 2)
-            w, h = rng.integers(1, 20, 2)
-            polygons.append(shapely.box(float(x), float(y), float(x + w), float(y + h)))
-            continue
-        center = rng.uniform(10, 90, 2)
-        count = int(rng.integers(3, 9))
-        angles = np.sort(rng.uniform(0, 2 * np.pi, count))
-        radii = rng.uniform(1, 15, count)
-        poly = Polygon(
-            np.c_[center[0] + radii * np.cos(angles), center[1] + radii * np.sin(angles)]
-        )
-        if poly.is_valid and poly.area > 1e-2:
-            polygons.append(poly)
-    return polygons
-
-
-def _free_point(rng: np.random.Generator, free: object, lattice: bool) -> np.ndarray:
-    for _ in range(10_000):
-        p = rng.uniform(0, 100, 2)
-        if lattice:
-            p = np.round(p)
-        if free.covers(Point(p)):  # type: ignore[attr-defined]
-            return p
-    raise AssertionError("no free point")
 
 
 @given(seed=st.integers(0, 2**32 - 1), lattice=st.booleans())
 def test_lengths_equal_brute_force(seed: int, lattice: bool) -> None:
     """Random (overlapping, non-convex or axis-aligned) polygons: the oracle's length to 1e-9."""
     rng = np.random.default_rng(seed)
-    free = BOX.difference(shapely.union_all(_random_polygons(rng, lattice)))
+    free = BOX.difference(shapely.union_all(random_polygons(rng, lattice)))
     graph = build_visibility_graph(free)
     for _ in range(3):
-        start, goal = _free_point(rng, free, lattice), _free_point(rng, free, lattice)
+        start, goal = free_point(rng, free, lattice), free_point(rng, free, lattice)
         found = graph.shortest_path(start, goal)
         expected = brute_force_length(free, start, goal)
         if math.isinf(expected):
@@ -144,17 +119,9 @@ def test_only_tangent_reflex_vertices_are_kept() -> None:
 
 
 def _problem(
-    obstacles: list, robot: Robot, start: list[float], goal: list[float], clearance: float = 0.0
+    obstacles: list, robot: Robot, start: list[float], goal: list[float], **settings: object
 ) -> PathProblem:
-    world = World.build((0.0, 0.0, 10.0, 10.0), obstacles)
-    return PathProblem(
-        "visibility",
-        world,
-        robot,
-        np.array(start, float),
-        np.array(goal, float),
-        clearance=clearance,
-    )
+    return make_problem("visibility", obstacles, robot, start, goal, **settings)
 
 
 MIXED = [
@@ -177,7 +144,7 @@ MIXED = [
 def test_paths_are_clear_for_every_robot(
     robot: Robot, start: list[float], goal: list[float], clearance: float
 ) -> None:
-    problem = _problem(MIXED, robot, start, goal, clearance)
+    problem = _problem(MIXED, robot, start, goal, clearance=clearance)
     result = plan_path(problem)
     assert result.certificate.ok
     gap = assert_path_clear(
