@@ -13,8 +13,9 @@ Two independent measurements of the gap between the robot and the obstacles:
   rejects non-finite input first and asks ``collide()`` for the depth when
   ``distance()`` answers ``-1``.
 
-Queries are planar shapes: a point, a segment (a capsule when the robot is a
-disc), or a convex polygon (a rectangle robot or its sweep).
+Queries are planar shapes: a point (a sphere when the robot is a disc), a
+segment (a thin slab; a disc robot's radius is subtracted from its distance),
+or a convex polygon (a rectangle robot or its sweep).
 """
 
 from __future__ import annotations
@@ -33,6 +34,9 @@ from solvers.errors import SolverFailed
 from solvers.paths.world import Obstacle
 
 __all__ = ["FclScene", "PlanarDistances"]
+
+#: Half width [m] of the slab that stands for a segment in FCL.
+SLAB_HALF_WIDTH = 5e-10
 
 
 class PlanarDistances:
@@ -57,7 +61,11 @@ class PlanarDistances:
     def nearest(self, shapes: Sequence[BaseGeometry]) -> tuple[NDArray[np.float64], list[int]]:
         """Distance [m] from each shape to its nearest obstacle, and that obstacle's position.
 
-        The position indexes ``self.obstacles``; a distance of 0 means contact or overlap.
+        The position indexes ``self.obstacles``. A distance of 0 means contact;
+        an overlap is negative: minus the penetration depth (exact for disc
+        obstacles; for polygons the largest distance from the overlapping part,
+        sampled every 1/64 of its size, to the obstacle's boundary, at least
+        1e-12).
         """
         queries = np.asarray(shapes, dtype=object)
         n = len(queries)
@@ -70,16 +78,43 @@ class PlanarDistances:
             order = np.unique(q_idx, return_index=True)[1]
             best[q_idx[order]] = dist[order]
             which[q_idx[order]] = self._polygon_pos[t_idx[order]]
+            for q in np.nonzero(best == 0.0)[0]:
+                depth, hit = self._penetration(queries[q])
+                if depth > 0.0:
+                    best[q] = -depth
+                    which[q] = hit
         chunk = max(1, 2_000_000 // max(1, len(self._circles)))
         for lo in range(0, n if self._circles else 0, chunk):
             block = queries[lo : lo + chunk]
             gaps = shapely.distance(block[:, None], self._centers[None, :]) - self._radii[None, :]
             arg = np.argmin(gaps, axis=1)
-            gap = np.maximum(gaps[np.arange(len(block)), arg], 0.0)
+            gap = gaps[np.arange(len(block)), arg]
             closer = gap < best[lo : lo + chunk]
             best[lo : lo + chunk][closer] = gap[closer]
             which[lo : lo + chunk][closer] = self._circle_pos[arg][closer]
         return best, [int(w) for w in which]
+
+    def _penetration(self, shape: BaseGeometry) -> tuple[float, int]:
+        """Depth [m] by which ``shape`` enters a polygon obstacle (0: it only touches)."""
+        deepest, hit = 0.0, -1
+        for t in self._tree.query(shape, predicate="intersects"):
+            region = self._polygons[t].region
+            if not shapely.relate_pattern(shape, region, "T********"):
+                continue  # boundaries meet, interiors do not
+            part = shape.intersection(region)
+            size = max(float(np.ptp(shapely.get_coordinates(part), axis=0).max()), 1e-9)
+            dense = shapely.segmentize(part, size / 64.0)  # lines and polygon rings
+            samples = np.vstack(
+                [
+                    shapely.get_coordinates(dense),
+                    shapely.get_coordinates(part.representative_point()),
+                ]
+            )
+            depth = float(np.max(shapely.distance(shapely.points(samples), region.boundary)))
+            depth = max(depth, 1e-12)
+            if depth > deepest:
+                deepest, hit = depth, int(self._polygon_pos[t])
+        return deepest, hit
 
 
 def _prism(ring: NDArray[np.float64], z0: float, z1: float) -> fcl.Convex:
@@ -108,19 +143,6 @@ def _convex_pieces(polygon: Polygon) -> list[Polygon]:
     return [t for t in triangles.geoms if isinstance(t, Polygon) and t.area > 0.0]
 
 
-def _segment_transform(a: NDArray[np.float64], b: NDArray[np.float64]) -> fcl.Transform:
-    """Rotation taking FCL's capsule axis (z) onto the planar segment ``a -> b``."""
-    d = b - a
-    length = float(np.hypot(d[0], d[1]))
-    centre = np.array([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, 0.0])
-    if length == 0.0:
-        return fcl.Transform(centre)
-    ux, uy = d[0] / length, d[1] / length
-    # a proper rotation (det +1) whose third column is (ux, uy, 0)
-    rotation = np.array([[0.0, -uy, ux], [0.0, ux, uy], [-1.0, 0.0, 0.0]])
-    return fcl.Transform(rotation, centre)
-
-
 class FclScene:
     """The obstacles as tall prisms in an FCL broad-phase manager."""
 
@@ -143,25 +165,39 @@ class FclScene:
         self._manager.registerObjects(self._objects)
         self._manager.setup()
 
-    def _query_object(self, shape: BaseGeometry, inflation: float) -> fcl.CollisionObject:
+    def _query_object(
+        self, shape: BaseGeometry, inflation: float
+    ) -> tuple[fcl.CollisionObject, float]:
+        """FCL object for a planar query, and the inflation still to subtract from its distance.
+
+        A point is a sphere of radius ``inflation`` (exact in FCL). A segment is
+        a slab one nanometre thick (FCL's capsule-cylinder distance is off by up
+        to 0.17 m here, the slab by ~1e-6), and its inflation is subtracted
+        afterwards: the distance of a segment grown by ``r`` is the segment's
+        distance minus ``r``.
+        """
         coords = np.asarray(shapely.get_coordinates(shape), dtype=float)
         if not np.all(np.isfinite(coords)) or not math.isfinite(inflation):
             raise SolverFailed("a collision query had a non-finite coordinate", loc=("path",))
+        slab = min(1.0, self.half_height / 2)
         if isinstance(shape, Point):
             centre = np.array([coords[0, 0], coords[0, 1], 0.0])
-            return fcl.CollisionObject(fcl.Sphere(inflation), fcl.Transform(centre))
+            return fcl.CollisionObject(fcl.Sphere(inflation), fcl.Transform(centre)), 0.0
         if isinstance(shape, LineString) and len(coords) == 2:
             a, b = coords[0], coords[1]
-            length = float(np.hypot(*(b - a)))
-            geom = fcl.Capsule(inflation, length)
-            return fcl.CollisionObject(geom, _segment_transform(a, b))
-        if isinstance(shape, Polygon) and inflation == 0.0:
+            d = b - a
+            length = float(np.hypot(d[0], d[1]))
+            if length == 0.0:
+                return self._query_object(Point(a), inflation)
+            normal = np.array([-d[1], d[0]]) / length * SLAB_HALF_WIDTH
+            ring = np.array([a - normal, b - normal, b + normal, a + normal])
+            return fcl.CollisionObject(_prism(ring, -slab, slab)), inflation
+        if isinstance(shape, Polygon):
             hull = shape.convex_hull
             if isinstance(hull, Polygon) and hull.area > 0.0:
-                slab = min(1.0, self.half_height / 2)
-                return fcl.CollisionObject(_prism(_ccw_ring(hull), -slab, slab))
+                return fcl.CollisionObject(_prism(_ccw_ring(hull), -slab, slab)), inflation
             line = np.asarray(shapely.get_coordinates(hull), dtype=float)
-            return self._query_object(LineString([line[0], line[-1]]), 0.0)
+            return self._query_object(LineString([line[0], line[-1]]), inflation)
         raise SolverFailed(f"unsupported collision query {shape.geom_type}", loc=("path",))
 
     def signed_distance(self, shape: BaseGeometry, inflation: float = 0.0) -> float:
@@ -169,12 +205,12 @@ class FclScene:
 
         Negative values are the penetration depth; 0 means touching.
         """
-        query = self._query_object(shape, inflation)
+        query, remaining = self._query_object(shape, inflation)
         data = fcl.DistanceData()
         self._manager.distance(query, data, fcl.defaultDistanceCallback)
         distance = float(data.result.min_distance)
         if distance >= 0.0 and math.isfinite(distance):
-            return distance
+            return distance - remaining
         request = fcl.CollisionRequest(num_max_contacts=64, enable_contact=True)
         collision = fcl.CollisionData(request=request)
         self._manager.collide(query, collision, fcl.defaultCollisionCallback)
@@ -183,4 +219,4 @@ class FclScene:
             # collide() finds no overlap; the input was checked finite above
             return 0.0
         depths = [float(c.penetration_depth) for c in collision.result.contacts]
-        return -max(depths) if depths else 0.0
+        return -(max(depths) if depths else 0.0) - remaining

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from solvers.errors import GoalInCollision, NoPath, StartInCollision
+from solvers.errors import NoPath
 from solvers.paths._astar import astar
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
@@ -200,11 +200,10 @@ def _joints(
     if joints:
         joints.sort(key=lambda joint: joint[1])
         return joints
-    error = StartInCollision if which == "start" else GoalInCollision
-    where = [float(v) for v in point]
-    raise error(
-        f"{which} = {where} is free, but no free grid cell at resolution "
-        f"{r:g} m can be reached from it in a straight line; use a finer resolution",
+    where = ", ".join(f"{float(v):g}" for v in point)
+    raise NoPath(
+        f"{which} = [{where}] is clear, but no free grid cell at resolution {r:g} m "
+        "around it can be reached in a straight line; use a finer resolution",
         loc=(which,),
     )
 

@@ -23,6 +23,7 @@ import importlib
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from importlib.util import find_spec
 
 import numpy as np
 from numpy.typing import NDArray
@@ -173,8 +174,11 @@ def get_method(name: str) -> PathMethod:
             if exc.name != METHOD_MODULES[name]:
                 raise
     if name not in _REGISTRY:
+        present = sorted(
+            set(_REGISTRY) | {m for m, module in METHOD_MODULES.items() if find_spec(module)}
+        )
         raise InvalidInput(
-            f"method = {name!r} is not available; available: {sorted(_REGISTRY) or 'none'}",
+            f"method = {name!r} is not available in this build; available: {present}",
             loc=("method",),
         )
     return _REGISTRY[name]

@@ -1,0 +1,201 @@
+"""POST /v1/paths over real HTTP: every example, Moving AI lengths, and bad input."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import httpx
+import numpy as np
+import pytest
+import shapely
+
+from schemas.examples.paths import PATH_EXAMPLES
+from schemas.paths import PATH_METHODS
+from tests.solvers.paths.movingai import read_map, read_scenarios, require_data
+
+pytestmark = pytest.mark.http
+
+ROOM: dict[str, Any] = {
+    "method": "grid",
+    "bounds": [0.0, 0.0, 10.0, 10.0],
+    "obstacles": [{"type": "circle", "center": [5.0, 5.0], "radius": 1.5}],
+    "robot": {"shape": "circle", "radius": 0.25},
+    "start": [1.0, 1.0],
+    "goal": [9.0, 9.0],
+    "resolution": 0.1,
+    "clearance": 0.05,
+}
+
+
+def _problem(r: httpx.Response, status: int, slug: str) -> dict[str, Any]:
+    assert r.status_code == status, r.text
+    assert r.headers["content-type"].startswith("application/problem+json")
+    body = r.json()
+    assert body["type"] == f"/problems/{slug}"
+    assert body["status"] == status and body["title"] and body["detail"]
+    assert body["errors"], body
+    return body
+
+
+def _raw(http: httpx.Client, text: str) -> httpx.Response:
+    return http.post(
+        "/v1/paths", content=text.encode(), headers={"content-type": "application/json"}
+    )
+
+
+def test_openapi_lists_an_example_for_every_method(http: httpx.Client) -> None:
+    spec = http.get("/openapi.json").json()
+    examples = spec["paths"]["/v1/paths"]["post"]["requestBody"]["content"]["application/json"][
+        "examples"
+    ]
+    methods = {e["value"]["method"] for e in examples.values()}
+    assert methods == set(PATH_METHODS)
+    schemas = spec["components"]["schemas"]
+    assert schemas["PathRequest"]["properties"]["obstacles"]["maxItems"] == 1000
+    assert schemas["Occupancy"]["properties"]["rows"]["maxItems"] == 4096
+
+
+@pytest.mark.parametrize("name", sorted(PATH_EXAMPLES))
+def test_every_example_answers_with_a_true_certificate(http: httpx.Client, name: str) -> None:
+    value = PATH_EXAMPLES[name]["value"]
+    r = http.post("/v1/paths", json=value)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["method"] == value["method"]
+    assert body["verification"]["ok"] is True
+    path = body["path"]
+    assert path[0] == value["start"] and path[-1] == value["goal"]
+    kinds = {c["kind"] for c in body["verification"]["checks"]}
+    assert {"boundary", "clearance"} <= kinds
+    steps = np.diff(np.asarray(path)[:, :2], axis=0)
+    assert body["length"] == pytest.approx(float(np.hypot(steps[:, 0], steps[:, 1]).sum()))
+    assert body["min_clearance"] >= value.get("clearance", 0.0) - 1e-9
+
+
+def test_room_path_is_clear_by_an_independent_check(http: httpx.Client) -> None:
+    r = http.post("/v1/paths", json=ROOM)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    line = shapely.LineString(body["path"])
+    gap = line.distance(shapely.Point(5.0, 5.0)) - 1.5 - 0.25
+    walls = shapely.box(0.0, 0.0, 10.0, 10.0).exterior
+    gap = min(gap, line.distance(walls) - 0.25)
+    assert gap >= 0.05 - 1e-9
+    assert body["min_clearance"] == pytest.approx(gap, abs=1e-9)
+    assert body["diagnostics"]["solver"] and body["diagnostics"]["formulation"]
+
+
+def test_moving_ai_scenario_over_http(http: httpx.Client) -> None:
+    require_data()
+    rows = read_map("Berlin_0_512.map")  # CRLF rows, sent as they are
+    scenario = read_scenarios("Berlin_0_512.map")[-1]
+    (sx, sy), (gx, gy) = scenario.start, scenario.goal
+    request = {
+        "method": "grid",
+        "occupancy": {"rows": rows, "resolution": 1.0, "origin": [0.0, 0.0]},
+        "start": [sx + 0.5, sy + 0.5],
+        "goal": [gx + 0.5, gy + 0.5],
+    }
+    r = http.post("/v1/paths", json=request)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["length"] == pytest.approx(scenario.optimal, rel=1e-6)
+    assert body["verification"]["ok"] is True
+
+
+def test_debug_returns_the_cells(http: httpx.Client) -> None:
+    r = http.post("/v1/paths", json={**ROOM, "resolution": 0.5, "debug": True})
+    assert r.status_code == 200, r.text
+    cells = r.json()["debug"]["cells"]
+    assert cells["rows"] == 20 and len(cells["blocked"]) == 20
+
+
+@pytest.mark.parametrize("token", ["NaN", "Infinity", "-Infinity"])
+def test_non_finite_numbers_are_422(http: httpx.Client, token: str) -> None:
+    text = json.dumps(ROOM).replace("9.0]", f"{token}]")
+    body = _problem(_raw(http, text), 422, "validation")
+    assert body["errors"][0]["loc"][:2] == ["body", "goal"]
+
+
+@pytest.mark.parametrize(
+    ("patch", "loc_part"),
+    [
+        ({"start": ["1", 1.0]}, "start"),
+        ({"start": [True, 1.0]}, "start"),
+        ({"colour": "red"}, "colour"),
+        ({"robot": {"shape": "circle", "radius": 0.2, "mass": 3}}, "robot"),
+        ({"method": "teleport"}, "method"),
+        ({"connectivity": 6}, "connectivity"),
+        ({"obstacles": [{"type": "blob", "center": [1, 1]}]}, "obstacles"),
+        ({"obstacles": [{"type": "circle", "center": [1, 1], "radius": 1}] * 1001}, "obstacles"),
+        ({"robot": {"shape": "circle", "radius": 0.0}}, "robot"),
+        ({"clearance": -1.0}, "clearance"),
+        ({"bounds": [0.0, 0.0, 10.0]}, "bounds"),
+        ({"goal": [9.0, 9.0, 1.0]}, "body"),
+    ],
+)
+def test_malformed_requests_are_422(
+    http: httpx.Client, patch: dict[str, Any], loc_part: str
+) -> None:
+    body = _problem(http.post("/v1/paths", json={**ROOM, **patch}), 422, "validation")
+    assert any(loc_part in [str(p) for p in e["loc"]] for e in body["errors"]), body
+
+
+def test_start_outside_bounds_names_field_value_and_limit(http: httpx.Client) -> None:
+    body = _problem(http.post("/v1/paths", json={**ROOM, "start": [12.0, 3.0]}), 422, "validation")
+    assert body["errors"][0]["loc"] == ["body", "start"]
+    assert "start = [12, 3] lies outside bounds [0, 0, 10, 10]" in body["detail"]
+
+
+def test_self_intersecting_polygon_names_its_index(http: httpx.Client) -> None:
+    bowtie = {"type": "polygon", "vertices": [[3, 3], [4, 4], [4, 3], [3, 4]]}
+    obstacles = [{"type": "circle", "center": [8, 2], "radius": 0.5}, bowtie]
+    body = _problem(
+        http.post("/v1/paths", json={**ROOM, "obstacles": obstacles}), 422, "validation"
+    )
+    assert body["errors"][0]["loc"] == ["body", "obstacles", 1, "vertices"]
+    assert "obstacles[1]" in body["detail"]
+
+
+def test_start_and_goal_in_collision(http: httpx.Client) -> None:
+    body = _problem(
+        http.post("/v1/paths", json={**ROOM, "start": [5.0, 3.4]}), 422, "start-in-collision"
+    )
+    assert body["errors"][0]["loc"] == ["body", "start"] and "obstacles[0]" in body["detail"]
+    _problem(http.post("/v1/paths", json={**ROOM, "goal": [9.9, 9.9]}), 422, "goal-in-collision")
+
+
+def test_no_path(http: httpx.Client) -> None:
+    wall = {"type": "box", "center": [5.0, 5.0], "size": [0.5, 10.0], "angle": 0.0}
+    body = _problem(http.post("/v1/paths", json={**ROOM, "obstacles": [wall]}), 422, "no-path")
+    assert "no path" in body["detail"]
+
+
+def test_oversize_grid_is_413_naming_the_cap(http: httpx.Client) -> None:
+    body = _problem(http.post("/v1/paths", json={**ROOM, "resolution": 0.001}), 413, "too-large")
+    assert "max_cells" in body["detail"] and body["limit"] == 4_000_000
+    assert body["errors"][0]["loc"] == ["body", "resolution"]
+
+
+def test_oversize_occupancy_is_413(http: httpx.Client) -> None:
+    rows = ["." * 2000] * 2001  # 4,002,000 cells, still under the body limit
+    request = {
+        "method": "grid",
+        "occupancy": {"rows": rows},
+        "start": [0.5, 0.5],
+        "goal": [1.5, 1.5],
+    }
+    body = _problem(http.post("/v1/paths", json=request), 413, "too-large")
+    assert "max_cells" in body["detail"]
+
+
+def test_ragged_occupancy_names_the_row(http: httpx.Client) -> None:
+    request = {
+        "method": "grid",
+        "occupancy": {"rows": ["....", "..."]},
+        "start": [0.5, 0.5],
+        "goal": [1.5, 0.5],
+    }
+    body = _problem(http.post("/v1/paths", json=request), 422, "validation")
+    assert body["errors"][0]["loc"] == ["body", "occupancy", "rows", 1]
