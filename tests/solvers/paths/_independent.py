@@ -18,15 +18,34 @@ from numpy.typing import NDArray
 from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from solvers.paths import Obstacle, PathProblem, Robot, World
+from solvers.paths import (
+    Obstacle,
+    PathProblem,
+    Robot,
+    World,
+    box_obstacle,
+    circle_obstacle,
+    polygon_obstacle,
+)
 
 __all__ = [
+    "ROOM",
     "assert_path_clear",
     "brute_force_length",
     "footprint",
     "free_point",
     "make_problem",
     "random_polygons",
+]
+
+
+#: The room of the examples: an L-shaped polygon, a circle and a turned box in [0, 10]^2.
+ROOM = [
+    polygon_obstacle(
+        np.array([[2, 2], [4.5, 2], [4.5, 3], [3, 3], [3, 5], [2, 5]], dtype=float), 0
+    ),
+    circle_obstacle((6.5, 6.5), 1.0, 1),
+    box_obstacle((7.0, 2.5), (1.0, 2.0), 0.4, 2),
 ]
 
 

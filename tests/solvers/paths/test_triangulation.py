@@ -16,9 +16,7 @@ from solvers.paths import (
     PathProblem,
     Robot,
     box_obstacle,
-    circle_obstacle,
     plan_path,
-    polygon_obstacle,
 )
 from solvers.paths.triangulation import (
     _oriented_portals,
@@ -28,6 +26,7 @@ from solvers.paths.triangulation import (
 )
 from solvers.paths.visibility import build_visibility_graph
 from tests.solvers.paths._independent import (
+    ROOM,
     assert_path_clear,
     brute_force_length,
     free_point,
@@ -101,15 +100,6 @@ def _problem(
     obstacles: list, robot: Robot, start: list[float], goal: list[float], **settings: object
 ) -> PathProblem:
     return make_problem("triangulation", obstacles, robot, start, goal, **settings)
-
-
-ROOM = [
-    polygon_obstacle(
-        np.array([[2, 2], [4.5, 2], [4.5, 3], [3, 3], [3, 5], [2, 5]], dtype=float), 0
-    ),
-    circle_obstacle((6.5, 6.5), 1.0, 1),
-    box_obstacle((7.0, 2.5), (1.0, 2.0), 0.4, 2),
-]
 
 
 @pytest.mark.parametrize("shorten", [False, True])
