@@ -19,7 +19,7 @@ import shapely
 from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
-__all__ = ["FREE", "FULL", "MIXED", "classify_squares", "rasterize"]
+__all__ = ["FREE", "FULL", "MIXED", "classify_squares", "quadtree_leaves", "rasterize"]
 
 FREE, MIXED, FULL = 0, 1, 2
 
@@ -42,38 +42,69 @@ def classify_squares(
     return out
 
 
-def rasterize(
-    region: BaseGeometry, origin: tuple[float, float], resolution: float, shape: tuple[int, int]
-) -> NDArray[np.bool_]:
-    """Blocked mask ``(rows, cols)``: cell ``(i, j)`` is ``[x0 + j r, ...] x [y0 + i r, ...]``."""
+def quadtree_leaves(
+    region: BaseGeometry, origin: tuple[float, float], unit: float, shape: tuple[int, int]
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64], NDArray[np.int8]]:
+    """Recursive decomposition of a ``rows x cols`` grid of ``unit`` [m] squares.
+
+    Blocks of ``2^k`` units start at the smallest power of two covering the
+    grid; FREE and FULL blocks become leaves, MIXED ones split into four until
+    they are one unit (then they stay MIXED leaves). Returns each leaf's first
+    row, first column and side in units (clipped to the grid) and its class.
+    """
     rows, cols = shape
-    blocked = np.zeros(shape, dtype=bool)
     if region.is_empty:
-        return blocked
+        return (
+            np.zeros(1, np.int64),
+            np.zeros(1, np.int64),
+            np.array([max(rows, cols)], np.int64),
+            np.array([FREE], np.int8),
+        )
     shapely.prepare(region)
     level = 0
     while (1 << level) < max(rows, cols):
         level += 1
     ox, oy = origin
-    # blocks at the coarsest level: (i, j) in units of 2^level cells
+    out_i: list[NDArray[np.int64]] = []
+    out_j: list[NDArray[np.int64]] = []
+    out_size: list[NDArray[np.int64]] = []
+    out_cls: list[NDArray[np.int8]] = []
     bi = np.zeros(1, dtype=np.int64)
     bj = np.zeros(1, dtype=np.int64)
     while len(bi):
         size = 1 << level
         keep = (bi * size < rows) & (bj * size < cols)
         bi, bj = bi[keep], bj[keep]
-        x0 = ox + bj * size * resolution
-        y0 = oy + bi * size * resolution
-        side = np.full(len(bi), size * resolution)
-        cls = classify_squares(region, x0, y0, side)
-        for i, j in zip(bi[cls == FULL], bj[cls == FULL], strict=True):
-            blocked[i * size : (i + 1) * size, j * size : (j + 1) * size] = True
-        mixed = cls == MIXED
+        x0 = ox + bj * size * unit
+        y0 = oy + bi * size * unit
+        cls = classify_squares(region, x0, y0, np.full(len(bi), size * unit))
+        leaf = (cls != MIXED) if level > 0 else np.ones(len(bi), dtype=bool)
+        out_i.append(bi[leaf] * size)
+        out_j.append(bj[leaf] * size)
+        out_size.append(np.full(int(leaf.sum()), size, dtype=np.int64))
+        out_cls.append(cls[leaf])
         if level == 0:
-            blocked[bi[mixed], bj[mixed]] = True
             break
-        mi, mj = bi[mixed] * 2, bj[mixed] * 2
+        mi, mj = bi[~leaf] * 2, bj[~leaf] * 2
         bi = np.concatenate([mi, mi, mi + 1, mi + 1])
         bj = np.concatenate([mj, mj + 1, mj, mj + 1])
         level -= 1
+    return (
+        np.concatenate(out_i),
+        np.concatenate(out_j),
+        np.concatenate(out_size),
+        np.concatenate(out_cls),
+    )
+
+
+def rasterize(
+    region: BaseGeometry, origin: tuple[float, float], resolution: float, shape: tuple[int, int]
+) -> NDArray[np.bool_]:
+    """Blocked mask ``(rows, cols)``: cell ``(i, j)`` is ``[x0 + j r, ...] x [y0 + i r, ...]``."""
+    blocked = np.zeros(shape, dtype=bool)
+    rows_0, cols_0, sizes, classes = quadtree_leaves(region, origin, resolution, shape)
+    for i, j, size in zip(
+        rows_0[classes != FREE], cols_0[classes != FREE], sizes[classes != FREE], strict=True
+    ):
+        blocked[i : i + size, j : j + size] = True
     return blocked

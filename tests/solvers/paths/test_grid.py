@@ -19,13 +19,12 @@ from solvers.paths import (
     Robot,
     World,
     box_obstacle,
-    circle_obstacle,
     occupancy_from_rows,
     plan_path,
-    polygon_obstacle,
 )
 from solvers.paths._astar import astar
 from tests.solvers.paths.grid_oracles import assert_grid_path_clear, dijkstra_length
+from tests.solvers.paths.worlds import room
 
 
 def _occupancy_world(rows: list[str], resolution: float = 1.0) -> World:
@@ -136,43 +135,16 @@ def test_corner_cutting_is_shorter_and_still_clear_for_a_point() -> None:
     assert cut.min_clearance == pytest.approx(0.0, abs=1e-12)  # it touches a corner
 
 
-def _room() -> World:
-    return World.build(
-        (0.0, 0.0, 10.0, 10.0),
-        [
-            polygon_obstacle(
-                np.array([[2, 2], [4.5, 2], [4.5, 3], [3, 3], [3, 5], [2, 5]], float), 0
-            ),
-            circle_obstacle((6.5, 6.5), 1.0, 1),
-            box_obstacle((7.0, 2.5), (1.0, 2.0), 0.4, 2),
-        ],
-    )
-
-
-def _shapely_gap(world: World, path: np.ndarray, inflation: float) -> float:
-    """Independent distance of the path polyline to the exact obstacles and the walls."""
-    line = shapely.LineString(path[:, :2]) if len(path) > 1 else shapely.Point(path[0, :2])
-    walls = shapely.box(*world.bounds).exterior
-    gaps = [line.distance(walls)]
-    for obstacle in world.obstacles:
-        if obstacle.kind == "circle":
-            assert obstacle.center is not None and obstacle.radius is not None
-            gaps.append(line.distance(shapely.Point(obstacle.center)) - obstacle.radius)
-        else:
-            gaps.append(line.distance(obstacle.region))
-    return min(gaps) - inflation
-
-
 @pytest.mark.parametrize("radius, clearance", [(0.0, 0.0), (0.3, 0.1), (0.5, 0.25)])
 def test_circle_robot_among_geometry(radius: float, clearance: float) -> None:
-    world = _room()
+    world = room()
     robot = Robot("circle", radius=radius) if radius else Robot("point")
     start, goal = np.array([1.0, 1.0]), np.array([9.0, 9.0])
     result = plan_path(
         PathProblem("grid", world, robot, start, goal, resolution=0.1, clearance=clearance)
     )
     assert result.certificate.ok
-    gap = _shapely_gap(world, result.path, radius)
+    gap = polyline_gap(world, result.path, radius)
     assert gap >= clearance - 1e-9
     assert result.min_clearance == pytest.approx(gap, abs=1e-9)
     straight = math.dist(start, goal)
@@ -180,7 +152,7 @@ def test_circle_robot_among_geometry(radius: float, clearance: float) -> None:
 
 
 def test_start_off_centre_joins_its_cell() -> None:
-    world = _room()
+    world = room()
     start, goal = np.array([0.537, 0.911]), np.array([9.42, 9.013])
     result = plan_path(PathProblem("grid", world, Robot("point"), start, goal, resolution=0.25))
     assert np.array_equal(result.path[0], start) and np.array_equal(result.path[-1], goal)
@@ -188,14 +160,14 @@ def test_start_off_centre_joins_its_cell() -> None:
 
 
 def test_start_equals_goal() -> None:
-    world = _room()
+    world = room()
     p = np.array([1.25, 1.25])
     result = plan_path(PathProblem("grid", world, Robot("point"), p, p.copy(), resolution=0.5))
     assert result.length == 0.0 and len(result.path) == 2
 
 
 def test_errors_name_the_field() -> None:
-    world = _room()
+    world = room()
     robot = Robot("circle", radius=0.4)
     with pytest.raises(StartInCollision) as e1:
         plan_path(PathProblem("grid", world, robot, np.array([2.5, 3.0]), np.array([9.0, 9.0])))
