@@ -24,7 +24,7 @@ from solvers.paths import (
 )
 from solvers.paths._astar import astar
 from tests.solvers.paths.grid_oracles import assert_grid_path_clear, dijkstra_length
-from tests.solvers.paths.worlds import room
+from tests.solvers.paths.worlds import polyline_gap, room
 
 
 def _occupancy_world(rows: list[str], resolution: float = 1.0) -> World:
