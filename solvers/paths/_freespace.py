@@ -40,6 +40,7 @@ __all__ = [
     "PlanarSetup",
     "attach",
     "component_of",
+    "drop_repeats",
     "join_pieces",
     "no_path_between",
     "planar_robot",
@@ -117,13 +118,18 @@ def attach(
     )
 
 
+def drop_repeats(rows: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
+    """Stack equal-length rows into a path, dropping exact repeats (at least two rows)."""
+    path = np.array([np.asarray(r, dtype=float) for r in rows], dtype=float)
+    keep = np.ones(path.shape[0], dtype=bool)
+    keep[1:] = np.any(path[1:] != path[:-1], axis=1)
+    path = path[keep]
+    return path if path.shape[0] > 1 else np.concatenate([path, path])
+
+
 def join_pieces(points: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
-    """Stack planar points into a path, dropping exact repeats (at least two rows)."""
-    rows = np.asarray([np.asarray(p, dtype=float)[:2] for p in points], dtype=float).reshape(-1, 2)
-    keep = np.ones(rows.shape[0], dtype=bool)
-    keep[1:] = np.any(rows[1:] != rows[:-1], axis=1)
-    rows = rows[keep]
-    return rows if rows.shape[0] > 1 else np.concatenate([rows, rows])
+    """Stack planar points (the first two entries of each) into a path without repeats."""
+    return drop_repeats([np.asarray(p, dtype=float)[:2] for p in points])
 
 
 def with_heading(
