@@ -165,7 +165,10 @@ class PathRequest(StrictModel):
     options: dict[str, float | int | bool | str] = Field(
         default_factory=dict,
         max_length=32,
-        description="method-specific settings by name (see each method's documentation)",
+        description="method-specific settings by name (see each method's documentation): "
+        "triangulation: shorten (bool, pull the midpoint path taut by the funnel algorithm); "
+        "potential_field: influence, attraction, max_step [m or 1], max_iterations, "
+        "escape_tries, patience (int), simplify (bool)",
     )
     debug: bool = False
     strict: bool = True

@@ -108,6 +108,32 @@ PATH_EXAMPLES: dict[str, dict[str, Any]] = {
             "goal": [9.0, 9.0],
         },
     },
+    "triangulation_shortened": {
+        "summary": "triangulation with options.shorten: the midpoint path pulled taut (funnel)",
+        "value": {
+            "method": "triangulation",
+            "bounds": [0.0, 0.0, 10.0, 10.0],
+            "obstacles": _ROOM_OBSTACLES,
+            "robot": {"shape": "circle", "radius": 0.2},
+            "start": [1.0, 1.0],
+            "goal": [9.0, 9.0],
+            "clearance": 0.05,
+            "options": {"shorten": True},
+        },
+    },
+    "topological_turning_rod": {
+        "summary": "topological: a rod turns through heading-slice regions to pass a slot",
+        "value": {
+            "method": "topological",
+            "bounds": [0.0, 0.0, 10.0, 10.0],
+            "obstacles": _SLOT_WALLS,
+            "robot": {"shape": "rod", "length": 2.0},
+            "start": [2.0, 5.0, math.pi / 2],
+            "goal": [8.0, 5.0, math.pi / 2],
+            "clearance": 0.05,
+            "theta_slices": 16,
+        },
+    },
     "topological_room": {
         "summary": "topological: regions, their connectivity network, then a path in each",
         "value": {
