@@ -316,7 +316,7 @@ def descend(problem: PathProblem, field: PotentialField, budget: Budget) -> Desc
     follow_steps = 0
     max_follow = int(8 * field.scale / s.max_step) + 1
     for iteration in range(1, s.max_iterations + 1):
-        if iteration % 64 == 0:
+        if iteration % 16 == 0:
             budget.check("potential_field: descent")
         to_goal = math.hypot(float(q[0] - goal[0]), float(q[1] - goal[1]))
         if to_goal <= s.influence and _goal_in_reach(problem, field.robot, q):

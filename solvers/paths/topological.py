@@ -397,7 +397,7 @@ def _turning(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -
         j, c = lifted.decode(node)
         key = (j % n, c)
         if key not in graphs:
-            graphs[key] = build_visibility_graph(lifted.components[j % n][c])
+            graphs[key] = build_visibility_graph(lifted.components[j % n][c], budget)
         found = graphs[key].shortest_path(a, b)
         if found is None:  # pragma: no cover - a and b lie in one connected polygon
             raise NoPath(f"no path inside slice region {key}", loc=("goal",))

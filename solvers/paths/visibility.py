@@ -37,16 +37,25 @@ import numpy as np
 from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
+from solvers.errors import TooLarge
 from solvers.paths._boundary import Boundary
 from solvers.paths._freespace import no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
 
-__all__ = ["VisibilityGraph", "VisibilityPath", "build_visibility_graph", "plan_visibility"]
+__all__ = [
+    "MAX_NODES",
+    "VisibilityGraph",
+    "VisibilityPath",
+    "build_visibility_graph",
+    "plan_visibility",
+]
 
 #: Candidate node pairs tested per batch when building (bounds memory).
 _PAIR_BATCH = 200_000
+#: Most graph nodes (reflex vertices): the candidate pairs grow with their square.
+MAX_NODES = 6000
 
 
 @dataclass(frozen=True)
@@ -139,12 +148,26 @@ class VisibilityGraph:
         return VisibilityPath(points, length, expanded, route[1:-1])
 
 
-def build_visibility_graph(free: BaseGeometry) -> VisibilityGraph:
-    """Reduced visibility graph of a closed polygonal free region (polygon or multipolygon)."""
+def build_visibility_graph(
+    free: BaseGeometry, budget: Budget | None = None, max_nodes: int = MAX_NODES
+) -> VisibilityGraph:
+    """Reduced visibility graph of a closed polygonal free region (polygon or multipolygon).
+
+    Raises :class:`TooLarge` above ``max_nodes`` reflex vertices; ``budget`` is
+    checked between batches of candidate pairs.
+    """
     began = time.perf_counter()
     boundary = Boundary(free)
     pinch = boundary.pinches()
     vertex = np.nonzero(boundary.reflex() | pinch)[0].astype(np.int64)
+    if vertex.shape[0] > max_nodes:
+        raise TooLarge(
+            f"the visibility graph would have {vertex.shape[0]} nodes (reflex C-obstacle "
+            f"vertices); the limit is {max_nodes} (max_visibility_nodes): use the "
+            "triangulation or grid method for a map this detailed",
+            loc=("obstacles",),
+            extras={"limit": max_nodes, "nodes": int(vertex.shape[0])},
+        )
     nodes = boundary.points[vertex]
     free_turn = pinch[vertex]
     n = vertex.shape[0]
@@ -154,6 +177,8 @@ def build_visibility_graph(free: BaseGeometry) -> VisibilityGraph:
     if n >= 2:
         iu, ju = np.triu_indices(n, k=1)
         for lo in range(0, iu.shape[0], _PAIR_BATCH):
+            if budget is not None:
+                budget.check("visibility: building the graph")
             i, j = iu[lo : lo + _PAIR_BATCH], ju[lo : lo + _PAIR_BATCH]
             pi, pj = nodes[i], nodes[j]
             apart = np.hypot(pi[:, 0] - pj[:, 0], pi[:, 1] - pj[:, 1]) > boundary.tol
@@ -195,7 +220,7 @@ def plan_visibility(
     """Shortest path by the reduced visibility graph (see the module docstring)."""
     setup = prepare_planar(problem, cspace, budget, "visibility")
     t1 = time.perf_counter()
-    graph = build_visibility_graph(setup.free)
+    graph = build_visibility_graph(setup.free, budget)
     budget.check("visibility: building the graph")
     t2 = time.perf_counter()
     found = graph.shortest_path(setup.start, setup.goal)

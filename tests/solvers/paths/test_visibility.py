@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from solvers.errors import GoalInCollision, NoPath, StartInCollision
+from solvers.errors import GoalInCollision, NoPath, StartInCollision, TooLarge
 from solvers.paths import (
     PathProblem,
     Robot,
@@ -213,3 +213,11 @@ def test_debug_returns_the_graph() -> None:
     edges = np.array(debug["edges"])
     assert nodes.shape[1] == 2 and edges.shape[1] == 2
     assert edges.max() < nodes.shape[0]
+
+
+def test_node_cap_is_a_clean_too_large() -> None:
+    free = BOX.difference(shapely.box(40, 40, 60, 60))
+    with pytest.raises(TooLarge) as info:
+        build_visibility_graph(free, max_nodes=3)
+    assert info.value.extras == {"limit": 3, "nodes": 4}
+    assert "max_visibility_nodes" in info.value.detail
