@@ -131,6 +131,8 @@ def brute_force_length(
     free: BaseGeometry, start: NDArray[np.float64], goal: NDArray[np.float64]
 ) -> float:
     """Shortest length by the full visibility graph: all vertex pairs, ``covers``, Dijkstra."""
+    if np.array_equal(start, goal):
+        return 0.0
     points = [tuple(map(float, start)), tuple(map(float, goal))]
     for poly in getattr(free, "geoms", [free]):
         for ring in [poly.exterior, *poly.interiors]:

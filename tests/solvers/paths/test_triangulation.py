@@ -91,8 +91,12 @@ def test_midpoints_funnel_and_optimum(seed: int) -> None:
     grown = free.buffer(1e-9)
     assert grown.covers(LineString(channel.points)) and grown.covers(LineString(shortened))
     # the funnel is the shortest path inside its sleeve (brute force over the sleeve polygon)
+    # (when the sleeve's union is exactly the sleeve: simply connected, and its triangles
+    # meet only across the portals)
     sleeve = shapely.union_all([Polygon(tri.vertices[tri.triangles[t]]) for t in channel.triangles])
-    if isinstance(sleeve, Polygon):
+    ids = tri.edge_id[channel.triangles][tri.free_edge[channel.triangles]]
+    shared = {int(e) for e in ids if np.count_nonzero(ids == e) > 1}
+    if isinstance(sleeve, Polygon) and not sleeve.interiors and shared == set(channel.portals):
         assert abs(length - brute_force_length(sleeve, start, goal)) <= 1e-9 * max(1.0, length)
 
 

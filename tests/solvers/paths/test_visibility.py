@@ -33,14 +33,27 @@ from tests.solvers.paths._independent import (
 BOX = shapely.box(0.0, 0.0, 100.0, 100.0)
 
 
+def _end(rng: np.random.Generator, free: shapely.Geometry, lattice: bool) -> np.ndarray:
+    """A free point, or (degenerate) a boundary vertex or, on the lattice, an edge midpoint."""
+    kind = int(rng.integers(0, 3))
+    if kind == 0:
+        return free_point(rng, free, lattice)
+    rings = [r for p in getattr(free, "geoms", [free]) for r in [p.exterior, *p.interiors]]
+    coords = np.asarray(rings[int(rng.integers(len(rings)))].coords)
+    k = int(rng.integers(len(coords) - 1))
+    if kind == 2 and lattice:
+        return 0.5 * (coords[k] + coords[k + 1])  # exact: integer ends
+    return coords[k].copy()
+
+
 @given(seed=st.integers(0, 2**32 - 1), lattice=st.booleans())
 def test_lengths_equal_brute_force(seed: int, lattice: bool) -> None:
     """Random (overlapping, non-convex or axis-aligned) polygons: the oracle's length to 1e-9."""
     rng = np.random.default_rng(seed)
     free = BOX.difference(shapely.union_all(random_polygons(rng, lattice)))
     graph = build_visibility_graph(free)
-    for _ in range(3):
-        start, goal = free_point(rng, free, lattice), free_point(rng, free, lattice)
+    for _ in range(4):
+        start, goal = _end(rng, free, lattice), _end(rng, free, lattice)
         found = graph.shortest_path(start, goal)
         expected = brute_force_length(free, start, goal)
         if math.isinf(expected):
