@@ -29,11 +29,14 @@ the descent.
 Local minima: no progress towards the goal for ``patience`` steps (or a
 vanishing force). Escape: follow the nearest obstacle's boundary (the
 gradient turned by 90 degrees, alternately left and right) until closer to
-the goal than where it got stuck and the goal pulls away from the wall; at
-most ``escape_tries`` escapes. Then, or after ``max_iterations`` steps, a
-:class:`NoPath` names where it got stuck. The request's time budget bounds
-everything. The path is finally shortened greedily where a straight piece
-keeps the clearance by exact distances.
+the goal than where it got stuck and the goal pulls away from the wall (for
+at most four times the workspace size); at most ``escape_tries`` escapes.
+Then, or after ``max_iterations`` steps, a :class:`NoPath` names where it
+got stuck. A translating robot whose start and goal lie in different
+connected parts of the (polygonal) free space fails fast, before any
+descent. The request's time budget bounds everything. The path is finally
+shortened greedily where a straight piece keeps the clearance by exact
+distances.
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
 from solvers.errors import InvalidInput, NoPath
+from solvers.paths._freespace import component_of, no_path_between
 from solvers.paths.collision import FclScene
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
@@ -314,7 +318,7 @@ def descend(problem: PathProblem, field: PotentialField, budget: Budget) -> Desc
     following = 0  # 0: descending; +1 / -1: following a wall on that side
     hit = math.inf
     follow_steps = 0
-    max_follow = int(8 * field.scale / s.max_step) + 1
+    max_follow = int(4 * field.scale / s.max_step) + 1
     for iteration in range(1, s.max_iterations + 1):
         if iteration % 16 == 0:
             budget.check("potential_field: descent")
@@ -406,6 +410,15 @@ def shorten(problem: PathProblem, robot: Robot, path: NDArray[np.float64]) -> ND
     return np.array(out)
 
 
+def _separated(problem: PathProblem, cspace: ConfigurationSpace) -> None:
+    """Fail fast when the start and the goal lie in different parts of the free space."""
+    free = cspace.free
+    start, goal = problem.start[:2], problem.goal[:2]
+    a, b = component_of(free, start), component_of(free, goal)
+    if a is not None and b is not None and a != b:
+        raise no_path_between(free, start, goal, problem, "potential_field, checked before descent")
+
+
 @register_method("potential_field")
 def plan_potential_field(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
@@ -413,6 +426,8 @@ def plan_potential_field(
     """Descend the potential field from the start to the goal (see the module docstring)."""
     settings = FieldSettings.from_problem(problem)
     t0 = time.perf_counter()
+    if not cspace.turning:
+        _separated(problem, cspace)
     field = PotentialField(
         problem.world, problem.robot, problem.clearance, problem.goal, settings, cspace.turning
     )

@@ -79,17 +79,27 @@ def test_u_trap_is_escaped_by_wall_following() -> None:
     assert min(p[0] for p in debug["raw_path"]) < 3.85
 
 
-def test_closed_trap_is_a_clean_no_path_with_its_location() -> None:
+def test_local_minimum_without_escapes_is_a_clean_no_path_with_its_location() -> None:
     robot = Robot("circle", radius=0.2)
     problem = _problem(
-        CLOSED, robot, [4.5, 5.0], [9.0, 5.0], clearance=0.05, options={"escape_tries": 2}
+        U_TRAP, robot, [4.5, 5.0], [9.0, 5.0], clearance=0.05, options={"escape_tries": 0}
     )
     with pytest.raises(NoPath) as info:
         plan_path(problem)
     stuck = info.value.extras["stuck_at"]
-    assert isinstance(stuck, list) and 3.85 < stuck[0] < 6.0 and 3.3 < stuck[1] < 6.7
-    assert "got stuck at" in info.value.detail and "escape_tries = 2" in info.value.detail
-    assert len(info.value.extras["escapes"]) == 2  # type: ignore[arg-type]
+    # at the bottom of the U, facing the goal behind it
+    assert isinstance(stuck, list) and 4.5 < stuck[0] < 5.85 and 4.0 < stuck[1] < 6.0
+    assert "got stuck at" in info.value.detail and "escape_tries = 0" in info.value.detail
+    assert info.value.extras["escapes"] == []
+
+
+def test_closed_trap_fails_fast() -> None:
+    robot = Robot("circle", radius=0.2)
+    problem = _problem(CLOSED, robot, [4.5, 5.0], [9.0, 5.0], clearance=0.05)
+    with pytest.raises(NoPath) as info:
+        plan_path(problem)
+    assert "disconnected" in info.value.detail
+    assert "stuck_at" not in info.value.extras
 
 
 def test_iterations_are_bounded() -> None:
