@@ -22,7 +22,7 @@ from solvers.paths import (
     occupancy_from_rows,
     plan_path,
 )
-from solvers.paths._astar import astar
+from solvers.paths._astar import Lattice, astar
 from tests.solvers.paths.grid_oracles import assert_grid_path_clear, dijkstra_length
 from tests.solvers.paths.worlds import polyline_gap, room
 
@@ -69,6 +69,33 @@ def test_astar_cost_equals_dijkstra(case: tuple, moves: tuple[bool, bool]) -> No
     if not diagonal:
         assert np.all(np.abs(steps).sum(axis=1) == 1)
     assert free[nodes[:, 1], nodes[:, 2]].all()
+
+
+@given(random_grids())
+def test_jump_point_search_equals_plain_astar(case: tuple) -> None:
+    free, start, goal = case
+    jps = astar(free[None], [((0, *start), 0.0)], [((0, *goal), 0.0)], jump_points=True)
+    plain = astar(free[None], [((0, *start), 0.0)], [((0, *goal), 0.0)], jump_points=False)
+    assert jps[2] == pytest.approx(plain[2], rel=1e-12, abs=1e-12) or (
+        math.isinf(jps[2]) and math.isinf(plain[2])
+    )
+    if len(jps[0]):
+        steps = np.abs(np.diff(jps[0][:, 1:], axis=0))
+        assert np.all(steps.max(axis=1) == 1)  # expanded to unit moves
+        assert free[jps[0][:, 1], jps[0][:, 2]].all()
+
+
+def test_lattice_reuse_gives_the_same_answers() -> None:
+    rng = np.random.default_rng(5)
+    free = rng.random((40, 50)) > 0.25
+    cells = np.argwhere(free)
+    for jump in (True, False):
+        lattice = Lattice(free[None], jump_points=jump)
+        for _ in range(30):
+            a, b = cells[rng.integers(len(cells), size=2)]
+            expected = dijkstra_length(free, tuple(a), tuple(b))
+            _, _, cost = lattice.search([((0, *a), 0.0)], [((0, *b), 0.0)])
+            assert cost == pytest.approx(expected, rel=1e-12) or math.isinf(expected)
 
 
 @given(random_grids(), st.floats(0.0, 3.0), st.floats(0.0, 3.0))

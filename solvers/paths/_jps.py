@@ -1,0 +1,225 @@
+"""Jump point search (numba) for 8-connected grids without corner cutting.
+
+Harabor and Grastien's jump point search prunes the neighbours of a node to
+those an optimal path could need, given the direction it arrived from, and
+"jumps" along straight and diagonal lines until a node with a *forced*
+neighbour (or a target) appears; only those jump points enter the heap. It
+returns the same optimal cost as A* on a uniform-cost grid with octile moves.
+The rules here are the variant where a diagonal step needs both side cells
+free (no corner cutting):
+
+* a straight jump stops at a cell where a side cell is free but the cell
+  behind it (against the direction of travel) is blocked;
+* a diagonal jump stops where a straight jump along either of its two
+  components finds a jump point, and ends when a side cell ahead is blocked;
+* from a node reached straight, the successors are straight ahead, the two
+  sides, and the two diagonals ahead whose sides are free; from a node
+  reached diagonally, the two components and the diagonal.
+
+The grid is padded with one blocked cell on every side, so no bounds checks.
+Heap, key, work arrays and multi-source/target conventions are those of
+:mod:`solvers.paths._astar` (one key ``g + h (1 + 2^-30)``, generation
+stamps instead of cleared arrays, a virtual goal reached from each target at
+its exit cost).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from solvers.paths._astar import SQRT2, _exit, _finish, _next_open, _octile, _relax, _seed
+
+__all__ = ["jps_search"]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _jump_straight(
+    free: np.ndarray, target: np.ndarray, generation: int, i: int, j: int, di: int, dj: int
+) -> tuple[int, int]:  # pragma: no cover - jitted
+    """First jump point from (i, j) along a cardinal direction, or (-1, -1)."""
+    while True:
+        i += di
+        j += dj
+        if not free[i, j]:
+            return -1, -1
+        if target[i, j] == generation:
+            return i, j
+        if di != 0:
+            if (free[i, j - 1] and not free[i - di, j - 1]) or (
+                free[i, j + 1] and not free[i - di, j + 1]
+            ):
+                return i, j
+        elif (free[i - 1, j] and not free[i - 1, j - dj]) or (
+            free[i + 1, j] and not free[i + 1, j - dj]
+        ):
+            return i, j
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _jump(
+    free: np.ndarray, target: np.ndarray, generation: int, i: int, j: int, di: int, dj: int
+) -> tuple[int, int]:  # pragma: no cover - jitted
+    """First jump point from (i, j) in direction (di, dj), or (-1, -1)."""
+    if di == 0 or dj == 0:
+        return _jump_straight(free, target, generation, i, j, di, dj)
+    while True:
+        i += di
+        j += dj
+        if not free[i, j]:
+            return -1, -1
+        if target[i, j] == generation:
+            return i, j
+        if _jump_straight(free, target, generation, i, j, di, 0)[0] >= 0:
+            return i, j
+        if _jump_straight(free, target, generation, i, j, 0, dj)[0] >= 0:
+            return i, j
+        if not (free[i + di, j] and free[i, j + dj]):
+            return -1, -1
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _successors(
+    free: np.ndarray, i: int, j: int, pi: int, pj: int, out: np.ndarray
+) -> int:  # pragma: no cover - jitted
+    """Pruned directions from (i, j) arrived at from (pi, pj) (none: pi < 0) into ``out``."""
+    count = 0
+    if pi < 0:
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                if di == 0 and dj == 0:
+                    continue
+                if not free[i + di, j + dj]:
+                    continue
+                if di != 0 and dj != 0 and not (free[i + di, j] and free[i, j + dj]):
+                    continue
+                out[count, 0] = di
+                out[count, 1] = dj
+                count += 1
+        return count
+    di = (i > pi) - (i < pi)
+    dj = (j > pj) - (j < pj)
+    if di != 0 and dj != 0:
+        side_i = free[i + di, j]
+        side_j = free[i, j + dj]
+        if side_i:
+            out[count, 0], out[count, 1] = di, 0
+            count += 1
+        if side_j:
+            out[count, 0], out[count, 1] = 0, dj
+            count += 1
+        if side_i and side_j and free[i + di, j + dj]:
+            out[count, 0], out[count, 1] = di, dj
+            count += 1
+        return count
+    if di != 0:  # moving along rows; the sides are the columns j -/+ 1
+        ahead = free[i + di, j]
+        left = free[i, j - 1]
+        right = free[i, j + 1]
+        if ahead:
+            out[count, 0], out[count, 1] = di, 0
+            count += 1
+            if left and free[i + di, j - 1]:
+                out[count, 0], out[count, 1] = di, -1
+                count += 1
+            if right and free[i + di, j + 1]:
+                out[count, 0], out[count, 1] = di, 1
+                count += 1
+        if left:
+            out[count, 0], out[count, 1] = 0, -1
+            count += 1
+        if right:
+            out[count, 0], out[count, 1] = 0, 1
+            count += 1
+        return count
+    ahead = free[i, j + dj]
+    down = free[i - 1, j]
+    up = free[i + 1, j]
+    if ahead:
+        out[count, 0], out[count, 1] = 0, dj
+        count += 1
+        if down and free[i - 1, j + dj]:
+            out[count, 0], out[count, 1] = -1, dj
+            count += 1
+        if up and free[i + 1, j + dj]:
+            out[count, 0], out[count, 1] = 1, dj
+            count += 1
+    if down:
+        out[count, 0], out[count, 1] = -1, 0
+        count += 1
+    if up:
+        out[count, 0], out[count, 1] = 1, 0
+        count += 1
+    return count
+
+
+@numba.njit(cache=True, error_model="numpy")
+def jps_search(
+    free: np.ndarray,
+    g: np.ndarray,
+    parent: np.ndarray,
+    seen: np.ndarray,
+    done: np.ndarray,
+    mark: np.ndarray,
+    generation: int,
+    sources: np.ndarray,
+    source_cost: np.ndarray,
+    targets: np.ndarray,
+    target_cost: np.ndarray,
+    gi: int,
+    gj: int,
+    slack: float,
+) -> tuple[np.ndarray, int, float]:  # pragma: no cover - jitted
+    """Jump point search on a padded grid (cells ``(i, j)`` with a blocked border).
+
+    Nodes are ``i * cols + j`` in padded coordinates; the work arrays follow
+    :class:`solvers.paths._astar.Workspace`. Returns the jump points from a
+    source to a target, the number of expanded nodes and the cost.
+    """
+    rows, cols = free.shape
+    virtual = rows * cols
+    target = mark[: rows * cols].reshape(rows, cols)
+    h_of = np.empty(len(sources))
+    for s in range(len(sources)):
+        h_of[s] = _octile(sources[s] // cols - gi, sources[s] % cols - gj, slack)
+    keys, nodes, size = _seed(
+        g, parent, seen, mark, generation, sources, source_cost, targets, h_of
+    )
+    directions = np.empty((8, 2), dtype=np.int64)
+    expanded = 0
+    while True:
+        node, size = _next_open(keys, nodes, size, done, generation)
+        if node < 0 or node == virtual:
+            break
+        expanded += 1
+        i = node // cols
+        j = node - i * cols
+        p = parent[node]
+        pi, pj = (-1, -1) if p < 0 else (p // cols, p - (p // cols) * cols)
+        count = _successors(free, i, j, pi, pj, directions)
+        for d in range(count):
+            ji, jj = _jump(free, target, generation, i, j, directions[d, 0], directions[d, 1])
+            nxt = ji * cols + jj
+            if ji < 0 or done[nxt] == generation:
+                continue
+            steps = max(abs(ji - i), abs(jj - j))
+            ng = g[node] + (steps * SQRT2 if ji != i and jj != j else float(steps))
+            h = _octile(ji - gi, jj - gj, slack)
+            keys, nodes, size = _relax(
+                g, parent, seen, generation, node, nxt, ng, h, keys, nodes, size
+            )
+        keys, nodes, size = _exit(
+            g,
+            parent,
+            seen,
+            mark,
+            generation,
+            node,
+            virtual,
+            targets,
+            target_cost,
+            keys,
+            nodes,
+            size,
+        )
+    return _finish(g, parent, done, generation, virtual, expanded)
