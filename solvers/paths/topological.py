@@ -339,6 +339,14 @@ def _slice_region(
     return None
 
 
+def _drawing(polygon: Polygon) -> dict[str, object]:
+    """A polygon for drawing: its exterior ring and its holes, as coordinate lists."""
+    return {
+        "polygon": np.asarray(polygon.exterior.coords).tolist(),
+        "holes": [np.asarray(r.coords).tolist() for r in polygon.interiors],
+    }
+
+
 def _turning(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     t0 = time.perf_counter()
     n = cspace.theta_slices
@@ -425,7 +433,7 @@ def _turning(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -
         classes = classify_headings(cspace)
         debug = {
             "regions": [
-                {"class": name, "polygon": np.asarray(p.exterior.coords).tolist()}
+                {"class": name, **_drawing(p)}
                 for name, geometry in classes.items()
                 for p in polygons_of(geometry)
             ],
@@ -433,7 +441,7 @@ def _turning(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -
                 {
                     "slice": k,
                     "theta": slices[k].theta,
-                    "polygon": np.asarray(p.exterior.coords).tolist(),
+                    **_drawing(p),
                 }
                 for k in range(n)
                 for p in lifted.components[k]
