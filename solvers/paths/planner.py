@@ -94,8 +94,11 @@ def _check_problem(problem: PathProblem) -> None:
             loc=("theta_slices",),
             extras={"limit": limits.max_theta_slices},
         )
-    vertices = sum(len(o.region.exterior.coords) - 1 for o in problem.world.obstacles)
-    if problem.world.occupancy is None and vertices > limits.max_vertices:
+    world = problem.world
+    vertices = (
+        0 if world.occupancy else sum(len(o.region.exterior.coords) - 1 for o in world.obstacles)
+    )
+    if vertices > limits.max_vertices:
         raise TooLarge(
             f"the obstacles have {vertices} vertices in all; the limit is "
             f"{limits.max_vertices} (max_vertices)",

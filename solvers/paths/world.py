@@ -217,9 +217,11 @@ class OccupancyGrid:
         edges = np.diff(padded, axis=1)
         rows_s, cols_s = np.nonzero(edges == 1)
         _, cols_e = np.nonzero(edges == -1)
-        for i, j0, j1 in zip(rows_s, cols_s, cols_e, strict=True):
-            region = shapely.box(ox + j0 * r, oy + i * r, ox + j1 * r, oy + (i + 1) * r)
-            out.append(Obstacle("cells", -1, Polygon(region), cell=(int(i), int(j0))))
+        boxes = shapely.box(
+            ox + cols_s * r, oy + rows_s * r, ox + cols_e * r, oy + (rows_s + 1) * r
+        )
+        for box, i, j0 in zip(boxes, rows_s.tolist(), cols_s.tolist(), strict=True):
+            out.append(Obstacle("cells", -1, box, cell=(i, j0)))
         return out
 
 
