@@ -234,3 +234,14 @@ def test_node_cap_is_a_clean_too_large() -> None:
         build_visibility_graph(free, max_nodes=3)
     assert info.value.extras == {"limit": 3, "nodes": 4}
     assert "max_visibility_nodes" in info.value.detail
+
+
+def test_start_on_an_obstacle_edge_end_to_end() -> None:
+    """A point robot starting on a box's edge (clearance 0) wraps the box; certificate ok."""
+    box = box_obstacle((5, 5), (2, 2), 0.0, 0)
+    problem = _problem([box], Robot("point"), [4.0, 5.0], [6.0, 5.0])
+    result = plan_path(problem)
+    assert result.certificate.ok
+    assert result.length == pytest.approx(1 + 2 + 1)  # up the left edge, across the top, down
+    assert result.min_clearance == pytest.approx(0.0, abs=1e-12)
+    assert_path_clear(result.path, problem.world, problem.robot, 0.0, problem.start, problem.goal)
