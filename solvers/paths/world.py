@@ -14,6 +14,7 @@ The workspace boundary is a wall: :func:`frame_obstacles` turns the outside of
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -208,8 +209,7 @@ class OccupancyGrid:
         return (ox, oy, ox + cols * self.resolution, oy + rows * self.resolution)
 
     def obstacles(self) -> list[Obstacle]:
-        """Blocked cells as boxes, merged along each row into maximal runs."""
-        out: list[Obstacle] = []
+        """Blocked cells as boxes: maximal runs along each row, stacked while rows repeat them."""
         r = self.resolution
         ox, oy = self.origin
         padded = np.zeros((self.blocked.shape[0], self.blocked.shape[1] + 2), dtype=np.int8)
@@ -217,12 +217,32 @@ class OccupancyGrid:
         edges = np.diff(padded, axis=1)
         rows_s, cols_s = np.nonzero(edges == 1)
         _, cols_e = np.nonzero(edges == -1)
-        boxes = shapely.box(
-            ox + cols_s * r, oy + rows_s * r, ox + cols_e * r, oy + (rows_s + 1) * r
+        rects: list[tuple[int, int, int, int]] = []  # first row, end row, first col, end col
+        active: dict[tuple[int, int], int] = {}  # run of the previous row -> its first row
+        previous = -2
+        runs = zip(rows_s.tolist(), cols_s.tolist(), cols_e.tolist(), strict=True)
+        for i, group in itertools.groupby(runs, key=lambda run: run[0]):
+            here = [(j0, j1) for _, j0, j1 in group]
+            if i != previous + 1:
+                rects += [(first, previous + 1, j0, j1) for (j0, j1), first in active.items()]
+                active = {}
+            keep = set(here)
+            rects += [
+                (first, i, j0, j1) for (j0, j1), first in active.items() if (j0, j1) not in keep
+            ]
+            active = {run: active.get(run, i) for run in here}
+            previous = i
+        rects += [(first, previous + 1, j0, j1) for (j0, j1), first in active.items()]
+        if not rects:
+            return []
+        box = np.array(rects, dtype=float)
+        regions = shapely.box(
+            ox + box[:, 2] * r, oy + box[:, 0] * r, ox + box[:, 3] * r, oy + box[:, 1] * r
         )
-        for box, i, j0 in zip(boxes, rows_s.tolist(), cols_s.tolist(), strict=True):
-            out.append(Obstacle("cells", -1, box, cell=(i, j0)))
-        return out
+        return [
+            Obstacle("cells", -1, region, cell=(i0, j0))
+            for region, (i0, _, j0, _) in zip(regions, rects, strict=True)
+        ]
 
 
 def occupancy_from_rows(

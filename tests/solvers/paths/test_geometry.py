@@ -148,3 +148,16 @@ def test_fcl_and_shapely_agree_on_distance_and_penetration() -> None:
     assert depth < -0.2
     with pytest.raises(SolverFailed):
         scene.signed_distance(shapely.Point(math.nan, 1.0), 0.0)
+
+
+@given(st.integers(0, 2**31 - 1), st.floats(0.0, 0.9))
+def test_occupancy_boxes_cover_exactly_the_blocked_cells(seed: int, density: float) -> None:
+    blocked = np.random.default_rng(seed).random((9, 13)) < density
+    rows = ["".join("@" if b else "." for b in row) for row in blocked]
+    grid = occupancy_from_rows(rows, 0.5, (-1.0, 2.0), 1000)
+    boxes = [o.region for o in grid.obstacles()]
+    assert sum(b.area for b in boxes) == pytest.approx(0.25 * blocked.sum())  # no overlaps
+    union = shapely.union_all(boxes) if boxes else shapely.Polygon()
+    for i, j in np.ndindex(blocked.shape):
+        centre = shapely.Point(-1.0 + (j + 0.5) * 0.5, 2.0 + (i + 0.5) * 0.5)
+        assert union.contains(centre) == blocked[i, j]
