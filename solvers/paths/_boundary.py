@@ -27,6 +27,10 @@ contact closer than ``EPS * scale`` counts as touching.
 
 Candidate edges come from a shapely ``STRtree`` over the edges (bounding-box
 query in C), the predicates run in numpy over all (segment, edge) pairs.
+Before that, for large batches, a quick and sound rejection: a raster of
+cells that do not meet the closed region (256 along the longer side); a
+segment with a sample point in such a cell (samples one cell apart) is
+blocked.
 """
 
 from __future__ import annotations
@@ -43,6 +47,12 @@ __all__ = ["EPS", "Boundary", "polygons_of"]
 EPS = 1.0e-12
 #: Pairs (segment, edge) processed per numpy batch (bounds memory).
 _BATCH = 400_000
+#: Cells along the longer side of the quick-rejection raster.
+_SOLID_SIDE = 256
+#: Fewest segments in one call for which the quick-rejection raster pays off.
+_RASTER_FROM = 5_000
+#: Sample points per numpy batch in the quick rejection.
+_SAMPLES_PER_BATCH = 2_000_000
 
 
 def polygons_of(geometry: BaseGeometry) -> list[Polygon]:
@@ -117,6 +127,8 @@ class Boundary:
         self._siblings = self._group_coincident()
         self._edges = shapely.linestrings(np.stack([self.points, self.points[self.next]], axis=1))
         self._tree = shapely.STRtree(self._edges)
+        self._free = free
+        self._raster: tuple[NDArray[np.float64], float, NDArray[np.bool_]] | None = None
 
     def _group_coincident(self) -> NDArray[np.int64]:
         """Row ``k``: every vertex at the same coordinates as ``k`` (``-1`` padded)."""
@@ -185,16 +197,107 @@ class Boundary:
         )
         return (sa * sb) >= 0
 
+    @staticmethod
+    def _solid_cells(
+        free: BaseGeometry,
+    ) -> tuple[NDArray[np.float64], float, NDArray[np.bool_]]:
+        """A raster of cells that do not meet the closed free region (origin, side, mask).
+
+        Such a cell lies at a positive distance from the region, so a segment with
+        a point in it is certainly blocked: a quick, sound rejection before the
+        exact predicates.
+        """
+        if free.is_empty:
+            return np.zeros(2), 1.0, np.zeros((0, 0), dtype=bool)
+        x0, y0, x1, y1 = free.bounds
+        side = max(x1 - x0, y1 - y0) / _SOLID_SIDE
+        if not side > 0.0:
+            return np.array([x0, y0]), 1.0, np.zeros((0, 0), dtype=bool)
+        nx, ny = int(np.ceil((x1 - x0) / side)), int(np.ceil((y1 - y0) / side))
+        gx, gy = np.meshgrid(x0 + side * np.arange(nx), y0 + side * np.arange(ny))
+        cells = shapely.box(gx, gy, gx + side, gy + side)
+        shapely.prepare(free)
+        solid = ~shapely.intersects(free, cells)
+        return np.array([x0, y0]), float(side), np.asarray(solid, dtype=bool)
+
+    def _surely_blocked(
+        self, start: NDArray[np.float64], end: NDArray[np.float64]
+    ) -> NDArray[np.bool_]:
+        """Segments with a sample point in a solid cell.
+
+        Coarse to fine: a few evenly spaced samples first, then more on the
+        segments not yet rejected, down to one cell apart.
+        """
+        count = start.shape[0]
+        blocked = np.zeros(count, dtype=bool)
+        if count < _RASTER_FROM:
+            return blocked
+        if self._raster is None:
+            self._raster = self._solid_cells(self._free)
+        if self._raster[2].size == 0 or not self._raster[2].any():
+            return blocked
+        length = np.hypot(end[:, 0] - start[:, 0], end[:, 1] - start[:, 1])
+        finest = np.maximum(1, np.ceil(length / self._raster[1]).astype(np.int64))
+        todo = np.arange(count)
+        for cap in (8, 64, None):
+            samples = finest[todo] if cap is None else np.minimum(finest[todo], cap)
+            hit = self._sample_hits(start[todo], end[todo], samples)
+            blocked[todo[hit]] = True
+            todo = todo[~hit & (samples < finest[todo])]
+            if todo.size == 0:
+                break
+        return blocked
+
+    def _sample_hits(
+        self, start: NDArray[np.float64], end: NDArray[np.float64], samples: NDArray[np.int64]
+    ) -> NDArray[np.bool_]:
+        """Whether one of ``samples[i]`` evenly spaced interior points lies in a solid cell."""
+        assert self._raster is not None
+        origin, side, solid = self._raster
+        count = start.shape[0]
+        out = np.zeros(count, dtype=bool)
+        ny, nx = solid.shape
+        bounds = np.concatenate([[0], np.cumsum(samples)])
+        lo = 0
+        while lo < count:
+            hi = int(np.searchsorted(bounds, bounds[lo] + _SAMPLES_PER_BATCH, side="right"))
+            hi = min(count, max(hi - 1, lo + 1))
+            reps = samples[lo:hi]
+            owner = np.repeat(np.arange(lo, hi), reps)
+            k = np.arange(owner.shape[0]) - np.repeat(bounds[lo:hi] - bounds[lo], reps)
+            t = (k + 0.5) / samples[owner]
+            px = start[owner, 0] + t * (end[owner, 0] - start[owner, 0])
+            py = start[owner, 1] + t * (end[owner, 1] - start[owner, 1])
+            ix = np.floor((px - origin[0]) / side).astype(np.int64)
+            iy = np.floor((py - origin[1]) / side).astype(np.int64)
+            inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+            hit = np.zeros(owner.shape[0], dtype=bool)
+            hit[inside] = solid[iy[inside], ix[inside]]
+            out[np.unique(owner[hit])] = True
+            lo = hi
+        return out
+
     def segments_free(
         self, start: NDArray[np.float64], end: NDArray[np.float64]
     ) -> NDArray[np.bool_]:
         """Tell for each segment ``start[i] -> end[i]`` (ends in the region) if it stays in it."""
         count = start.shape[0]
-        free = np.ones(count, dtype=bool)
         if count == 0 or self.size == 0:
-            return free
+            return np.ones(count, dtype=bool)
         start = np.ascontiguousarray(start, dtype=float)
         end = np.ascontiguousarray(end, dtype=float)
+        free = ~self._surely_blocked(start, end)
+        keep = np.nonzero(free)[0]
+        if keep.size:
+            free[keep] = self._exact_free(start[keep], end[keep])
+        return free
+
+    def _exact_free(
+        self, start: NDArray[np.float64], end: NDArray[np.float64]
+    ) -> NDArray[np.bool_]:
+        """The exact contact predicates (module docstring) for every segment."""
+        count = start.shape[0]
+        free = np.ones(count, dtype=bool)
         lines = shapely.linestrings(np.stack([start, end], axis=1))
         seg, edge = self._tree.query(lines)
         dx = end[:, 0] - start[:, 0]

@@ -245,3 +245,23 @@ def test_start_on_an_obstacle_edge_end_to_end() -> None:
     assert result.length == pytest.approx(1 + 2 + 1)  # up the left edge, across the top, down
     assert result.min_clearance == pytest.approx(0.0, abs=1e-12)
     assert_path_clear(result.path, problem.world, problem.robot, 0.0, problem.start, problem.goal)
+
+
+def test_segment_tests_agree_with_shapely_on_a_large_batch() -> None:
+    """A batch large enough for the quick raster rejection: same answers as ``covers``."""
+    from solvers.paths._boundary import _RASTER_FROM, Boundary
+
+    rng = np.random.default_rng(5)
+    free = BOX.difference(shapely.union_all(random_polygons(rng) + random_polygons(rng)))
+    count = 2 * _RASTER_FROM
+    ends = np.array([free_point(rng, free) for _ in range(400)])
+    pick = rng.integers(0, len(ends), (count, 2))
+    pick = pick[pick[:, 0] != pick[:, 1]]
+    a, b = ends[pick[:, 0]], ends[pick[:, 1]]
+    boundary = Boundary(free)
+    quick = boundary._surely_blocked(a, b)
+    assert boundary._raster is not None and quick.any()
+    lines = shapely.linestrings(np.stack([a, b], axis=1))
+    expected = shapely.covers(free, lines)
+    assert not np.any(quick & expected)  # sound: nothing free is rejected
+    assert np.array_equal(boundary.segments_free(a, b), expected)
