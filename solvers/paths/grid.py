@@ -137,6 +137,7 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
         reach = problem.robot.inflation + problem.clearance
         blocked = _dilate_occupancy(occupancy.blocked, reach / r)[None]
     else:
+        problem.limits.check_shapes(len(world.all_obstacles), slices)
         layers = []
         for k in range(slices):
             budget.check("rasterizing the grid")

@@ -53,7 +53,20 @@ class PathLimits:
     max_vertices: int = 20_000
     max_theta_slices: int = 360
     max_path_points: int = 200_000
+    max_shape_work: int = 200_000
     time_budget: float = 20.0
+
+    def check_shapes(self, obstacles: int, slices: int) -> None:
+        """Raise :class:`TooLarge` when growing the obstacles for every slice is too much work."""
+        work = obstacles * slices
+        if work > self.max_shape_work:
+            raise TooLarge(
+                f"growing {obstacles} obstacle polygons for {slices} heading slices is "
+                f"{work} Minkowski sums; the limit is {self.max_shape_work} (max_shape_work): "
+                "use fewer theta_slices, or a coarser occupancy",
+                loc=("theta_slices",) if slices > 1 else ("occupancy",),
+                extras={"limit": self.max_shape_work, "work": work},
+            )
 
     def check_cells(self, cells: int, what: str, loc: tuple[str | int, ...]) -> None:
         """Raise :class:`TooLarge` when ``cells`` exceeds ``max_cells``."""

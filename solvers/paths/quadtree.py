@@ -158,6 +158,7 @@ def build_quadtree(problem: PathProblem, cspace: ConfigurationSpace) -> Quadtree
         f"quadtree at resolution {r:g} m ({rows} x {cols} finest cells)",
         ("resolution",),
     )
+    problem.limits.check_shapes(len(problem.world.all_obstacles), 1)
     leaves = quadtree_leaves(cspace.obstacle_union, (x0, y0), r, (rows, cols))
     return QuadtreeGraph((x0, y0), r, *leaves, (rows, cols))
 

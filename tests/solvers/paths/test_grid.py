@@ -290,3 +290,24 @@ def test_turning_rod_passes_a_slot_narrower_than_its_length() -> None:
             q = a + s * (b - a)
             rod = robot.footprint(q[0], q[1], q[2])
             assert rod.distance(walls) >= 0.05 - 2e-3
+
+
+def test_turning_rod_on_a_big_occupancy_is_refused_by_its_cap() -> None:
+    rng = np.random.default_rng(2)
+    blocked = rng.random((120, 120)) < 0.3
+    blocked[:3, :3] = blocked[-3:, -3:] = False  # room for the rod at both ends
+    rows = ["".join("@" if b else "." for b in row) for row in blocked]
+    world = _occupancy_world(rows)
+    rod = Robot("rod", length=1.0, turns=True)
+    with pytest.raises(TooLarge) as err:
+        plan_path(
+            PathProblem(
+                "grid",
+                world,
+                rod,
+                np.array([1.5, 1.5, 0.0]),
+                np.array([118.5, 118.5, 0.0]),
+                theta_slices=64,
+            )
+        )
+    assert "max_shape_work" in err.value.detail and err.value.loc == ("theta_slices",)
