@@ -2,7 +2,10 @@
 
 Interface (what every path method builds on)
 --------------------------------------------
-``cspace = ConfigurationSpace(world, robot, clearance, theta_slices=32)``
+``cspace = ConfigurationSpace(world, robot, clearance, theta_slices=32, check=None)``
+
+(``check(phase)`` is called now and then while obstacles grow; the dispatcher
+passes the request's ``Budget.check``, which raises ``SolverTimeout``.)
 
 * ``cspace.bounds``: ``(xmin, ymin, xmax, ymax)`` of the reference point [m].
 * ``cspace.robot``, ``cspace.world``, ``cspace.clearance`` [m].
@@ -47,7 +50,7 @@ it crosses an edge). A rectangle is the sum of two perpendicular segments.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -119,6 +122,10 @@ def grow_obstacle(
     return grown
 
 
+def _no_check(phase: str) -> None:
+    """Default time check: none."""
+
+
 def _prepared_union(parts: Sequence[BaseGeometry]) -> BaseGeometry:
     union = shapely.union_all(list(parts))
     shapely.prepare(union)
@@ -145,8 +152,14 @@ class ConfigurationSpace:
     """The C-space of one robot in one world at one clearance (see the module docstring)."""
 
     def __init__(
-        self, world: World, robot: Robot, clearance: float, theta_slices: int = 32
+        self,
+        world: World,
+        robot: Robot,
+        clearance: float,
+        theta_slices: int = 32,
+        check: Callable[[str], None] | None = None,
     ) -> None:
+        self.check = check or _no_check
         self.world = world
         self.robot = robot
         self.clearance = float(clearance)
@@ -167,13 +180,19 @@ class ConfigurationSpace:
         """Centre heading [rad] of slice ``index``, in ``[0, 2 pi)``."""
         return (index % self.theta_slices) * self.slice_width
 
+    def _grown(self, heading: float, extra: float) -> list[BaseGeometry]:
+        """Every obstacle grown for one heading; calls ``check`` every 64 obstacles."""
+        out = []
+        for count, obstacle in enumerate(self.world.all_obstacles):
+            if count % 64 == 63:
+                self.check("growing the obstacles into C-space")
+            out.append(grow_obstacle(obstacle, self.robot, self.clearance, heading, extra))
+        return out
+
     @cached_property
     def obstacles(self) -> tuple[BaseGeometry, ...]:
         """C-obstacles of a translating robot, one per ``world.all_obstacles`` entry."""
-        heading = self.robot.heading
-        return tuple(
-            grow_obstacle(o, self.robot, self.clearance, heading) for o in self.world.all_obstacles
-        )
+        return tuple(self._grown(self.robot.heading, 0.0))
 
     @cached_property
     def obstacle_union(self) -> BaseGeometry:
@@ -187,12 +206,7 @@ class ConfigurationSpace:
 
     def obstacles_at(self, heading: float, extra: float = 0.0) -> BaseGeometry:
         """Union of the C-obstacles at one exact heading [rad] (grown by ``extra`` [m])."""
-        return _prepared_union(
-            [
-                grow_obstacle(o, self.robot, self.clearance, heading, extra)
-                for o in self.world.all_obstacles
-            ]
-        )
+        return _prepared_union(self._grown(heading, extra))
 
     @cached_property
     def slice_margin(self) -> float:

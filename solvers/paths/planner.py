@@ -120,7 +120,7 @@ def plan_path(problem: PathProblem) -> PathResult:
     _check_endpoint(problem, "start")
     _check_endpoint(problem, "goal")
     cspace = ConfigurationSpace(
-        problem.world, problem.robot, problem.clearance, problem.theta_slices
+        problem.world, problem.robot, problem.clearance, problem.theta_slices, budget.check
     )
     t1 = time.perf_counter()
     planned = method(problem, cspace, budget)

@@ -53,7 +53,7 @@ class PathLimits:
     max_vertices: int = 20_000
     max_theta_slices: int = 360
     max_path_points: int = 200_000
-    max_shape_work: int = 200_000
+    max_shape_work: int = 50_000
     time_budget: float = 20.0
 
     def check_shapes(self, obstacles: int, slices: int) -> None:

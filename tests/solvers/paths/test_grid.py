@@ -12,13 +12,21 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from solvers.errors import GoalInCollision, InvalidInput, NoPath, StartInCollision, TooLarge
+from solvers.errors import (
+    GoalInCollision,
+    InvalidInput,
+    NoPath,
+    SolverTimeout,
+    StartInCollision,
+    TooLarge,
+)
 from solvers.paths import (
     PathLimits,
     PathProblem,
     Robot,
     World,
     box_obstacle,
+    circle_obstacle,
     occupancy_from_rows,
     plan_path,
 )
@@ -311,3 +319,26 @@ def test_turning_rod_on_a_big_occupancy_is_refused_by_its_cap() -> None:
             )
         )
     assert "max_shape_work" in err.value.detail and err.value.loc == ("theta_slices",)
+
+
+def test_the_time_budget_stops_growing_obstacles() -> None:
+    discs = [
+        circle_obstacle((0.5 + (k % 20) * 0.5, 0.5 + (k // 20) * 0.5), 0.1, k) for k in range(400)
+    ]
+    world = World.build((0.0, 0.0, 10.5, 10.5), discs)
+    rod = Robot("rectangle", length=0.3, width=0.05, turns=True)
+    started = time.perf_counter()
+    with pytest.raises(SolverTimeout) as err:
+        plan_path(
+            PathProblem(
+                "grid",
+                world,
+                rod,
+                np.array([10.3, 10.3, 0.0]),
+                np.array([10.3, 0.2, 0.0]),
+                theta_slices=40,
+                limits=PathLimits(time_budget=0.5),
+            )
+        )
+    assert err.value.loc == ("time_budget",)
+    assert time.perf_counter() - started < 20.0
