@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 from typing import Any
 
@@ -199,3 +200,31 @@ def test_ragged_occupancy_names_the_row(http: httpx.Client) -> None:
     }
     body = _problem(http.post("/v1/paths", json=request), 422, "validation")
     assert body["errors"][0]["loc"] == ["body", "occupancy", "rows", 1]
+
+
+def test_occupancy_start_or_goal_on_a_blocked_cell(http: httpx.Client) -> None:
+    grid = {"rows": ["..@", "...", "@.."], "resolution": 1.0, "origin": [0.0, 0.0]}
+    base = {"method": "grid", "occupancy": grid}
+    body = _problem(
+        http.post("/v1/paths", json={**base, "start": [2.5, 0.5], "goal": [0.5, 0.5]}),
+        422,
+        "start-in-collision",
+    )
+    assert "occupancy cell (row 0, col 2)" in body["detail"]
+    _problem(
+        http.post("/v1/paths", json={**base, "start": [0.5, 0.5], "goal": [0.5, 2.5]}),
+        422,
+        "goal-in-collision",
+    )
+
+
+def test_turning_rod_example_turns_to_pass_the_slot(http: httpx.Client) -> None:
+    value = PATH_EXAMPLES["grid_turning_rod"]["value"]
+    body = http.post("/v1/paths", json=value).json()
+    path = np.asarray(body["path"])
+    assert path.shape[1] == 3
+    # the slot (1.2 m) is narrower than the rod (2 m): where it crosses x = 5 it is near horizontal
+    for a, b in itertools.pairwise(path):
+        if (a[0] - 5.0) * (b[0] - 5.0) < 0:
+            assert abs(np.sin(a[2])) * 2.0 < 1.2 and a[2] == b[2]
+    assert np.ptp(path[:, 2]) > 1.0  # it turned
