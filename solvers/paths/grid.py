@@ -129,6 +129,7 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
         occupancy is not None
         and r == occupancy.resolution
         and occupancy.shape == (rows, cols)
+        and occupancy.bounds == world.bounds
         and not cspace.turning
         and not problem.robot.elongated
     )
