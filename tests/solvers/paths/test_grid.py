@@ -342,3 +342,18 @@ def test_the_time_budget_stops_growing_obstacles() -> None:
         )
     assert err.value.loc == ("time_budget",)
     assert time.perf_counter() - started < 20.0
+
+
+@given(st.integers(0, 2**31 - 1), st.floats(0.05, 2.5))
+def test_occupancy_dilation_is_the_exact_cell_rule(seed: int, reach: float) -> None:
+    from solvers.paths.grid import _dilate_occupancy
+
+    blocked = np.random.default_rng(seed).random((7, 8)) < 0.15
+    dilated = _dilate_occupancy(blocked, reach)
+    walls = shapely.box(0, 0, 8, 7).exterior
+    cells = [shapely.box(j, i, j + 1, i + 1) for i, j in zip(*np.nonzero(blocked), strict=True)]
+    for i, j in np.ndindex(blocked.shape):
+        square = shapely.box(j, i, j + 1, i + 1)
+        gap = min([square.distance(walls), *(square.distance(c) for c in cells)])
+        # blocked iff the open cell comes closer than `reach` to a blocked cell or a wall
+        assert dilated[i, j] == (blocked[i, j] or gap < reach), (i, j, gap)
