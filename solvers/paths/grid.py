@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from solvers.errors import NoPath
-from solvers.paths._astar import astar
+from solvers.paths._astar import Lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
 from solvers.paths.raster import rasterize
@@ -237,12 +237,14 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     starts = _joints(problem, lattice, problem.start, "start")
     goals = _joints(problem, lattice, problem.goal, "goal")
     budget.check("connecting the start and goal")
-    nodes, expanded, cost = astar(
+    search = Lattice(
         ~lattice.blocked,
-        [(node, c) for node, c, _ in starts],
-        [(node, c) for node, c, _ in goals],
         diagonal=problem.connectivity == 8,
         corner_cutting=problem.corner_cutting,
+    )
+    nodes, expanded, cost = search.search(
+        [(node, c) for node, c, _ in starts],
+        [(node, c) for node, c, _ in goals],
         turn_cost=_turn_cost(problem, cspace),
     )
     t2 = time.perf_counter()
@@ -299,9 +301,9 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
         }
     return PlannedPath(
         path=path,
-        formulation=f"A* on a {problem.connectivity}-connected grid, octile costs, "
+        formulation=f"shortest path on a {problem.connectivity}-connected grid, octile costs, "
         + ("corner cutting allowed" if problem.corner_cutting else "no corner cutting"),
-        solver="waypath A* (numba)",
+        solver="waypath jump point search (numba)" if search.jump_points else "waypath A* (numba)",
         iterations=expanded,
         notes=notes,
         timings={"rasterize": t1 - t0, "search": t2 - t1},
