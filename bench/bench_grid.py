@@ -21,7 +21,6 @@ only, so the tests never need them (``pip install -e .[bench]``).
 from __future__ import annotations
 
 import math
-import statistics
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -159,43 +158,64 @@ def _ours_full(world: World) -> Callable[[tuple[int, int], tuple[int, int]], flo
     return query
 
 
-def _timed(
-    query: Callable[[tuple[int, int], tuple[int, int]], float],
-    sample: list[tuple[int, int, int, int, float]],
-) -> tuple[float, int]:
-    """Median time [ms] and number of scenarios whose length matched."""
-    times, matched = [], 0
-    for sx, sy, gx, gy, optimal in sample:
-        t = time.perf_counter()
-        length = query((sy, sx), (gy, gx))
-        times.append(time.perf_counter() - t)
-        matched += _match(length, optimal)
-    return 1000.0 * statistics.median(times), matched
+Query = Callable[[tuple[int, int], tuple[int, int]], float]
+Scenario = tuple[int, int, int, int, float]
 
 
-def _peer(
-    make: Callable[[NDArray[np.bool_]], Callable[[tuple[int, int], tuple[int, int]], float]],
-    free: NDArray[np.bool_],
-    sample: list[tuple[int, int, int, int, float]],
-) -> tuple[float, int] | None:
-    try:
-        query = make(free)
-    except ImportError:
-        return None
-    return _timed(query, sample)
+def _interleaved(
+    queries: dict[str, Query], sample: list[Scenario], repeats: int
+) -> dict[str, tuple[NDArray[np.float64], int]]:
+    """Per peer: the best of ``repeats`` times [ms] of every scenario, and how many matched.
+
+    For each scenario the peers run back to back (``repeats`` rounds), so a
+    burst of load on the shared machine hits all of them alike; the best of
+    the rounds drops such bursts.
+    """
+    times = {name: np.full(len(sample), np.inf) for name in queries}
+    matched = dict.fromkeys(queries, 0)
+    for k, (sx, sy, gx, gy, optimal) in enumerate(sample):
+        for _ in range(repeats):
+            for name, query in queries.items():
+                t = time.perf_counter()
+                query((sy, sx), (gy, gx))
+                times[name][k] = min(times[name][k], 1000.0 * (time.perf_counter() - t))
+        for name, query in queries.items():
+            matched[name] += _match(query((sy, sx), (gy, gx)), optimal)
+    return {name: (times[name], matched[name]) for name in queries}
+
+
+def _agreement(query: Query, scenarios: list[Scenario]) -> int:
+    return sum(_match(query((sy, sx), (gy, gx)), opt) for sx, sy, gx, gy, opt in scenarios)
+
+
+def _peers(free: NDArray[np.bool_], world: World, scipy_too: bool) -> dict[str, Query]:
+    queries: dict[str, Query] = {"ours": _ours_query(free), "ours plan_path": _ours_full(world)}
+    makers: list[tuple[str, Callable[[NDArray[np.bool_]], Query]]] = [
+        ("tcod", _tcod_query),
+        ("pyastar2d", _pyastar_query),
+    ]
+    if scipy_too:
+        makers.append(("scipy", _scipy_query))
+    for name, make in makers:
+        try:
+            queries[name] = make(free)
+        except ImportError:
+            continue
+    return queries
 
 
 def main(quick: bool) -> str:
     """Run the benchmark; return the Markdown table."""
     if not DATA.is_dir():
         return f"(skipped: {DATA} is absent)"
-    timed_per_map = 25 if quick else 100
+    timed_per_map = 20 if quick else 60
+    repeats = 2 if quick else 3
     agree_per_map = 300 if quick else None
     astar(np.ones((1, 2, 2), bool), [((0, 0, 0), 0.0)], [((0, 1, 1), 0.0)])  # compile / load
     lines = [
-        "| map | timed | ours A* [ms] | ours plan_path [ms] | tcod CustomGraph [ms] "
-        "| scipy dijkstra [ms] | pyastar2d [ms] | tcod / ours A* | ours agreement "
-        "| tcod agreement | pyastar2d agreement |",
+        "| map | timed | ours [ms] | ours plan_path [ms] | tcod CustomGraph [ms] "
+        "| scipy dijkstra [ms] | pyastar2d [ms] | tcod / ours (median of ratios) "
+        "| ours agreement | tcod agreement | pyastar2d agreement |",
         "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for name in [*MAPS_512, "arena2.map"]:
@@ -203,31 +223,29 @@ def main(quick: bool) -> str:
         grid = occupancy_from_rows(rows, 1.0, (0.0, 0.0), 4_000_000)
         free = ~grid.blocked
         world = World.build(grid.bounds, grid.obstacles(), grid)
-        step = max(1, len(scen) // timed_per_map)
-        sample = scen[::step][:timed_per_map]
+        sample = scen[:: max(1, len(scen) // timed_per_map)][:timed_per_map]
         agree = scen if agree_per_map is None else scen[:: max(1, len(scen) // agree_per_map)]
-        ours_ms, _ = _timed(_ours_query(free), sample)
-        full_ms, _ = _timed(_ours_full(world), sample[: max(5, len(sample) // 4)])
-        _, ours_ok = _timed(_ours_query(free), agree)
-        tcod = _peer(_tcod_query, free, sample)
-        scipy_ = _peer(_scipy_query, free, sample[: max(5, len(sample) // 4)])
-        pyastar = _peer(_pyastar_query, free, sample)
+        results = _interleaved(_peers(free, world, scipy_too=True), sample, repeats)
+        ours_ok = _agreement(_ours_query(free), agree)
 
-        def cell(result: tuple[float, int] | None) -> str:
-            return "n/a" if result is None else f"{result[0]:.2f}"
+        cell = {p: f"{float(np.median(r[0])):.2f}" for p, r in results.items()}
+        share = {p: f"{r[1]}/{len(sample)}" for p, r in results.items()}
 
-        def share(result: tuple[float, int] | None, n: int) -> str:
-            return "n/a" if result is None else f"{result[1]}/{n}"
-
-        ratio = "n/a" if tcod is None else f"{tcod[0] / ours_ms:.2f}x"
+        ratio = "n/a"
+        if "tcod" in results:
+            ratio = f"{float(np.median(results['tcod'][0] / results['ours'][0])):.2f}x"
         lines.append(
-            f"| {name} | {len(sample)} | {ours_ms:.2f} | {full_ms:.2f} | {cell(tcod)} "
-            f"| {cell(scipy_)} | {cell(pyastar)} | {ratio} | {ours_ok}/{len(agree)} "
-            f"| {share(tcod, len(sample))} | {share(pyastar, len(sample))} |"
+            f"| {name} | {len(sample)} | {cell['ours']} | {cell['ours plan_path']} "
+            f"| {cell.get('tcod', 'n/a')} | {cell.get('scipy', 'n/a')} "
+            f"| {cell.get('pyastar2d', 'n/a')} | {ratio} | {ours_ok}/{len(agree)} "
+            f"| {share.get('tcod', 'n/a')} | {share.get('pyastar2d', 'n/a')} |"
         )
     lines.append("")
     lines.append(
-        "Medians per query on this machine (noisy, shared); plan_path and scipy on a quarter "
-        "of the timed sample. Agreement: length equal to the .scen optimum (rel 1e-6)."
+        f"Per scenario the peers run back to back, best of {repeats} rounds; the table gives "
+        "medians over the timed scenarios. 'ours': a query on the map's prepared lattice "
+        "(jump point search); 'ours plan_path': the whole planner call with its certificate. "
+        "Agreement: length equal to the .scen optimum (relative 1e-6); ours on "
+        + ("a sample of each file." if quick else "every scenario of each file.")
     )
     return "\n".join(lines)
