@@ -13,7 +13,7 @@ from __future__ import annotations
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service.errors import problem
+from service.errors import body_too_large
 
 __all__ = ["BodyLimitMiddleware"]
 
@@ -35,16 +35,7 @@ class BodyLimitMiddleware:
             return
         declared = dict(scope.get("headers", [])).get(b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > self.max_body_bytes:
-            detail = self._detail()
-            response = problem(
-                "too-large",
-                413,
-                "The request is too large",
-                detail,
-                [(["body"], detail)],
-                {"limit": self.max_body_bytes},
-            )
-            await response(scope, receive, send)
+            await body_too_large(self.max_body_bytes)(scope, receive, send)
             return
         received = 0
 
