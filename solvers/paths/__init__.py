@@ -10,6 +10,7 @@
 * :mod:`solvers.paths.planner`: :func:`plan_path`, the dispatcher.
 """
 
+from solvers.paths._astar import warm_up
 from solvers.paths.cspace import ConfigurationSpace, ThetaSlice, grow_obstacle, minkowski_segment
 from solvers.paths.planner import PathResult, plan_path
 from solvers.paths.problem import (
@@ -58,4 +59,5 @@ __all__ = [
     "polygon_obstacle",
     "register_method",
     "verify_path",
+    "warm_up",
 ]

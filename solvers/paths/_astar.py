@@ -26,20 +26,21 @@ skipped by the closed flag (lazy deletion).
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["TIE_WEIGHT", "Lattice", "Workspace", "astar", "move_mask"]
+__all__ = ["TIE_WEIGHT", "Lattice", "Workspace", "astar", "move_mask", "warm_up"]
 
 SQRT2 = math.sqrt(2.0)
 #: Heap key ``g + h * TIE_WEIGHT``: ties in f go to the larger g (see the module docstring).
 TIE_WEIGHT = 1.0 + 2.0**-30
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _push(
     keys: np.ndarray, nodes: np.ndarray, size: int, key: float, node: int
 ) -> tuple[np.ndarray, np.ndarray, int]:  # pragma: no cover - jitted
@@ -63,7 +64,7 @@ def _push(
     return keys, nodes, size + 1
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _pop(keys: np.ndarray, nodes: np.ndarray, size: int) -> tuple[int, int]:  # pragma: no cover
     """Remove the root; return it and the new size."""
     root = nodes[0]
@@ -88,7 +89,7 @@ def _pop(keys: np.ndarray, nodes: np.ndarray, size: int) -> tuple[int, int]:  # 
     return root, size
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _octile(ax: int, ay: int, slack: float) -> float:  # pragma: no cover - jitted
     if ax < 0:
         ax = -ax
@@ -127,7 +128,7 @@ def _seed(
     return keys, nodes, size
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _next_open(
     keys: np.ndarray, nodes: np.ndarray, size: int, done: np.ndarray, generation: int
 ) -> tuple[int, int]:  # pragma: no cover - jitted
@@ -140,7 +141,7 @@ def _next_open(
     return -1, size
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _relax(
     g: np.ndarray,
     parent: np.ndarray,
@@ -378,6 +379,9 @@ class Lattice:
         if jump_points:
             self.padded = np.zeros((rows + 2, cols + 2), dtype=np.uint8)
             self.padded[1:-1, 1:-1] = free[0]
+            from solvers.paths._jps import straight_tables
+
+            self.tables = straight_tables(self.padded)
             self.work = Workspace(self.padded.size + 1)
         else:
             self.flat_free = np.ascontiguousarray(free.reshape(-1), dtype=np.uint8)
@@ -416,7 +420,7 @@ class Lattice:
             src = np.array([(n[1] + 1) * width + n[2] + 1 for n, _ in sources], dtype=np.int64)
             tgt = np.array([(n[1] + 1) * width + n[2] + 1 for n, _ in targets], dtype=np.int64)
             jumps, expanded, cost = jps_search(
-                self.padded, w.g, w.parent, w.seen, w.done, w.mark, generation,
+                self.padded, self.tables, w.g, w.parent, w.seen, w.done, w.mark, generation,
                 src, src_cost, tgt, tgt_cost, gi + 1, gj + 1, slack,
             )  # fmt: skip
             if len(jumps) == 0:
@@ -455,3 +459,21 @@ def astar(
         free, diagonal=diagonal, corner_cutting=corner_cutting, jump_points=jump_points
     )
     return lattice.search(sources, targets, turn_cost)
+
+
+_WARM = threading.Event()
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) both search kernels once per process.
+
+    A cold compile takes several seconds; the dispatcher calls this before a
+    request's time budget starts, and the service calls it in a background
+    thread at start-up, so no request is charged for it.
+    """
+    if _WARM.is_set():
+        return
+    free = np.ones((2, 3, 3), dtype=bool)
+    Lattice(free[:1]).search([((0, 0, 0), 0.0)], [((0, 2, 2), 0.0)])
+    Lattice(free, jump_points=False).search([((0, 0, 0), 0.0)], [((1, 2, 2), 0.0)])
+    _WARM.set()

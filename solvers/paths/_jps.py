@@ -17,6 +17,10 @@ free (no corner cutting):
   reached diagonally, the two components and the diagonal.
 
 The grid is padded with one blocked cell on every side, so no bounds checks.
+Straight jumps are table lookups (JPS+): :func:`straight_tables` stores, for
+every cell and cardinal direction, the distance to the next straight jump
+point or to the wall, computed once per lattice in one backward sweep per
+direction; a jump then only checks whether a target lies on the line first.
 Heap, key, work arrays and multi-source/target conventions are those of
 :mod:`solvers.paths._astar` (one key ``g + h (1 + 2^-30)``, generation
 stamps instead of cleared arrays, a virtual goal reached from each target at
@@ -30,39 +34,92 @@ import numpy as np
 
 from solvers.paths._astar import SQRT2, _exit, _finish, _next_open, _octile, _relax, _seed
 
-__all__ = ["jps_search"]
+__all__ = ["jps_search", "straight_tables"]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _forced(free: np.ndarray, i: int, j: int, di: int, dj: int) -> bool:  # pragma: no cover
+    """Whether (i, j), entered along the cardinal direction (di, dj), has a forced neighbour."""
+    if di != 0:
+        return (free[i, j - 1] and not free[i - di, j - 1]) or (
+            free[i, j + 1] and not free[i - di, j + 1]
+        )
+    return (free[i - 1, j] and not free[i - 1, j - dj]) or (
+        free[i + 1, j] and not free[i + 1, j - dj]
+    )
 
 
 @numba.njit(cache=True, error_model="numpy")
+def straight_tables(free: np.ndarray) -> np.ndarray:  # pragma: no cover - jitted
+    """Jump distances along the 4 cardinal directions (JPS+), ``(4, rows, cols)`` int32.
+
+    Direction ``d`` is ``(-1, 0), (1, 0), (0, -1), (0, 1)``. ``t = table[d, i, j]``:
+    ``t > 0``: the first jump point is ``t`` cells away; ``t <= 0``: there is
+    none, and ``-t`` free cells lie ahead before a blocked one. Computed from
+    the far end backwards: ``t(x) = 0`` if the next cell is blocked, ``1`` if it
+    has a forced neighbour, else ``t(next) +- 1``.
+    """
+    rows, cols = free.shape
+    table = np.zeros((4, rows, cols), dtype=np.int32)
+    steps = ((-1, 0), (1, 0), (0, -1), (0, 1))
+    for d in range(4):
+        di, dj = steps[d]
+        for a in range(1, rows - 1):
+            i = a if di <= 0 else rows - 1 - a
+            for b in range(1, cols - 1):
+                j = b if dj <= 0 else cols - 1 - b
+                ni, nj = i + di, j + dj
+                if not free[ni, nj]:
+                    table[d, i, j] = 0
+                elif _forced(free, ni, nj, di, dj):
+                    table[d, i, j] = 1
+                else:
+                    t = table[d, ni, nj]
+                    table[d, i, j] = t + 1 if t > 0 else t - 1
+    return table
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _jump_straight(
-    free: np.ndarray, target: np.ndarray, generation: int, i: int, j: int, di: int, dj: int
+    tables: np.ndarray, cells: np.ndarray, i: int, j: int, di: int, dj: int
 ) -> tuple[int, int]:  # pragma: no cover - jitted
-    """First jump point from (i, j) along a cardinal direction, or (-1, -1)."""
-    while True:
-        i += di
-        j += dj
-        if not free[i, j]:
-            return -1, -1
-        if target[i, j] == generation:
-            return i, j
-        if di != 0:
-            if (free[i, j - 1] and not free[i - di, j - 1]) or (
-                free[i, j + 1] and not free[i - di, j + 1]
-            ):
-                return i, j
-        elif (free[i - 1, j] and not free[i - 1, j - dj]) or (
-            free[i + 1, j] and not free[i + 1, j - dj]
-        ):
-            return i, j
+    """First jump point (or target in ``cells``) from (i, j) along a cardinal direction."""
+    d = (0 if di < 0 else 1) if di != 0 else (2 if dj < 0 else 3)
+    t = tables[d, i, j]
+    reach = t if t > 0 else -t
+    best = reach + 1
+    for k in range(len(cells)):
+        ti, tj = cells[k, 0], cells[k, 1]
+        if di != 0 and tj == j:
+            ahead = (ti - i) * di
+        elif dj != 0 and ti == i:
+            ahead = (tj - j) * dj
+        else:
+            continue
+        if 1 <= ahead < best:
+            best = ahead
+    if best <= reach:
+        return i + di * best, j + dj * best
+    if t > 0:
+        return i + di * t, j + dj * t
+    return -1, -1
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _jump(
-    free: np.ndarray, target: np.ndarray, generation: int, i: int, j: int, di: int, dj: int
+    free: np.ndarray,
+    tables: np.ndarray,
+    cells: np.ndarray,
+    target: np.ndarray,
+    generation: int,
+    i: int,
+    j: int,
+    di: int,
+    dj: int,
 ) -> tuple[int, int]:  # pragma: no cover - jitted
     """First jump point from (i, j) in direction (di, dj), or (-1, -1)."""
     if di == 0 or dj == 0:
-        return _jump_straight(free, target, generation, i, j, di, dj)
+        return _jump_straight(tables, cells, i, j, di, dj)
     while True:
         i += di
         j += dj
@@ -70,9 +127,9 @@ def _jump(
             return -1, -1
         if target[i, j] == generation:
             return i, j
-        if _jump_straight(free, target, generation, i, j, di, 0)[0] >= 0:
+        if _jump_straight(tables, cells, i, j, di, 0)[0] >= 0:
             return i, j
-        if _jump_straight(free, target, generation, i, j, 0, dj)[0] >= 0:
+        if _jump_straight(tables, cells, i, j, 0, dj)[0] >= 0:
             return i, j
         if not (free[i + di, j] and free[i, j + dj]):
             return -1, -1
@@ -156,6 +213,7 @@ def _successors(
 @numba.njit(cache=True, error_model="numpy")
 def jps_search(
     free: np.ndarray,
+    tables: np.ndarray,
     g: np.ndarray,
     parent: np.ndarray,
     seen: np.ndarray,
@@ -179,6 +237,10 @@ def jps_search(
     rows, cols = free.shape
     virtual = rows * cols
     target = mark[: rows * cols].reshape(rows, cols)
+    cells = np.empty((len(targets), 2), dtype=np.int64)
+    for t in range(len(targets)):
+        cells[t, 0] = targets[t] // cols
+        cells[t, 1] = targets[t] % cols
     h_of = np.empty(len(sources))
     for s in range(len(sources)):
         h_of[s] = _octile(sources[s] // cols - gi, sources[s] % cols - gj, slack)
@@ -198,7 +260,8 @@ def jps_search(
         pi, pj = (-1, -1) if p < 0 else (p // cols, p - (p // cols) * cols)
         count = _successors(free, i, j, pi, pj, directions)
         for d in range(count):
-            ji, jj = _jump(free, target, generation, i, j, directions[d, 0], directions[d, 1])
+            di, dj = directions[d, 0], directions[d, 1]
+            ji, jj = _jump(free, tables, cells, target, generation, i, j, di, dj)
             nxt = ji * cols + jj
             if ji < 0 or done[nxt] == generation:
                 continue
