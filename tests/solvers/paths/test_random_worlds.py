@@ -105,3 +105,42 @@ def test_random_world_gives_a_clear_path_or_a_clean_refusal(
     assert np.array_equal(result.path[-1], problem.goal)
     # sampled, so allow what a point between two samples 1 mm apart can hide
     assert _independent_gap(world, robot, result.path) >= clearance - 1e-3
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    worlds(),
+    st.tuples(st.floats(0.8, 9.2), st.floats(0.8, 9.2), st.floats(-3.0, 3.0)),
+    st.tuples(st.floats(0.8, 9.2), st.floats(0.8, 9.2), st.floats(-3.0, 3.0)),
+)
+def test_random_world_turning_rod(
+    world: World, start: tuple[float, float, float], goal: tuple[float, float, float]
+) -> None:
+    rod = Robot("rod", length=1.2, turns=True)
+    problem = PathProblem(
+        "grid", world, rod, np.array(start), np.array(goal), resolution=0.25, theta_slices=12
+    )
+    try:
+        result = plan_path(problem)
+    except (NoPath, StartInCollision, GoalInCollision) as refusal:
+        event(type(refusal).__name__)
+        return
+    event("path")
+    assert result.certificate.ok
+    path = result.path
+    walls = shapely.box(*world.bounds).exterior
+    for a, b in itertools.pairwise(path):
+        motion = float(np.hypot(*(b - a)[:2])) + 0.6 * abs(float(b[2] - a[2]))
+        for s in np.linspace(0.0, 1.0, max(2, math.ceil(motion / 2e-3))):
+            q = a + s * (b - a)
+            body = rod.footprint(float(q[0]), float(q[1]), float(q[2]))
+            gap = min(
+                [body.distance(walls)]
+                + [
+                    (body.distance(shapely.Point(o.center)) - o.radius)
+                    if o.kind == "circle" and o.center is not None and o.radius is not None
+                    else (-1.0 if body.intersects(o.region) else body.distance(o.region))
+                    for o in world.obstacles
+                ]
+            )
+            assert gap >= -1e-3  # samples 2 mm of motion apart
