@@ -13,7 +13,15 @@ from service.errors import install_error_handlers
 from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
-from service.routes import health, metrics, paths, programs, stored_trajectories, trajectories
+from service.routes import (
+    health,
+    metrics,
+    paths,
+    plans,
+    programs,
+    stored_trajectories,
+    trajectories,
+)
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
 
@@ -49,6 +57,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(stored_trajectories.router)
     app.include_router(programs.router)
     app.include_router(paths.router)
+    app.include_router(plans.router)
     return app
 
 

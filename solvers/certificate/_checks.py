@@ -66,8 +66,50 @@ def _finite(x: float) -> float:
     return x if math.isfinite(x) else float("nan")
 
 
+def _falling(power: NDArray[np.int64], order: int) -> NDArray[np.float64]:
+    """Power (power - 1) ... (power - order + 1), zero where power < order."""
+    out = np.ones(power.shape)
+    for i in range(order):
+        out = out * (power - i)
+    return np.where(power >= order, out, 0.0)
+
+
+def _stationary_batch(scaled: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Real roots in (0, 1) of the derivatives of the rows of ``scaled`` (NaN-padded).
+
+    Row ``p`` is ``sum_k scaled[p, k] u^k`` on ``u`` in [0, 1]. Each derivative
+    is cut to its effective degree (terms below 1e-15 of its largest are
+    dropped, so a 1e-77 leading coefficient cannot blow up the companion
+    matrix; that moves a stationary point, hence the extreme value, only to
+    second order); rows of equal degree share one batched eigenvalue solve.
+    """
+    rows, k = scaled.shape
+    out = np.full((rows, max(k - 2, 1)), np.nan)
+    if k < 3:
+        return out
+    slope = scaled[:, 1:] * np.arange(1, k)
+    peak = np.max(np.abs(slope), axis=1, keepdims=True)
+    significant = np.abs(slope) > 1e-15 * np.where(peak > 0, peak, 1.0)
+    last = k - 2 - np.argmax(significant[:, ::-1], axis=1)
+    degree = np.where(significant.any(axis=1), last, 0)
+    for deg in range(1, k - 1):
+        group = np.flatnonzero(degree == deg)
+        if group.size == 0:
+            continue
+        monic = slope[group, :deg] / slope[group, deg][:, None]
+        companion = np.zeros((group.size, deg, deg))
+        if deg > 1:
+            companion[:, 1:, :-1] = np.eye(deg - 1)
+        companion[:, :, -1] = -monic
+        roots = np.linalg.eigvals(companion)
+        real = np.abs(roots.imag) <= 1e-7 * (1.0 + np.abs(roots.real))
+        inside = real & (roots.real > 0.0) & (roots.real < 1.0)
+        out[group, :deg] = np.where(inside, roots.real, np.nan)
+    return out
+
+
 class _Segments:
-    """The returned coefficients, read independently of the solver's types."""
+    """The returned coefficients, read independently of the solver's types (vectorized)."""
 
     def __init__(
         self,
@@ -79,6 +121,15 @@ class _Segments:
         self.c = np.asarray(coefficients, dtype=float)
         self.h = np.diff(self.t)
         self.jump_tolerance = jump_tolerance
+        self._powers = np.arange(self.c.shape[2])
+
+    def deriv(self, order: int) -> NDArray[np.float64]:
+        """Local-time coefficients of the ``order``-th derivative, (M, dof, K), shifted down."""
+        k = self.c.shape[2]
+        out = np.zeros_like(self.c)
+        if order < k:
+            out[:, :, : k - order] = self.c[:, :, order:] * _falling(self._powers[order:], order)
+        return out
 
     def locate(self, time: float) -> tuple[int, float]:
         """Segment and local time of an absolute time (end time -> last segment)."""
@@ -96,6 +147,17 @@ class _Segments:
         m, tau = self.locate(time)
         return self.value(m, joint, tau, derivative)
 
+    def jumps(self, order: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """|left - right| of the ``order``-th derivative at the interior knots, and its scale.
+
+        Both are (M-1, dof); the scale is ``max(1, |left|, |right|)``.
+        """
+        d = self.deriv(order)
+        left = np.sum(d[:-1] * self.h[:-1, None, None] ** self._powers, axis=2)
+        right = d[1:, :, 0]
+        scale = np.maximum(1.0, np.maximum(np.abs(left), np.abs(right)))
+        return np.abs(left - right), scale
+
     def worst_jump(self, joint: int, up_to: int) -> tuple[float, float, int] | None:
         """Largest jump of any derivative 0..``up_to`` at an interior knot, if one is not tiny.
 
@@ -103,56 +165,46 @@ class _Segments:
         derivative is continuous to the tolerance.
         """
         worst: tuple[float, float, int] | None = None
-        for m in range(1, self.h.size):
-            for d in range(up_to + 1):
-                left = self.value(m - 1, joint, float(self.h[m - 1]), d)
-                right = self.value(m, joint, 0.0, d)
-                gap = abs(left - right)
-                if gap > self.jump_tolerance * max(1.0, abs(left), abs(right)) and (
-                    worst is None or gap > worst[0]
-                ):
-                    worst = (gap, float(self.t[m]), d)
+        if self.h.size < 2:
+            return None
+        for d in range(up_to + 1):
+            gap, scale = self.jumps(d)
+            bad = gap[:, joint] > self.jump_tolerance * scale[:, joint]
+            if bad.any():
+                m = int(np.argmax(np.where(bad, gap[:, joint], -1.0)))
+                if worst is None or gap[m, joint] > worst[0]:
+                    worst = (float(gap[m, joint]), float(self.t[m + 1]), d)
         return worst
+
+    def candidate_values(
+        self, joint: int, derivative: int, signed: bool = False
+    ) -> NDArray[np.float64]:
+        """Values (or |values|) of q^(derivative) at every segment's ends and stationary points.
+
+        Shape (M, C); NaN where a segment has fewer candidates. Also sets
+        :attr:`last_u`, the candidates' positions u = tau / h in [0, 1].
+        """
+        poly = self.deriv(derivative)[:, joint, :]
+        scaled = poly * self.h[:, None] ** self._powers[None, :]
+        inner = _stationary_batch(scaled)
+        ends = np.tile([0.0, 1.0], (poly.shape[0], 1))
+        u = np.concatenate([ends, inner], axis=1)
+        safe = np.nan_to_num(u, nan=0.0)
+        values = np.zeros_like(u)
+        for power in range(scaled.shape[1] - 1, -1, -1):
+            values = values * safe + scaled[:, power : power + 1]
+        if not signed:
+            values = np.abs(values)
+        self.last_u = u
+        return np.where(np.isnan(u), np.nan, values)
 
     def extreme(self, joint: int, derivative: int) -> tuple[float, float]:
         """Largest |q^(derivative)| of ``joint`` and its time, from derivative roots."""
-        best, best_t = 0.0, float(self.t[0])
-        for m in range(self.h.size):
-            poly = npoly.polyder(self.c[m, joint], derivative) if derivative else self.c[m, joint]
-            cand = [0.0, float(self.h[m]), *_stationary(poly, float(self.h[m]))]
-            for tau in cand:
-                v = abs(float(npoly.polyval(tau, poly)))
-                if not math.isfinite(v):
-                    return float("inf"), float(self.t[m] + tau)
-                if v > best:
-                    best, best_t = v, float(self.t[m] + tau)
-        return best, best_t
-
-
-def _stationary(poly: NDArray[np.float64], h: float) -> list[float]:
-    """Local times in (0, h) where ``d poly / d tau`` vanishes.
-
-    The slope is mapped to u = tau / h in [0, 1] first; negligible high-order
-    terms (below 1e-15 of the largest scaled term) are dropped before
-    ``polyroots`` so that a 1e-77 coefficient cannot blow up the companion
-    matrix; that moves the stationary points, and so the extreme values, only
-    to second order.
-    """
-    if poly.size < 2:
-        return []
-    slope = npoly.polyder(poly) * h ** np.arange(poly.size - 1)
-    peak = float(np.max(np.abs(slope)))
-    if peak == 0.0:
-        return []
-    significant = np.flatnonzero(np.abs(slope) > 1e-15 * peak)
-    slope = slope[: significant[-1] + 1]
-    if slope.size < 2:
-        return []
-    return [
-        float(u.real) * h
-        for u in npoly.polyroots(slope)
-        if abs(u.imag) <= 1e-7 * (1.0 + abs(u.real)) and 0.0 < u.real < 1.0
-    ]
+        values = self.candidate_values(joint, derivative)
+        if not np.all(np.isfinite(values[:, :2])):
+            return float("inf"), float(self.t[0])
+        m, i = np.unravel_index(int(np.nanargmax(values)), values.shape)
+        return float(values[m, i]), float(self.t[m] + self.last_u[m, i] * self.h[m])
 
 
 def _match(expected: float, actual: float, tol: float) -> tuple[float, bool]:
@@ -211,26 +263,28 @@ def certify(
             )
         )
     dof = seg.c.shape[1]
-    for m in range(1, seg.h.size):
-        for d in range(promises.continuity_order + 1):
-            for j in range(dof):
-                left = seg.value(m - 1, j, float(seg.h[m - 1]), d)
-                right = seg.value(m, j, 0.0, d)
-                jump = abs(left - right)
-                ok = math.isfinite(jump) and jump <= tolerance * max(1.0, abs(left), abs(right))
-                checks.append(
-                    CheckResult(
-                        "continuity",
-                        Promises.quantity(d),
-                        0.0,
-                        _finite(jump),
-                        _finite(jump),
-                        ok,
-                        j,
-                        float(seg.t[m]),
-                        segment=m,
-                    )
+    knots = seg.h.size - 1
+    for d in range(promises.continuity_order + 1 if knots else 0):
+        gap, scale = seg.jumps(d)
+        ratio = gap / scale
+        for j in range(dof):
+            m = int(np.argmax(ratio[:, j]))
+            jump = float(gap[m, j])
+            ok = bool(np.all(np.isfinite(gap[:, j]))) and float(ratio[m, j]) <= tolerance
+            checks.append(
+                CheckResult(
+                    "continuity",
+                    Promises.quantity(d),
+                    0.0,
+                    _finite(jump),
+                    _finite(jump),
+                    ok,
+                    j,
+                    float(seg.t[m + 1]),
+                    segment=m + 1,
+                    note=f"largest jump over the {knots} interior breakpoint(s)",
                 )
+            )
     for d, limit in sorted(promises.limits.items()):
         for j in range(dof):
             bound = float(limit[j])
@@ -321,10 +375,5 @@ def certify(
 
 
 def _position_range(seg: _Segments, joint: int) -> tuple[float, float]:
-    lo, hi = math.inf, -math.inf
-    for m in range(seg.h.size):
-        poly = seg.c[m, joint]
-        cand = [0.0, float(seg.h[m]), *_stationary(poly, float(seg.h[m]))]
-        vals = npoly.polyval(np.asarray(cand), poly)
-        lo, hi = min(lo, float(np.min(vals))), max(hi, float(np.max(vals)))
-    return lo, hi
+    values = seg.candidate_values(joint, 0, signed=True)
+    return float(np.nanmin(values)), float(np.nanmax(values))

@@ -100,8 +100,11 @@ def motion_clearance(
     if speed_bound > 0.0:
         count = max(2, math.ceil(trajectory.duration * speed_bound / resolution) + 1)
     count = min(count, max_samples)
-    t = np.linspace(trajectory.start_time, trajectory.end_time, count)
-    dt = trajectory.duration / (count - 1)
+    # uniform samples plus every breakpoint, so no chord straddles a knot
+    t = np.union1d(
+        np.linspace(trajectory.start_time, trajectory.end_time, count), trajectory.breakpoints
+    )
+    dt = float(np.max(np.diff(t)))
     positions = trajectory.evaluate(t)[:, :k]
     gaps = np.asarray(piece_clearance(positions), dtype=float)
     deviation = float(np.sum(weights * peaks_a[:k])) * dt**2 / 8.0
@@ -117,7 +120,7 @@ def motion_clearance(
         ok=ok,
         t=float(t[worst]),
         note=f"proven lower bound over the continuous motion: smallest clearance of the "
-        f"{count - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
+        f"{t.size - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
         f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m",
     )
     return check, bound

@@ -49,25 +49,36 @@ def taylor_shift(coefficients: FloatArray, shift: float | FloatArray) -> FloatAr
     return out
 
 
-def _roots_in(coefficients: FloatArray, h: float) -> list[float]:
-    """Real roots in (0, h) of ``sum c_k tau^k``.
+def _batched_roots_in(coefficients: FloatArray, h: FloatArray) -> FloatArray:
+    """Real roots in (0, h_p) of each row ``sum_k c[p, k] tau^k``; NaN-padded, (P, K-1).
 
-    Found in the scaled variable s = tau / h, where terms below 1e-15 of the
-    largest are dropped (a 1e-77 leading coefficient would otherwise give a
-    companion matrix full of overflow); the dropped terms move a root of the
-    derivative, hence the extremum value, only to second order.
+    Each row is rescaled to s = tau / h_p and cut to its effective degree
+    (terms below 1e-15 of the largest dropped: a 1e-77 leading coefficient
+    would otherwise fill the companion matrix with overflow; that moves a root
+    of the derivative, hence an extremum, only to second order). Rows of one
+    degree share one batched eigenvalue solve of their companion matrices.
     """
-    scaled = coefficients * h ** np.arange(coefficients.size)
-    big = float(np.max(np.abs(scaled))) if scaled.size else 0.0
-    if big == 0.0:
-        return []
-    keep = np.flatnonzero(np.abs(scaled) > 1e-15 * big)
-    scaled = scaled[: keep[-1] + 1]
-    if scaled.size < 2:
-        return []
-    roots = np.roots(scaled[::-1])
-    real = roots[np.abs(roots.imag) <= 1e-9 * (1.0 + np.abs(roots.real))].real
-    return [float(r) * h for r in real if 0.0 < r < 1.0]
+    rows, k = coefficients.shape
+    out = np.full((rows, max(k - 1, 1)), np.nan)
+    if k < 2:
+        return out
+    scaled = coefficients * h[:, None] ** np.arange(k)[None, :]
+    big = np.max(np.abs(scaled), axis=1)
+    keep = np.abs(scaled) > 1e-15 * np.where(big > 0, big, np.inf)[:, None]
+    degree = np.where(keep.any(axis=1), k - 1 - np.argmax(keep[:, ::-1], axis=1), 0)
+    for deg in np.unique(degree):
+        if deg < 1:
+            continue
+        rows_of = np.flatnonzero(degree == deg)
+        lead = scaled[rows_of, deg]
+        companion = np.zeros((rows_of.size, deg, deg))
+        companion[:, 0, :] = -scaled[rows_of, deg - 1 :: -1][:, :deg] / lead[:, None]
+        if deg > 1:
+            companion[:, 1:, :-1] = np.eye(deg - 1)
+        eig = np.linalg.eigvals(companion)
+        ok = (np.abs(eig.imag) <= 1e-9 * (1.0 + np.abs(eig.real))) & (eig.real > 0) & (eig.real < 1)
+        out[rows_of, :deg] = np.where(ok, eig.real * h[rows_of, None], np.nan)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,22 +167,29 @@ class PiecewisePolynomial:
         Candidates are the segment ends and the real roots inside each segment
         of the next derivative. Returns (values, times), each of shape (dof,).
         """
-        values = np.zeros(self.dof)
-        times = np.full(self.dof, self.start_time)
-        d = derivative_coefficients(self.coefficients, derivative)
+        d = derivative_coefficients(self.coefficients, derivative)  # (M, dof, K)
         dd = derivative_coefficients(self.coefficients, derivative + 1)
         h = np.diff(self.breakpoints)
-        for m in range(self.segments):
-            for j in range(self.dof):
-                cand = [0.0, float(h[m])]
-                cand.extend(_roots_in(dd[m, j], float(h[m])))
-                taus = np.asarray(cand)
-                vals = np.abs(np.polynomial.polynomial.polyval(taus, d[m, j]))
-                k = int(np.argmax(vals))
-                if vals[k] > values[j]:
-                    values[j] = float(vals[k])
-                    times[j] = float(self.breakpoints[m] + taus[k])
-        return values, times
+        m_count, dof, k = d.shape
+        # candidates in local time: both ends, then the roots of the next derivative
+        taus = np.full((m_count, dof, k + 1), np.nan)
+        taus[:, :, 0] = 0.0
+        taus[:, :, 1] = h[:, None]
+        flat_dd = dd.reshape(m_count * dof, k)
+        flat_h = np.repeat(h, dof)
+        roots = _batched_roots_in(flat_dd, flat_h)
+        taus[:, :, 2 : 2 + roots.shape[1]] = roots.reshape(m_count, dof, -1)
+        safe = np.nan_to_num(taus, nan=0.0)
+        vals = np.zeros_like(safe)
+        for power in range(k - 1, -1, -1):
+            vals = vals * safe + d[:, :, power : power + 1]
+        vals = np.where(np.isnan(taus), -np.inf, np.abs(vals))
+        per_joint = np.transpose(vals, (1, 0, 2)).reshape(dof, -1)
+        best = np.argmax(per_joint, axis=1)
+        values = per_joint[np.arange(dof), best]
+        seg, slot = np.unravel_index(best, (m_count, k + 1))
+        times = self.breakpoints[seg] + np.transpose(safe, (1, 0, 2))[np.arange(dof), seg, slot]
+        return values.astype(float), times.astype(float)
 
     def shifted(self, offset: float) -> PiecewisePolynomial:
         """The same motion with every breakpoint moved by ``offset`` [s]."""

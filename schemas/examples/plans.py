@@ -1,0 +1,38 @@
+"""Named examples of ``POST /v1/plans`` (``openapi_examples``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from schemas.examples.paths import PATH_EXAMPLES
+
+__all__ = ["PLAN_EXAMPLES"]
+
+_LIMITS = {"velocity": [0.5, 0.5], "acceleration": [1.0, 1.0]}
+
+
+def _plan(path_example: str, **extra: Any) -> dict[str, Any]:
+    return {**PATH_EXAMPLES[path_example]["value"], "limits": _LIMITS, **extra}
+
+
+PLAN_EXAMPLES: dict[str, dict[str, Any]] = {
+    "grid_turning_rod": {
+        "summary": "a rod that turns: (x, y, theta) grid path timed with a heading limit",
+        "value": {
+            **PATH_EXAMPLES["grid_turning_rod"]["value"],
+            "limits": {"velocity": [0.5, 0.5, 0.5], "acceleration": [1.0, 1.0, 1.0]},
+        },
+    },
+    "grid_disc_robot": {
+        "summary": "grid search, QP smoothing, spline timing for a disc robot",
+        "value": _plan("grid_circle_robot", sample_rate=5),
+    },
+    "visibility_point_robot": {
+        "summary": "visibility graph (shortest), then timed onto the limits",
+        "value": _plan("visibility_room"),
+    },
+    "triangulation_no_smoothing": {
+        "summary": "triangulation midpoints, timed as searched (smooth = false)",
+        "value": _plan("triangulation_room", smooth=False),
+    },
+}

@@ -1,0 +1,201 @@
+"""``/v1/plans``: search a path, smooth it as a QP, time it onto the limits, prove the motion.
+
+1. :func:`solvers.paths.plan_path` finds and verifies a path (any method).
+2. For a robot that keeps its heading, :func:`smooth_polyline` smooths it
+   inside its free corridor (radii from the exact clearance of each piece,
+   less the requested clearance and a margin).
+3. The engine's ``time_optimal`` method times the smoothed points (a spline
+   through them, time-optimal under the limits, bounds exact); if its motion
+   misses the clearance, :func:`time_polyline` (a C2 spline stretched exactly
+   onto the limits) is tried.
+4. :func:`motion_clearance` proves a lower bound of the clearance along the
+   continuous motion. If it is below the requested clearance, the margin
+   grows and steps 2-4 run again; the last resort is the verified path itself
+   timed stop-and-go (rest at every vertex, so the motion stays on its
+   straight pieces).
+
+The certificate joins the trajectory's checks (start and goal, knots,
+continuity, limits, exact from the polynomial) with the continuous clearance.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import Certificate, CheckResult, certify, combine
+from solvers.errors import InvalidInput, VerificationFailed
+from solvers.paths import PathProblem, PathResult, path_length, plan_path
+from solvers.paths.verify import segment_clearances
+from solvers.plans.smoothing import smooth_polyline
+from solvers.plans.timing import motion_clearance, time_polyline
+from solvers.trajectory._result import MotionResult
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from solvers.trajectory.polynomial import cubic
+
+__all__ = ["PlanResult", "plan_motion"]
+
+FloatArray = NDArray[np.float64]
+
+#: Fractions of each point's spare clearance kept free of smoothing, tried in turn.
+_MARGINS = (0.3, 0.6, 0.9)
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The searched path, the smoothed one, the timed motion and its certificate."""
+
+    path: PathResult
+    smoothed: FloatArray
+    motion: MotionResult
+    certificate: Certificate
+    min_clearance: float
+    notes: list[str]
+    timings: dict[str, float]
+
+
+def _stop_and_go(
+    points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
+) -> MotionResult:
+    """Rest-to-rest cubics along each straight piece: the motion never leaves the polyline.
+
+    A rest-to-rest cubic over ``T`` peaks at ``1.5 |dq| / T`` in velocity and
+    ``6 |dq| / T^2`` in acceleration, so ``T = max_j max(1.5 |dq_j| / v_j,
+    sqrt(6 |dq_j| / a_j))`` meets both limits; every coordinate follows the
+    same profile ``3 s^2 - 2 s^3``, so the robot moves along the chord.
+    """
+    dq = np.abs(np.diff(points, axis=0))
+    durations = np.max(
+        np.maximum(1.5 * dq / max_velocity, np.sqrt(6.0 * dq / max_acceleration)), axis=1
+    )
+    durations = np.maximum(durations, 1e-6) * (1.0 + 1e-9)
+    times = np.concatenate([[0.0], np.cumsum(durations)])
+    rest = np.zeros_like(points)
+    motion = cubic(points, times, rest, "given")
+    limits = {1: np.asarray(max_velocity, float), 2: np.asarray(max_acceleration, float)}
+    return replace(
+        motion,
+        promises=replace(motion.promises, limits=limits),
+        formulation="stop-and-go along the verified path: a rest-to-rest cubic per straight "
+        "piece, durations from the limits",
+    )
+
+
+def _time_optimal(
+    points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
+) -> MotionResult:
+    """The engine's time-optimal parameterization through the points (exact limits)."""
+    spec = TrajectorySpec(
+        method="time_optimal",
+        waypoints=points,
+        max_velocity=max_velocity,
+        max_acceleration=max_acceleration,
+    )
+    return plan_trajectory(spec)
+
+
+def _dedupe(points: FloatArray) -> FloatArray:
+    keep = [0]
+    for i in range(1, points.shape[0]):
+        if np.linalg.norm(points[i] - points[keep[-1]]) > 1e-12:
+            keep.append(i)
+    if keep[-1] != points.shape[0] - 1:
+        keep[-1] = points.shape[0] - 1  # the goal itself, exactly
+    return points[keep]
+
+
+def plan_motion(
+    problem: PathProblem,
+    max_velocity: FloatArray,
+    max_acceleration: FloatArray,
+    *,
+    smooth: bool = True,
+    strict: bool = True,
+) -> PlanResult:
+    """Plan, smooth, time and certify one motion in the plane."""
+    started = time.perf_counter()
+    dims = problem.start.size
+    for name, values in (("velocity", max_velocity), ("acceleration", max_acceleration)):
+        if values.size != dims:
+            raise InvalidInput(
+                f"limits.{name} has {values.size} entries; this plan has {dims} coordinates "
+                f"({'x, y, theta' if dims == 3 else 'x, y'})",
+                loc=("limits", name),
+            )
+    found = plan_path(problem)
+    timings = {"path": time.perf_counter() - started}
+    world, robot, required = problem.world, problem.robot, problem.clearance
+    weights = np.ones(dims)
+    if dims == 3:
+        weights[2] = robot.reach
+    scale = max(world.bounds[2] - world.bounds[0], world.bounds[3] - world.bounds[1])
+    path = _dedupe(found.path)
+    notes: list[str] = []
+    if path.shape[0] < 2:
+        raise InvalidInput("start and goal coincide: there is no motion to plan", loc=("goal",))
+
+    def pieces(points: FloatArray) -> FloatArray:
+        return segment_clearances(points, world, robot)
+
+    def attempt(points: FloatArray, motion: MotionResult) -> tuple[CheckResult, float]:
+        return motion_clearance(
+            motion.trajectory,
+            pieces,
+            required,
+            resolution=scale / 2000.0,
+            deviation_weights=weights,
+        )
+
+    candidates: list[tuple[FloatArray, str]] = []
+    if smooth and dims == 2 and path.shape[0] > 2:
+        spacing = max(path_length(path) / 200.0, scale / 500.0)
+        for fraction in _MARGINS:
+
+            def free_radius(points: FloatArray, keep: float = 1.0 - fraction) -> FloatArray:
+                spare = pieces(points) - required
+                per_point = np.minimum(np.r_[spare, spare[-1]], np.r_[spare[0], spare])
+                return np.maximum(per_point, 0.0) * keep
+
+            smoothed = smooth_polyline(
+                path, free_radius, lambda p: pieces(p) >= required, max_spacing=spacing, margin=0.0
+            )
+            candidates.append((_dedupe(smoothed.points), f"smoothed (margin {fraction:.0%})"))
+    elif dims == 3:
+        notes.append("a turning robot's path is timed as searched (no smoothing in theta)")
+    candidates.append((path, "searched path"))
+    timings["smooth"] = time.perf_counter() - started - timings["path"]
+
+    chosen: tuple[FloatArray, MotionResult, CheckResult, float, str] | None = None
+    for points, label in candidates:
+        for timing, timed in (("time-optimal", _time_optimal), ("spline", time_polyline)):
+            motion = timed(points, max_velocity, max_acceleration)
+            check, bound = attempt(points, motion)
+            if check.ok:
+                chosen = (points, motion, check, bound, f"{label}, {timing}")
+                break
+            notes.append(
+                f"{label}, {timing}: clearance bound {bound:.6g} m below {required:g} m; next"
+            )
+        if chosen is not None:
+            break
+    if chosen is None:
+        motion = _stop_and_go(path, max_velocity, max_acceleration)
+        check, bound = attempt(path, motion)
+        chosen = (path, motion, check, bound, "searched path, stop-and-go")
+    points, motion, check, bound, label = chosen
+    notes.append(f"timed: {label}")
+    traj = motion.trajectory
+    trajectory_cert = certify(traj.breakpoints, traj.coefficients, motion.promises)
+    certificate = combine(trajectory_cert.tolerance, trajectory_cert.checks, [check])
+    timings["total"] = time.perf_counter() - started
+    if strict and not certificate.ok:
+        first = certificate.failures()[0]
+        raise VerificationFailed(
+            f"the plan failed its check: {first.kind} {first.quantity}: expected "
+            f"{first.expected:.9g}, got {first.actual:.9g}",
+            extras={"failed_checks": len(certificate.failures())},
+        )
+    return PlanResult(found, points, motion, certificate, bound, notes, timings)
