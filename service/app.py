@@ -17,6 +17,8 @@ from service.routes import (
     cartesian,
     health,
     metrics,
+    paths,
+    plans,
     programs,
     stored_trajectories,
     trajectories,
@@ -56,6 +58,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(trajectories.router)
     app.include_router(stored_trajectories.router)
     app.include_router(programs.router)
+    app.include_router(paths.router)
+    app.include_router(plans.router)
     return app
 
 
