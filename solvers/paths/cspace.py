@@ -138,7 +138,8 @@ class ThetaSlice:
 
     ``theta`` [rad] is the centre, ``half_width`` [rad] the half width of the
     interval, ``obstacles`` (prepared) contains the C-obstacles of every heading
-    in it, ``free`` is the rest of the bounds.
+    in it, ``free`` is the rest of the bounds, ``parts`` the grown obstacles
+    whose union ``obstacles`` is.
     """
 
     index: int
@@ -146,6 +147,7 @@ class ThetaSlice:
     half_width: float
     obstacles: BaseGeometry
     free: BaseGeometry
+    parts: tuple[BaseGeometry, ...] = ()
 
 
 class ConfigurationSpace:
@@ -228,9 +230,18 @@ class ConfigurationSpace:
         out = []
         for k in range(self.theta_slices):
             theta = self.slice_theta(k)
-            obstacles = self.obstacles_at(theta, self.slice_margin)
-            out.append(ThetaSlice(k, theta, self.slice_width / 2, obstacles, box - obstacles))
+            parts = tuple(self._grown(theta, self.slice_margin))
+            obstacles = _prepared_union(parts)
+            out.append(
+                ThetaSlice(k, theta, self.slice_width / 2, obstacles, box - obstacles, parts)
+            )
         return tuple(out)
+
+    def parts(self, slice_index: int | None = None) -> tuple[BaseGeometry, ...]:
+        """The C-obstacles (not their union) of the translating robot, or of one slice."""
+        if slice_index is None or not self.turning:
+            return self.obstacles
+        return self.slices[slice_index].parts
 
     def region(self, slice_index: int | None = None) -> BaseGeometry:
         """C-obstacle union of the translating robot, or of one slice."""

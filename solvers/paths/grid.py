@@ -34,7 +34,7 @@ from solvers.errors import NoPath
 from solvers.paths._astar import Lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
-from solvers.paths.raster import rasterize
+from solvers.paths.raster import Parts, rasterize
 from solvers.paths.verify import segment_clearances, sweep_tolerance
 
 __all__ = ["GridLattice", "build_lattice", "plan_grid"]
@@ -142,9 +142,8 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
         layers = []
         for k in range(slices):
             budget.check("rasterizing the grid")
-            layers.append(
-                rasterize(cspace.region(k if cspace.turning else None), origin, r, (rows, cols))
-            )
+            parts = Parts(cspace.parts(k if cspace.turning else None))
+            layers.append(rasterize(parts, origin, r, (rows, cols), budget.check))
         blocked = np.stack(layers)
     return GridLattice(blocked, origin, r, cspace)
 

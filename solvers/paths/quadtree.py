@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,7 +33,7 @@ from scipy.sparse.csgraph import dijkstra
 from solvers.errors import InvalidInput, NoPath
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
-from solvers.paths.raster import FREE, FULL, quadtree_leaves
+from solvers.paths.raster import FREE, FULL, Parts, quadtree_leaves
 from solvers.paths.verify import segment_clearances
 
 __all__ = ["QuadtreeGraph", "build_quadtree", "plan_quadtree"]
@@ -62,7 +63,10 @@ class QuadtreeGraph:
         self.rows0, self.cols0, self.sizes, self.states = rows0, cols0, sizes, states
         self.shape = shape
         self.labels = np.empty(shape, dtype=np.int64)
-        for leaf, (i, j, size) in enumerate(zip(rows0, cols0, sizes, strict=True)):
+        unit_leaves = np.nonzero(sizes == 1)[0]
+        self.labels[rows0[unit_leaves], cols0[unit_leaves]] = unit_leaves
+        for leaf in np.nonzero(sizes > 1)[0]:
+            i, j, size = rows0[leaf], cols0[leaf], sizes[leaf]
             self.labels[i : i + size, j : j + size] = leaf
         self.free = states == FREE
         self.centres = np.column_stack(
@@ -141,7 +145,9 @@ def _resolution(problem: PathProblem) -> float:
     return max(x1 - x0, y1 - y0) / DEFAULT_CELLS
 
 
-def build_quadtree(problem: PathProblem, cspace: ConfigurationSpace) -> QuadtreeGraph:
+def build_quadtree(
+    problem: PathProblem, cspace: ConfigurationSpace, check: Callable[[str], None] | None = None
+) -> QuadtreeGraph:
     """Decompose the bounds against the C-obstacles down to the problem's resolution."""
     if cspace.turning:
         raise InvalidInput(
@@ -159,7 +165,7 @@ def build_quadtree(problem: PathProblem, cspace: ConfigurationSpace) -> Quadtree
         ("resolution",),
     )
     problem.limits.check_shapes(len(problem.world.all_obstacles), 1)
-    leaves = quadtree_leaves(cspace.obstacle_union, (x0, y0), r, (rows, cols))
+    leaves = quadtree_leaves(Parts(cspace.obstacles), (x0, y0), r, (rows, cols), check)
     return QuadtreeGraph((x0, y0), r, *leaves, (rows, cols))
 
 
@@ -197,7 +203,7 @@ def _joins(
 def plan_quadtree(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan over the quadtree's free cells (see the module docstring)."""
     t0 = time.perf_counter()
-    tree = build_quadtree(problem, cspace)
+    tree = build_quadtree(problem, cspace, budget.check)
     budget.check("building the quadtree")
     t1 = time.perf_counter()
     starts = _joins(problem, tree, problem.start, "start")

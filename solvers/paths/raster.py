@@ -1,7 +1,7 @@
-"""Exact classification of axis-aligned squares against a C-obstacle region.
+"""Exact classification of axis-aligned squares against the C-obstacles.
 
-A square is *free* when its interior does not meet the region, *full* when the
-region contains it, and *mixed* otherwise. Classifying a grid works top-down
+A square is *free* when its interior meets no C-obstacle, *full* when one
+contains it, and *mixed* otherwise. Classifying a grid works top-down
 like a quadtree: a block of ``2^k x 2^k`` cells that is free (or full) settles
 all its cells with one shapely predicate, and only mixed blocks split, so the
 work grows with the obstacles' perimeter, not the number of cells.
@@ -14,36 +14,86 @@ distance from every C-obstacle.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
-__all__ = ["FREE", "FULL", "MIXED", "classify_squares", "quadtree_leaves", "rasterize"]
+__all__ = ["FREE", "FULL", "MIXED", "Parts", "classify_squares", "quadtree_leaves", "rasterize"]
 
 FREE, MIXED, FULL = 0, 1, 2
 
 
+class Parts:
+    """C-obstacle polygons in an STRtree: the region is their union, never formed.
+
+    Squares are classified against the parts one by one (a square's open
+    interior meets the union iff it meets one part), so a map of tens of
+    thousands of cells never becomes one huge polygon.
+    """
+
+    def __init__(self, parts: Sequence[BaseGeometry]) -> None:
+        kept = [p for p in parts if not p.is_empty]
+        self.parts = np.empty(len(kept), dtype=object)
+        self.parts[:] = kept
+        self.tree = shapely.STRtree(self.parts)
+        self.bounds = shapely.bounds(self.parts).reshape(-1, 4)
+        box_area = (self.bounds[:, 2] - self.bounds[:, 0]) * (self.bounds[:, 3] - self.bounds[:, 1])
+        # axis-aligned rectangles (occupancy cells, walls): decided from their bounds
+        self.rectangle = (shapely.get_num_coordinates(self.parts) == 5) & (
+            shapely.area(self.parts) == box_area
+        )
+
+    def __len__(self) -> int:
+        return len(self.parts)
+
+
 def classify_squares(
-    region: BaseGeometry,
+    region: Parts,
     x0: NDArray[np.floating],
     y0: NDArray[np.floating],
     side: NDArray[np.floating],
 ) -> NDArray[np.int8]:
-    """Classify squares ``[x0, x0 + side] x [y0, y0 + side]`` as FREE, MIXED or FULL."""
+    """Classify squares ``[x0, x0 + side] x [y0, y0 + side]`` as FREE, MIXED or FULL.
+
+    FULL means one part contains the square (a square covered only by several
+    parts together counts as MIXED: it splits further, and a one-cell MIXED
+    square is blocked anyway).
+    """
     out = np.full(len(x0), FREE, dtype=np.int8)
-    if len(x0) == 0 or region.is_empty:
+    if len(x0) == 0 or len(region) == 0:
         return out
     boxes = shapely.box(x0, y0, x0 + side, y0 + side)
-    meets = shapely.intersects(region, boxes) & ~shapely.touches(region, boxes)
-    idx = np.nonzero(meets)[0]
-    full = shapely.contains(region, boxes[idx])
-    out[idx] = np.where(full, FULL, MIXED)
+    squares, parts = region.tree.query(boxes, predicate="intersects")
+    rect = region.rectangle[parts]
+    # rectangles: the open square meets the rectangle iff both overlaps have positive length
+    sx0, sy0 = x0[squares[rect]], y0[squares[rect]]
+    sx1, sy1 = sx0 + side[squares[rect]], sy0 + side[squares[rect]]
+    px0, py0, px1, py1 = region.bounds[parts[rect]].T
+    inner_rect = (np.minimum(sx1, px1) > np.maximum(sx0, px0)) & (
+        np.minimum(sy1, py1) > np.maximum(sy0, py0)
+    )
+    full_rect = inner_rect & (sx0 >= px0) & (sx1 <= px1) & (sy0 >= py0) & (sy1 <= py1)
+    out[squares[rect][inner_rect]] = MIXED
+    # other polygons: shapely's predicates
+    other_sq, other_parts = squares[~rect], parts[~rect]
+    inner = ~shapely.touches(boxes[other_sq], region.parts[other_parts])
+    other_sq, other_parts = other_sq[inner], other_parts[inner]
+    out[other_sq] = MIXED
+    full = shapely.contains(region.parts[other_parts], boxes[other_sq])
+    out[other_sq[full]] = FULL
+    out[squares[rect][full_rect]] = FULL
     return out
 
 
 def quadtree_leaves(
-    region: BaseGeometry, origin: tuple[float, float], unit: float, shape: tuple[int, int]
+    region: Parts,
+    origin: tuple[float, float],
+    unit: float,
+    shape: tuple[int, int],
+    check: Callable[[str], None] | None = None,
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64], NDArray[np.int8]]:
     """Recursive decomposition of a ``rows x cols`` grid of ``unit`` [m] squares.
 
@@ -51,16 +101,16 @@ def quadtree_leaves(
     grid; FREE and FULL blocks become leaves, MIXED ones split into four until
     they are one unit (then they stay MIXED leaves). Returns each leaf's first
     row, first column and side in units (clipped to the grid) and its class.
+    ``check(phase)`` runs once per level (the request's time budget).
     """
     rows, cols = shape
-    if region.is_empty:
+    if len(region) == 0:
         return (
             np.zeros(1, np.int64),
             np.zeros(1, np.int64),
             np.array([max(rows, cols)], np.int64),
             np.array([FREE], np.int8),
         )
-    shapely.prepare(region)
     level = 0
     while (1 << level) < max(rows, cols):
         level += 1
@@ -77,6 +127,8 @@ def quadtree_leaves(
         bi, bj = bi[keep], bj[keep]
         x0 = ox + bj * size * unit
         y0 = oy + bi * size * unit
+        if check is not None:
+            check("classifying cells against the C-obstacles")
         cls = classify_squares(region, x0, y0, np.full(len(bi), size * unit))
         leaf = (cls != MIXED) if level > 0 else np.ones(len(bi), dtype=bool)
         out_i.append(bi[leaf] * size)
@@ -98,11 +150,15 @@ def quadtree_leaves(
 
 
 def rasterize(
-    region: BaseGeometry, origin: tuple[float, float], resolution: float, shape: tuple[int, int]
+    region: Parts,
+    origin: tuple[float, float],
+    resolution: float,
+    shape: tuple[int, int],
+    check: Callable[[str], None] | None = None,
 ) -> NDArray[np.bool_]:
     """Blocked mask ``(rows, cols)``: cell ``(i, j)`` is ``[x0 + j r, ...] x [y0 + i r, ...]``."""
     blocked = np.zeros(shape, dtype=bool)
-    rows_0, cols_0, sizes, classes = quadtree_leaves(region, origin, resolution, shape)
+    rows_0, cols_0, sizes, classes = quadtree_leaves(region, origin, resolution, shape, check)
     for i, j, size in zip(
         rows_0[classes != FREE], cols_0[classes != FREE], sizes[classes != FREE], strict=True
     ):

@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from solvers.errors import InvalidInput, TooLarge
+from solvers.errors import InvalidInput, SolverFailed, TooLarge
 
 if TYPE_CHECKING:
     from solvers.paths.collision import PlanarDistances
@@ -71,10 +71,24 @@ def _inflate(distance: float) -> float:
 
 
 def safe_buffer(geometry: BaseGeometry, distance: float) -> BaseGeometry:
-    """Polygonal buffer that contains the exact Minkowski sum with a disc of ``distance``."""
+    """Polygonal buffer that contains the exact Minkowski sum with a disc of ``distance``.
+
+    A distance below ``1e-9`` of the geometry's size is raised to that (GEOS
+    returns an *empty* buffer for, say, 1e-177 on a 30 m box; a larger
+    obstacle is the safe side).
+    """
     if distance <= 0.0:
         return geometry
-    return geometry.buffer(_inflate(distance), quad_segs=ARC_SEGMENTS)
+    x0, y0, x1, y1 = geometry.bounds
+    floor = 1e-9 * max(1.0, abs(x0), abs(y0), abs(x1), abs(y1))
+    grown = geometry.buffer(_inflate(max(distance, floor)), quad_segs=ARC_SEGMENTS)
+    if grown.is_empty or grown.area < geometry.area:
+        raise SolverFailed(
+            f"growing an obstacle by {distance:g} m failed (GEOS buffer returned "
+            f"{'an empty geometry' if grown.is_empty else 'a smaller one'})",
+            loc=("clearance",),
+        )
+    return grown
 
 
 def circumscribed_disc(center: Sequence[float], radius: float) -> Polygon:

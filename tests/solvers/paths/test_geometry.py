@@ -161,3 +161,11 @@ def test_occupancy_boxes_cover_exactly_the_blocked_cells(seed: int, density: flo
     for i, j in np.ndindex(blocked.shape):
         centre = shapely.Point(-1.0 + (j + 0.5) * 0.5, 2.0 + (i + 0.5) * 0.5)
         assert union.contains(centre) == blocked[i, j]
+
+
+@pytest.mark.parametrize("clearance", [1e-300, 1e-177, 1e-20, 1e-9, 0.5])
+def test_tiny_clearances_still_grow_every_obstacle(clearance: float) -> None:
+    world = World.build((0.0, 0.0, 10.0, 10.0), [box_obstacle((5.0, 5.0), (1.0, 1.0), 0.3, 0)])
+    cspace = ConfigurationSpace(world, Robot("point"), clearance)
+    for original, grown in zip(world.all_obstacles, cspace.obstacles, strict=True):
+        assert not grown.is_empty and grown.covers(original.region)
