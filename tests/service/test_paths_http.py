@@ -10,6 +10,8 @@ import httpx
 import numpy as np
 import pytest
 import shapely
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
 
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PATH_METHODS
@@ -228,3 +230,74 @@ def test_turning_rod_example_turns_to_pass_the_slot(http: httpx.Client) -> None:
         if (a[0] - 5.0) * (b[0] - 5.0) < 0:
             assert abs(np.sin(a[2])) * 2.0 < 1.2 and a[2] == b[2]
     assert np.ptp(path[:, 2]) > 1.0  # it turned
+
+
+_NUMBER = st.one_of(
+    st.floats(-20.0, 20.0), st.integers(-5, 25), st.sampled_from([0.0, 1e-300, 1e300, -0.0])
+)
+
+
+@st.composite
+def _requests(draw: st.DrawFn) -> dict[str, Any]:
+    method = draw(st.sampled_from(["grid", "quadtree"]))
+    obstacle = st.one_of(
+        st.fixed_dictionaries(
+            {"type": st.just("circle"), "center": st.lists(_NUMBER, min_size=2, max_size=2),
+             "radius": _NUMBER}
+        ),
+        st.fixed_dictionaries(
+            {"type": st.just("box"), "center": st.lists(_NUMBER, min_size=2, max_size=2),
+             "size": st.lists(_NUMBER, min_size=2, max_size=2), "angle": _NUMBER}
+        ),
+        st.fixed_dictionaries(
+            {"type": st.just("polygon"),
+             "vertices": st.lists(st.lists(_NUMBER, min_size=2, max_size=2), max_size=6)}
+        ),
+    )  # fmt: skip
+    tidy_obstacle = st.fixed_dictionaries(
+        {"type": st.just("circle"),
+         "center": st.lists(st.floats(0.0, 10.0), min_size=2, max_size=2),
+         "radius": st.floats(0.1, 2.0)}
+    )  # fmt: skip
+    robot = st.one_of(
+        st.just({"shape": "point"}),
+        st.fixed_dictionaries({"shape": st.just("circle"), "radius": st.floats(0.05, 1.0)}),
+        st.fixed_dictionaries(
+            {"shape": st.sampled_from(["point", "circle", "rod", "rectangle"])},
+            optional={"radius": _NUMBER, "width": _NUMBER, "length": _NUMBER},
+        ),
+    )
+    return {
+        "method": method,
+        "bounds": draw(
+            st.one_of(
+                st.just([0.0, 0.0, 10.0, 10.0]),
+                st.just([0.0, 0.0, 10.0, 10.0]),
+                st.lists(_NUMBER, min_size=3, max_size=5),
+            )
+        ),
+        "obstacles": draw(st.lists(st.one_of(tidy_obstacle, obstacle), max_size=4)),
+        "robot": draw(robot),
+        "start": draw(st.lists(st.floats(0.2, 9.8), min_size=2, max_size=2)),
+        "goal": draw(
+            st.one_of(
+                st.lists(st.floats(0.2, 9.8), min_size=2, max_size=2),
+                st.lists(_NUMBER, min_size=2, max_size=3),
+            )
+        ),
+        "resolution": draw(st.one_of(st.none(), st.floats(0.05, 3.0))),
+        "clearance": draw(st.floats(0.0, 1.0)),
+        "time_budget": 5.0,
+    }
+
+
+@settings(max_examples=40, deadline=None)
+@given(_requests())
+def test_fuzzed_requests_never_answer_5xx(http: httpx.Client, request: dict[str, Any]) -> None:
+    r = http.post("/v1/paths", json=request)
+    event(f"HTTP {r.status_code} {r.json().get('type', '')}")
+    assert r.status_code in (200, 413, 422), r.text
+    if r.status_code == 200:
+        assert r.json()["verification"]["ok"] is True
+    else:
+        assert r.headers["content-type"].startswith("application/problem+json")
