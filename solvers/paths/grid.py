@@ -196,7 +196,7 @@ def _joints(
             else:
                 pieces = [point, np.array([cx, cy])]
             chain = np.array(pieces)
-            if np.all(segment_clearances(chain, problem.world, problem.robot) > problem.clearance):
+            if np.all(segment_clearances(chain, problem.world, problem.robot) >= problem.clearance):
                 joints.append(((k, i, j), cost, pieces))
     if joints:
         joints.sort(key=lambda joint: joint[1])

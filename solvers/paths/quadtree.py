@@ -187,7 +187,7 @@ def _joins(
             continue
         centre = tree.centres[leaf]
         piece = np.array([point, centre])
-        if np.all(segment_clearances(piece, problem.world, problem.robot) > problem.clearance):
+        if np.all(segment_clearances(piece, problem.world, problem.robot) >= problem.clearance):
             joins.append((leaf, float(math.dist(point, centre))))
     if not joins:
         where = ", ".join(f"{float(v):g}" for v in point)

@@ -357,3 +357,13 @@ def test_occupancy_dilation_is_the_exact_cell_rule(seed: int, reach: float) -> N
         gap = min([square.distance(walls), *(square.distance(c) for c in cells)])
         # blocked iff the open cell comes closer than `reach` to a blocked cell or a wall
         assert dilated[i, j] == (blocked[i, j] or gap < reach), (i, j, gap)
+
+
+def test_a_start_on_the_wall_touches_but_joins() -> None:
+    # clearance 0: touching the wall is allowed, as the certificate allows it
+    world = room()
+    start, goal = np.array([0.0, 0.0]), np.array([10.0, 10.0])
+    for method in ("grid", "quadtree"):
+        result = plan_path(PathProblem(method, world, Robot("point"), start, goal, resolution=0.25))
+        assert result.certificate.ok and result.min_clearance == 0.0
+        assert np.array_equal(result.path[0], start) and np.array_equal(result.path[-1], goal)
