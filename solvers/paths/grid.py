@@ -230,6 +230,14 @@ def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
 @register_method("grid")
 def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan on the occupancy lattice (see the module docstring)."""
+    if np.array_equal(problem.start, problem.goal):
+        return PlannedPath(
+            path=np.array([problem.start, problem.goal]),
+            formulation="start equals goal: the empty motion",
+            solver="none",
+            iterations=0,
+            notes=["start equals goal; no search"],
+        )
     t0 = time.perf_counter()
     lattice = build_lattice(problem, cspace, budget)
     t1 = time.perf_counter()

@@ -202,6 +202,14 @@ def _joins(
 @register_method("quadtree")
 def plan_quadtree(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan over the quadtree's free cells (see the module docstring)."""
+    if np.array_equal(problem.start, problem.goal):
+        return PlannedPath(
+            path=np.array([problem.start, problem.goal]),
+            formulation="start equals goal: the empty motion",
+            solver="none",
+            iterations=0,
+            notes=["start equals goal; no search"],
+        )
     t0 = time.perf_counter()
     tree = build_quadtree(problem, cspace, budget.check)
     budget.check("building the quadtree")

@@ -367,3 +367,11 @@ def test_a_start_on_the_wall_touches_but_joins() -> None:
         result = plan_path(PathProblem(method, world, Robot("point"), start, goal, resolution=0.25))
         assert result.certificate.ok and result.min_clearance == 0.0
         assert np.array_equal(result.path[0], start) and np.array_equal(result.path[-1], goal)
+
+
+def test_start_equals_goal_off_a_cell_centre_is_the_empty_motion() -> None:
+    p = np.array([1.3, 1.1])
+    for method in ("grid", "quadtree"):
+        result = plan_path(PathProblem(method, room(), Robot("point"), p, p.copy(), resolution=0.5))
+        assert result.length == 0.0 and result.path.tolist() == [p.tolist(), p.tolist()]
+        assert result.certificate.ok
