@@ -248,6 +248,7 @@ def jps_search(
         g, parent, seen, mark, generation, sources, source_cost, targets, h_of
     )
     directions = np.empty((8, 2), dtype=np.int64)
+    arrival = np.empty(rows * cols, dtype=np.uint8)
     expanded = 0
     while True:
         node, size = _next_open(keys, nodes, size, done, generation)
@@ -257,7 +258,11 @@ def jps_search(
         i = node // cols
         j = node - i * cols
         p = parent[node]
-        pi, pj = (-1, -1) if p < 0 else (p // cols, p - (p // cols) * cols)
+        if p < 0:
+            pi, pj = -1, -1
+        else:
+            step = arrival[node]  # direction of arrival, coded (di + 1) * 3 + (dj + 1)
+            pi, pj = i - (step // 3 - 1), j - (step % 3 - 1)
         count = _successors(free, i, j, pi, pj, directions)
         for d in range(count):
             di, dj = directions[d, 0], directions[d, 1]
@@ -267,10 +272,12 @@ def jps_search(
                 continue
             steps = max(abs(ji - i), abs(jj - j))
             ng = g[node] + (steps * SQRT2 if ji != i and jj != j else float(steps))
-            h = _octile(ji - gi, jj - gj, slack)
-            keys, nodes, size = _relax(
-                g, parent, seen, generation, node, nxt, ng, h, keys, nodes, size
-            )
+            if seen[nxt] != generation or ng < g[nxt]:
+                arrival[nxt] = (di + 1) * 3 + (dj + 1)
+                h = _octile(ji - gi, jj - gj, slack)
+                keys, nodes, size = _relax(
+                    g, parent, seen, generation, node, nxt, ng, h, keys, nodes, size
+                )
         keys, nodes, size = _exit(
             g,
             parent,
