@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import fcl
 import numpy as np
@@ -117,17 +118,27 @@ class PlanarDistances:
         return deepest, hit
 
 
-def _prism(ring: NDArray[np.float64], z0: float, z1: float) -> fcl.Convex:
-    """Convex prism over a convex counter-clockwise ring (without the closing point)."""
-    n = len(ring)
-    vertices = np.vstack(
-        [np.column_stack([ring, np.full(n, z0)]), np.column_stack([ring, np.full(n, z1)])]
-    )
+@lru_cache(maxsize=128)
+def _prism_faces(n: int) -> NDArray[np.int32]:
+    """Face list of a prism over an n-gon: bottom, top, then n quads (FCL's flat format)."""
     faces: list[int] = [n, *range(n - 1, -1, -1), n, *range(n, 2 * n)]
     for i in range(n):
         j = (i + 1) % n
         faces += [4, i, j, n + j, n + i]
-    return fcl.Convex(vertices, n + 2, np.array(faces, dtype=np.int32))
+    out = np.array(faces, dtype=np.int32)
+    out.setflags(write=False)
+    return out
+
+
+def _prism(ring: NDArray[np.float64], z0: float, z1: float) -> fcl.Convex:
+    """Convex prism over a convex counter-clockwise ring (without the closing point)."""
+    n = len(ring)
+    vertices = np.empty((2 * n, 3))
+    vertices[:n, :2] = ring
+    vertices[n:, :2] = ring
+    vertices[:n, 2] = z0
+    vertices[n:, 2] = z1
+    return fcl.Convex(vertices, n + 2, _prism_faces(n))
 
 
 def _ccw_ring(polygon: Polygon) -> NDArray[np.float64]:
