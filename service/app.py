@@ -14,6 +14,7 @@ from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
 from service.routes import (
+    cartesian,
     health,
     metrics,
     paths,
@@ -53,6 +54,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)  # outermost: sees all
     app.include_router(health.router)
     app.include_router(metrics.router)
+    app.include_router(cartesian.router)
     app.include_router(trajectories.router)
     app.include_router(stored_trajectories.router)
     app.include_router(programs.router)
