@@ -34,7 +34,7 @@ from solvers.errors import NoPath
 from solvers.paths._astar import Lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
-from solvers.paths.raster import rasterize
+from solvers.paths.raster import Parts, rasterize
 from solvers.paths.verify import segment_clearances, sweep_tolerance
 
 __all__ = ["GridLattice", "build_lattice", "plan_grid"]
@@ -142,9 +142,8 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
         layers = []
         for k in range(slices):
             budget.check("rasterizing the grid")
-            layers.append(
-                rasterize(cspace.region(k if cspace.turning else None), origin, r, (rows, cols))
-            )
+            parts = Parts(cspace.parts(k if cspace.turning else None))
+            layers.append(rasterize(parts, origin, r, (rows, cols), budget.check))
         blocked = np.stack(layers)
     return GridLattice(blocked, origin, r, cspace)
 
@@ -197,7 +196,7 @@ def _joints(
             else:
                 pieces = [point, np.array([cx, cy])]
             chain = np.array(pieces)
-            if np.all(segment_clearances(chain, problem.world, problem.robot) > problem.clearance):
+            if np.all(segment_clearances(chain, problem.world, problem.robot) >= problem.clearance):
                 joints.append(((k, i, j), cost, pieces))
     if joints:
         joints.sort(key=lambda joint: joint[1])
@@ -231,6 +230,14 @@ def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
 @register_method("grid")
 def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan on the occupancy lattice (see the module docstring)."""
+    if np.array_equal(problem.start, problem.goal):
+        return PlannedPath(
+            path=np.array([problem.start, problem.goal]),
+            formulation="start equals goal: the empty motion",
+            solver="none",
+            iterations=0,
+            notes=["start equals goal; no search"],
+        )
     t0 = time.perf_counter()
     lattice = build_lattice(problem, cspace, budget)
     t1 = time.perf_counter()
