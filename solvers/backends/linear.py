@@ -41,17 +41,12 @@ def _residual(a: sp.spmatrix | sp.sparray, x: NDArray[np.float64], b: NDArray[np
     return float(np.max(np.abs(r))) if r.size else 0.0
 
 
-def solve_square(a: sp.spmatrix | sp.sparray, b: NDArray[np.float64]) -> SolveResult:
-    """Solve ``a x = b`` for square ``a``; ``b`` may have several columns (one per joint)."""
-    start = time.perf_counter()
-    if a.shape[0] != a.shape[1]:
-        raise ValueError(f"solve_square needs a square matrix, got {a.shape}")
-    x = _solve(a, b)
-    elapsed = time.perf_counter() - start
-    if x is None:
-        return SolveResult(SolveStatus.SINGULAR, _NAME, solve_time=elapsed, raw_status="singular")
-    res = _residual(a, x, b)
-    scale = 1.0 + float(np.max(np.abs(b))) if b.size else 1.0
+def _checked(
+    a: sp.spmatrix | sp.sparray, x: NDArray[np.float64], b: NDArray[np.float64], elapsed: float
+) -> SolveResult:
+    """Accept ``x`` only if it meets ``a x = b`` to 1e-7 of the right-hand side's size."""
+    res = _residual(a, x, b) if a.shape[0] else 0.0
+    scale = 1.0 + (float(np.max(np.abs(b))) if b.size else 0.0)
     if res > 1e-7 * scale:
         return SolveResult(
             SolveStatus.NUMERICAL_ERROR,
@@ -63,6 +58,18 @@ def solve_square(a: sp.spmatrix | sp.sparray, b: NDArray[np.float64]) -> SolveRe
     return SolveResult(
         SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed, raw_status="solved"
     )
+
+
+def solve_square(a: sp.spmatrix | sp.sparray, b: NDArray[np.float64]) -> SolveResult:
+    """Solve ``a x = b`` for square ``a``; ``b`` may have several columns (one per joint)."""
+    start = time.perf_counter()
+    if a.shape[0] != a.shape[1]:
+        raise ValueError(f"solve_square needs a square matrix, got {a.shape}")
+    x = _solve(a, b)
+    elapsed = time.perf_counter() - start
+    if x is None:
+        return SolveResult(SolveStatus.SINGULAR, _NAME, solve_time=elapsed, raw_status="singular")
+    return _checked(a, x, b, elapsed)
 
 
 def solve_equality_qp(
@@ -79,24 +86,10 @@ def solve_equality_qp(
     """
     start = time.perf_counter()
     n = hessian.shape[0]
-    m = a.shape[0]
     kkt = sp.bmat([[hessian, a.T], [a, None]], format="csc")
     rhs = np.concatenate([-linear, b], axis=0)
     sol = _solve(kkt, rhs)
     elapsed = time.perf_counter() - start
     if sol is None:
         return SolveResult(SolveStatus.SINGULAR, _NAME, solve_time=elapsed, raw_status="singular")
-    x = sol[:n]
-    res = _residual(a, x, b) if m else 0.0
-    scale = 1.0 + (float(np.max(np.abs(b))) if b.size else 0.0)
-    if res > 1e-7 * scale:
-        return SolveResult(
-            SolveStatus.NUMERICAL_ERROR,
-            _NAME,
-            residual=res,
-            solve_time=elapsed,
-            raw_status=f"residual {res:.3g}",
-        )
-    return SolveResult(
-        SolveStatus.SOLVED, _NAME, x=x, residual=res, solve_time=elapsed, raw_status="solved"
-    )
+    return _checked(a, sol[:n], b, elapsed)

@@ -112,6 +112,27 @@ def _promises(
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
 
 
+def _solve(
+    form: PolynomialFormulation,
+    waypoints: FloatArray,
+    times: FloatArray,
+    fixed: list[Fixed],
+    continuity: int,
+    formulation: str,
+    started: float,
+) -> MotionResult:
+    """Solve the formulation exactly and state its promises from the request's values."""
+    traj, solve = solve_linear_problem(form.build(), times)
+    return MotionResult(
+        trajectory=traj,
+        promises=_promises(waypoints, times, fixed, continuity),
+        formulation=formulation,
+        solver=solve.solver,
+        status=solve.status.value,
+        timings={"solve": time.perf_counter() - started},
+    )
+
+
 def cubic(
     waypoints: FloatArray,
     times: FloatArray,
@@ -156,16 +177,7 @@ def cubic(
         fixed = [(1, v, ends_mask, None)] + ([(1, v, via_mask, note)] if n > 2 else [])
         continuity = 1
         formulation = f"cubic per segment, via velocities {via_velocities} (square linear system)"
-    traj, solve = solve_linear_problem(form.build(), times)
-    elapsed = time.perf_counter() - start
-    return MotionResult(
-        trajectory=traj,
-        promises=_promises(waypoints, times, fixed, continuity),
-        formulation=formulation,
-        solver=solve.solver,
-        status=solve.status.value,
-        timings={"solve": elapsed},
-    )
+    return _solve(form, waypoints, times, fixed, continuity, formulation, start)
 
 
 def quintic(
@@ -231,13 +243,4 @@ def quintic(
             ]
         continuity = 2
         formulation = f"quintic per segment, via velocities {via_velocities} (square linear system)"
-    traj, solve = solve_linear_problem(form.build(), times)
-    elapsed = time.perf_counter() - start
-    return MotionResult(
-        trajectory=traj,
-        promises=_promises(waypoints, times, fixed, continuity),
-        formulation=formulation,
-        solver=solve.solver,
-        status=solve.status.value,
-        timings={"solve": elapsed},
-    )
+    return _solve(form, waypoints, times, fixed, continuity, formulation, start)
