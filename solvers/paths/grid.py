@@ -10,7 +10,11 @@ the robot's radius plus the clearance.
 Moves go between free cell centres: straight (cost ``r``) and, with
 ``connectivity = 8``, diagonal (cost ``sqrt(2) r``) when both side cells are
 free (unless ``corner_cutting``). A turning robot searches (slice, row, col):
-turning by one slice in place costs ``TURN_WEIGHT * reach * 2 pi / n``. The
+turning by one slice in place costs ``TURN_WEIGHT * reach * 2 pi / n``. Its
+slices are *lifted* (unwrapped, from one turn below to one turn above the
+start's and goal's slices, no wrap-around): the path's theta is not wrapped,
+so the search must arrive at the goal's own unwrapped slice, not at the same
+slice a whole turn away (see :func:`lift_slices`). The
 search is A* with the octile heuristic ``(dx + dy) + (sqrt 2 - 2) min(dx, dy)``
 (admissible and consistent), compiled with numba (:mod:`solvers.paths._astar`).
 
@@ -148,11 +152,16 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
     return GridLattice(blocked, origin, r, cspace)
 
 
-def _unwrap_slices(slices: NDArray[np.int64], n: int) -> NDArray[np.int64]:
-    """Slice indices made continuous: a step from ``n - 1`` to ``0`` is one step up."""
-    steps = np.diff(slices)
-    steps = (steps + n // 2) % n - n // 2 if n > 2 else steps
-    return np.concatenate([[slices[0]], slices[0] + np.cumsum(steps)]).astype(np.int64)
+def lift_slices(free: NDArray[np.bool_], low: int, high: int) -> NDArray[np.bool_]:
+    """Free cells of the unwrapped slices ``low .. high``, then one blocked layer.
+
+    Layer ``t`` is slice ``(low + t) mod n``; the last layer is all blocked so
+    that the search's wrap-around (from the top layer to the bottom one) never
+    joins two layers whose unwrapped headings differ by a multiple of 2 pi.
+    """
+    n, rows, cols = free.shape
+    layers = free[np.arange(low, high + 1) % n]
+    return np.concatenate([layers, np.zeros((1, rows, cols), dtype=bool)])
 
 
 def _nearest_angle(theta: float, reference: float) -> float:
@@ -244,8 +253,26 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     starts = _joints(problem, lattice, problem.start, "start")
     goals = _joints(problem, lattice, problem.goal, "goal")
     budget.check("connecting the start and goal")
+    slices, rows, cols = lattice.shape
+    free = ~lattice.blocked
+    if cspace.turning:
+        # unwrapped slice of each joint's heading (joint pieces end at a slice centre)
+        lifted_start = round(float(starts[0][2][-1][2]) / cspace.slice_width)
+        lifted_goal = round(float(goals[0][2][-1][2]) / cspace.slice_width)
+        low = min(lifted_start, lifted_goal) - slices
+        high = max(lifted_start, lifted_goal) + slices
+        problem.limits.check_cells(
+            rows * cols * (high - low + 2),
+            f"grid at resolution {lattice.resolution:g} m ({rows} x {cols} cells x "
+            f"{high - low + 1} unwrapped heading slices from the start's to the goal's, "
+            "one turn either side)",
+            ("resolution",),
+        )
+        free = lift_slices(free, low, high)
+        starts = [((lifted_start - low, i, j), c, p) for (_, i, j), c, p in starts]
+        goals = [((lifted_goal - low, i, j), c, p) for (_, i, j), c, p in goals]
     search = Lattice(
-        ~lattice.blocked,
+        free,
         diagonal=problem.connectivity == 8,
         corner_cutting=problem.corner_cutting,
     )
@@ -255,7 +282,6 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
         turn_cost=_turn_cost(problem, cspace),
     )
     t2 = time.perf_counter()
-    slices, rows, cols = lattice.shape
     if len(nodes) == 0:
         raise NoPath(
             f"no path on the {rows} x {cols} grid at resolution {lattice.resolution:g} m "
@@ -266,16 +292,18 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
         )
     r = lattice.resolution
     start_pieces = next(p for node, _, p in starts if node == tuple(nodes[0]))
-    walk = np.column_stack([_unwrap_slices(nodes[:, 0], slices), nodes[:, 1:]])
-    walk = _merge_straight_runs(walk)
+    goal_pieces = next(p for node, _, p in goals if node == tuple(nodes[-1]))
+    walk = _merge_straight_runs(nodes)
     xs = lattice.origin[0] + (walk[:, 2] + 0.5) * r
     ys = lattice.origin[1] + (walk[:, 1] + 0.5) * r
     if cspace.turning:
+        # layers are unwrapped slices: the walk arrives at the goal joint's own heading
         first = float(start_pieces[-1][2])
         thetas = first + (walk[:, 0] - walk[0, 0]) * cspace.slice_width
+        # the goal's layer at the goal joint's heading exactly (no rounding drift)
+        thetas[walk[:, 0] == walk[-1, 0]] = float(goal_pieces[-1][2])
         body = np.column_stack([xs, ys, thetas])
-        arrive = np.array([problem.goal[0], problem.goal[1], float(thetas[-1])])
-        tail = [arrive, problem.goal]
+        tail = [goal_pieces[1], problem.goal]
     else:
         body = np.column_stack([xs, ys])
         tail = [problem.goal]

@@ -4,10 +4,13 @@
   graph of the same move rules (octile costs, optional corner cutting).
 * :func:`assert_grid_path_clear`: shapely check that no piece of the path
   enters the interior of a blocked cell (the cells rebuilt from the mask).
+* :func:`assert_turning_path_clear`: the real shape of a turning robot sampled
+  every 2 mm of motion along the path, against the exact obstacles and walls.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -16,7 +19,9 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-__all__ = ["assert_grid_path_clear", "dijkstra_length"]
+from solvers.paths import Robot, World
+
+__all__ = ["assert_grid_path_clear", "assert_turning_path_clear", "dijkstra_length"]
 
 
 def dijkstra_length(
@@ -69,3 +74,23 @@ def assert_grid_path_clear(
         assert not shapely.relate_pattern(pieces[piece], boxes[box], "T********"), (
             f"piece {piece} of the path enters blocked cell (row {ii[box]}, col {jj[box]})"
         )
+
+
+def assert_turning_path_clear(path: NDArray[np.float64], robot: Robot, world: World) -> None:
+    """Sample the robot every 2 mm of motion (``|dc| + reach |dtheta|``); no overlap over 1 mm."""
+    walls = shapely.box(*world.bounds).exterior
+    for a, b in itertools.pairwise(path):
+        motion = float(np.hypot(*(b - a)[:2])) + robot.reach * abs(float(b[2] - a[2]))
+        for s in np.linspace(0.0, 1.0, max(2, math.ceil(motion / 2e-3))):
+            q = a + s * (b - a)
+            body = robot.footprint(float(q[0]), float(q[1]), float(q[2]))
+            gap = min(
+                [body.distance(walls)]
+                + [
+                    (body.distance(shapely.Point(o.center)) - o.radius)
+                    if o.kind == "circle" and o.center is not None and o.radius is not None
+                    else (-1.0 if body.intersects(o.region) else body.distance(o.region))
+                    for o in world.obstacles
+                ]
+            )
+            assert gap >= -1e-3, (a, b, float(s), gap)

@@ -31,7 +31,11 @@ from solvers.paths import (
     plan_path,
 )
 from solvers.paths._astar import Lattice, astar
-from tests.solvers.paths.grid_oracles import assert_grid_path_clear, dijkstra_length
+from tests.solvers.paths.grid_oracles import (
+    assert_grid_path_clear,
+    assert_turning_path_clear,
+    dijkstra_length,
+)
 from tests.solvers.paths.worlds import polyline_gap, room
 
 
@@ -298,6 +302,28 @@ def test_turning_rod_passes_a_slot_narrower_than_its_length() -> None:
             q = a + s * (b - a)
             rod = robot.footprint(q[0], q[1], q[2])
             assert rod.distance(walls) >= 0.05 - 2e-3
+
+
+def test_turning_rod_arrives_at_the_goals_unwrapped_heading() -> None:
+    # found by test_random_worlds: the search reached the goal's slice a whole
+    # turn away (theta -2 pi for a goal at 0), and the last piece turned the
+    # rod through the disc by 2 pi in place (certificate: -0.24 m at piece 12)
+    world = World.build(
+        (0.0, 0.0, 10.0, 10.0),
+        [circle_obstacle((6.0956934985716344, 3.1582937101109625), 0.2409735239361947, 0)],
+    )
+    rod = Robot("rod", length=1.2, turns=True)
+    start = np.array([3.0, 1.0, -2.0])
+    goal = np.array([6.0, 3.5, 0.0])
+    result = plan_path(
+        PathProblem("grid", world, rod, start, goal, resolution=0.25, theta_slices=12)
+    )
+    assert result.certificate.ok
+    path = result.path
+    assert np.array_equal(path[0], start) and np.array_equal(path[-1], goal)
+    width = 2.0 * math.pi / 12
+    assert np.all(np.abs(np.diff(path[:, 2])[[0, -1]]) <= width / 2)  # short joining turns
+    assert_turning_path_clear(path, rod, world)
 
 
 def test_turning_rod_on_a_big_occupancy_is_refused_by_its_cap() -> None:

@@ -21,6 +21,7 @@ from solvers.paths import (
     plan_path,
     polygon_obstacle,
 )
+from tests.solvers.paths.grid_oracles import assert_turning_path_clear
 
 ROBOTS = [
     Robot("point"),
@@ -127,20 +128,4 @@ def test_random_world_turning_rod(
         return
     event("path")
     assert result.certificate.ok
-    path = result.path
-    walls = shapely.box(*world.bounds).exterior
-    for a, b in itertools.pairwise(path):
-        motion = float(np.hypot(*(b - a)[:2])) + 0.6 * abs(float(b[2] - a[2]))
-        for s in np.linspace(0.0, 1.0, max(2, math.ceil(motion / 2e-3))):
-            q = a + s * (b - a)
-            body = rod.footprint(float(q[0]), float(q[1]), float(q[2]))
-            gap = min(
-                [body.distance(walls)]
-                + [
-                    (body.distance(shapely.Point(o.center)) - o.radius)
-                    if o.kind == "circle" and o.center is not None and o.radius is not None
-                    else (-1.0 if body.intersects(o.region) else body.distance(o.region))
-                    for o in world.obstacles
-                ]
-            )
-            assert gap >= -1e-3  # samples 2 mm of motion apart
+    assert_turning_path_clear(result.path, rod, world)
