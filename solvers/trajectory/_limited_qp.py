@@ -109,6 +109,26 @@ class LimitedQP:
         return self.particular + self.nullspace @ z
 
 
+def _whitening(hessian: FloatArray) -> FloatArray:
+    """``T`` with ``T' H T ~ I``: the variables in which OSQP sees a unit Hessian.
+
+    The reduced Hessian of ``int (d^k q / dt^k)^2 dt`` in the scaled coefficients
+    weighs segment ``m`` by ``h_m^(1 - 2k)``: with the segment-time ratios of free
+    times (up to 10:1) and ``k = 4`` (snap) its condition number reaches ~1e7, and
+    OSQP (first order) then runs out of iterations at any time scale. In whitened
+    variables the objective is perfectly conditioned; eigenvalues below
+    ``1e-12`` of the largest (a direction the objective does not see) are
+    floored, so ``T`` stays invertible.
+    """
+    if hessian.size == 0:
+        return np.eye(hessian.shape[0])
+    values, vectors = np.linalg.eigh(hessian)
+    top = float(values.max())
+    if not top > 0.0:
+        return np.eye(hessian.shape[0])
+    return vectors / np.sqrt(np.maximum(values, 1e-12 * top))[None, :]
+
+
 def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBounds) -> LimitedQP:
     """The QP of ``joint``: the formulation's objective and conditions, plus the bounds.
 
@@ -116,7 +136,8 @@ def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBound
     an orthonormal null-space basis), so they hold to rounding whatever OSQP's
     tolerance; OSQP sees only the Bernstein inequalities, scaled to unit norm,
     without the rows the null space does not reach (those would wreck OSQP's
-    equilibration).
+    equilibration), in variables whitened by :func:`_whitening` (``nullspace`` is
+    the orthonormal basis times ``T``).
     """
     if problem.hessian is None:
         raise ValueError("the formulation needs an objective")
@@ -131,12 +152,15 @@ def build_limited_qp(problem: LinearProblem, joint: int, limits: DerivativeBound
     basis = null_space(dense)
     hessian = problem.hessian.toarray()
     g, h, slack = _bound_rows(problem, limits)
-    reduced_g = g @ basis
     reduced_h = h - g @ particular
-    norms = np.linalg.norm(reduced_g, axis=1)
-    constant = norms <= 1e-10 * np.maximum(np.linalg.norm(g, axis=1), 1e-300)
+    orthonormal_norms = np.linalg.norm(g @ basis, axis=1)
+    constant = orthonormal_norms <= 1e-10 * np.maximum(np.linalg.norm(g, axis=1), 1e-300)
     contradicted = bool(np.any(reduced_h[constant] < -slack[constant]))
     keep = ~constant
+    reduced_hessian = basis.T @ hessian @ basis
+    basis = basis @ _whitening(0.5 * (reduced_hessian + reduced_hessian.T))
+    reduced_g = g @ basis
+    norms = np.linalg.norm(reduced_g, axis=1)
     qp = QuadraticProgram(
         sp.csc_matrix(basis.T @ hessian @ basis),
         basis.T @ (hessian @ particular),
@@ -161,13 +185,18 @@ def solve_limited_qp(
         fixed = problem.particular
         return SolveResult(SolveStatus.SOLVED, "exact (no freedom)", x=fixed), fixed
     tolerance = max(1e-9, 0.5 * problem.slack)  # still inside the limits, by half the margin
-    result = solve_qp(
-        problem.qp,
-        eps=eps,
-        max_iter=max_iter,
-        time_limit=time_limit,
-        feasibility_tolerance=tolerance,
-    )
+    # OSQP may call it solved with a bound row violated by more than half the margin:
+    # then once more to a 100x tighter eps (the caller still checks the exact extrema)
+    for tolerance_eps in (eps, eps * 1e-2):
+        result = solve_qp(
+            problem.qp,
+            eps=tolerance_eps,
+            max_iter=max_iter,
+            time_limit=time_limit,
+            feasibility_tolerance=tolerance,
+        )
+        if result.status is not SolveStatus.NOT_CONVERGED:
+            break
     if not result.found or result.x is None:
         return result, None
     return result, problem.coefficients(np.asarray(result.x, dtype=float))

@@ -301,7 +301,7 @@ def min_jerk(
 def _limited(
     planner: _Planner, problem: LinearProblem, durations: FloatArray, breakpoints: FloatArray
 ) -> PiecewisePolynomial | int:
-    """Per-joint QPs (a joint over its exact limits is re-solved with a tighter margin).
+    """Per-joint QPs (a joint unsolved or over its exact limits: re-solved, tighter margin).
 
     Returns the trajectory, or the index of the first joint OSQP could not solve.
     """
@@ -309,10 +309,12 @@ def _limited(
     scaled = np.zeros((problem.unknowns, dof))
     powers = durations[:, None] ** np.arange(problem.degree + 1)[None, :]
     for j in range(dof):
+        solved = False
         for margin in MARGINS:
             x = planner.solve(durations, j, margin=margin)
             if x is None:
-                return j
+                continue
+            solved = True
             single = PiecewisePolynomial(breakpoints, (x.reshape(powers.shape) / powers)[:, None])
             if all(
                 single.max_abs(d)[0][0] <= float(bound[j]) * (1.0 + 1e-10)
@@ -320,6 +322,8 @@ def _limited(
             ):
                 break
         else:
+            if not solved:
+                return j
             raise SolverFailed(f"joint {j}: the QP solution exceeds its limits after tightening")
         scaled[:, j] = x
     return PiecewisePolynomial(breakpoints, unscale_coefficients(problem, scaled))

@@ -150,3 +150,17 @@ def test_random_min_jerk_answers_hold_limits_and_end_states(case: dict) -> None:
 def test_smallest_scale_brackets_the_edge_from_above(edge: float, guess: float) -> None:
     found = smallest_scale(lambda s: s >= edge, guess)
     assert edge <= found <= edge * 1.001
+
+
+def test_min_snap_with_a_ten_to_one_segment_time_ratio_converges() -> None:
+    """Regression: the reduced snap Hessian (condition ~5e6 for segment times 1:10)
+    left OSQP unconverged even 2x above the edge ("OSQP did not settle")."""
+    waypoints = np.array([[-1.75], [-1.9375], [1.78125]])
+    limits = {1: np.array([1.0]), 2: np.array([2.5]), 3: np.array([5.0])}
+    result = plan_trajectory(_spec(waypoints, limits=limits, objective="snap"))
+    check_limits(result, limits)
+    _end_states(result, waypoints)
+    traj = result.trajectory
+    for i, t in enumerate(traj.breakpoints):
+        np.testing.assert_allclose(traj.evaluate([t])[0], waypoints[i], atol=1e-8)
+    assert not any("stretched by 2 " in note for note in result.notes)
