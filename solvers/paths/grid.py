@@ -37,7 +37,7 @@ from scipy import ndimage
 from solvers.errors import NoPath
 from solvers.paths._astar import Lattice
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion, register_method
 from solvers.paths.raster import Parts, rasterize
 from solvers.paths.verify import segment_clearances, sweep_tolerance
 
@@ -239,14 +239,8 @@ def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
 @register_method("grid")
 def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan on the occupancy lattice (see the module docstring)."""
-    if np.array_equal(problem.start, problem.goal):
-        return PlannedPath(
-            path=np.array([problem.start, problem.goal]),
-            formulation="start equals goal: the empty motion",
-            solver="none",
-            iterations=0,
-            notes=["start equals goal; no search"],
-        )
+    if (empty := empty_motion(problem)) is not None:
+        return empty
     t0 = time.perf_counter()
     lattice = build_lattice(problem, cspace, budget)
     t1 = time.perf_counter()

@@ -39,6 +39,7 @@ __all__ = [
     "PathMethod",
     "PathProblem",
     "PlannedPath",
+    "empty_motion",
     "get_method",
     "method_names",
     "register_method",
@@ -161,6 +162,19 @@ METHOD_MODULES: dict[str, str] = {
 }
 
 _REGISTRY: dict[str, PathMethod] = {}
+
+
+def empty_motion(problem: PathProblem) -> PlannedPath | None:
+    """The two-point path of a request whose start equals its goal (no search), else None."""
+    if not np.array_equal(problem.start, problem.goal):
+        return None
+    return PlannedPath(
+        path=np.array([problem.start, problem.goal]),
+        formulation="start equals goal: the empty motion",
+        solver="none",
+        iterations=0,
+        notes=["start equals goal; no search"],
+    )
 
 
 def register_method(name: str) -> Callable[[PathMethod], PathMethod]:

@@ -32,7 +32,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from solvers.errors import InvalidInput, NoPath
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion, register_method
 from solvers.paths.raster import FREE, FULL, Parts, quadtree_leaves
 from solvers.paths.verify import segment_clearances
 
@@ -202,14 +202,8 @@ def _joins(
 @register_method("quadtree")
 def plan_quadtree(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan over the quadtree's free cells (see the module docstring)."""
-    if np.array_equal(problem.start, problem.goal):
-        return PlannedPath(
-            path=np.array([problem.start, problem.goal]),
-            formulation="start equals goal: the empty motion",
-            solver="none",
-            iterations=0,
-            notes=["start equals goal; no search"],
-        )
+    if (empty := empty_motion(problem)) is not None:
+        return empty
     t0 = time.perf_counter()
     tree = build_quadtree(problem, cspace, budget.check)
     budget.check("building the quadtree")
