@@ -31,7 +31,7 @@ from solvers.errors import InvalidInput, VerificationFailed
 from solvers.paths import PathProblem, PathResult, path_length, plan_path
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import smooth_polyline
-from solvers.plans.timing import motion_clearance, time_polyline
+from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from solvers.trajectory.polynomial import cubic
@@ -97,16 +97,6 @@ def _time_optimal(
     return plan_trajectory(spec)
 
 
-def _dedupe(points: FloatArray) -> FloatArray:
-    keep = [0]
-    for i in range(1, points.shape[0]):
-        if np.linalg.norm(points[i] - points[keep[-1]]) > 1e-12:
-            keep.append(i)
-    if keep[-1] != points.shape[0] - 1:
-        keep[-1] = points.shape[0] - 1  # the goal itself, exactly
-    return points[keep]
-
-
 def plan_motion(
     problem: PathProblem,
     max_velocity: FloatArray,
@@ -132,7 +122,7 @@ def plan_motion(
     if dims == 3:
         weights[2] = robot.reach
     scale = max(world.bounds[2] - world.bounds[0], world.bounds[3] - world.bounds[1])
-    path = _dedupe(found.path)
+    path = dedupe_points(found.path)
     notes: list[str] = []
     if path.shape[0] < 2:
         raise InvalidInput("start and goal coincide: there is no motion to plan", loc=("goal",))
@@ -162,7 +152,7 @@ def plan_motion(
             smoothed = smooth_polyline(
                 path, free_radius, lambda p: pieces(p) >= required, max_spacing=spacing, margin=0.0
             )
-            candidates.append((_dedupe(smoothed.points), f"smoothed (margin {fraction:.0%})"))
+            candidates.append((dedupe_points(smoothed.points), f"smoothed (margin {fraction:.0%})"))
     elif dims == 3:
         notes.append("a turning robot's path is timed as searched (no smoothing in theta)")
     candidates.append((path, "searched path"))

@@ -29,21 +29,27 @@ from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.polynomial import cubic
 
-__all__ = ["motion_clearance", "time_polyline"]
+__all__ = ["dedupe_points", "motion_clearance", "time_polyline"]
 
 FloatArray = NDArray[np.float64]
+
+
+def dedupe_points(points: FloatArray) -> FloatArray:
+    """Drop points within 1e-12 of the previous kept one; the last point stays exact."""
+    keep = [0]
+    for i in range(1, points.shape[0]):
+        if np.linalg.norm(points[i] - points[keep[-1]]) > 1e-12:
+            keep.append(i)
+    if keep[-1] != points.shape[0] - 1:
+        keep[-1] = points.shape[0] - 1  # the goal itself, exactly
+    return points[keep]
 
 
 def time_polyline(
     points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
 ) -> MotionResult:
     """A rest-to-rest C2 spline through ``points`` (n x k) that meets both limits exactly."""
-    pts = np.asarray(points, dtype=float)
-    keep = [0]
-    for i in range(1, pts.shape[0]):
-        if np.linalg.norm(pts[i] - pts[keep[-1]]) > 1e-12:
-            keep.append(i)
-    pts = pts[keep]
+    pts = dedupe_points(np.asarray(points, dtype=float))
     if pts.shape[0] < 2:
         raise InvalidInput("start and goal coincide: there is no motion to time", loc=("goal",))
     chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)

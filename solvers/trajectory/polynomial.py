@@ -112,6 +112,17 @@ def _promises(
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
 
 
+def _positions(form: PolynomialFormulation, waypoints: FloatArray) -> NDArray[np.bool_]:
+    """Fix every segment's positions at both ends; return the mask of the two end waypoints."""
+    n, dof = waypoints.shape
+    for m in range(n - 1):
+        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
+        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
+    ends_mask = np.zeros((n, dof), dtype=bool)
+    ends_mask[[0, -1]] = True
+    return ends_mask
+
+
 def _solve(
     form: PolynomialFormulation,
     waypoints: FloatArray,
@@ -151,11 +162,7 @@ def cubic(
     v = _ends_default_to_rest(v_in)
     h = np.diff(times)
     form = PolynomialFormulation(h, 3, dof)
-    for m in range(n - 1):
-        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
-        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
-    ends_mask = np.zeros((n, dof), dtype=bool)
-    ends_mask[[0, -1]] = True
+    ends_mask = _positions(form, waypoints)
     if via_velocities == "continuous_acceleration" and n > 2:
         form.set_value(0, False, 1, v[0], "start velocity")
         form.set_value(n - 2, True, 1, v[-1], "end velocity")
@@ -203,11 +210,7 @@ def quintic(
     a = _ends_default_to_rest(a_in)
     h = np.diff(times)
     form = PolynomialFormulation(h, 5, dof)
-    for m in range(n - 1):
-        form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
-        form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
-    ends_mask = np.zeros((n, dof), dtype=bool)
-    ends_mask[[0, -1]] = True
+    ends_mask = _positions(form, waypoints)
     if via_velocities == "continuous_acceleration" and n > 2:
         form.set_value(0, False, 1, v[0], "start velocity")
         form.set_value(0, False, 2, a[0], "start acceleration")
