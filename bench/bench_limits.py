@@ -10,7 +10,8 @@
   needs to respect the same limits (its peak velocity/acceleration scale with
   1/T and 1/T^2), and its time per call.
 
-Medians of several runs; ratios are ours / theirs.
+Medians of several runs; ratios are ours / theirs. Our timings are in-process
+calls with prepared inputs, like ruckig's (its ``InputParameter`` is built once).
 """
 
 from __future__ import annotations
@@ -91,27 +92,70 @@ def _rtb_duration(move: dict[str, np.ndarray]) -> tuple[float, Callable[[], obje
     return needed, lambda: mtraj(trapezoidal, move["start"], move["goal"], t)
 
 
+def _kernel_call(move: dict[str, np.ndarray], jerk: bool) -> Callable[[], object]:
+    """Our compiled two-state kernel: profiles and the synchronized piecewise cubic."""
+    from solvers.trajectory import _profile_kernel as kernel
+
+    rest = np.zeros(6)
+    args = (
+        move["start"],
+        move["goal"],
+        rest,
+        rest,
+        move["v"],
+        move["a"],
+        move["j"] if jerk else np.full(6, math.inf),
+    )
+    return lambda: kernel.plan_two_state(*args, kernel.SLOWEST, 0.0, 0.0)
+
+
 def _ruckig_table(quick: bool) -> list[str]:
+    """Durations and times per 6-joint rest-to-rest trajectory; three levels of ours.
+
+    - trajectory: the compiled kernel call that computes every joint's profile,
+      synchronizes them and returns the piecewise cubic (breakpoints and
+      coefficients) -- the work of ruckig's ``calculate`` (profiles into its
+      ``Trajectory``);
+    - planner: ``plan_trajectory`` from a prepared ``TrajectorySpec``: the same
+      plus the request checks, the promises for the certificate and the notes;
+    - certified: the planner and the certificate (every boundary condition and
+      exact limit check).
+    """
+    from solvers.trajectory._result import certify_motion
+
     moves = _moves(10 if quick else 40)
-    repeats = 5 if quick else 15
+    repeats = 15 if quick else 41
     rows = [
-        "| profile | moves | max rel. duration diff vs ruckig | ours [ms] | ruckig [ms] | ratio |",
-        "| --- | ---: | ---: | ---: | ---: | ---: |",
+        "| profile | moves | max rel. duration diff vs ruckig | ruckig [us] | "
+        "ours: trajectory [us] | ratio | ours: planner [us] | ratio | "
+        "ours: planner + certificate [us] | ratio |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for jerk in (False, True):
-        diffs, ours_t, theirs_t = [], [], []
+        diffs: list[float] = []
+        times: dict[str, list[float]] = {"ruckig": [], "kernel": [], "planner": [], "cert": []}
         for move in moves:
             spec = _ours(move, jerk)
             call = _ruckig_call(move, jerk)
+            kernel_call = _kernel_call(move, jerk)
             ours = plan_trajectory(spec).trajectory.duration
             theirs = call()
+            _, _, minimum, breaks, _ = kernel_call()  # type: ignore[misc]
+            assert breaks[-1] == ours == minimum.max()
             diffs.append(abs(ours - theirs) / theirs)
-            ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
-            theirs_t.append(_median_time(call, repeats))
-        o, r = statistics.median(ours_t) * 1e3, statistics.median(theirs_t) * 1e3
+            times["ruckig"].append(_median_time(call, repeats))
+            times["kernel"].append(_median_time(kernel_call, repeats))
+            times["planner"].append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
+            times["cert"].append(
+                _median_time(lambda spec=spec: certify_motion(plan_trajectory(spec)), repeats)
+            )
+        us = {k: statistics.median(v) * 1e6 for k, v in times.items()}
+        r = us["ruckig"]
         name = "double-S (v, a, j)" if jerk else "trapezoid (v, a)"
         rows.append(
-            f"| {name} | {len(moves)} | {max(diffs):.2e} | {o:.3f} | {r:.4f} | {o / r:.0f}x |"
+            f"| {name} | {len(moves)} | {max(diffs):.2e} | {r:.2f} | {us['kernel']:.2f} | "
+            f"{us['kernel'] / r:.1f}x | {us['planner']:.1f} | {us['planner'] / r:.0f}x | "
+            f"{us['cert']:.0f} | {us['cert'] / r:.0f}x |"
         )
     rtb_ratio, rtb_t, ours_t = [], [], []
     for move in moves:
@@ -162,7 +206,9 @@ def _toppra_table(quick: bool) -> list[str]:
     ta.setup_logging("WARNING")
     rng = np.random.default_rng(5)
     paths = [rng.uniform(-2, 2, (5, 6)) for _ in range(4 if quick else 12)]
-    ours_d, over_v, over_a, ours_t = [], [], [], []
+    from solvers.trajectory._result import certify_motion
+
+    ours_d, over_v, over_a, ours_t, cert_t = [], [], [], [], []
     peers: dict[str, list[tuple[float, float, float, float]]] = {
         "ParametrizeConstAccel": [],
         "ParametrizeSpline": [],
@@ -179,6 +225,8 @@ def _toppra_table(quick: bool) -> list[str]:
         over_v.append(max(traj.max_abs(1)[0].max() / V_PATH - 1.0, 0.0))
         over_a.append(max(traj.max_abs(2)[0].max() / A_PATH - 1.0, 0.0))
         ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), 3))
+        motion = plan_trajectory(spec)
+        cert_t.append(_median_time(lambda motion=motion: certify_motion(motion), 3))
         for name, runs in peers.items():
             runs.append(_toppra_run(waypoints, name))
     const = [r[0] for r in peers["ParametrizeConstAccel"]]
@@ -187,14 +235,15 @@ def _toppra_table(quick: bool) -> list[str]:
         f"over chord length, the same path for all), |v| <= {V_PATH}, |a| <= {A_PATH}.",
         "",
         "| planner | median duration / toppra ConstAccel | worst duration / ConstAccel | "
-        "largest v overshoot | largest a overshoot | time per path [ms] |",
-        "| --- | ---: | ---: | ---: | ---: | ---: |",
+        "largest v overshoot | largest a overshoot | time per path [ms] | "
+        "+ certificate [ms] |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     ratios = [o / c for o, c in zip(ours_d, const, strict=True)]
     rows.append(
         f"| waypath time_optimal (exact check) | {statistics.median(ratios):.4f} | "
         f"{max(ratios):.4f} | {max(over_v):.1e} | {max(over_a):.1e} | "
-        f"{statistics.median(ours_t) * 1e3:.1f} |"
+        f"{statistics.median(ours_t) * 1e3:.1f} | {statistics.median(cert_t) * 1e3:.1f} |"
     )
     for name, runs in peers.items():
         r = [run[0] / c for run, c in zip(runs, const, strict=True)]
@@ -202,7 +251,7 @@ def _toppra_table(quick: bool) -> list[str]:
             f"| toppra seidel + {name} (dense, 50001 samples) | {statistics.median(r):.4f} | "
             f"{max(r):.4f} | {max(run[1] for run in runs):.2e} | "
             f"{max(run[2] for run in runs):.2e} | "
-            f"{statistics.median(run[3] for run in runs) * 1e3:.1f} |"
+            f"{statistics.median(run[3] for run in runs) * 1e3:.1f} | - |"
         )
     return rows
 

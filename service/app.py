@@ -6,6 +6,9 @@ live in ``service/routes/``, one module per resource; each is included here.
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
 from fastapi import FastAPI
 
 from service.body_limit import BodyLimitMiddleware
@@ -25,6 +28,7 @@ from service.routes import (
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
+from solvers.kernels import start_warm_up
 
 __all__ = ["app", "create_app"]
 
@@ -36,6 +40,14 @@ Errors are RFC 9457 `application/problem+json` documents.
 """
 
 
+@asynccontextmanager
+async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+    """Start compiling the numba kernels in the background, then open the storage."""
+    app.state.warm_up = start_warm_up()
+    async with storage_lifespan(app):
+        yield
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application with its routers, error handlers and planner pool."""
     settings = settings or get_settings()
@@ -43,7 +55,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="waypath",
         version="0.1.0",
         description=DESCRIPTION,
-        lifespan=storage_lifespan,
+        lifespan=lifespan,
     )
     app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import threading
 from typing import Annotated
 
 from fastapi import APIRouter, Body, Request
@@ -11,14 +10,10 @@ from schemas._base import Problem
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.paths import plan_request
-from solvers.paths import warm_up
 
 __all__ = ["router"]
 
 router = APIRouter(prefix="/v1", tags=["paths"])
-
-# compile the grid search kernels while the service starts, not in the first request
-threading.Thread(target=warm_up, name="waypath-numba-warm-up", daemon=True).start()
 
 PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
     413: {"model": Problem, "description": "A size cap was exceeded (cells, vertices, ...)"},

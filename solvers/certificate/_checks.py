@@ -1,10 +1,12 @@
 """The certificate: every promise recomputed from the returned coefficients alone.
 
-This module deliberately does its own polynomial arithmetic with
-``numpy.polynomial.polynomial`` (``polyval``, ``polyder``, ``polyroots``) and
-its own segment lookup, sharing nothing with the solvers' evaluation code.
+This module deliberately does its own polynomial arithmetic (falling-factorial
+derivatives, Horner evaluation, real roots from companion-matrix eigenvalues)
+and its own segment lookup, sharing nothing with the solvers' evaluation code.
 Limits are checked exactly: the extrema of ``|q^(d)|`` on each segment are at
-the segment ends or at the real roots of ``q^(d+1)``.
+the segment ends or at the real roots of ``q^(d+1)``. Every array step covers
+all joints and segments at once, so a certificate costs a few numpy calls per
+derivative order, not per check.
 
 Tolerances: a value matches when ``|actual - expected| <= tol * max(1, |expected|)``;
 a limit holds when ``max |q^(d)| <= limit + tol * max(1, limit)``.
@@ -17,7 +19,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.polynomial import polynomial as npoly
 from numpy.typing import NDArray
 
 from solvers.certificate._promises import Promises
@@ -109,7 +110,11 @@ def _stationary_batch(scaled: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 class _Segments:
-    """The returned coefficients, read independently of the solver's types (vectorized)."""
+    """The returned coefficients, read independently of the solver's types (vectorized).
+
+    Derivative coefficients, knot jumps and extreme candidates are computed
+    once per derivative order for every joint together and then reused.
+    """
 
     def __init__(
         self,
@@ -122,41 +127,56 @@ class _Segments:
         self.h = np.diff(self.t)
         self.jump_tolerance = jump_tolerance
         self._powers = np.arange(self.c.shape[2])
+        self._derivs: dict[int, NDArray[np.float64]] = {}
+        self._jumps: dict[int, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        self._candidates: dict[tuple[int, bool], tuple[NDArray[np.float64], ...]] = {}
 
     def deriv(self, order: int) -> NDArray[np.float64]:
         """Local-time coefficients of the ``order``-th derivative, (M, dof, K), shifted down."""
-        k = self.c.shape[2]
-        out = np.zeros_like(self.c)
-        if order < k:
-            out[:, :, : k - order] = self.c[:, :, order:] * _falling(self._powers[order:], order)
+        out = self._derivs.get(order)
+        if out is None:
+            k = self.c.shape[2]
+            out = np.zeros_like(self.c)
+            if order < k:
+                out[:, :, : k - order] = self.c[:, :, order:] * _falling(
+                    self._powers[order:], order
+                )
+            self._derivs[order] = out
         return out
 
-    def locate(self, time: float) -> tuple[int, float]:
-        """Segment and local time of an absolute time (end time -> last segment)."""
-        m = int(np.searchsorted(self.t, time, side="right")) - 1
-        m = min(max(m, 0), self.h.size - 1)
-        return m, time - float(self.t[m])
-
-    def value(self, segment: int, joint: int, tau: float, derivative: int) -> float:
-        poly = self.c[segment, joint]
-        if derivative:
-            poly = npoly.polyder(poly, derivative)
-        return float(npoly.polyval(tau, poly))
-
-    def at(self, time: float, joint: int, derivative: int) -> float:
-        m, tau = self.locate(time)
-        return self.value(m, joint, tau, derivative)
+    def values_at(
+        self,
+        times: NDArray[np.float64],
+        joints: NDArray[np.int64],
+        orders: NDArray[np.int64],
+    ) -> NDArray[np.float64]:
+        """``q_joint^(order)(time)`` for each entry (end time -> last segment), Horner's rule."""
+        m = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, self.h.size - 1)
+        tau = times - self.t[m]
+        out = np.empty(times.size)
+        for d in np.unique(orders):
+            sel = orders == d
+            poly = self.deriv(int(d))[m[sel], joints[sel], :]
+            acc = np.zeros(poly.shape[0])
+            for power in range(poly.shape[1] - 1, -1, -1):
+                acc = acc * tau[sel] + poly[:, power]
+            out[sel] = acc
+        return out
 
     def jumps(self, order: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """|left - right| of the ``order``-th derivative at the interior knots, and its scale.
 
         Both are (M-1, dof); the scale is ``max(1, |left|, |right|)``.
         """
-        d = self.deriv(order)
-        left = np.sum(d[:-1] * self.h[:-1, None, None] ** self._powers, axis=2)
-        right = d[1:, :, 0]
-        scale = np.maximum(1.0, np.maximum(np.abs(left), np.abs(right)))
-        return np.abs(left - right), scale
+        cached = self._jumps.get(order)
+        if cached is None:
+            d = self.deriv(order)
+            left = np.sum(d[:-1] * self.h[:-1, None, None] ** self._powers, axis=2)
+            right = d[1:, :, 0]
+            scale = np.maximum(1.0, np.maximum(np.abs(left), np.abs(right)))
+            cached = (np.abs(left - right), scale)
+            self._jumps[order] = cached
+        return cached
 
     def worst_jump(self, joint: int, up_to: int) -> tuple[float, float, int] | None:
         """Largest jump of any derivative 0..``up_to`` at an interior knot, if one is not tiny.
@@ -177,34 +197,52 @@ class _Segments:
         return worst
 
     def candidate_values(
-        self, joint: int, derivative: int, signed: bool = False
-    ) -> NDArray[np.float64]:
+        self, derivative: int, signed: bool = False
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Values (or |values|) of q^(derivative) at every segment's ends and stationary points.
 
-        Shape (M, C); NaN where a segment has fewer candidates. Also sets
-        :attr:`last_u`, the candidates' positions u = tau / h in [0, 1].
+        Returns ``(values, u)``, both (dof, M, C): NaN where a segment has fewer
+        candidates; ``u = tau / h`` in [0, 1] is each candidate's position. One
+        batched root solve covers every joint and segment.
         """
-        poly = self.deriv(derivative)[:, joint, :]
-        scaled = poly * self.h[:, None] ** self._powers[None, :]
-        inner = _stationary_batch(scaled)
-        ends = np.tile([0.0, 1.0], (poly.shape[0], 1))
-        u = np.concatenate([ends, inner], axis=1)
-        safe = np.nan_to_num(u, nan=0.0)
-        values = np.zeros_like(u)
-        for power in range(scaled.shape[1] - 1, -1, -1):
-            values = values * safe + scaled[:, power : power + 1]
-        if not signed:
-            values = np.abs(values)
-        self.last_u = u
-        return np.where(np.isnan(u), np.nan, values)
+        key = (derivative, signed)
+        cached = self._candidates.get(key)
+        if cached is None:
+            poly = self.deriv(derivative).transpose(1, 0, 2)  # (dof, M, K)
+            dof, segments, k = poly.shape
+            scaled = (poly * self.h[None, :, None] ** self._powers).reshape(dof * segments, k)
+            inner = _stationary_batch(scaled)
+            u = np.empty((dof * segments, 2 + inner.shape[1]))
+            u[:, 0], u[:, 1], u[:, 2:] = 0.0, 1.0, inner
+            safe = np.nan_to_num(u, nan=0.0)
+            values = np.zeros_like(u)
+            for power in range(k - 1, -1, -1):
+                values = values * safe + scaled[:, power : power + 1]
+            if not signed:
+                values = np.abs(values)
+            values = np.where(np.isnan(u), np.nan, values)
+            shape = (dof, segments, u.shape[1])
+            cached = (values.reshape(shape), u.reshape(shape))
+            self._candidates[key] = cached
+        return cached[0], cached[1]
 
-    def extreme(self, joint: int, derivative: int) -> tuple[float, float]:
-        """Largest |q^(derivative)| of ``joint`` and its time, from derivative roots."""
-        values = self.candidate_values(joint, derivative)
-        if not np.all(np.isfinite(values[:, :2])):
-            return float("inf"), float(self.t[0])
-        m, i = np.unravel_index(int(np.nanargmax(values)), values.shape)
-        return float(values[m, i]), float(self.t[m] + self.last_u[m, i] * self.h[m])
+    def extremes(self, derivative: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Largest |q^(derivative)| of every joint and its time (dof,), from derivative roots.
+
+        A joint whose segment-end values are not all finite gets ``inf`` at the start time.
+        """
+        values, u = self.candidate_values(derivative)
+        dof, segments, count = values.shape
+        flat = np.where(np.isnan(values), -np.inf, values).reshape(dof, segments * count)
+        best = np.argmax(flat, axis=1)
+        m, i = np.divmod(best, count)
+        rows = np.arange(dof)
+        peaks = flat[rows, best]
+        times = self.t[m] + u[rows, m, i] * self.h[m]
+        broken = ~np.isfinite(values[:, :, :2]).all(axis=(1, 2))
+        peaks = np.where(broken, np.inf, peaks)
+        times = np.where(broken, self.t[0], times)
+        return peaks, times
 
 
 def _match(expected: float, actual: float, tol: float) -> tuple[float, bool]:
@@ -238,30 +276,44 @@ def certify(
     if not (finite and increasing):
         return combine(tolerance, checks)
 
-    for bc in promises.boundary:
-        actual = seg.at(bc.time, bc.joint, bc.derivative)
-        residual, ok = _match(bc.value, actual, tolerance)
-        checks.append(
-            CheckResult(
-                "boundary",
-                Promises.quantity(bc.derivative),
-                bc.value,
-                _finite(actual),
-                residual,
-                ok,
-                bc.joint,
-                bc.time,
-                note=bc.note,
+    if promises.boundary:
+        times = np.array([bc.time for bc in promises.boundary], dtype=float)
+        joints = np.array([bc.joint for bc in promises.boundary], dtype=np.int64)
+        orders = np.array([bc.derivative for bc in promises.boundary], dtype=np.int64)
+        measured = seg.values_at(times, joints, orders).tolist()
+        for bc, actual in zip(promises.boundary, measured, strict=True):
+            residual, ok = _match(bc.value, actual, tolerance)
+            checks.append(
+                CheckResult(
+                    "boundary",
+                    Promises.quantity(bc.derivative),
+                    bc.value,
+                    _finite(actual),
+                    residual,
+                    ok,
+                    bc.joint,
+                    bc.time,
+                    note=bc.note,
+                )
             )
-        )
-    for via in promises.vias:
-        actual = seg.at(via.time, via.joint, 0)
-        residual, ok = _match(via.value, actual, tolerance)
-        checks.append(
-            CheckResult(
-                "via", "position", via.value, _finite(actual), residual, ok, via.joint, via.time
+    if promises.vias:
+        times = np.array([via.time for via in promises.vias], dtype=float)
+        joints = np.array([via.joint for via in promises.vias], dtype=np.int64)
+        measured = seg.values_at(times, joints, np.zeros(times.size, dtype=np.int64)).tolist()
+        for via, actual in zip(promises.vias, measured, strict=True):
+            residual, ok = _match(via.value, actual, tolerance)
+            checks.append(
+                CheckResult(
+                    "via",
+                    "position",
+                    via.value,
+                    _finite(actual),
+                    residual,
+                    ok,
+                    via.joint,
+                    via.time,
+                )
             )
-        )
     dof = seg.c.shape[1]
     knots = seg.h.size - 1
     for d in range(promises.continuity_order + 1 if knots else 0):
@@ -286,6 +338,7 @@ def certify(
                 )
             )
     for d, limit in sorted(promises.limits.items()):
+        peaks, times = seg.extremes(d) if np.isfinite(limit).any() else (limit, limit)
         for j in range(dof):
             bound = float(limit[j])
             if not math.isfinite(bound):
@@ -309,7 +362,7 @@ def certify(
                     )
                 )
                 continue
-            peak, when = seg.extreme(j, d)
+            peak, when = float(peaks[j]), float(times[j])
             excess = max(0.0, peak - bound)
             ok = math.isfinite(peak) and peak <= bound + tolerance * max(1.0, bound)
             checks.append(
@@ -375,5 +428,5 @@ def certify(
 
 
 def _position_range(seg: _Segments, joint: int) -> tuple[float, float]:
-    values = seg.candidate_values(joint, 0, signed=True)
-    return float(np.nanmin(values)), float(np.nanmax(values))
+    values, _ = seg.candidate_values(0, signed=True)
+    return float(np.nanmin(values[joint])), float(np.nanmax(values[joint]))

@@ -8,7 +8,7 @@ the certificate then measures the returned coefficients against them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,9 +18,12 @@ __all__ = ["BoundaryCondition", "FeasibilityCondition", "Promises", "ViaPoint"]
 QUANTITIES = ("position", "velocity", "acceleration", "jerk", "snap")
 
 
-@dataclass(frozen=True)
-class BoundaryCondition:
-    """``d^derivative q_joint / dt^derivative (time) == value`` (set by the request)."""
+class BoundaryCondition(NamedTuple):
+    """``d^derivative q_joint / dt^derivative (time) == value`` (set by the request).
+
+    A named tuple, not a dataclass: a two-state plan makes dozens of them and a
+    tuple is built in a third of the time.
+    """
 
     time: float
     joint: int

@@ -26,19 +26,13 @@ skipped by the closed flag (lazy deletion).
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 import threading
 from collections.abc import Sequence
-from pathlib import Path
 
-if "NUMBA_CACHE_DIR" not in os.environ and not os.access(Path(__file__).parent, os.W_OK):
-    # an installed, read-only package (the Docker image): cache compiled kernels in /tmp
-    os.environ["NUMBA_CACHE_DIR"] = str(Path(tempfile.gettempdir()) / "waypath-numba-cache")
-
-import numba  # reads NUMBA_CACHE_DIR when first imported
 import numpy as np
 from numpy.typing import NDArray
+
+from solvers._numba import numba
 
 __all__ = ["TIE_WEIGHT", "Lattice", "Workspace", "astar", "move_mask", "warm_up"]
 

@@ -29,9 +29,9 @@ its exit cost).
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from solvers._numba import numba
 from solvers.paths._astar import SQRT2, _exit, _finish, _next_open, _octile, _relax, _seed
 
 __all__ = ["jps_search", "straight_tables"]

@@ -101,9 +101,9 @@ class PiecewisePolynomial:
             raise ValueError(
                 f"coefficients must be (M, dof, K) with M = {b.size - 1}, got {c.shape}"
             )
-        if not np.all(np.isfinite(b)) or not np.all(np.isfinite(c)):
+        if not (np.isfinite(b).all() and np.isfinite(c).all()):
             raise ValueError("breakpoints and coefficients must be finite")
-        if np.any(np.diff(b) <= 0):
+        if (b[1:] <= b[:-1]).any():
             raise ValueError("breakpoints must be strictly increasing")
         object.__setattr__(self, "breakpoints", b)
         object.__setattr__(self, "coefficients", c)

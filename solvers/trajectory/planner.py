@@ -8,6 +8,7 @@ that breaks a limit the request set.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import math
 from collections.abc import Callable
@@ -73,6 +74,13 @@ _METHOD_MODULES: tuple[str, ...] = (
     "solvers.trajectory.min_jerk",
 )
 
+
+@functools.cache
+def _load_methods() -> None:
+    for module in _METHOD_MODULES:
+        importlib.import_module(module)
+
+
 #: Methods that place the times themselves from the limits (their promises carry them).
 LIMIT_DRIVEN = {"ptp", "time_optimal", "min_jerk"}
 
@@ -119,8 +127,7 @@ def _stretch_needed(peak: float, bound: float, derivative: int) -> float:
 
 def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
     """Plan ``spec`` with its method and attach the request's limits to the promises."""
-    for module in _METHOD_MODULES:
-        importlib.import_module(module)
+    _load_methods()
     try:
         method = METHODS[spec.method]
     except KeyError:
@@ -136,6 +143,8 @@ def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
             limits[d] = np.asarray(bound, dtype=float)
     if spec.method not in LIMIT_DRIVEN:
         _refuse_broken_limits(result, limits, spec.method)
+    if limits.keys() == result.promises.limits.keys():
+        return result
     return replace(result, promises=replace(result.promises, limits=limits))
 
 

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from solvers.certificate import (
     BoundaryCondition,
@@ -67,3 +72,50 @@ def test_position_bounds() -> None:
     bounds = (np.array([0.0]), np.array([2.9]))
     cert = certify(BREAKS, COEFFS, Promises(position_bounds=bounds))
     assert not cert.ok
+
+
+def _oracle_peak(breaks: np.ndarray, coeffs: np.ndarray, joint: int, order: int) -> float:
+    """Largest |q^(order)| from numpy's polyroots, one segment at a time (no batching)."""
+    from numpy.polynomial import polynomial as npoly
+
+    best = 0.0
+    for m in range(coeffs.shape[0]):
+        h = breaks[m + 1] - breaks[m]
+        poly = npoly.polyder(coeffs[m, joint], order) if order else coeffs[m, joint]
+        taus = [0.0, h]
+        if poly.size > 1:
+            slope = npoly.polyder(poly)
+            if np.any(slope != 0.0):
+                roots = npoly.polyroots(np.trim_zeros(slope, "b"))
+                taus += [r.real for r in roots if abs(r.imag) < 1e-9 and 0.0 < r.real < h]
+        best = max(best, float(np.max(np.abs(npoly.polyval(np.array(taus), poly)))))
+    return best
+
+
+@given(
+    st.integers(1, 5),
+    st.integers(1, 4),
+    st.integers(2, 7),
+    st.integers(0, 2**31 - 1),
+)
+def test_exact_limits_equal_a_per_segment_polyroots_oracle(segments, dof, k, seed) -> None:
+    rng = np.random.default_rng(seed)
+    breaks = np.concatenate([[0.0], np.cumsum(rng.uniform(0.1, 2.0, segments))])
+    coeffs = rng.normal(size=(segments, dof, k))
+    for m in range(1, segments):  # C^(k-2) at the knots: only the top coefficient is free
+        h = breaks[m] - breaks[m - 1]
+        for n in range(k - 1):
+            powers = np.arange(n, k)
+            falling = np.array([math.perm(p, n) for p in powers]) / math.factorial(n)
+            coeffs[m, :, n] = coeffs[m - 1, :, n:] @ (falling * h ** (powers - n))
+    limits = {d: np.full(dof, 1e9) for d in (1, 2, 3) if d < k}
+    cert = certify(breaks, coeffs, Promises(limits=limits))
+    compared = 0
+    for check in cert.checks:
+        if check.kind == "limit":
+            d = {"velocity": 1, "acceleration": 2, "jerk": 3}[check.quantity]
+            oracle = _oracle_peak(breaks, coeffs, check.joint, d)
+            assert check.actual == pytest.approx(oracle, rel=1e-9, abs=1e-12)
+            assert check.ok
+            compared += 1
+    assert compared == dof * len(limits)

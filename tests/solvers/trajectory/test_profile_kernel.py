@@ -1,0 +1,160 @@
+"""The compiled profile kernel against independent oracles.
+
+- its root finder (a port of scipy's ``brentq``) against scipy itself, on the
+  ramp distance written here from the textbook formulas;
+- its stacked piecewise cubic against a direct integration of every joint's
+  constant-jerk phases (written here with numpy, no shared code);
+- its status codes for every refusal.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.optimize import brentq
+
+from solvers.trajectory import _profile_kernel as kernel
+
+
+def _ramp_distance(v_from: float, v_to: float, a: float, j: float) -> float:
+    """Distance of the fastest velocity change from zero to zero acceleration."""
+    dv = abs(v_to - v_from)
+    if math.isinf(j):
+        time = dv / a
+    elif dv >= a * a / j:
+        time = dv / a + a / j
+    else:
+        time = 2.0 * math.sqrt(dv / j)
+    return 0.5 * (v_from + v_to) * time  # the acceleration is symmetric in time
+
+
+limit = st.floats(0.2, 5.0)
+
+
+@given(
+    v=limit,
+    a=limit,
+    j=st.one_of(st.just(math.inf), st.floats(0.5, 40.0)),
+    v0=st.floats(-1.0, 1.0),
+    vf=st.floats(-1.0, 1.0),
+    distance=st.floats(-5.0, 5.0),
+)
+def test_brent_port_finds_the_root_scipy_finds(v, a, j, v0, vf, distance) -> None:
+    v0, vf = v0 * v, vf * v
+    speeds = kernel._sample_speeds(v0, vf, 8, v, a, j)
+
+    def f(vc: float) -> float:
+        return _ramp_distance(v0, vc, a, j) + _ramp_distance(vc, vf, a, j) - distance
+
+    values = np.array([f(x) for x in speeds])
+    for k in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
+        lo, hi = float(speeds[k]), float(speeds[k + 1])
+        ours = kernel._brentq(
+            kernel._DISTANCE, lo, hi, values[k], values[k + 1], v0, vf, a, j, distance, 0.0
+        )
+        theirs = brentq(f, lo, hi, xtol=1e-15, rtol=1e-15)
+        assert ours == pytest.approx(theirs, rel=1e-12, abs=1e-13)
+        assert abs(f(ours)) <= 1e-9 * max(1.0, abs(distance))
+
+
+def _integrate(start: float, v0: float, phases: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Position at local times ``t`` of constant-jerk phases, then a constant-velocity hold."""
+    p, v, out = start, v0, np.empty_like(t)
+    begin = 0.0
+    done = np.zeros(t.shape, dtype=bool)
+    for h, acc, jerk in phases:
+        inside = ~done & (t <= begin + h)
+        s = t[inside] - begin
+        out[inside] = p + v * s + acc * s**2 / 2 + jerk * s**3 / 6
+        done |= inside
+        p, v = p + v * h + acc * h**2 / 2 + jerk * h**3 / 6, v + acc * h + jerk * h**2 / 2
+        begin += h
+    out[~done] = p + v * (t[~done] - begin)
+    return out
+
+
+moves = st.lists(
+    st.tuples(
+        st.floats(-3.0, 3.0),  # start
+        st.floats(-3.0, 3.0),  # goal
+        st.floats(-0.9, 0.9),  # start velocity / limit
+        st.floats(-0.9, 0.9),  # goal velocity / limit
+        limit,
+        limit,
+    ),
+    min_size=1,
+    max_size=6,
+)
+
+
+@given(
+    moves=moves,
+    jerk=st.one_of(st.just(math.inf), st.floats(1.0, 30.0)),
+    mode=st.sampled_from([kernel.NONE, kernel.SLOWEST]),
+    t0=st.floats(-2.0, 2.0),
+    rest=st.booleans(),
+)
+def test_stacked_cubic_is_the_integral_of_each_joints_phases(moves, jerk, mode, t0, rest) -> None:
+    start, goal, r0, rf, vmax, amax = (
+        np.array(col, dtype=float) for col in zip(*moves, strict=True)
+    )
+    v0, vf = (np.zeros_like(start), np.zeros_like(start)) if rest else (r0 * vmax, rf * vmax)
+    jmax = np.full(start.size, jerk)
+    status, joint, minimum, phases, counts = kernel.solve_two_state(
+        start, goal, v0, vf, vmax, amax, jmax, mode, 0.0
+    )
+    if status != kernel.OK or minimum.max() < 1e-9:  # the planner refuses both
+        assert status in (kernel.OK, kernel.BLOCKED, kernel.NO_MOTION)
+        return
+    arrival = minimum if mode == kernel.NONE else np.full(start.size, minimum[joint])
+    breaks, coefficients = kernel.stack_phases(start, v0, phases, counts, arrival, t0)
+    assert breaks[0] == t0 and breaks[-1] == pytest.approx(t0 + arrival.max(), abs=1e-12)
+    assert np.all(np.diff(breaks) > 0)
+    t = np.linspace(breaks[0], breaks[-1], 997)
+    seg = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)
+    tau = t - breaks[seg]
+    for q in range(start.size):
+        c = coefficients[seg, q]
+        ours = c[:, 0] + tau * (c[:, 1] + tau * (c[:, 2] + tau * c[:, 3]))
+        direct = _integrate(start[q], v0[q], phases[q, : counts[q]], t - t0)
+        np.testing.assert_allclose(ours, direct, atol=1e-9 * (1.0 + np.abs(direct).max()))
+        end = _integrate(start[q], v0[q], phases[q, : counts[q]], np.array([arrival[q]]))[0]
+        assert end == pytest.approx(goal[q], abs=1e-9 * max(1.0, abs(goal[q])))
+    # plan_two_state is the same two steps in one call
+    fused = kernel.plan_two_state(start, goal, v0, vf, vmax, amax, jmax, mode, 0.0, t0)
+    np.testing.assert_array_equal(fused[3], breaks)
+    np.testing.assert_array_equal(fused[4], coefficients)
+
+
+def test_status_codes() -> None:
+    one, zero = np.ones(2), np.zeros(2)
+    inf = np.full(2, math.inf)
+    goal = np.array([1.0, 2.0])
+    status, joint, minimum, *_ = kernel.solve_two_state(
+        zero, goal, zero, zero, one, one, inf, kernel.GIVEN, 1.0
+    )
+    assert (status, joint) == (kernel.TOO_SHORT, 1)
+    np.testing.assert_allclose(minimum, [2.0, 3.0])  # triangle 2 sqrt(1); trapezoid 2 + 1
+    status, *_ = kernel.solve_two_state(zero, zero, zero, zero, one, one, inf, kernel.SLOWEST, 0.0)
+    assert status == kernel.NO_MOTION
+    # joint 1 (moving start and goal) cannot take any duration in [2.16, 6.70) s
+    status, joint, minimum, *_ = kernel.solve_two_state(
+        np.array([0.0, 0.9168169047908936]),
+        np.array([1.160279139202693, -1.9271385436617872]),
+        np.array([0.0, -1.5123351389245114]),
+        np.array([0.0, -2.443880628511562]),
+        np.array([1.0, 2.9966269908789243]),
+        np.array([1.0, 0.9476526996694408]),
+        inf,
+        kernel.SLOWEST,
+        0.0,
+    )
+    assert (status, joint) == (kernel.BLOCKED, 1) and 2.16 < minimum.max() < 6.70
+    status, *_ = kernel.plan_two_state(
+        zero, goal, zero, zero, one, one, inf, kernel.GIVEN, 1.0, 0.0
+    )
+    assert status == kernel.TOO_SHORT
