@@ -2,7 +2,8 @@
 
 OSQP returns ``x ~ 2e9`` for an infeasible problem and qpsolvers warns rather
 than raises; this wrapper maps OSQP's status string to :class:`SolveStatus`,
-checks that ``x`` is finite and measures the constraint violation itself.
+checks that ``x`` is finite and measures the constraint violation and the
+stationarity residual itself.
 """
 
 from __future__ import annotations
@@ -77,8 +78,20 @@ def solve_qp(
     eps: float = 1e-9,
     max_iter: int = 200_000,
     feasibility_tolerance: float = 1e-6,
+    dual_tolerance: float = 1e-3,
 ) -> SolveResult:
-    """Solve ``problem`` with OSQP; never returns an ``x`` that OSQP did not solve."""
+    """Solve ``problem`` with OSQP; never returns an ``x`` that OSQP did not solve.
+
+    Beyond OSQP's status, ``x`` must be finite, violate no constraint by more
+    than ``feasibility_tolerance`` and satisfy stationarity
+    ``|P x + q + A'y + G'z + z_box|_inf <= dual_tolerance max(1, |q|, |P x|)``
+    (qpsolvers' dual residual; converged answers measure below 2e-5 of the scale).
+    Polishing is off: OSQP 1.x prints "Polishing not needed" on stdout for every
+    solve without active constraints whatever ``verbose`` says (osqp/osqp#785),
+    and a polished answer can replace a converged one with a far worse one while
+    the status stays "solved" (osqp/osqp#790); with ``eps = 1e-9`` the ADMM
+    answer is already accurate.
+    """
     import qpsolvers
 
     start = time.perf_counter()
@@ -94,7 +107,7 @@ def solve_qp(
             eps_rel=eps,
             max_iter=max_iter,
             time_limit=time_limit,
-            polishing=True,
+            polishing=False,
             verbose=False,
         )
     elapsed = time.perf_counter() - start
@@ -111,14 +124,22 @@ def solve_qp(
         )
     x = np.asarray(x, dtype=float)
     residual = problem.violation(x)
+    scale = max(1.0, float(np.abs(problem.q).max(initial=0.0)))
+    scale = max(scale, float(np.abs(problem.P @ x).max(initial=0.0)))
+    stationarity = float(solution.dual_residual())
+    refusal = None
     if residual > feasibility_tolerance:
+        refusal = f"{raw}, violation {residual:.3g}"
+    elif not stationarity <= dual_tolerance * scale:
+        refusal = f"{raw}, dual residual {stationarity:.3g} (scale {scale:.3g})"
+    if refusal is not None:
         return SolveResult(
             SolveStatus.NOT_CONVERGED,
             "osqp",
             residual=residual,
             iterations=iterations,
             solve_time=elapsed,
-            raw_status=f"{raw}, violation {residual:.3g}",
+            raw_status=refusal,
         )
     objective = float(0.5 * x @ (problem.P @ x) + problem.q @ x)
     return SolveResult(
