@@ -262,7 +262,9 @@ def min_jerk(
         for stretch in _STRETCHES:  # free times: OSQP may not settle at the very edge
             durations = edge * stretch
             breakpoints = _breakpoints(start, durations)
-            answer = _limited(planner, planner.problem(durations), durations, breakpoints)
+            answer = _limited(
+                planner, planner.problem(durations), durations, breakpoints, times is None
+            )
             if isinstance(answer, PiecewisePolynomial):
                 break
             if times is not None:
@@ -299,11 +301,19 @@ def min_jerk(
 
 
 def _limited(
-    planner: _Planner, problem: LinearProblem, durations: FloatArray, breakpoints: FloatArray
+    planner: _Planner,
+    problem: LinearProblem,
+    durations: FloatArray,
+    breakpoints: FloatArray,
+    stretchable: bool,
 ) -> PiecewisePolynomial | int:
     """Per-joint QPs (a joint unsolved or over its exact limits: re-solved, tighter margin).
 
     Returns the trajectory, or the index of the first joint OSQP could not solve.
+    ``stretchable`` (free times): a joint OSQP does not solve is returned at
+    once, since the caller's next, slightly longer time scale is the better
+    retry (near the feasibility edge a tighter margin rarely helps and costs a
+    full OSQP run each).
     """
     dof = planner.waypoints.shape[1]
     scaled = np.zeros((problem.unknowns, dof))
@@ -313,6 +323,8 @@ def _limited(
         for margin in MARGINS:
             x = planner.solve(durations, j, margin=margin)
             if x is None:
+                if stretchable:  # a longer time scale is the better retry than a tighter margin
+                    return j
                 continue
             solved = True
             single = PiecewisePolynomial(breakpoints, (x.reshape(powers.shape) / powers)[:, None])
