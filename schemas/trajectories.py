@@ -96,10 +96,15 @@ class TrajectoryRequest(StrictModel):
         description="time_optimal: time = every joint arrives together; none = each at its own "
         "minimum time, then holds (continues at its goal velocity)",
     )
-    objective: Literal["jerk", "snap"] = Field(
+    objective: Literal["jerk", "snap", "min_jerk", "min_snap"] = Field(
         default="jerk",
         description="min_jerk: minimize the integral of squared jerk (degree 5, C2 at via points) "
-        "or of squared snap (degree 7, C3)",
+        "or of squared snap (degree 7, C3); 'min_jerk' / 'min_snap' are the same two",
+    )
+    min_snap: bool | None = Field(
+        default=None,
+        description="min_jerk: true = objective 'snap', false = 'jerk' (the same switch by "
+        "another name; it must agree with `objective` when both are given)",
     )
     pass_through: bool = Field(default=False, description="multi_lspb: reach every via point")
     sample_rate: SampleRate = Field(default=0.0, description="samples per second [Hz], 0 = none")

@@ -69,8 +69,23 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         sync=request.sync,
         pass_through=request.pass_through,
         sample_rate=request.sample_rate,
-        options={"objective": request.objective},
+        options={"objective": _objective(request)},
     )
+
+
+def _objective(request: TrajectoryRequest) -> str:
+    """``"jerk"`` or ``"snap"`` from ``objective`` and its alias ``min_snap``."""
+    objective = request.objective.removeprefix("min_")
+    if request.min_snap is None:
+        return objective
+    wanted = "snap" if request.min_snap else "jerk"
+    if "objective" in request.model_fields_set and objective != wanted:
+        raise InvalidInput(
+            f"min_snap = {str(request.min_snap).lower()} asks for objective {wanted!r}, but "
+            f"objective = {request.objective!r}; give one of them, or both alike",
+            loc=("min_snap",),
+        )
+    return wanted
 
 
 def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResponse:

@@ -106,6 +106,28 @@ def test_objective_must_be_jerk_or_snap(http: httpx.Client) -> None:
     assert response.json()["type"] == "/problems/validation"
 
 
+def test_min_snap_switch_is_the_snap_objective(http: httpx.Client) -> None:
+    snap = dict(TRAJECTORY_EXAMPLES["min_snap_given_times"]["value"])
+    assert snap["objective"] == "snap"
+    jerk = {k: v for k, v in snap.items() if k != "objective"}
+    by_objective = http.post("/v1/trajectories", json=snap).json()
+    for alias in (
+        {"min_snap": True},
+        {"objective": "min_snap"},
+        {"objective": "snap", "min_snap": True},
+    ):
+        answer = http.post("/v1/trajectories", json=dict(jerk, **alias)).json()
+        assert answer["coefficients"] == by_objective["coefficients"], alias
+        assert len(answer["coefficients"][0][0]) == 8  # degree 7
+    plain = http.post("/v1/trajectories", json=dict(jerk, min_snap=False)).json()
+    assert len(plain["coefficients"][0][0]) == 6  # degree 5: minimum jerk
+    conflict = http.post("/v1/trajectories", json=dict(snap, min_snap=False))
+    assert conflict.status_code == 422
+    problem = conflict.json()
+    assert problem["type"] == "/problems/validation"
+    assert "min_snap" in problem["detail"] and "'snap'" in problem["detail"]
+
+
 def test_path_duration_too_short_is_a_422_with_the_minimum(http: httpx.Client) -> None:
     request = dict(TRAJECTORY_EXAMPLES["time_optimal_through_waypoints"]["value"])
     fastest = http.post("/v1/trajectories", json=request).json()["duration"]
