@@ -257,13 +257,15 @@ def _rest_to_rest_cruise(distance: float, duration: float, a: float, j: float) -
     cruise non-negative. NaN when the closed forms do not apply (the caller
     then brackets the root numerically).
     """
+    # the smaller root of x^2 - b x + c = 0 as 2 c / (b + sqrt(b^2 - 4 c)): no cancellation
+    # when the duration is long (b^2 >> 4 c), where (b - sqrt(...)) / 2 loses every digit
     if math.isinf(j):
         disc = (a * duration) ** 2 - 4.0 * a * distance
-        return math.nan if disc < 0.0 else 0.5 * (a * duration - math.sqrt(disc))
+        return math.nan if disc < 0.0 else 2.0 * a * distance / (a * duration + math.sqrt(disc))
     lead = duration - a / j  # vc^2 / a - lead vc + distance = 0 when vc >= a^2 / j
     disc = lead * lead - 4.0 * distance / a
     if disc >= 0.0 and lead > 0.0:
-        vc = 0.5 * a * (lead - math.sqrt(disc))
+        vc = 2.0 * distance / (lead + math.sqrt(disc))
         if vc >= a * a / j:
             return vc
     # vc < a^2 / j: g(x) = 2 x^3 / sqrt(j) - duration x^2 + distance = 0 with x = sqrt(vc);
@@ -329,6 +331,36 @@ def _solved(
     return _through(out, v0, vc, max(0.0, duration - ramp_time), vf, a, j)
 
 
+#: a re-solved rest-to-rest joint whose ramps would take under half this fraction of
+#: the duration ramps over this fraction instead (see :func:`_gentle`)
+GENTLE = 1e-9
+
+
+@_jit
+def _gentle(out: FloatArray, distance: float, duration: float, j: float) -> int:
+    """Rest to rest in exactly ``duration`` with ramps of ``GENTLE duration`` (within the limits).
+
+    A long duration and a short distance make the steepest ramps shorter than
+    the time grid can hold at ``t ~ duration`` (a 1e-13 s ramp at t = 500 s is a
+    few ulps): the distance they carry would be lost. Any gentler ramp is
+    within the limits: with the steepest ramp time ``tr_0 < GENTLE duration / 2``
+    at cruise speed ``vc_0``, the ramp time ``tr = GENTLE duration`` needs the
+    acceleration ``vc / tr`` (or, with a jerk limit, a triangle of peak
+    ``2 vc / tr`` and jerk ``4 vc / tr^2``) with ``vc = distance / (duration - tr)``
+    barely above ``vc_0``, well below the limits that ``tr_0`` needed.
+    """
+    ramp = GENTLE * duration
+    vc = distance / (duration - ramp)
+    if math.isinf(j):
+        return _through(out, 0.0, vc, duration - 2.0 * ramp, 0.0, abs(vc) / ramp, j)
+    half = 0.5 * ramp
+    n = _push(out, 0, half, 0.0, 4.0 * vc / ramp**2)
+    n = _push(out, n, half, 2.0 * vc / ramp, -4.0 * vc / ramp**2)
+    n = _push(out, n, duration - 2.0 * ramp, 0.0, 0.0)
+    n = _push(out, n, half, 0.0, -4.0 * vc / ramp**2)
+    return _push(out, n, half, -2.0 * vc / ramp, 4.0 * vc / ramp**2)
+
+
 @_jit
 def fixed_time_phases(
     out: FloatArray,
@@ -363,6 +395,9 @@ def fixed_time_phases(
             if not at_tiny > 0.0:
                 return -1
             vc = _brentq(_EXCESS, tiny, peak, at_tiny, at_peak, v0, vf, a, j, distance, duration)
+        gentle = distance / (duration - GENTLE * duration)
+        if _ramp_time(vc, a, j) < 0.5 * GENTLE * duration and abs(gentle) < vmax:
+            return _gentle(out, distance, duration, j)
         return _solved(out, v0, math.copysign(abs(vc), distance), vf, duration, a, j)
     fine = _sample_speeds(v0, vf, 64, vmax, a, j)
     speeds = np.empty(2 * (fine.size + 40))
@@ -427,9 +462,202 @@ def solve_two_state(
 
 
 @_jit
+def _forward(
+    rows: FloatArray,
+    breaks: FloatArray,
+    top0: FloatArray,
+    first: int,
+    stop: int,
+    p: float,
+    v: float,
+    jerk_limited: bool,
+) -> tuple[float, float]:
+    """Pieces ``first..stop-1`` from the state ``(p, v)`` forwards; returns the state reached."""
+    for i in range(first, stop):
+        d = breaks[i + 1] - breaks[i]
+        rate = (top0[i + 1] - top0[i]) / d
+        a, jerk = (top0[i], rate) if jerk_limited else (rate, 0.0)
+        rows[i, 0], rows[i, 1], rows[i, 2], rows[i, 3] = p, v, a / 2.0, jerk / 6.0
+        p += d * (v + d * (a / 2.0 + d * jerk / 6.0))
+        v += d * (a + d * jerk / 2.0)
+    return p, v
+
+
+@_jit
+def _meet(
+    rows: FloatArray,
+    breaks: FloatArray,
+    top0: FloatArray,
+    meet: int,
+    m: int,
+    p: float,
+    v: float,
+    goal: float,
+    vf: float,
+    jerk_limited: bool,
+) -> bool:
+    """Pieces ``meet..m-1``: integrated back from ``(goal, vf)``, joined by piece ``meet``.
+
+    Forward integration over rounded durations drifts from the nominal
+    profile by ``v ulp(t)`` in position (2e-9 m at 335 m/s and t = 37 685 s).
+    So the pieces after the constant piece ``meet`` are integrated backwards
+    from the exact goal state, and ``meet`` becomes the cubic from the forward
+    state ``(p, v)`` to the backward one: its nominal constant acceleration
+    (or cruise) plus a correction of the order of the drift. False when that
+    correction is not tiny (over 1e-11 of the largest nominal acceleration, or
+    velocity, value): the caller then integrates these pieces forwards.
+    """
+    pe, ve = goal, vf
+    for i in range(m - 1, meet, -1):
+        d = breaks[i + 1] - breaks[i]
+        rate = (top0[i + 1] - top0[i]) / d
+        a, jerk = (top0[i], rate) if jerk_limited else (rate, 0.0)
+        vs = ve - d * (a + d * jerk / 2.0)
+        ps = pe - d * (vs + d * (a / 2.0 + d * jerk / 6.0))
+        rows[i, 0], rows[i, 1], rows[i, 2], rows[i, 3] = ps, vs, a / 2.0, jerk / 6.0
+        pe, ve = ps, vs
+    d = breaks[meet + 1] - breaks[meet]
+    a = top0[meet] if jerk_limited else 0.0
+    r1 = ve - v - a * d  # velocity and position still missing at the end of `meet`
+    r2 = pe - p - d * (v + d * a / 2.0)
+    e3 = (r1 - 2.0 * r2 / d) / (d * d)
+    e2 = 3.0 * r2 / (d * d) - r1 / d
+    scale = 1.0
+    for i in range(m + 1):
+        scale = max(scale, abs(top0[i]))
+    if not (abs(2.0 * e2) <= 1e-11 * scale and abs(2.0 * e2 + 6.0 * e3 * d) <= 1e-11 * scale):
+        return False
+    rows[meet, 0], rows[meet, 1], rows[meet, 2], rows[meet, 3] = p, v, a / 2.0 + e2, e3
+    return True
+
+
+@_jit
+def _drop_empty(breaks: FloatArray, top0: FloatArray, m: int) -> int:
+    """Merge pieces of zero rounded duration into their successor (or predecessor)."""
+    i = 0
+    while i < m and m > 1:
+        if breaks[i + 1] > breaks[i]:
+            i += 1
+            continue
+        drop = i + 1 if i + 1 < m else i  # the knot to remove
+        for k in range(drop, m):
+            breaks[k] = breaks[k + 1]
+        for k in range(drop, m + 1):
+            top0[k] = top0[k + 1]
+        m -= 1
+    return m
+
+
+@_jit
+def _own_pieces(
+    start: float,
+    goal: float,
+    v0: float,
+    vf: float,
+    phases: FloatArray,
+    count: int,
+    arrival: float,
+    t0: float,
+    end: float,
+    jerk_limited: bool,
+    breaks: FloatArray,
+    rows: FloatArray,
+    nominal: FloatArray,
+    top0: FloatArray,
+) -> int:
+    """One joint's pieces on the float time grid into ``breaks``/``rows``; returns their number.
+
+    Breakpoints are absolute times, so a piece's duration as the certificate
+    sees it, ``breaks[i + 1] - breaks[i]``, is the phase duration rounded to the
+    grid of ``t``: off by up to ``ulp(t)``. Integrating the nominal profile over
+    rounded durations would leave the highest continuous derivative off by
+    ``(its rate) ulp(t)``: the acceleration by ``jerk ulp(t)`` (1e-8 for jerk
+    1e4 at t = 5000 s), or without a jerk limit the velocity by ``a ulp(t)``.
+    So each piece instead takes that derivative (acceleration with a jerk
+    limit, else velocity) from its nominal value at the piece's start exactly
+    to the nominal value at its end: the piece's top coefficient (jerk, or
+    acceleration) is the difference over the rounded duration. A piece that
+    rounding made shorter than nominal is lengthened by whole ulps at the
+    expense of its neighbours, passed on until a piece in which that
+    derivative is constant (a constant-acceleration or cruise piece) absorbs
+    it, so the top coefficient does not exceed its nominal magnitude (unless
+    no such piece exists: a profile of changing pieces only). Lower
+    derivatives are carried from piece to piece through the returned
+    polynomials. Every phase gets a piece, however short (a phase shorter than
+    one ulp is lengthened to one by the same rule); only a piece the grid has
+    no room for at all is merged into its neighbour.
+    """
+    m = 0
+    if t0 + arrival > t0:  # an arrival below the time resolution at t0 is a hold
+        # nominal: the pieces' nominal durations (MAX_PHASES + 1,); top0: the nominal
+        # acceleration (or velocity) at their starts (MAX_PHASES + 2,)
+        vel = v0  # nominal velocity at the current phase start
+        for k in range(count):
+            h, acc, jerk = phases[k, 0], phases[k, 1], phases[k, 2]
+            nominal[m], top0[m] = h, acc if jerk_limited else vel
+            m += 1
+            vel += h * (acc + h * jerk / 2.0)
+        if m == 0:  # no phase: one piece holding the start state
+            nominal[0], top0[0] = arrival, 0.0 if jerk_limited else v0
+            m = 1
+        top0[m] = 0.0 if jerk_limited else vel  # profiles end at zero acceleration
+        breaks[0] = t0
+        elapsed = 0.0
+        for i in range(1, m):
+            elapsed += nominal[i - 1]
+            breaks[i] = t0 + elapsed
+        tail = end - (t0 + arrival) > 1e-12 * max(1.0, abs(end))
+        breaks[m] = t0 + arrival if tail else end
+        # lengthen short changing pieces by whole ulps: forwards, each taking from the piece
+        # after it (which, if it changes too, takes from the one after it, and so on until
+        # a constant piece absorbs it); then backwards for the chains that end at the fixed
+        # last knot. A constant piece never asks for time.
+        for i in range(m - 1):
+            for _ in range(16):
+                if top0[i + 1] == top0[i] or breaks[i + 1] - breaks[i] >= nominal[i]:
+                    break
+                later = np.nextafter(breaks[i + 1], np.inf)
+                if not later < breaks[i + 2]:
+                    break
+                breaks[i + 1] = later
+        for i in range(m - 1, 0, -1):
+            for _ in range(16):
+                if top0[i + 1] == top0[i] or breaks[i + 1] - breaks[i] >= nominal[i]:
+                    break
+                earlier = np.nextafter(breaks[i], -np.inf)
+                if not earlier > breaks[i - 1]:
+                    break
+                breaks[i] = earlier
+        m = _drop_empty(breaks, top0, m)  # pieces the time grid has no room for
+        # the longest constant piece meets the forward and the backward integration
+        meet, longest = -1, 0.0
+        for i in range(m):
+            if top0[i + 1] == top0[i] and breaks[i + 1] - breaks[i] > longest:
+                meet, longest = i, breaks[i + 1] - breaks[i]
+        first = m if meet < 0 else meet
+        p, v = _forward(rows, breaks, top0, 0, first, start, v0, jerk_limited)
+        if meet >= 0 and not _meet(rows, breaks, top0, meet, m, p, v, goal, vf, jerk_limited):
+            _forward(rows, breaks, top0, meet, m, p, v, jerk_limited)  # no tiny correction
+        if tail:  # continue at the reached speed
+            h = breaks[m] - breaks[m - 1]
+            c = rows[m - 1]
+            rows[m, 0] = c[0] + h * (c[1] + h * (c[2] + h * c[3]))
+            rows[m, 1] = c[1] + h * (2.0 * c[2] + 3.0 * h * c[3])
+            m += 1
+    elif end > t0:
+        rows[0, 0], rows[0, 1], rows[0, 2], rows[0, 3] = start, v0, 0.0, 0.0
+        breaks[0] = t0
+        m = 1
+    breaks[m] = end
+    return m
+
+
+@_jit
 def stack_phases(
     start: FloatArray,
+    goal: FloatArray,
     v0: FloatArray,
+    vf: FloatArray,
     phases: FloatArray,
     counts: NDArray[np.int64],
     arrival: FloatArray,
@@ -439,48 +667,38 @@ def stack_phases(
 
     Joint ``q`` runs its phases from ``t0`` until ``t0 + arrival[q]`` and then
     continues at its reached velocity (zero acceleration) until the last
-    arrival. Phases shorter than 1e-12 of the time scale are integrated but get
-    no piece of their own; breakpoints closer than 1e-12 s are merged and every
-    cubic is re-expanded (Taylor shift) at the merged knots.
+    arrival (pieces by :func:`_own_pieces`). The joints' breakpoints are merged
+    (equal times once) and every cubic is re-expanded (Taylor shift) at the
+    merged knots.
     """
     dof = start.size
     end = t0 + arrival.max()
+    jerk_limited = False
+    for q in range(dof):
+        for k in range(counts[q]):
+            if phases[q, k, 2] != 0.0:
+                jerk_limited = True
     own_breaks = np.empty((dof, MAX_PHASES + 2))
     own_rows = np.zeros((dof, MAX_PHASES + 1, 4))
     sizes = np.zeros(dof, dtype=np.int64)  # pieces per joint
+    work = np.empty((2, MAX_PHASES + 2))
     for q in range(dof):
-        p, v = start[q], v0[q]
-        own_breaks[q, 0] = t0
-        m = 0
-        if arrival[q] > 0.0:
-            negligible = 1e-12 * max(1.0, abs(t0) + arrival[q])
-            for k in range(counts[q]):
-                h, acc, jerk = phases[q, k, 0], phases[q, k, 1], phases[q, k, 2]
-                if h > negligible:
-                    own_rows[q, m, 0] = p
-                    own_rows[q, m, 1] = v
-                    own_rows[q, m, 2] = acc / 2.0
-                    own_rows[q, m, 3] = jerk / 6.0
-                    own_breaks[q, m + 1] = own_breaks[q, m] + h
-                    m += 1
-                p += v * h + acc * h * h / 2.0 + jerk * h**3 / 6.0
-                v += acc * h + jerk * h * h / 2.0
-            if m == 0:  # every phase negligible: one piece holding the start state
-                own_rows[q, 0, 0] = start[q]
-                own_rows[q, 0, 1] = v0[q]
-                m = 1
-            own_breaks[q, m] = t0 + arrival[q]
-        if end - own_breaks[q, m] > 1e-12 * max(1.0, abs(end)):  # continue at the reached speed
-            if m == 0:
-                own_rows[q, 0, 0], own_rows[q, 0, 1] = start[q], v0[q]
-            else:
-                h = own_breaks[q, m] - own_breaks[q, m - 1]
-                c = own_rows[q, m - 1]
-                own_rows[q, m, 0] = c[0] + c[1] * h + c[2] * h * h + c[3] * h**3
-                own_rows[q, m, 1] = c[1] + 2.0 * c[2] * h + 3.0 * c[3] * h * h
-            m += 1
-        own_breaks[q, m] = end
-        sizes[q] = m
+        sizes[q] = _own_pieces(
+            start[q],
+            goal[q],
+            v0[q],
+            vf[q],
+            phases[q],
+            counts[q],
+            arrival[q],
+            t0,
+            end,
+            jerk_limited,
+            own_breaks[q],
+            own_rows[q],
+            work[0],
+            work[1],
+        )
     every = np.empty(sizes.sum() + dof)
     n = 0
     for q in range(dof):
@@ -491,17 +709,17 @@ def stack_phases(
     knots[0] = every[0]
     count = 1
     for t in every[1:]:
-        if t - knots[count - 1] > 1e-12:
+        if t > knots[count - 1]:
             knots[count] = t
             count += 1
-    knots[count - 1] = end
     knots = knots[:count]
     out = np.zeros((count - 1, dof, 4))
     for q in range(dof):
         seg = 0
         for m in range(count - 1):
-            mid = 0.5 * (knots[m] + knots[m + 1])
-            while seg + 1 < sizes[q] and own_breaks[q, seg + 1] <= mid:
+            # every own knot is a merged knot: the piece starting at or before knots[m]
+            # (not the midpoint, which for two adjacent floats is one of them)
+            while seg + 1 < sizes[q] and own_breaks[q, seg + 1] <= knots[m]:
                 seg += 1
             c = own_rows[q, seg]
             s = knots[m] - own_breaks[q, seg]
@@ -538,7 +756,7 @@ def plan_two_state(
     arrival = minimum.copy()
     if mode != NONE:
         arrival[:] = minimum[joint] if mode == SLOWEST else duration
-    breaks, coefficients = stack_phases(start, v0, phases, counts, arrival, t0)
+    breaks, coefficients = stack_phases(start, goal, v0, vf, phases, counts, arrival, t0)
     return status, joint, minimum, breaks, coefficients
 
 
@@ -551,6 +769,6 @@ def warm_up() -> None:
             _, _, minimum, phases, counts = solve_two_state(
                 np.zeros(1), one, v, v, one, one, np.full(1, jerk), SLOWEST, 0.0
             )
-            stack_phases(np.zeros(1), v, phases, counts, minimum, 0.0)
+            stack_phases(np.zeros(1), one, v, v, phases, counts, minimum, 0.0)
             for mode in (NONE, SLOWEST, GIVEN):
                 plan_two_state(np.zeros(1), one, v, v, one, one, np.full(1, jerk), mode, 10.0, 0.0)

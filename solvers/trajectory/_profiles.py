@@ -65,9 +65,14 @@ class Profile:
         table = np.zeros((1, kernel.MAX_PHASES, 3))
         if self.phases:
             table[0, : len(self.phases)] = self.phases
+        p, v = self.start_position, self.start_velocity
+        for h, a, j in self.phases:  # the end state, to integrate back from
+            p, v = p + h * (v + h * (a / 2.0 + h * j / 6.0)), v + h * (a + h * j / 2.0)
         breaks, coefficients = kernel.stack_phases(
             np.array([self.start_position]),
+            np.array([p]),
             np.array([self.start_velocity]),
+            np.array([v]),
             table,
             np.array([len(self.phases)], dtype=np.int64),
             np.array([self.duration]),

@@ -185,8 +185,9 @@ def time_optimal_two_state(
                 f"arrive at {later[0]:.9g} s instead"
             )
             total, (status, joint, _, phases, counts) = later
+            arrive = np.full(start.size, total)
             breaks, coefficients = kernel.stack_phases(
-                start, start_velocity, phases, counts, np.full(start.size, total), t0
+                start, goal, start_velocity, goal_velocity, phases, counts, arrive, t0
             )
     if status == kernel.BLOCKED:
         extras: dict[str, object] = {

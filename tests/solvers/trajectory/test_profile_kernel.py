@@ -4,7 +4,9 @@
   ramp distance written here from the textbook formulas;
 - its stacked piecewise cubic against a direct integration of every joint's
   constant-jerk phases (written here with numpy, no shared code);
-- its status codes for every refusal.
+- its status codes for every refusal;
+- whole plans at the edges of double precision (long motions, short phases),
+  certified by the independent certificate.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from solvers.trajectory import _profile_kernel as kernel
+from solvers.trajectory._result import certify_motion
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
 
 def _ramp_distance(v_from: float, v_to: float, a: float, j: float) -> float:
@@ -111,7 +115,7 @@ def test_stacked_cubic_is_the_integral_of_each_joints_phases(moves, jerk, mode, 
         assert status in (kernel.OK, kernel.BLOCKED, kernel.NO_MOTION)
         return
     arrival = minimum if mode == kernel.NONE else np.full(start.size, minimum[joint])
-    breaks, coefficients = kernel.stack_phases(start, v0, phases, counts, arrival, t0)
+    breaks, coefficients = kernel.stack_phases(start, goal, v0, vf, phases, counts, arrival, t0)
     assert breaks[0] == t0 and breaks[-1] == pytest.approx(t0 + arrival.max(), abs=1e-12)
     assert np.all(np.diff(breaks) > 0)
     t = np.linspace(breaks[0], breaks[-1], 997)
@@ -158,3 +162,125 @@ def test_status_codes() -> None:
         zero, goal, zero, zero, one, one, inf, kernel.GIVEN, 1.0, 0.0
     )
     assert status == kernel.TOO_SHORT
+
+
+def _certified(spec: TrajectorySpec) -> None:
+    certificate = certify_motion(plan_trajectory(spec), strict=False).certificate
+    assert certificate.ok, certificate.failures()[:3]
+
+
+def _two_state(start, goal, v, a, j=None, **kw) -> TrajectorySpec:
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.array([start, goal], dtype=float),
+        max_velocity=np.asarray(v, dtype=float),
+        max_acceleration=np.asarray(a, dtype=float),
+        max_jerk=None if j is None else np.asarray(j, dtype=float),
+        **kw,
+    )
+
+
+def test_short_jerk_phases_late_in_a_long_motion_keep_every_limit() -> None:
+    # 5e-5 s jerk phases at t = 5075 s: a piece's duration is only known to ulp(5075) = 9e-13 s,
+    # which used to leave the end acceleration 5e-9 off and the jerk 2e-8 over its limit
+    _certified(
+        _two_state(
+            [3.94727524, -4.11691842],
+            [4.28026548, 41.83462402],
+            [0.03766812, 0.0090549],
+            [0.48551076, 0.12735645],
+            [9136.90007136, 114.00424966],
+            velocities=np.array([[0.0, 0.00479722], [-0.00476901, 0.0]]),
+        )
+    )
+
+
+def test_triangle_ramps_late_in_a_long_motion_keep_the_jerk_limit() -> None:
+    # +j, -j ramps of 7.7e-4 s with no constant piece between them, the second pair at
+    # t = 15 349 s: rounding there used to put the jerk 2e-9 (relative) over its limit
+    spec = _two_state(
+        [0.0],
+        [14.511978018009167],
+        [99.23015805225559],
+        [17.776824044780323],
+        [1602.4632705304612],
+        times=np.array([0.0, 15349.489953902395]),
+    )
+    _certified(spec)
+
+
+def test_a_long_resolved_trapezoid_has_no_cancellation() -> None:
+    # joint 0 is re-solved for ~1e5 s: its cruise speed is the small root of a quadratic
+    # whose textbook form (b - sqrt(b^2 - 4c)) / 2 loses every digit there
+    _certified(_two_state([0.0, 0.0], [426.355650, 513.72], [186.06, 0.0054], [39.32, 2.75]))
+
+
+def test_ramps_below_the_time_grid_are_made_gentle() -> None:
+    # 1e-9 of distance in 565 s at a = 8.3: the steepest ramps last 2e-13 s, two ulps at t = 565
+    spec = _two_state(
+        [0.0, 0.0],
+        [8.53163426896026e-10, 1.0],
+        [6.36, 1.0],
+        [8.2565, 1.0],
+        times=np.array([0.0, 565.6278742523493]),
+    )
+    _certified(spec)
+    traj = plan_trajectory(spec).trajectory
+    assert traj.evaluate([traj.end_time])[0][0] == pytest.approx(8.53163426896026e-10, abs=1e-18)
+
+
+wide = st.floats(-3.0, 3.0).map(lambda e: 10.0**e)
+
+
+@given(
+    dof=st.integers(1, 4),
+    data=st.data(),
+    jerk=st.booleans(),
+    sync=st.sampled_from(["time", "none"]),
+)
+def test_rest_to_rest_over_six_decades_is_always_certified(dof, data, jerk, sync) -> None:
+    # limits from 1e-3 to 1e3, jerk to 1e5, distances from 1e-9 to 1e3: durations up to ~1e5 s
+    def vector(strategy):
+        return np.array([data.draw(strategy) for _ in range(dof)])
+
+    start = vector(st.floats(-1e3, 1e3))
+    goal = start + vector(st.floats(-3.0, 3.0).map(lambda e: 10.0**e)) * vector(
+        st.sampled_from([-1.0, 1.0])
+    ) * vector(st.sampled_from([1.0, 1.0, 1.0, 1e-6, 1e-9]))
+    spec = _two_state(
+        start,
+        goal,
+        vector(wide),
+        vector(wide),
+        vector(st.floats(-2.0, 5.0).map(lambda e: 10.0**e)) if jerk else None,
+        sync=sync,
+    )
+    _certified(spec)
+
+
+def test_knots_one_ulp_apart_keep_each_joints_own_piece() -> None:
+    # joint 0 starts a jerk at 8192 + ulp, joint 1 at 8192 + 2 ulp: the merged piece between
+    # the two knots is joint 1's hold (the midpoint of two adjacent floats is one of them, so
+    # a midpoint lookup would extrapolate its jerk piece back by an ulp: a 2e-8 jump)
+    from solvers.certificate import Promises, certify
+
+    t0 = 8192.0
+    ulp = np.spacing(t0)
+    jerk, ramp = 1e4, 2.0**-13  # exactly on the time grid: no piece needs lengthening
+    phases = np.zeros((2, kernel.MAX_PHASES, 3))
+    arrival = np.zeros(2)
+    for q, knot in enumerate((ulp, 2 * ulp)):
+        phases[q, 0] = (knot, 0.0, 0.0)
+        phases[q, 1] = (ramp, 0.0, jerk)
+        phases[q, 2] = (ramp, jerk * ramp, -jerk)
+        arrival[q] = knot + 2 * ramp
+    counts = np.array([3, 3])
+    zero = np.zeros(2)
+    goal = np.full(2, jerk * ramp**3)  # +j, -j: distance j r^3 from rest
+    velocity = np.full(2, jerk * ramp**2)
+    breaks, coefficients = kernel.stack_phases(
+        zero, goal, zero, velocity, phases, counts, arrival, t0
+    )
+    assert t0 + ulp in breaks and t0 + 2 * ulp in breaks
+    certificate = certify(breaks, coefficients, Promises(continuity_order=2))
+    assert certificate.ok, certificate.failures()
