@@ -8,8 +8,13 @@ the segment ends or at the real roots of ``q^(d+1)``. Every array step covers
 all joints and segments at once, so a certificate costs a few numpy calls per
 derivative order, not per check.
 
-Tolerances: a value matches when ``|actual - expected| <= tol * max(1, |expected|)``;
-a limit holds when ``max |q^(d)| <= limit + tol * max(1, limit)``.
+Tolerances: a value matches when ``|actual - expected| <= tol * max(1, |expected|, S)``,
+where ``S = sum_k |c_k tau^k|`` is the size of the polynomial's terms at that
+point (the scale below which double precision cannot resolve the value: an
+acceleration of a segment whose terms are 1e6 is only known to ~1e-10, however
+exact its coefficients); a continuity jump likewise against the larger of the
+two sides and the left side's terms; a limit holds when
+``max |q^(d)| <= limit + tol * max(1, limit)``.
 """
 
 from __future__ import annotations
@@ -149,31 +154,43 @@ class _Segments:
         times: NDArray[np.float64],
         joints: NDArray[np.int64],
         orders: NDArray[np.int64],
-    ) -> NDArray[np.float64]:
-        """``q_joint^(order)(time)`` for each entry (end time -> last segment), Horner's rule."""
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``q_joint^(order)(time)`` for each entry (end time -> last segment), Horner's rule.
+
+        Also returns each value's rounding scale ``sum_k |c_k tau^k|``: no
+        evaluation in double precision resolves the value better than about
+        ``1e-16`` of it.
+        """
         m = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, self.h.size - 1)
         tau = times - self.t[m]
         out = np.empty(times.size)
+        magnitude = np.empty(times.size)
         for d in np.unique(orders):
             sel = orders == d
             poly = self.deriv(int(d))[m[sel], joints[sel], :]
             acc = np.zeros(poly.shape[0])
+            size = np.zeros(poly.shape[0])
             for power in range(poly.shape[1] - 1, -1, -1):
                 acc = acc * tau[sel] + poly[:, power]
+                size = size * np.abs(tau[sel]) + np.abs(poly[:, power])
             out[sel] = acc
-        return out
+            magnitude[sel] = size
+        return out, magnitude
 
     def jumps(self, order: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """|left - right| of the ``order``-th derivative at the interior knots, and its scale.
 
-        Both are (M-1, dof); the scale is ``max(1, |left|, |right|)``.
+        Both are (M-1, dof); the scale is ``max(1, |left|, |right|, sum |left terms|)``
+        (the last: the rounding scale of evaluating the left piece at its end).
         """
         cached = self._jumps.get(order)
         if cached is None:
             d = self.deriv(order)
-            left = np.sum(d[:-1] * self.h[:-1, None, None] ** self._powers, axis=2)
+            terms = d[:-1] * self.h[:-1, None, None] ** self._powers
+            left = np.sum(terms, axis=2)
             right = d[1:, :, 0]
             scale = np.maximum(1.0, np.maximum(np.abs(left), np.abs(right)))
+            scale = np.maximum(scale, np.sum(np.abs(terms), axis=2))
             cached = (np.abs(left - right), scale)
             self._jumps[order] = cached
         return cached
@@ -245,9 +262,10 @@ class _Segments:
         return peaks, times
 
 
-def _match(expected: float, actual: float, tol: float) -> tuple[float, bool]:
+def _match(expected: float, actual: float, tol: float, size: float = 0.0) -> tuple[float, bool]:
+    """``|actual - expected| <= tol max(1, |expected|, size)``; ``size``: the rounding scale."""
     residual = abs(actual - expected)
-    ok = math.isfinite(actual) and residual <= tol * max(1.0, abs(expected))
+    ok = math.isfinite(actual) and residual <= tol * max(1.0, abs(expected), size)
     return _finite(residual), ok
 
 
@@ -280,9 +298,11 @@ def certify(
         times = np.array([bc.time for bc in promises.boundary], dtype=float)
         joints = np.array([bc.joint for bc in promises.boundary], dtype=np.int64)
         orders = np.array([bc.derivative for bc in promises.boundary], dtype=np.int64)
-        measured = seg.values_at(times, joints, orders).tolist()
-        for bc, actual in zip(promises.boundary, measured, strict=True):
-            residual, ok = _match(bc.value, actual, tolerance)
+        measured, sizes = seg.values_at(times, joints, orders)
+        for bc, actual, size in zip(
+            promises.boundary, measured.tolist(), sizes.tolist(), strict=True
+        ):
+            residual, ok = _match(bc.value, actual, tolerance, size)
             checks.append(
                 CheckResult(
                     "boundary",
@@ -299,9 +319,9 @@ def certify(
     if promises.vias:
         times = np.array([via.time for via in promises.vias], dtype=float)
         joints = np.array([via.joint for via in promises.vias], dtype=np.int64)
-        measured = seg.values_at(times, joints, np.zeros(times.size, dtype=np.int64)).tolist()
-        for via, actual in zip(promises.vias, measured, strict=True):
-            residual, ok = _match(via.value, actual, tolerance)
+        measured, sizes = seg.values_at(times, joints, np.zeros(times.size, dtype=np.int64))
+        for via, actual, size in zip(promises.vias, measured.tolist(), sizes.tolist(), strict=True):
+            residual, ok = _match(via.value, actual, tolerance, size)
             checks.append(
                 CheckResult(
                     "via",

@@ -119,3 +119,36 @@ def test_exact_limits_equal_a_per_segment_polyroots_oracle(segments, dof, k, see
             assert check.ok
             compared += 1
     assert compared == dof * len(limits)
+
+
+def test_value_tolerance_scales_with_the_terms_it_is_computed_from() -> None:
+    # v(tau) = 3e6 tau - 3e6 tau^2 on [0, 1]: v(1) = 0 from terms of 6e6, which double
+    # precision resolves only to ~1e-9; the tolerance is 1e-9 of the terms (6e-3), no finer
+    breaks = np.array([0.0, 1.0])
+    coeffs = np.array([[[0.0, 0.0, 1.5e6, -1e6]]])
+
+    def ok(velocity: float) -> bool:
+        promise = Promises(boundary=[BoundaryCondition(1.0, 0, 1, velocity)])
+        return certify(breaks, coeffs, promise).ok
+
+    assert ok(0.0) and ok(1e-3)  # within the rounding scale of the terms
+    assert not ok(1e-1)  # a real error on that scale still fails
+    # a value from small terms keeps the absolute 1e-9 floor
+    small = np.array([[[0.0, 0.0, 1.5, -1.0]]])
+    promise = Promises(boundary=[BoundaryCondition(1.0, 0, 1, 1e-6)])
+    assert not certify(breaks, small, promise).ok
+
+
+def test_fast_quintics_are_certified() -> None:
+    # 100-unit moves in 0.035 s: accelerations of 1e6, whose end value 0 is computed from
+    # terms of that size (these failed the boundary check by 2e-9 before the term scale)
+    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+    for duration in (0.035, 0.1):
+        spec = TrajectorySpec(
+            method="quintic",
+            waypoints=np.array([[0.0, 50.0], [300.0, -250.0], [-100.0, 400.0]]),
+            times=np.array([0.0, duration / 2, duration]),
+        )
+        assert certify_motion(plan_trajectory(spec), strict=False).certificate.ok
