@@ -26,14 +26,36 @@ _NAME = "scipy-superlu"
 def _solve(
     matrix: sp.spmatrix | sp.sparray, rhs: NDArray[np.float64]
 ) -> NDArray[np.float64] | None:
+    """LU solve of the row-equilibrated system, with two steps of iterative refinement.
+
+    Segment times that span decades put rows of very different sizes into one
+    system (a via velocity came out 1.5e-8 off, relative, with segments of
+    0.2 s and 6 000 s): rows are scaled to unit max-norm first, and two
+    correction steps from the scaled residual recover digits the
+    factorization lost.
+    """
+    a = sp.csr_matrix(matrix)
+    size = np.abs(a).max(axis=1).toarray().ravel()
+    scale = 1.0 / np.where(size > 0.0, size, 1.0)
+    a = sp.csc_matrix(sp.diags(scale) @ a)
+    b = rhs * (scale[:, None] if rhs.ndim == 2 else scale)
     with warnings.catch_warnings():
         warnings.simplefilter("error", spla.MatrixRankWarning)
         try:
-            lu = spla.splu(sp.csc_matrix(matrix))
+            lu = spla.splu(a)
         except (RuntimeError, spla.MatrixRankWarning):
             return None
-    x = np.asarray(lu.solve(rhs), dtype=float)
-    return x if np.all(np.isfinite(x)) else None
+    x = np.asarray(lu.solve(b), dtype=float)
+    if not np.all(np.isfinite(x)):
+        return None
+    residual = b - a @ x
+    for _ in range(2):
+        refined = x + np.asarray(lu.solve(residual), dtype=float)
+        again = b - a @ refined
+        if not (np.all(np.isfinite(refined)) and np.abs(again).sum() < np.abs(residual).sum()):
+            break
+        x, residual = refined, again
+    return x
 
 
 def _residual(a: sp.spmatrix | sp.sparray, x: NDArray[np.float64], b: NDArray[np.float64]) -> float:

@@ -167,6 +167,8 @@ def _refuse_unbounded_limits(
             right_values = traj.derivative(lower).coefficients[1:, :, 0]
             gaps = np.abs(left_values - right_values)
             scale = np.maximum(1.0, np.maximum(np.abs(left_values), np.abs(right_values)))
+            # a jump below 1e-9 of the terms the left value is computed from is rounding
+            scale = np.maximum(scale, np.einsum("mjk,mk->mj", np.abs(left), powers))
             bad = np.argwhere(gaps > 1e-9 * scale)
             for m, j in bad:
                 if not math.isfinite(float(limits[d][j])):

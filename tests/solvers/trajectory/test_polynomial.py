@@ -180,3 +180,18 @@ def test_jerk_limit_on_a_c1_cubic_is_refused_not_certified() -> None:
         via_velocities="continuous_acceleration",
     )
     assert certify_motion(plan_trajectory(spline)).certificate.ok
+
+
+def test_quintic_with_segment_times_over_seven_decades_is_certified() -> None:
+    # segments of 0.23 s, 6 230 s and 0.0016 s in one square system: without row
+    # equilibration and iterative refinement its via velocity came out 1.6e-8 off (relative)
+    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+    spec = TrajectorySpec(
+        method="quintic",
+        waypoints=np.array([[1.02678738], [46.48911127], [82.70612802], [119.65206475]]),
+        times=np.array([0.0, 2.25164732e-01, 6.22994593e03, 6.22994757e03]),
+    )
+    certificate = certify_motion(plan_trajectory(spec), strict=False).certificate
+    assert certificate.ok, certificate.failures()
