@@ -36,7 +36,6 @@ __all__ = [
     "join",
     "rest_to_rest",
     "stop_promises",
-    "time_optimal",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -61,17 +60,6 @@ def blend_time(distance: float, duration: float, acceleration: float) -> float:
     a = abs(acceleration)
     disc = max((a * duration) ** 2 - 4.0 * a * d, 0.0)
     return 2.0 * d / (a * duration + math.sqrt(disc))
-
-
-def time_optimal(distance: float, max_velocity: float, max_acceleration: float) -> float:
-    """Shortest rest-to-rest duration [s] under the limits: a trapezoid, or a triangle.
-
-    The triangle applies when the limit speed is not reached (``|dq| a <= v^2``).
-    """
-    d = abs(distance)
-    if d * max_acceleration <= max_velocity**2:
-        return 2.0 * math.sqrt(d / max_acceleration)
-    return d / max_velocity + max_velocity / max_acceleration
 
 
 def hold(position: float, start: float, end: float) -> JointPieces:

@@ -532,6 +532,29 @@ def _meet(
 
 
 @_jit
+def _lower_peaks(breaks: FloatArray, top0: FloatArray, nominal: FloatArray, m: int) -> None:
+    """Lower the peak at the end of a changing piece that rounding left shorter than nominal.
+
+    With no constant piece to take time from (a triangle of velocity, or of
+    acceleration), the piece's rate over its rounded duration would exceed the
+    limit by ``ulp(t) / duration``, relative. Moving the peak it rises (or
+    falls) to by that fraction keeps the rate at its nominal value and lowers
+    the neighbour's too; the motion changes by about ``peak ulp(t)``. Only a
+    peak (a value both neighbouring pieces move away from) is moved.
+    """
+    for i in range(m):
+        d = breaks[i + 1] - breaks[i]
+        change = top0[i + 1] - top0[i]
+        if change == 0.0 or d >= nominal[i]:
+            continue
+        short = change * (1.0 - d / nominal[i])
+        if i + 1 < m and (top0[i + 2] - top0[i + 1]) * change < 0.0:
+            top0[i + 1] -= short  # the peak this piece rises to
+        elif i > 0 and (top0[i] - top0[i - 1]) * change < 0.0:
+            top0[i] += short  # the peak this piece falls from
+
+
+@_jit
 def _drop_empty(breaks: FloatArray, top0: FloatArray, m: int) -> int:
     """Merge pieces of zero rounded duration into their successor (or predecessor)."""
     i = 0
@@ -628,6 +651,7 @@ def _own_pieces(
                 if not earlier > breaks[i - 1]:
                     break
                 breaks[i] = earlier
+        _lower_peaks(breaks, top0, nominal, m)  # short pieces with no constant neighbour
         m = _drop_empty(breaks, top0, m)  # pieces the time grid has no room for
         # the longest constant piece meets the forward and the backward integration
         meet, longest = -1, 0.0

@@ -15,22 +15,17 @@ move starts when every joint has arrived at the previous waypoint.
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers.certificate import Promises
-from solvers.errors import InvalidInput
-from solvers.trajectory._blends import (
-    JointPieces,
-    assemble,
-    hold,
-    join,
-    rest_to_rest,
-    stop_promises,
-    time_optimal,
-)
+from solvers.errors import InvalidInput, TooLarge
+from solvers.trajectory import _profile_kernel as kernel
+from solvers.trajectory._blends import MAX_PIECES, stop_promises
+from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._request_checks import (
     refuse_motion_at_waypoints,
     refuse_unbounded_limit,
@@ -42,9 +37,6 @@ from solvers.trajectory.planner import TrajectorySpec, register_method
 __all__ = ["ptp", "refuse_unsupported"]
 
 FloatArray = NDArray[np.float64]
-
-#: A joint whose own time is this close to the segment's time uses the segment's time.
-_SAME_TIME = 1e-12
 
 
 def ptp(
@@ -58,47 +50,55 @@ def ptp(
     """Time-optimal trapezoids through ``waypoints`` (N x dof), stopping at each.
 
     ``max_velocity`` [unit/s] and ``max_acceleration`` [unit/s^2] per joint.
+    Each move is one call of the compiled two-state kernel
+    (:mod:`solvers.trajectory._profile_kernel`, without a jerk limit): the
+    same trapezoids as ``time_optimal`` between two rest states.
     """
     started = time.perf_counter()
     n, dof = waypoints.shape
-    per_joint: list[list[JointPieces]] = [[] for _ in range(dof)]
+    points = np.ascontiguousarray(waypoints, dtype=float)
+    v = np.ascontiguousarray(max_velocity, dtype=float)
+    a = np.ascontiguousarray(max_acceleration, dtype=float)
+    rest, no_jerk = np.zeros(dof), np.full(dof, math.inf)
+    moves: list[PiecewisePolynomial] = []
     times = [start_time]
     notes: list[str] = []
+    segments = 0
     for k in range(n - 1):
-        q0, q1 = waypoints[k], waypoints[k + 1]
-        own = [
-            time_optimal(float(q1[j] - q0[j]), float(max_velocity[j]), float(max_acceleration[j]))
-            for j in range(dof)
-        ]
-        duration = max(own)
-        t0 = times[-1]
-        t1 = t0 + duration
-        times.append(t1)
-        if t1 == t0:  # no move, or one too small to take a representable time
+        q0, q1, t0 = points[k], points[k + 1], times[-1]
+        _, _, own, breaks, coefficients = kernel.plan_two_state(
+            q0, q1, rest, rest, v, a, no_jerk, kernel.NONE, 0.0, t0
+        )
+        duration = float(own.max())
+        times.append(t0 + duration)
+        if times[-1] == t0:  # no move, or one too small to take a representable time
             notes.append(f"waypoints[{k + 1}] equals waypoints[{k}]: that move takes no time")
             continue
-        for j in range(dof):
-            same = sync == "time" or duration - own[j] <= _SAME_TIME * duration
-            arrive = t1 if same else t0 + own[j]  # == t0: a move below the time resolution
-            pieces = []
-            if arrive > t0:
-                pieces.append(
-                    rest_to_rest(float(q0[j]), float(q1[j]), t0, arrive, float(max_acceleration[j]))
-                )
-            if arrive < t1:
-                pieces.append(hold(float(q1[j]), arrive, t1))
-            per_joint[j].append(join(pieces))
-    if times[-1] == start_time:
+        if sync == "time":  # every joint re-solved to arrive with the slowest
+            _, _, _, breaks, coefficients = kernel.plan_two_state(
+                q0, q1, rest, rest, v, a, no_jerk, kernel.GIVEN, duration, t0
+            )
+        segments += breaks.size - 1
+        if segments * dof > MAX_PIECES:
+            raise TooLarge(
+                f"the answer would have over {segments} segments (every joint's blend knots "
+                f"merged) x {dof} joints = {segments * dof} polynomials; the cap is "
+                f"{MAX_PIECES}: send fewer waypoints or joints per request",
+                loc=("waypoints",),
+                extras={"limit": MAX_PIECES, "polynomials": segments * dof},
+            )
+        moves.append(PiecewisePolynomial(breaks, coefficients))
+    if not moves:
         raise InvalidInput(
             "every waypoint equals waypoints[0]: there is no motion to time", loc=("waypoints",)
         )
-    trajectory = assemble([join(p) for p in per_joint])
+    trajectory = PiecewisePolynomial.concatenate(moves)
     boundary, vias = stop_promises(waypoints, np.asarray(times))
     promises = Promises(
         boundary=boundary,
         vias=vias,
         continuity_order=1,
-        limits={1: np.asarray(max_velocity, float), 2: np.asarray(max_acceleration, float)},
+        limits={1: v, 2: a},
     )
     profile = "all joints end together" if sync == "time" else "each joint at its own time"
     return MotionResult(
@@ -108,7 +108,7 @@ def ptp(
             f"{method_name}: time-optimal trapezoid per joint from the limits, sync = {sync} "
             f"({profile}), stopping at each of {n} waypoints (closed form)"
         ),
-        solver="closed form",
+        solver="closed form (compiled per-joint profiles)",
         timings={"solve": time.perf_counter() - started},
         notes=notes,
     )

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
-from solvers.trajectory._blends import blend_time, time_optimal
+from solvers.trajectory._blends import blend_time
 from solvers.trajectory.lspb import lspb
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._motion_checks import check_motion, close, peak, value
@@ -176,8 +176,8 @@ def test_from_limits_trapezoid_and_triangle() -> None:
     assert result.trajectory.duration == pytest.approx(3.5)
     assert peak(result, 0, 1) == pytest.approx(1.0)
     assert peak(result, 1, 1) == pytest.approx(1.0)  # sqrt(a |dq|) = 1 < 2: a triangle
-    assert value(result, 1.0, 1) == pytest.approx(0.5)  # arrived at T = 1 and holds
-    assert time_optimal(0.5, 2.0, 2.0) == pytest.approx(1.0)
+    assert value(result, 1.0, 1) == pytest.approx(0.5)  # arrived at T = 2 sqrt(0.5 / 2) = 1
+    assert value(result, 1.0, 1, 1) == pytest.approx(0.0, abs=1e-12)  # and holds
 
 
 def test_from_limits_sync_time_ends_together_within_limits() -> None:

@@ -120,3 +120,14 @@ def test_an_answer_over_the_polynomial_cap_is_refused() -> None:
         ptp(waypoints, np.ones(16), 2.0 * np.ones(16))
     assert info.value.extras["limit"] == MAX_PIECES
     assert "segments" in info.value.detail and "16 joints" in info.value.detail
+
+
+def test_a_short_triangle_late_in_the_motion_keeps_its_acceleration_limit() -> None:
+    # joint 1's second move is a velocity triangle of 2 x 7.5e-5 s that starts at t = 9 526 s,
+    # where a piece's duration is only known to 1.8e-12 s and there is no cruise to take
+    # time from (the class of answers that exceeded their acceleration limit by ~1e-8 in
+    # a random sweep; see the kernel's _lower_peaks)
+    waypoints = np.array([[0.0, 0.0], [9526.0, 0.0], [9526.0, 1.1e-7]])
+    result = ptp(waypoints, np.array([1.0, 23.494927830369967]), np.array([1.0, 19.5591085493163]))
+    certificate = certify_motion(result, strict=False).certificate
+    assert certificate.ok, certificate.failures()
