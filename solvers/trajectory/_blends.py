@@ -126,6 +126,9 @@ def assemble(per_joint: Sequence[JointPieces]) -> PiecewisePolynomial:
         )
     starts = knots[:-1]
     mids = 0.5 * (knots[:-1] + knots[1:])
+    # the midpoint of two adjacent floats is one of them: then the interval is the piece
+    # that starts at (or before) its start, not the one that starts at its end
+    mids = np.where(mids < knots[1:], mids, starts)
     out = np.zeros((starts.size, len(per_joint), 3))
     for j, (breaks, coeffs) in enumerate(per_joint):
         c = np.zeros((coeffs.shape[0], 3))

@@ -160,27 +160,56 @@ def _minimum_scale(fits: Callable[[float], bool]) -> float:
     return high
 
 
+def _grid_span(start: float, end: float, nominal: float) -> float:
+    """``end`` moved up by whole ulps until ``end - start >= nominal`` (at most 16)."""
+    for _ in range(16):
+        if end - start >= nominal:
+            break
+        end = float(np.nextafter(end, np.inf))
+    return end
+
+
 def _pieces(positions: FloatArray, taus: FloatArray, blends: CraigBlends) -> JointPieces:
-    """Parabolas and lines of one joint in time order; empty pieces dropped."""
+    """Parabolas and lines of one joint in time order; empty pieces dropped.
+
+    Each blend's acceleration is its velocity change over its duration as the
+    breakpoints hold it (a difference of absolute times, rounded): so the
+    velocity is continuous to rounding at both ends however short the blend
+    (a 3e-12 s blend at t = 105 s is 200 ulps: with the nominal acceleration
+    its end velocity was 0.4% of the change off). A blend that rounding made
+    shorter than nominal ends a few ulps later (the line after it starts
+    later), so its acceleration never exceeds the nominal one.
+    """
     n = positions.size
     t, acc, vel = blends.blend_times, blends.accelerations, blends.velocities
+    first_end = _grid_span(float(taus[0]), float(taus[0] + t[0]), float(t[0]))
+    first = first_end - float(taus[0])
     starts: list[float] = [float(taus[0])]
-    coeffs: list[list[float]] = [[float(positions[0]), 0.0, 0.5 * acc[0]]]
+    a0 = vel[0] / first if first > 0.0 else acc[0]
+    coeffs: list[list[float]] = [[float(positions[0]), 0.0, 0.5 * a0]]
+    begin = first_end
     for i in range(n - 1):
-        begin = taus[0] + t[0] if i == 0 else taus[i] + 0.5 * t[i]
         anchor = 1 if i == 0 else i  # the first line runs through q_2, the others through q_i
         value = positions[anchor] + vel[i] * (begin - taus[anchor])
         starts.append(float(begin))
         coeffs.append([float(value), float(vel[i]), 0.0])
         if i < n - 2:
-            begin = taus[i + 1] - 0.5 * t[i + 1]
+            begin = float(taus[i + 1] - 0.5 * t[i + 1])
+            end = _grid_span(begin, float(taus[i + 1] + 0.5 * t[i + 1]), float(t[i + 1]))
             value = positions[anchor] + vel[i] * (begin - taus[anchor])
-            starts.append(float(begin))
-            coeffs.append([float(value), float(vel[i]), 0.5 * acc[i + 1]])
+            span = end - begin
+            blend = (vel[i + 1] - vel[i]) / span if span > 0.0 else acc[i + 1]
+            starts.append(begin)
+            coeffs.append([float(value), float(vel[i]), 0.5 * blend])
+            begin = end
     last_start = float(taus[-1] - t[-1])
-    last = float(taus[-1]) - last_start  # the stored interval: ends at rest to rounding
+    last = float(taus[-1]) - last_start  # the stored interval
+    if last < t[-1] and last_start > starts[-1]:
+        last_start = float(np.nextafter(last_start, -np.inf))  # give the last blend its time
+        last = float(taus[-1]) - last_start
+    a_last = -vel[n - 2] / last if last > 0.0 else acc[-1]  # from the line's speed to rest
     starts.append(last_start)
-    coeffs.append([positions[-1] + 0.5 * acc[-1] * last**2, -acc[-1] * last, 0.5 * acc[-1]])
+    coeffs.append([positions[-1] + 0.5 * a_last * last**2, -a_last * last, 0.5 * a_last])
     ends = [*starts[1:], float(taus[-1])]
     keep = [i for i in range(len(starts)) if ends[i] > starts[i]]
     kept = np.array([coeffs[i] for i in keep], dtype=float)

@@ -219,3 +219,27 @@ def test_random_weak_blends_are_refused_and_the_minimum_fits(
         multi_lspb(one, times, fixed[:, [joint]])  # the reported minimum fits
     else:
         pytest.fail("blends far too weak were accepted")
+
+
+def test_blends_of_a_few_picoseconds_keep_the_velocity_continuous() -> None:
+    # joint 1 barely moves while the common blend acceleration is 9e4: its via blend lasts
+    # 3e-12 s at t = 105 s (200 ulps); with the nominal acceleration over the rounded blend
+    # its velocity jumped by 1e-9 there and the request was refused as unbounded
+    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+    waypoints = np.array(
+        [
+            [-2.70297560e02, -2.97254640e-05, -3.78411774e01, -1.01933539e-03, -1.32153234e-02],
+            [-3.80093140e02, -5.69555149e-05, -1.02479388e02, -9.09172366e-06, -1.32867424e-02],
+            [-1.56650625e02, -5.69555149e-05, -7.19523722e01, 3.26682868e-04, -1.33954915e-02],
+        ]
+    )
+    spec = TrajectorySpec(
+        method="multi_lspb",
+        waypoints=waypoints,
+        times=np.array([0.0, 104.93311271, 105.12987414]),
+        blend_acceleration=np.full(5, 90769.51084835),
+    )
+    certificate = certify_motion(plan_trajectory(spec), strict=False).certificate
+    assert certificate.ok, certificate.failures()
