@@ -19,6 +19,7 @@ $(VENV)/.bench-installed: $(STAMP)
 	@touch $@
 
 serve: $(STAMP)
+	$(BIN)/python -m solvers.kernels  # compile the numba kernels (about 20 s once, then cached)
 	$(BIN)/python -m uvicorn service.app:app --host $(HOST) --port $(PORT)
 
 lint: $(STAMP)

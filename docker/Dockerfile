@@ -22,6 +22,9 @@ RUN useradd --create-home --uid 10001 waypath \
     && mkdir -p /data \
     && chown waypath:waypath /data
 USER waypath
+# Compile the numba kernels into the image (as the user that serves: the cache goes to
+# /tmp/waypath-numba-cache, see solvers/_numba.py), so no request waits for a compile.
+RUN python -m solvers.kernels
 ENV WAYPATH_DATABASE_URL=sqlite:////data/waypath.sqlite3
 VOLUME ["/data"]
 

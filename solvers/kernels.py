@@ -27,3 +27,7 @@ def start_warm_up() -> threading.Thread:
     thread = threading.Thread(target=warm_up, name="waypath-numba-warm-up", daemon=True)
     thread.start()
     return thread
+
+
+if __name__ == "__main__":  # `python -m solvers.kernels`: fill numba's cache before serving
+    warm_up()

@@ -159,3 +159,12 @@ def test_compose_mounts_a_volume_where_the_database_is() -> None:
     assert re.search(rf"^\s*- [\w-]+:{re.escape(str(path.parent))}\s*$", text, flags=re.M)
     assert f"WAYPATH_DATABASE_URL: sqlite:///{path}" in text
     assert re.search(r'^\s*- "8000:8000"\s*$', text, flags=re.M)
+
+
+def test_the_image_and_make_serve_compile_the_kernels_first() -> None:
+    runs = _args("RUN")
+    assert any(shlex.split(r) == ["python", "-m", "solvers.kernels"] for r in runs)
+    recipe = _make_recipe("serve")
+    kernels = next(i for i, line in enumerate(recipe) if "-m solvers.kernels" in line)
+    serve = next(i for i, line in enumerate(recipe) if "uvicorn" in line)
+    assert kernels < serve
