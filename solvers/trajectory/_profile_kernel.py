@@ -555,18 +555,28 @@ def _lower_peaks(breaks: FloatArray, top0: FloatArray, nominal: FloatArray, m: i
 
 
 @_jit
-def _drop_empty(breaks: FloatArray, top0: FloatArray, m: int) -> int:
-    """Merge pieces of zero rounded duration into their successor (or predecessor)."""
+def _drop_empty(breaks: FloatArray, top0: FloatArray, nominal: FloatArray, m: int) -> int:
+    """Merge pieces of zero rounded duration into their successor (or predecessor).
+
+    The merged piece keeps the start value of the first and the end value of
+    the second, and the sum of their nominal durations.
+    """
     i = 0
     while i < m and m > 1:
         if breaks[i + 1] > breaks[i]:
             i += 1
             continue
-        drop = i + 1 if i + 1 < m else i  # the knot to remove
-        for k in range(drop, m):
-            breaks[k] = breaks[k + 1]
-        for k in range(drop, m + 1):
-            top0[k] = top0[k + 1]
+        if i + 1 < m:  # remove knot i + 1: piece i takes over piece i + 1
+            nominal[i] += nominal[i + 1]
+            for k in range(i + 1, m):
+                breaks[k] = breaks[k + 1]
+                nominal[k] = nominal[k + 1]
+            for k in range(i + 1, m + 1):
+                top0[k] = top0[k + 1]
+        else:  # the last piece is empty: the one before it takes its end
+            nominal[i - 1] += nominal[i]
+            breaks[i] = breaks[i + 1]
+            top0[i] = top0[i + 1]
         m -= 1
     return m
 
@@ -631,6 +641,7 @@ def _own_pieces(
             breaks[i] = t0 + elapsed
         tail = end - (t0 + arrival) > 1e-12 * max(1.0, abs(end))
         breaks[m] = t0 + arrival if tail else end
+        m = _drop_empty(breaks, top0, nominal, m)  # e.g. a 1e-20 s cruise at t = 9 526 s
         # lengthen short changing pieces by whole ulps: forwards, each taking from the piece
         # after it (which, if it changes too, takes from the one after it, and so on until
         # a constant piece absorbs it); then backwards for the chains that end at the fixed
@@ -652,7 +663,7 @@ def _own_pieces(
                     break
                 breaks[i] = earlier
         _lower_peaks(breaks, top0, nominal, m)  # short pieces with no constant neighbour
-        m = _drop_empty(breaks, top0, m)  # pieces the time grid has no room for
+        m = _drop_empty(breaks, top0, nominal, m)  # pieces the time grid had no room for
         # the longest constant piece meets the forward and the backward integration
         meet, longest = -1, 0.0
         for i in range(m):

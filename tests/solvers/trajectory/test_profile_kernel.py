@@ -284,3 +284,21 @@ def test_knots_one_ulp_apart_keep_each_joints_own_piece() -> None:
     assert t0 + ulp in breaks and t0 + 2 * ulp in breaks
     certificate = certify(breaks, coefficients, Promises(continuity_order=2))
     assert certificate.ok, certificate.failures()
+
+
+def test_a_cruise_below_the_time_grid_does_not_hide_a_short_ramp() -> None:
+    # a velocity triangle whose profile carries a 9e-21 s cruise (rounding) at t = 9 526 s:
+    # the empty cruise has to go before the ramps are lengthened, or it blocks them and the
+    # first ramp's acceleration comes out 4e-9 (relative) over the limit
+    from solvers.certificate import Promises, certify
+
+    t0, h, a = 9526.395925563478, 7.502095680798535e-05, 19.559108549316306
+    phases = np.zeros((1, kernel.MAX_PHASES, 3))
+    phases[0, :3] = [(h, a, 0.0), (9.01962898993637e-21, 0.0, 0.0), (h, -a, 0.0)]
+    total = np.array([2 * h + 9.01962898993637e-21])
+    one = np.ones(1)
+    breaks, coefficients = kernel.stack_phases(
+        np.zeros(1), one * a * h * h, np.zeros(1), np.zeros(1), phases, np.array([3]), total, t0
+    )
+    certificate = certify(breaks, coefficients, Promises(limits={2: one * a}))
+    assert certificate.ok, certificate.failures()
