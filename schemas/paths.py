@@ -109,6 +109,10 @@ class Occupancy(StrictModel):
     origin: Point2 = Field(default_factory=lambda: [0.0, 0.0])
 
 
+#: the smallest side [m] of a rod or rectangle robot
+MIN_ROBOT_SIDE = 1e-9
+
+
 class RobotSpec(StrictModel):
     """The robot's shape; its reference point is the shape's centre.
 
@@ -128,10 +132,17 @@ class RobotSpec(StrictModel):
     def _dimensions(self) -> RobotSpec:
         if self.shape == "circle" and self.radius <= 0.0:
             raise ValueError(f"robot.radius = {self.radius} must be > 0 for a circle robot")
-        if self.shape in ("rod", "rectangle") and self.length <= 0.0:
-            raise ValueError(f"robot.length = {self.length} must be > 0 for a {self.shape}")
-        if self.shape == "rectangle" and self.width <= 0.0:
-            raise ValueError(f"robot.width = {self.width} must be > 0 for a rectangle")
+        sides = [("length", self.length)] if self.shape in ("rod", "rectangle") else []
+        if self.shape == "rectangle":
+            sides.append(("width", self.width))
+        for name, value in sides:
+            # a side below 1e-9 m vanishes against the coordinates in double precision (the
+            # rod's ends coincide and its distances are undefined): that robot is a point
+            if value < MIN_ROBOT_SIDE:
+                raise ValueError(
+                    f"robot.{name} = {value:g} must be >= {MIN_ROBOT_SIDE:g} m for a "
+                    f"{self.shape}; a smaller robot is shape 'point'"
+                )
         return self
 
 

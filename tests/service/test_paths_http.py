@@ -301,3 +301,20 @@ def test_fuzzed_requests_never_answer_5xx(http: httpx.Client, request: dict[str,
         assert r.json()["verification"]["ok"] is True
     else:
         assert r.headers["content-type"].startswith("application/problem+json")
+
+
+def test_a_robot_side_below_a_nanometre_is_refused(http: httpx.Client) -> None:
+    # found by the fuzzer: a 1e-300 m rod has coinciding ends, so its distances were
+    # undefined (inf) and the certificate could not be sent (a 500)
+    request = {
+        "method": "grid",
+        "bounds": [0.0, 0.0, 10.0, 10.0],
+        "robot": {"shape": "rod", "length": 1e-300},
+        "start": [1.0, 1.0],
+        "goal": [5.0, 3.0],
+    }
+    problem = http.post("/v1/paths", json=request).json()
+    assert problem["status"] == 422 and problem["type"] == "/problems/validation"
+    assert "robot.length = 1e-300" in problem["detail"] and "1e-09" in problem["detail"]
+    request["robot"] = {"shape": "rod", "length": 1e-9}
+    assert http.post("/v1/paths", json=request).status_code == 200
