@@ -69,8 +69,13 @@ class Check(ResponseModel):
     joint: int | None = Field(default=None, description="coordinate index, if per coordinate")
     t: float | None = Field(default=None, description="time of the check or of the extremum [s]")
     expected: float = Field(description="required value, or the limit")
-    actual: float = Field(description="value measured on the returned answer")
-    residual: float = Field(description="|actual - expected|, or how far a limit is exceeded")
+    actual: float | None = Field(
+        description="value measured on the returned answer; null when it is not a finite "
+        "number (e.g. a distance with nothing to measure it to)"
+    )
+    residual: float | None = Field(
+        description="|actual - expected|, or how far a limit is exceeded; null when not finite"
+    )
     ok: bool
     segment: int | None = Field(default=None, description="segment or knot index, if relevant")
     note: str | None = None

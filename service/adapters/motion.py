@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -15,8 +16,12 @@ from solvers.trajectory.sampling import sample
 __all__ = ["body_fields", "verification_model"]
 
 
+def _finite_or_none(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
 def verification_model(certificate: Certificate) -> Verification:
-    """The certificate on the wire."""
+    """The certificate on the wire (a value that is not a finite number is null)."""
     return Verification(
         ok=certificate.ok,
         tolerance=certificate.tolerance,
@@ -27,8 +32,8 @@ def verification_model(certificate: Certificate) -> Verification:
                 joint=c.joint,
                 t=c.t,
                 expected=c.expected,
-                actual=c.actual,
-                residual=c.residual,
+                actual=_finite_or_none(c.actual),
+                residual=_finite_or_none(c.residual),
                 ok=c.ok,
                 segment=c.segment,
                 note=c.note,
