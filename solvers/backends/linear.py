@@ -34,10 +34,13 @@ def _solve(
     correction steps from the scaled residual recover digits the
     factorization lost.
     """
-    a = sp.csr_matrix(matrix)
-    size = np.abs(a).max(axis=1).toarray().ravel()
+    a = sp.csr_matrix(matrix, dtype=float, copy=True)
+    rows = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
+    size = np.zeros(a.shape[0])
+    np.maximum.at(size, rows, np.abs(a.data))  # each row's largest entry
     scale = 1.0 / np.where(size > 0.0, size, 1.0)
-    a = sp.csc_matrix(sp.diags(scale) @ a)
+    a.data *= scale[rows]
+    a = a.tocsc()
     b = rhs * (scale[:, None] if rhs.ndim == 2 else scale)
     with warnings.catch_warnings():
         warnings.simplefilter("error", spla.MatrixRankWarning)
