@@ -462,6 +462,22 @@ def solve_two_state(
 
 
 @_jit
+def _piece(
+    breaks: FloatArray, top0: FloatArray, i: int, jerk_limited: bool
+) -> tuple[float, float, float]:
+    """Piece ``i``'s rounded duration, start acceleration and jerk.
+
+    Its top coefficient (jerk with a jerk limit, else acceleration) takes the
+    nominal top value from the piece's start to its end over that duration.
+    """
+    d = breaks[i + 1] - breaks[i]
+    rate = (top0[i + 1] - top0[i]) / d
+    if jerk_limited:
+        return d, top0[i], rate
+    return d, rate, 0.0
+
+
+@_jit
 def _forward(
     rows: FloatArray,
     breaks: FloatArray,
@@ -474,9 +490,7 @@ def _forward(
 ) -> tuple[float, float]:
     """Pieces ``first..stop-1`` from the state ``(p, v)`` forwards; returns the state reached."""
     for i in range(first, stop):
-        d = breaks[i + 1] - breaks[i]
-        rate = (top0[i + 1] - top0[i]) / d
-        a, jerk = (top0[i], rate) if jerk_limited else (rate, 0.0)
+        d, a, jerk = _piece(breaks, top0, i, jerk_limited)
         rows[i, 0], rows[i, 1], rows[i, 2], rows[i, 3] = p, v, a / 2.0, jerk / 6.0
         p += d * (v + d * (a / 2.0 + d * jerk / 6.0))
         v += d * (a + d * jerk / 2.0)
@@ -509,9 +523,7 @@ def _meet(
     """
     pe, ve = goal, vf
     for i in range(m - 1, meet, -1):
-        d = breaks[i + 1] - breaks[i]
-        rate = (top0[i + 1] - top0[i]) / d
-        a, jerk = (top0[i], rate) if jerk_limited else (rate, 0.0)
+        d, a, jerk = _piece(breaks, top0, i, jerk_limited)
         vs = ve - d * (a + d * jerk / 2.0)
         ps = pe - d * (vs + d * (a / 2.0 + d * jerk / 6.0))
         rows[i, 0], rows[i, 1], rows[i, 2], rows[i, 3] = ps, vs, a / 2.0, jerk / 6.0

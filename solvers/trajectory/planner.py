@@ -156,15 +156,16 @@ def _refuse_unbounded_limits(
     if traj.segments < 2:
         return
     knots = traj.breakpoints[1:-1]
+    h = np.diff(traj.breakpoints)[:-1]
+    powers = h[:, None] ** np.arange(traj.order)[None, :]
     for d in sorted(limits):
         if not np.any(np.isfinite(limits[d])):
             continue
         for lower in range(d):
-            left = traj.derivative(lower).coefficients[:-1]
-            h = np.diff(traj.breakpoints)[:-1]
-            powers = h[:, None] ** np.arange(traj.order)[None, :]
+            coefficients = traj.derivative(lower).coefficients
+            left = coefficients[:-1]
             left_values = np.einsum("mjk,mk->mj", left, powers)
-            right_values = traj.derivative(lower).coefficients[1:, :, 0]
+            right_values = coefficients[1:, :, 0]
             gaps = np.abs(left_values - right_values)
             scale = np.maximum(1.0, np.maximum(np.abs(left_values), np.abs(right_values)))
             # a jump below 1e-9 of the terms the left value is computed from is rounding
