@@ -1,8 +1,11 @@
 """Run every benchmark module ``bench/bench_*.py`` and print its table.
 
 Each module offers ``main(quick: bool) -> str`` returning a Markdown table
-(medians of several runs, ratios against the peers). ``--quick`` runs a smaller
-sample; ``--only NAME`` runs one module.
+(medians of several runs, ratios against the peers) and records its targets
+with :func:`bench._report.target`. ``--quick`` runs a smaller sample; ``--only
+NAME`` runs one module. The run ends with one summary table of every target
+(met / not met) and writes the figures to ``docs/benchmarks.json``
+(``--json PATH`` elsewhere, ``--no-json`` not at all).
 """
 
 from __future__ import annotations
@@ -12,8 +15,12 @@ import importlib
 import pkgutil
 import sys
 import time
+from pathlib import Path
 
 import bench
+from bench._report import collected, summary_table, write_json
+
+DEFAULT_JSON = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.json"
 
 
 def _modules() -> list[str]:
@@ -27,14 +34,25 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench")
     parser.add_argument("--quick", action="store_true", help="smaller samples")
     parser.add_argument("--only", action="append", default=[], help="module name (repeatable)")
+    parser.add_argument("--json", type=Path, default=DEFAULT_JSON, help="where to write figures")
+    parser.add_argument("--no-json", action="store_true", help="do not write the JSON figures")
     args = parser.parse_args(argv)
     names = [n for n in _modules() if not args.only or n in args.only or n[6:] in args.only]
+    seconds: dict[str, float] = {}
     for name in names:
         module = importlib.import_module(f"bench.{name}")
         start = time.perf_counter()
         print(f"## {name[6:]}\n", flush=True)
         print(module.main(quick=args.quick), flush=True)
-        print(f"\n({time.perf_counter() - start:.1f} s)\n", flush=True)
+        seconds[name[6:]] = round(time.perf_counter() - start, 1)
+        print(f"\n({seconds[name[6:]]:.1f} s)\n", flush=True)
+    items = collected()
+    print("## summary: every target\n", flush=True)
+    print(summary_table(items), flush=True)
+    print(f"\n(total {sum(seconds.values()):.1f} s)", flush=True)
+    if not args.no_json:
+        write_json(args.json, items, seconds, args.quick)
+        print(f"figures written to {args.json}", flush=True)
     return 0
 
 

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from bench._report import target
 from solvers.paths import PathProblem, Robot, World, occupancy_from_rows, plan_path
 from solvers.paths._astar import Lattice, astar
 
@@ -234,6 +235,15 @@ def main(quick: bool) -> str:
         ratio = "n/a"
         if "tcod" in results:
             ratio = f"{float(np.median(results['tcod'][0] / results['ours'][0])):.2f}x"
+        if "tcod" in results:
+            certified = float(np.median(results["ours plan_path"][0] / results["tcod"][0]))
+            target(
+                "grid",
+                f"{name}: plan_path with certificate / tcod CustomGraph",
+                value=certified,
+                limit=1.0,
+                unit="x",
+            )
         lines.append(
             f"| {name} | {len(sample)} | {cell['ours']} | {cell['ours plan_path']} "
             f"| {cell.get('tcod', 'n/a')} | {cell.get('scipy', 'n/a')} "

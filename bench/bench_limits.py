@@ -23,6 +23,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from bench._report import target
 from solvers.trajectory._path_timing import geometric_path
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
@@ -152,6 +153,20 @@ def _ruckig_table(quick: bool) -> list[str]:
         us = {k: statistics.median(v) * 1e6 for k, v in times.items()}
         r = us["ruckig"]
         name = "double-S (v, a, j)" if jerk else "trapezoid (v, a)"
+        target(
+            "limits",
+            f"{name}: planner / ruckig calculate",
+            value=us["planner"] / r,
+            limit=10.0,
+            unit="x",
+        )
+        target(
+            "limits",
+            f"{name}: certificate / planner",
+            value=(us["cert"] - us["planner"]) / us["planner"],
+            limit=1.0,
+            unit="x",
+        )
         rows.append(
             f"| {name} | {len(moves)} | {max(diffs):.2e} | {r:.2f} | {us['kernel']:.2f} | "
             f"{us['kernel'] / r:.1f}x | {us['planner']:.1f} | {us['planner'] / r:.0f}x | "

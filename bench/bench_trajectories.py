@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bench._report import target
 from solvers.trajectory.lspb import lspb
 from solvers.trajectory.multi_lspb import multi_lspb
 from solvers.trajectory.polynomial import quintic
@@ -217,6 +218,14 @@ def main(quick: bool) -> str:
     ]
     for r in rows:
         ratio = None if r.peer_time is None or r.our_time == 0 else r.peer_time / r.our_time
+        if r.ours == "quintic" and r.peer_time is not None:
+            target(
+                "trajectories",
+                "rest-to-rest quintic, 6 joints: ours / rtb jtraj (time per call)",
+                value=r.our_time / r.peer_time,
+                limit=1.0,
+                unit="x",
+            )
         lines.append(
             f"| {r.case} | {r.ours} | {r.peer} | {_fmt(r.our_duration, digits=6)} | "
             f"{_fmt(r.peer_duration, digits=6)} | {_fmt(r.agreement, digits=3)} | "
