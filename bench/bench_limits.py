@@ -23,8 +23,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory._path_timing import geometric_path
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
 V_PATH, A_PATH = 2.0, 4.0
 
@@ -121,7 +121,7 @@ def _ruckig_table(quick: bool) -> list[str]:
     - certified: the planner and the certificate (every boundary condition and
       exact limit check).
     """
-    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory import certify_motion
 
     moves = _moves(10 if quick else 40)
     repeats = 15 if quick else 41
@@ -206,7 +206,7 @@ def _toppra_table(quick: bool) -> list[str]:
     ta.setup_logging("WARNING")
     rng = np.random.default_rng(5)
     paths = [rng.uniform(-2, 2, (5, 6)) for _ in range(4 if quick else 12)]
-    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory import certify_motion
 
     ours_d, over_v, over_a, ours_t, cert_t = [], [], [], [], []
     peers: dict[str, list[tuple[float, float, float, float]]] = {

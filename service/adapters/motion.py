@@ -10,8 +10,7 @@ import numpy as np
 from schemas._base import Check, Diagnostics, Verification
 from schemas.trajectories import Samples
 from solvers.certificate import Certificate
-from solvers.trajectory._result import CertifiedMotion
-from solvers.trajectory.sampling import sample
+from solvers.trajectory import CertifiedMotion
 
 __all__ = ["body_fields", "verification_model"]
 
@@ -44,14 +43,21 @@ def verification_model(certificate: Certificate) -> Verification:
 
 
 def body_fields(
-    certified: CertifiedMotion, method: str, sample_rate: float, max_samples: int
+    certified: CertifiedMotion, method: str, sample_rate: float = 0.0, max_samples: int = 0
 ) -> dict[str, Any]:
-    """The trajectory body fields shared by every motion endpoint."""
+    """The trajectory body fields shared by every motion endpoint.
+
+    The samples are ``certified.samples`` (:func:`solvers.trajectory.solve`
+    samples); for a solver that does not sample yet (Cartesian, track, plans)
+    they are taken here at ``sample_rate`` (none for 0).
+    """
+    if certified.samples is None:
+        certified = certified.sampled(sample_rate, max_samples)
     motion = certified.motion
     traj = motion.trajectory
+    s = certified.samples
     samples = None
-    if sample_rate > 0:
-        s = sample(traj, sample_rate, max_samples)
+    if s is not None:
         samples = Samples(
             t=s.t.tolist(),
             position=s.position.tolist(),

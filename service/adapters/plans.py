@@ -12,7 +12,7 @@ from service.adapters.paths import to_problem
 from service.settings import Settings
 from solvers.paths import path_length
 from solvers.plans import plan_motion
-from solvers.trajectory._result import CertifiedMotion
+from solvers.trajectory import CertifiedMotion
 
 __all__ = ["plan_request"]
 

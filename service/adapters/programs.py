@@ -17,7 +17,7 @@ from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryRespo
 from service.adapters.trajectories import plan_request
 from service.storage import ProgramPointRecord, ProgramRecord
 from solvers.errors import InvalidInput
-from solvers.trajectory.planner import LIMIT_DRIVEN
+from solvers.trajectory import LIMIT_DRIVEN, TRAJECTORY_METHODS
 
 __all__ = [
     "MAX_SEGMENT_DURATION",
@@ -119,11 +119,12 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
     fields: dict[str, Any] = {
         "method": replay.method,
         "waypoints": [p.joints for p in program.points],
-        "via_velocities": replay.via_velocities,
         "sample_rate": replay.sample_rate,
         "strict": replay.strict,
     }
-    if replay.method not in LIMIT_DRIVEN:
+    if "via_velocities" in replay.model_fields_set:
+        fields["via_velocities"] = replay.via_velocities
+    if not TRAJECTORY_METHODS.info(replay.method).has(LIMIT_DRIVEN):
         durations = segment_durations(program, replay.speed)
         offsets = np.concatenate([[0.0], np.cumsum(durations)])
         fields["times"] = (replay.start_time + offsets).tolist()

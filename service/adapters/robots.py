@@ -23,8 +23,7 @@ from solvers.kinematics import (
     preset,
     quaternion_to_matrix,
 )
-from solvers.trajectory import PiecewisePolynomial
-from solvers.trajectory.planner import TrajectorySpec
+from solvers.trajectory import PiecewisePolynomial, TrajectorySpec
 
 __all__ = [
     "cartesian_via_velocities",

@@ -1,4 +1,10 @@
-"""``POST /v1/trajectories``: request model -> :class:`TrajectorySpec` -> response model."""
+"""``POST /v1/trajectories``: request model -> one :class:`TrajectorySpec` -> one call -> response.
+
+:func:`to_spec` translates (ragged rows, per-joint lengths, the fields the
+client set, the robot of a ``cartesian`` request); :func:`plan_request` makes
+the one call into the solvers, :func:`solvers.trajectory.solve` (per-method
+field checks, planning, certificate, samples), and translates its one result.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +12,9 @@ import numpy as np
 
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.motion import body_fields
-from service.adapters.robots import cartesian_via_velocities, tool_velocity_promises
+from service.adapters.robots import tool_velocity_matrix
 from solvers.errors import InvalidInput
-from solvers.trajectory._inputs import as_matrix
-from solvers.trajectory._result import certify_motion
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from solvers.trajectory import ToolVelocities, TrajectorySpec, as_matrix, solve
 
 __all__ = ["plan_request", "to_spec"]
 
@@ -47,10 +51,19 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
             blend = as_matrix("blend_acceleration", raw, n, dof, allow_nan=False)
         else:
             blend = _vector("blend_acceleration", raw, dof)  # type: ignore[arg-type]
-    via_velocities = request.via_velocities
-    if via_velocities == "cartesian":
-        velocities = cartesian_via_velocities(request, waypoints)
-        via_velocities = "given"
+    given = _given_fields(request)
+    tool = None
+    if request.via_velocities == "cartesian":
+        robot, twists = tool_velocity_matrix(request, n)
+        tool = ToolVelocities(robot, twists)
+    else:
+        for name in ("robot", "tool_velocities"):
+            if name in given:
+                raise InvalidInput(
+                    f"{name} is only used with via_velocities = 'cartesian' (method 'cubic'); "
+                    f"leave it out, or set via_velocities = 'cartesian'",
+                    loc=(name,),
+                )
     limits = request.limits
     return TrajectorySpec(
         method=request.method,
@@ -59,7 +72,7 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         durations=None if request.durations is None else np.asarray(request.durations, dtype=float),
         velocities=velocities,
         accelerations=accelerations,
-        via_velocities=via_velocities,
+        via_velocities=request.via_velocities,
         blend_acceleration=blend,
         max_velocity=_vector("limits.velocity", limits.velocity if limits else None, dof),
         max_acceleration=_vector(
@@ -70,6 +83,15 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         pass_through=request.pass_through,
         sample_rate=request.sample_rate,
         options={"objective": _objective(request)},
+        tool=tool,
+        given=given,
+    )
+
+
+def _given_fields(request: TrajectoryRequest) -> frozenset[str]:
+    """The fields the client set (a field set to null counts as not given)."""
+    return frozenset(
+        name for name in request.model_fields_set if getattr(request, name) is not None
     )
 
 
@@ -90,10 +112,5 @@ def _objective(request: TrajectoryRequest) -> str:
 
 def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResponse:
     """Plan, certify and sample one request (runs in a worker thread)."""
-    spec = to_spec(request)
-    motion = plan_trajectory(spec)
-    extra = tool_velocity_promises(request, motion.trajectory, spec)
-    certified = certify_motion(motion, strict=request.strict, extra_checks=extra)
-    return TrajectoryResponse(
-        **body_fields(certified, request.method, request.sample_rate, max_samples)
-    )
+    certified = solve(to_spec(request), max_samples=max_samples, strict=request.strict)
+    return TrajectoryResponse(**body_fields(certified, request.method))

@@ -33,7 +33,7 @@ from solvers.cartesian._timing import joint_timing
 from solvers.certificate import DEFAULT_TOLERANCE
 from solvers.errors import Infeasible, InvalidInput, TooLarge
 from solvers.kinematics import Pose, Robot, Task, inverse_kinematics, rotation_vector, task_of
-from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
+from solvers.trajectory import CertifiedMotion, MotionResult, certify_motion
 
 __all__ = [
     "StraightLineResult",

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.kinematics import JointLimits
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory import MotionResult
 from solvers.trajectory.linear import linear
 from solvers.trajectory.polynomial import cubic, quintic
 

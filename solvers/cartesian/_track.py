@@ -46,8 +46,7 @@ from solvers.kinematics import (
     task_jacobian,
     task_of,
 )
-from solvers.trajectory import PiecewisePolynomial
-from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
+from solvers.trajectory import CertifiedMotion, MotionResult, PiecewisePolynomial, certify_motion
 from solvers.trajectory.polynomial import cubic, quintic
 
 __all__ = ["ConveyorPart", "TrackResult", "certify_track", "plan_track"]

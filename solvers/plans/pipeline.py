@@ -32,8 +32,7 @@ from solvers.paths import PathProblem, PathResult, path_length, plan_path
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import smooth_polyline
 from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["PlanResult", "plan_motion"]

@@ -25,8 +25,7 @@ from numpy.typing import NDArray
 
 from solvers.certificate import CheckResult
 from solvers.errors import InvalidInput
-from solvers.trajectory import PiecewisePolynomial
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory import MotionResult, PiecewisePolynomial
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["dedupe_points", "motion_clearance", "time_polyline"]

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, ViaPoint
 from solvers.errors import TooLarge
 from solvers.trajectory._ppoly import PiecewisePolynomial
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory.result import MotionResult
 
 __all__ = [
     "MAX_PIECES",

@@ -36,7 +36,7 @@ from solvers.errors import Infeasible, InvalidInput, SolverFailed
 from solvers.trajectory._bernstein import bernstein_matrix
 from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._profiles import Limits1D
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory.result import MotionResult
 
 __all__ = ["geometric_path", "path_grid", "time_optimal_path"]
 

@@ -23,9 +23,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, FeasibilityCondition, Promises, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory._ppoly import PiecewisePolynomial
-from solvers.trajectory._request_checks import refuse_motion_at_waypoints, refuse_unbounded_limit
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, register_method
+from solvers.trajectory.result import MotionResult
 
 __all__ = ["command_steps", "linear", "linear_at_times"]
 
@@ -123,21 +121,3 @@ def linear_at_times(waypoints: FloatArray, times: FloatArray) -> MotionResult:
         timings={"solve": time.perf_counter() - started},
         notes=["velocity is discontinuous at the waypoints (continuity order 0)"],
     )
-
-
-@register_method("linear")
-def _linear(spec: TrajectorySpec) -> MotionResult:
-    refuse_motion_at_waypoints(
-        spec.method, spec.velocities, spec.accelerations, "sets its own constant segment speeds"
-    )
-    refuse_unbounded_limit(spec.method, "acceleration", spec.max_acceleration, "velocity")
-    refuse_unbounded_limit(spec.method, "jerk", spec.max_jerk, "velocity")
-    if spec.times is not None or spec.durations is not None:
-        return linear_at_times(spec.waypoints, spec.absolute_times())
-    if spec.max_velocity is None:
-        raise InvalidInput(
-            "method 'linear' without times needs limits.velocity (w_max, one positive value per "
-            "joint) to set the segment times",
-            loc=("limits", "velocity"),
-        )
-    return linear(spec.waypoints, spec.max_velocity, spec.sample_rate)

@@ -26,15 +26,12 @@ from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory._blends import (
     JointPieces,
     assemble,
-    designed_acceleration_limit,
     join,
     rest_to_rest,
     stop_promises,
 )
-from solvers.trajectory._request_checks import require_limits
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, register_method
-from solvers.trajectory.ptp import ptp, refuse_unsupported
+from solvers.trajectory.result import MotionResult
+from solvers.trajectory.spec import TrajectorySpec
 
 __all__ = ["blend_acceleration_of", "lspb", "refuse_blend_over_limit", "speed_over_limit"]
 
@@ -218,28 +215,3 @@ def blend_acceleration_of(spec: TrajectorySpec) -> FloatArray:
         "or limits.acceleration",
         loc=("blend_acceleration",),
     )
-
-
-@register_method("lspb")
-def _lspb(spec: TrajectorySpec) -> MotionResult:
-    refuse_unsupported(spec)
-    if spec.times is None and spec.durations is None:
-        velocity, acceleration = require_limits(
-            spec.method, spec.max_velocity, spec.max_acceleration
-        )
-        return ptp(spec.waypoints, velocity, acceleration, spec.sync, method_name="lspb")
-    acceleration = blend_acceleration_of(spec)
-    if acceleration.ndim != 1:
-        raise InvalidInput(
-            "method 'lspb' takes one blend_acceleration per joint; per-waypoint blend "
-            "accelerations (N x dof) are for method 'multi_lspb'",
-            loc=("blend_acceleration",),
-        )
-    result = lspb(
-        spec.waypoints,
-        spec.absolute_times(),
-        acceleration,
-        spec.max_velocity,
-        spec.max_acceleration,
-    )
-    return designed_acceleration_limit(result, spec.max_acceleration)

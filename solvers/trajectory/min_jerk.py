@@ -38,9 +38,8 @@ from solvers.trajectory._limited_qp import (
     solve_limited_qp,
 )
 from solvers.trajectory._ppoly import PiecewisePolynomial
-from solvers.trajectory._result import MotionResult
 from solvers.trajectory._time_scale import smallest_scale
-from solvers.trajectory.planner import TrajectorySpec, register_method
+from solvers.trajectory.result import MotionResult
 
 __all__ = ["min_jerk"]
 
@@ -55,23 +54,6 @@ MARGINS = (1e-4, 1e-3, 1e-2)
 
 #: time-scale factors above the feasibility edge tried in turn when OSQP does not converge
 _STRETCHES = (1.0, 1.002, 1.005, 1.01, 1.02, 1.05, 1.1, 1.2, 1.5, 2.0)
-
-
-@register_method("min_jerk")
-def _min_jerk(spec: TrajectorySpec) -> MotionResult:
-    objective = str(spec.options.get("objective", "jerk"))
-    times = None
-    if spec.times is not None or spec.durations is not None:
-        times = spec.absolute_times()
-    limits = {d: spec.limit(d) for d in (1, 2, 3) if spec.limit(d) is not None}
-    return min_jerk(
-        spec.waypoints,
-        times,
-        spec.velocities,
-        spec.accelerations,
-        {d: np.asarray(v, dtype=float) for d, v in limits.items() if v is not None},
-        objective,
-    )
 
 
 def _formulation(

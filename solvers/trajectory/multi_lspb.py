@@ -33,19 +33,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.certificate import BoundaryCondition, FeasibilityCondition, Promises, ViaPoint
-from solvers.errors import Infeasible, InvalidInput
-from solvers.trajectory._blends import JointPieces, assemble, designed_acceleration_limit
+from solvers.errors import Infeasible
+from solvers.trajectory._blends import JointPieces, assemble
 from solvers.trajectory._ppoly import taylor_shift
-from solvers.trajectory._result import MotionResult
 from solvers.trajectory.lspb import (
-    blend_acceleration_of,
     lspb,
-    refuse_blend_over_limit,
     speed_over_limit,
 )
-from solvers.trajectory.planner import TrajectorySpec, register_method
 from solvers.trajectory.polynomial import heuristic_velocities
-from solvers.trajectory.ptp import refuse_unsupported
+from solvers.trajectory.result import MotionResult
 
 __all__ = ["CraigBlends", "craig_blends", "multi_lspb"]
 
@@ -428,28 +424,6 @@ def _refuse_fast_lines(
             )
 
 
-@register_method("multi_lspb")
-def _multi_lspb(spec: TrajectorySpec) -> MotionResult:
-    refuse_unsupported(spec)
-    if spec.times is None and spec.durations is None:
-        raise InvalidInput(
-            "method 'multi_lspb' needs times or durations for its segments", loc=("durations",)
-        )
-    acceleration = blend_acceleration_of(spec)
-    refuse_blend_over_limit(acceleration, spec.max_acceleration)
-    try:
-        result = multi_lspb(
-            spec.waypoints,
-            spec.absolute_times(),
-            acceleration,
-            spec.pass_through,
-            spec.max_velocity,
-        )
-    except Infeasible as err:
-        raise _in_request_terms(err, spec) from None
-    return designed_acceleration_limit(result, spec.max_acceleration)
-
-
 def _per_point_terms(err: Infeasible, magnitudes: FloatArray) -> Infeasible:
     """An lspb refusal of ``blend_acceleration[j]`` names the row the request gave (N x dof)."""
     if err.loc[:1] != ("blend_acceleration",) or len(err.loc) != 2:
@@ -458,13 +432,3 @@ def _per_point_terms(err: Infeasible, magnitudes: FloatArray) -> Infeasible:
     i = int(np.argmin(magnitudes[:, j]))
     detail = err.detail.replace(f"blend_acceleration[{j}]", f"blend_acceleration[{i}][{j}]")
     return Infeasible(detail, loc=("blend_acceleration", i, j), extras=err.extras)
-
-
-def _in_request_terms(err: Infeasible, spec: TrajectorySpec) -> Infeasible:
-    """Name ``times`` rather than ``durations`` when the request gave times."""
-    if spec.times is None or "segment" not in err.extras:
-        return err
-    k = int(err.extras["segment"])  # type: ignore[call-overload]
-    detail = err.detail.replace(f"durations[{k}]", f"times[{k + 1}] - times[{k}]")
-    loc = ("times", k + 1) if err.loc[:1] == ("durations",) else err.loc
-    return Infeasible(detail, loc=loc, extras=err.extras)

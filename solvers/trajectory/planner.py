@@ -1,151 +1,96 @@
-"""One entry point for joint-space methods: :func:`plan_trajectory`.
+"""One way down for joint-space requests: :func:`solve` plans, certifies and samples.
 
 The service's adapter turns a request into a :class:`TrajectorySpec` of plain
-numpy arrays; this module picks the method, adds the request's limits to the
-promises, and refuses (with the smallest feasible stretch) a fixed-time answer
-that breaks a limit the request set.
+numpy arrays and makes one call, :func:`solve`: it refuses fields the method
+does not read (:func:`solvers.trajectory.registry.refuse_unused_fields`),
+turns tool twists into via velocities, plans with the registered method
+(:func:`plan_trajectory`: the request's limits join the promises, and a
+fixed-time answer that breaks one is refused with the smallest feasible
+stretch), certifies (:func:`solvers.trajectory.result.certify_motion`, the one
+"certify or refuse" step) and samples.
 """
 
 from __future__ import annotations
 
-import functools
-import importlib
 import math
-from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import Infeasible, InvalidInput
-from solvers.trajectory import polynomial
-from solvers.trajectory._inputs import resolve_times
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory.registry import LIMIT_DRIVEN, TRAJECTORY_METHODS, refuse_unused_fields
+from solvers.trajectory.result import CertifiedMotion, MotionResult, certify_motion
+from solvers.trajectory.spec import ToolVelocities, TrajectorySpec
 
-__all__ = ["METHODS", "TrajectorySpec", "plan_trajectory", "register_method"]
+__all__ = ["TrajectorySpec", "plan_trajectory", "solve"]
 
 FloatArray = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class TrajectorySpec:
-    """A joint-space request in plain numbers (NaN = not given)."""
+def solve(spec: TrajectorySpec, *, max_samples: int, strict: bool = True) -> CertifiedMotion:
+    """Plan, certify and sample ``spec`` (samples at ``spec.sample_rate``, none for 0).
 
-    method: str
-    waypoints: FloatArray  # (N, dof)
-    times: FloatArray | None = None  # (N,) absolute [s]
-    durations: FloatArray | None = None  # (N-1,) [s]
-    velocities: FloatArray | None = None  # (N, dof), NaN = free
-    accelerations: FloatArray | None = None  # (N, dof), NaN = free
-    via_velocities: str = "heuristic"
-    blend_acceleration: FloatArray | None = None  # (dof,) or (N, dof)
-    max_velocity: FloatArray | None = None  # (dof,)
-    max_acceleration: FloatArray | None = None  # (dof,)
-    max_jerk: FloatArray | None = None  # (dof,)
-    sync: str = "time"
-    pass_through: bool = False
-    sample_rate: float = 0.0
-    options: dict[str, object] = field(default_factory=dict)
-
-    @property
-    def dof(self) -> int:
-        """Degrees of freedom."""
-        return int(self.waypoints.shape[1])
-
-    def limit(self, derivative: int) -> FloatArray | None:
-        """The request's bound on |d^derivative q / dt^derivative| per joint, if any."""
-        return {1: self.max_velocity, 2: self.max_acceleration, 3: self.max_jerk}.get(derivative)
-
-    def absolute_times(self) -> FloatArray:
-        """Waypoint times from ``times`` or ``durations``."""
-        return resolve_times(self.waypoints.shape[0], self.times, self.durations)
+    Raises :class:`InvalidInput` for a field the method does not read, the
+    method's own refusals, and :class:`VerificationFailed` when ``strict`` and
+    the certificate fails.
+    """
+    refuse_unused_fields(spec.method, spec.given)
+    tool_checks: list[CheckResult] = []
+    if spec.tool is not None:
+        spec = _with_tool_velocities(spec, spec.tool)
+    motion = plan_trajectory(spec)
+    if spec.tool is not None:
+        tool_checks = _tool_velocity_checks(spec, spec.tool, motion)
+    certified = certify_motion(motion, strict=strict, extra_checks=tool_checks)
+    return certified.sampled(spec.sample_rate, max_samples)
 
 
-Method = Callable[[TrajectorySpec], MotionResult]
-METHODS: dict[str, Method] = {}
+def _with_tool_velocities(spec: TrajectorySpec, tool: ToolVelocities) -> TrajectorySpec:
+    """``via_velocities = cartesian``: the joint velocities of the tool's twists."""
+    from solvers.kinematics import joint_velocities_from_tool
 
-#: Modules that register methods with :func:`register_method` (imported on first use).
-_METHOD_MODULES: tuple[str, ...] = (
-    "solvers.trajectory.ptp",
-    "solvers.trajectory.lspb",
-    "solvers.trajectory.linear",
-    "solvers.trajectory.multi_lspb",
-    "solvers.trajectory.time_optimal",
-    "solvers.trajectory.min_jerk",
-)
-
-
-@functools.cache
-def _load_methods() -> None:
-    for module in _METHOD_MODULES:
-        importlib.import_module(module)
-
-
-#: Methods that place the times themselves from the limits (their promises carry them).
-LIMIT_DRIVEN = {"ptp", "time_optimal", "min_jerk"}
-
-
-def register_method(name: str) -> Callable[[Method], Method]:
-    """Decorator: make ``fn`` the implementation of ``method = name``."""
-
-    def wrap(fn: Method) -> Method:
-        METHODS[name] = fn
-        return fn
-
-    return wrap
-
-
-@register_method("cubic")
-def _cubic(spec: TrajectorySpec) -> MotionResult:
-    if spec.accelerations is not None and not np.isnan(spec.accelerations).all():
+    if spec.dof != tool.robot.dof:
         raise InvalidInput(
-            "a cubic cannot also meet accelerations; use method = 'quintic'", loc=("accelerations",)
+            f"waypoints have {spec.dof} joints; {tool.robot.name} has {tool.robot.dof}",
+            loc=("waypoints",),
         )
-    return polynomial.cubic(spec.waypoints, spec.absolute_times(), spec.velocities, _via_mode(spec))
+    velocities = joint_velocities_from_tool(tool.robot, spec.waypoints, tool.twists)
+    return replace(spec, velocities=velocities, via_velocities="given")
 
 
-@register_method("quintic")
-def _quintic(spec: TrajectorySpec) -> MotionResult:
-    return polynomial.quintic(
-        spec.waypoints, spec.absolute_times(), spec.velocities, spec.accelerations, _via_mode(spec)
+def _tool_velocity_checks(
+    spec: TrajectorySpec, tool: ToolVelocities, motion: MotionResult
+) -> list[CheckResult]:
+    """The tool's velocity at every waypoint, recomputed on the answer."""
+    from solvers.cartesian import tool_velocity_checks
+
+    traj = motion.trajectory
+    times = [float(t) for t in spec.absolute_times()]
+    return tool_velocity_checks(
+        tool.robot, traj.breakpoints, traj.coefficients, times, tool.twists, DEFAULT_TOLERANCE
     )
-
-
-def _via_mode(spec: TrajectorySpec) -> polynomial.ViaMode:
-    mode = spec.via_velocities
-    if mode not in ("heuristic", "continuous_acceleration", "given"):
-        raise InvalidInput(
-            f"via_velocities = {mode!r} is not supported by method {spec.method!r}",
-            loc=("via_velocities",),
-        )
-    return mode  # type: ignore[return-value]
-
-
-def _stretch_needed(peak: float, bound: float, derivative: int) -> float:
-    return (peak / bound) ** (1.0 / derivative)
 
 
 def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
     """Plan ``spec`` with its method and attach the request's limits to the promises."""
-    _load_methods()
-    try:
-        method = METHODS[spec.method]
-    except KeyError:
-        raise InvalidInput(
-            f"method = {spec.method!r} is not available; choose one of {sorted(METHODS)}",
-            loc=("method",),
-        ) from None
-    result = method(spec)
+    info = TRAJECTORY_METHODS.info(spec.method)
+    result = info.plan(spec)
     limits = dict(result.promises.limits)
     for d in (1, 2, 3):
         bound = spec.limit(d)
         if bound is not None and d not in limits:
             limits[d] = np.asarray(bound, dtype=float)
-    if spec.method not in LIMIT_DRIVEN:
+    if not info.has(LIMIT_DRIVEN):
         _refuse_broken_limits(result, limits, spec.method)
     if limits.keys() == result.promises.limits.keys():
         return result
     return replace(result, promises=replace(result.promises, limits=limits))
+
+
+def _stretch_needed(peak: float, bound: float, derivative: int) -> float:
+    return (peak / bound) ** (1.0 / derivative)
 
 
 def _refuse_unbounded_limits(

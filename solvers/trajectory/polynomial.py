@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, Promises, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
-from solvers.trajectory._result import MotionResult
+from solvers.trajectory.result import MotionResult
 
 __all__ = ["ViaMode", "cubic", "heuristic_accelerations", "heuristic_velocities", "quintic"]
 

@@ -29,10 +29,9 @@ from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._request_checks import (
     refuse_motion_at_waypoints,
     refuse_unbounded_limit,
-    require_limits,
 )
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, register_method
+from solvers.trajectory.result import MotionResult
+from solvers.trajectory.spec import TrajectorySpec
 
 __all__ = ["ptp", "refuse_unsupported"]
 
@@ -114,29 +113,9 @@ def ptp(
     )
 
 
-def _no_times(spec: TrajectorySpec) -> None:
-    given = (
-        "times" if spec.times is not None else "durations" if spec.durations is not None else None
-    )
-    if given is not None:
-        raise InvalidInput(
-            f"method 'ptp' sets its own times from the limits; drop {given}, or use "
-            "method 'lspb' with a blend_acceleration for a given time",
-            loc=(given,),
-        )
-
-
 def refuse_unsupported(spec: TrajectorySpec) -> None:
     """Refuse what a stop-at-rest blend method cannot honour: motion at waypoints, jerk limits."""
     refuse_motion_at_waypoints(
         spec.method, spec.velocities, spec.accelerations, "starts and ends at rest"
     )
     refuse_unbounded_limit(spec.method, "jerk", spec.max_jerk, "acceleration")
-
-
-@register_method("ptp")
-def _ptp(spec: TrajectorySpec) -> MotionResult:
-    _no_times(spec)
-    refuse_unsupported(spec)
-    velocity, acceleration = require_limits(spec.method, spec.max_velocity, spec.max_acceleration)
-    return ptp(spec.waypoints, velocity, acceleration, spec.sync)

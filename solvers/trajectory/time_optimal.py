@@ -26,10 +26,10 @@ from solvers.trajectory import _profile_kernel as kernel
 from solvers.trajectory._path_timing import time_optimal_path
 from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._profiles import Limits1D
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, register_method
+from solvers.trajectory.result import MotionResult
+from solvers.trajectory.spec import TrajectorySpec
 
-__all__ = ["JointLimits", "time_optimal_two_state"]
+__all__ = ["JointLimits", "time_optimal_from_spec", "time_optimal_two_state"]
 
 FloatArray = NDArray[np.float64]
 
@@ -63,8 +63,8 @@ def _end_values(spec: TrajectorySpec, name: str, values: FloatArray | None) -> F
     return out
 
 
-@register_method("time_optimal")
-def _time_optimal(spec: TrajectorySpec) -> MotionResult:
+def time_optimal_from_spec(spec: TrajectorySpec) -> MotionResult:
+    """Plan a ``time_optimal`` request (two states or a path through waypoints)."""
     limits = _joint_limits(spec)
     velocities = _end_values(spec, "velocities", spec.velocities)
     accelerations = _end_values(spec, "accelerations", spec.accelerations)

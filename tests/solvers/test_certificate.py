@@ -142,8 +142,7 @@ def test_value_tolerance_scales_with_the_terms_it_is_computed_from() -> None:
 def test_fast_quintics_are_certified() -> None:
     # 100-unit moves in 0.035 s: accelerations of 1e6, whose end value 0 is computed from
     # terms of that size (these failed the boundary check by 2e-9 before the term scale)
-    from solvers.trajectory._result import certify_motion
-    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+    from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 
     for duration in (0.035, 0.1):
         spec = TrajectorySpec(

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, box
 
 from solvers.plans import densify, motion_clearance, smooth_polyline, time_polyline
-from solvers.trajectory._result import certify_motion
+from solvers.trajectory import certify_motion
 
 WALL = box(4.0, 0.0, 6.0, 6.0)
 PATH = np.array([[1.0, 1.0], [3.5, 6.5], [6.5, 6.5], [9.0, 1.0]])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from solvers.trajectory._result import MotionResult, certify_motion
+from solvers.trajectory import MotionResult, certify_motion
 
 
 def check_limits(result: MotionResult, limits: dict[int, np.ndarray]) -> None:

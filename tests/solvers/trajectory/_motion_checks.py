@@ -6,7 +6,7 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from solvers.certificate import Certificate
-from solvers.trajectory._result import MotionResult, certify_motion
+from solvers.trajectory import MotionResult, certify_motion
 from solvers.trajectory.sampling import sample
 
 TOL = 1e-9

@@ -10,8 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import InvalidInput
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory.linear import command_steps, linear
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from solvers.trajectory.sampling import sample
 from tests.solvers.trajectory._motion_checks import check_motion, close, peak, value
 

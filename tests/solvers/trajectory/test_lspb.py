@@ -10,9 +10,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory._blends import blend_time
 from solvers.trajectory.lspb import lspb
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._motion_checks import check_motion, close, peak, value
 
 

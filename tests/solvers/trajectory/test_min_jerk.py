@@ -9,9 +9,9 @@ from hypothesis import strategies as st
 
 from solvers.certificate import certify
 from solvers.errors import Infeasible, InvalidInput
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory._bernstein import bernstein_matrix, subinterval_matrix
 from solvers.trajectory._time_scale import smallest_scale
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._limits_checks import check_limits
 
 WAYPOINTS = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, -1.0], [1.5, 0.0]])

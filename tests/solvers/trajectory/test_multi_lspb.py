@@ -10,8 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory.multi_lspb import craig_blends, multi_lspb
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._motion_checks import check_motion, close, peak, value
 
 
@@ -225,8 +225,7 @@ def test_blends_of_a_few_picoseconds_keep_the_velocity_continuous() -> None:
     # joint 1 barely moves while the common blend acceleration is 9e4: its via blend lasts
     # 3e-12 s at t = 105 s (200 ulps); with the nominal acceleration over the rounded blend
     # its velocity jumped by 1e-9 there and the request was refused as unbounded
-    from solvers.trajectory._result import certify_motion
-    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+    from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 
     waypoints = np.array(
         [

@@ -8,8 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
-from solvers.trajectory._result import certify_motion
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 from solvers.trajectory.polynomial import cubic, heuristic_velocities, quintic
 from solvers.trajectory.sampling import sample
 
@@ -185,8 +184,7 @@ def test_jerk_limit_on_a_c1_cubic_is_refused_not_certified() -> None:
 def test_quintic_with_segment_times_over_seven_decades_is_certified() -> None:
     # segments of 0.23 s, 6 230 s and 0.0016 s in one square system: without row
     # equilibration and iterative refinement its via velocity came out 1.6e-8 off (relative)
-    from solvers.trajectory._result import certify_motion
-    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+    from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 
     spec = TrajectorySpec(
         method="quintic",

@@ -19,9 +19,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
+from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 from solvers.trajectory import _profile_kernel as kernel
-from solvers.trajectory._result import certify_motion
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
 
 def _ramp_distance(v_from: float, v_to: float, a: float, j: float) -> float:

@@ -10,9 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from solvers.errors import InvalidInput, TooLarge
+from solvers.trajectory import TrajectorySpec, certify_motion, plan_trajectory
 from solvers.trajectory._blends import MAX_PIECES
-from solvers.trajectory._result import certify_motion
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from solvers.trajectory.ptp import ptp
 from tests.solvers.trajectory._motion_checks import check_motion, close, peak, value
 

@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solvers.errors import Infeasible, InvalidInput
+from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory._profiles import Limits1D, fixed_time_profile, minimum_time_profile
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 from tests.solvers.trajectory._limits_checks import check_limits
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from solvers.certificate import (
     DEFAULT_TOLERANCE,
@@ -13,8 +13,9 @@ from solvers.certificate import (
     certify,
     combine,
 )
-from solvers.errors import VerificationFailed
+from solvers.certificate.refusal import refuse_unless_ok
 from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory.sampling import Samples, sample
 
 __all__ = ["CertifiedMotion", "MotionResult", "certify_motion"]
 
@@ -36,10 +37,17 @@ class MotionResult:
 
 @dataclass(frozen=True)
 class CertifiedMotion:
-    """A motion together with its certificate."""
+    """A motion together with its certificate (and its samples, when asked for)."""
 
     motion: MotionResult
     certificate: Certificate
+    samples: Samples | None = None
+
+    def sampled(self, rate: float, max_samples: int) -> CertifiedMotion:
+        """The same motion with its samples at ``rate`` [Hz] (none for ``rate = 0``)."""
+        if rate <= 0:
+            return self
+        return replace(self, samples=sample(self.motion.trajectory, rate, max_samples))
 
 
 def certify_motion(
@@ -53,33 +61,10 @@ def certify_motion(
 
     ``extra_checks``: checks a caller recomputed from the same answer in other
     terms (e.g. the hand's pose by forward kinematics); they count like the rest.
+    The refusal is :func:`solvers.certificate.refusal.refuse_unless_ok`.
     """
     traj = motion.trajectory
     certificate = certify(traj.breakpoints, traj.coefficients, motion.promises, tolerance)
     if extra_checks:
         certificate = combine(tolerance, certificate.checks, extra_checks)
-    if strict and not certificate.ok:
-        failures = certificate.failures()
-        first = failures[0]
-        where = f" of joint {first.joint}" if first.joint is not None else ""
-        at = f" at t = {first.t:.6g} s" if first.t is not None else ""
-        raise VerificationFailed(
-            f"the answer failed {len(failures)} of {len(certificate.checks)} checks; first: "
-            f"{first.kind} {first.quantity}{where}{at}: expected {first.expected:.9g}, "
-            f"got {first.actual:.9g} (residual {first.residual:.3g}, tolerance {tolerance:g})",
-            extras={
-                "failed_checks": [
-                    {
-                        "kind": c.kind,
-                        "quantity": c.quantity,
-                        "joint": c.joint,
-                        "t": c.t,
-                        "expected": c.expected,
-                        "actual": c.actual,
-                        "residual": c.residual,
-                    }
-                    for c in failures[:20]
-                ]
-            },
-        )
-    return CertifiedMotion(motion, certificate)
+    return CertifiedMotion(motion, refuse_unless_ok(certificate, strict=strict))
