@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -18,21 +18,30 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from schemas._base import Problem
 from solvers import errors as solver_errors
 
 __all__ = [
     "PROBLEM_MEDIA_TYPE",
+    "PROBLEM_RESPONSES",
     "NotFound",
+    "Overloaded",
     "ProblemResponse",
     "body_too_large",
     "install_error_handlers",
     "problem",
+    "problem_responses",
     "unsupported_media_type",
 ]
 
 log = logging.getLogger("waypath.errors")
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
+
+
+class Overloaded(solver_errors.WaypathError):
+    """The service has no free worker for the request (raised by the planner pool)."""
+
 
 #: exception class -> (slug, HTTP status, title). Most specific classes first.
 _PROBLEM_TYPES: list[tuple[type[solver_errors.WaypathError], str, int, str]] = [
@@ -44,7 +53,7 @@ _PROBLEM_TYPES: list[tuple[type[solver_errors.WaypathError], str, int, str]] = [
     (solver_errors.SolverTimeout, "solver-timeout", 422, "The solver ran out of time"),
     (solver_errors.SolverFailed, "infeasible", 422, "The solver found no solution"),
     (solver_errors.TooLarge, "too-large", 413, "The request is too large"),
-    (solver_errors.Overloaded, "overloaded", 503, "The service is overloaded"),
+    (Overloaded, "overloaded", 503, "The service is overloaded"),
     (solver_errors.VerificationFailed, "verification-failed", 422, "The answer failed its check"),
 ]
 
@@ -54,6 +63,25 @@ _HTTP_SLUGS = {
     413: ("too-large", "The request is too large"),
     415: ("unsupported-media-type", "Unsupported media type"),
 }
+
+
+def problem_responses(
+    *statuses: int, notes: Mapping[int, str] | None = None
+) -> dict[int | str, dict[str, object]]:
+    """The OpenAPI ``responses`` of a route that can answer the problems of ``statuses``.
+
+    Each status is described by the titles of the problem types above that use
+    it (404: not found); ``notes`` (``{404: "No program with this id"}``) replace
+    the description of one status for one route. The one table every route uses.
+    """
+    out: dict[int | str, dict[str, object]] = {}
+    for status in statuses:
+        titles = [title for _, _, code, title in _PROBLEM_TYPES if code == status]
+        if status in _HTTP_SLUGS:
+            titles = titles or [_HTTP_SLUGS[status][1]]
+        described = (notes or {}).get(status) or "; ".join(dict.fromkeys(titles)) or "Problem"
+        out[status] = {"model": Problem, "description": described}
+    return out
 
 
 class NotFound(Exception):
@@ -70,6 +98,10 @@ class ProblemResponse(JSONResponse):
     """A JSON response with the problem media type."""
 
     media_type = PROBLEM_MEDIA_TYPE
+
+
+#: The problems of a planning route: 413 size caps, 422 refusals and failed checks, 503 overload.
+PROBLEM_RESPONSES = problem_responses(413, 422, 503)
 
 
 def _clean(value: object) -> object:

@@ -15,7 +15,7 @@ from typing import ParamSpec, TypeVar
 
 from starlette.concurrency import run_in_threadpool
 
-from solvers.errors import Overloaded
+from service.errors import Overloaded
 
 __all__ = ["PlannerPool"]
 

@@ -17,7 +17,6 @@ __all__ = [
     "Infeasible",
     "InvalidInput",
     "NoPath",
-    "Overloaded",
     "SolverFailed",
     "SolverTimeout",
     "StartInCollision",
@@ -79,10 +78,6 @@ class SolverFailed(WaypathError):
 
 class TooLarge(WaypathError):
     """The request exceeds a size cap (samples, cells, vertices, ...)."""
-
-
-class Overloaded(WaypathError):
-    """The service has no free worker for the request."""
 
 
 class VerificationFailed(WaypathError):

@@ -24,7 +24,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Generic, TypeVar
 
@@ -42,7 +42,9 @@ class MethodInfo(Generic[F]):
     ``fields``: the request fields this method reads beyond the family's common
     ones (a request that sets any other method-specific field is refused with a
     422 naming the field and the method); ``flags``: properties the
-    infrastructure acts on (``"limit_driven"``, ``"turning_robots"``, ...).
+    infrastructure acts on (``"limit_driven"``, ``"turning_robots"``, ...);
+    ``hints``: for a field the method does not read, what to do instead (said
+    in that refusal, e.g. ``{"times": "use method 'lspb' for a given time"}``).
     """
 
     name: str
@@ -51,6 +53,7 @@ class MethodInfo(Generic[F]):
     fields: frozenset[str] = field(default_factory=frozenset)
     flags: frozenset[str] = field(default_factory=frozenset)
     summary: str = ""
+    hints: Mapping[str, str] = field(default_factory=dict)
 
     def has(self, flag: str) -> bool:
         """Whether the method declared ``flag``."""
@@ -74,6 +77,7 @@ class Registry(Generic[F]):
         fields: set[str] | frozenset[str] = frozenset(),
         flags: set[str] | frozenset[str] = frozenset(),
         summary: str = "",
+        hints: Mapping[str, str] | None = None,
     ) -> Callable[[F], F]:
         """Decorator: make ``fn`` the plan function of method ``name``."""
 
@@ -87,6 +91,7 @@ class Registry(Generic[F]):
                 fields=frozenset(fields),
                 flags=frozenset(flags),
                 summary=summary or (fn.__doc__ or "").strip().split("\n")[0],
+                hints=dict(hints or {}),
             )
             return fn
 

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Body, Request
 from schemas.cartesian import CartesianRequest, CartesianResponse, TrackRequest, TrackResponse
 from schemas.examples.cartesian import CARTESIAN_EXAMPLES, TRACK_EXAMPLES
 from service.adapters.cartesian import plan_cartesian_request, plan_track_request
-from service.routes.trajectories import PROBLEM_RESPONSES
+from service.errors import PROBLEM_RESPONSES
 from service.stored import StoreQuery, keep_if_asked
 
 __all__ = ["router"]

@@ -6,23 +6,14 @@ from typing import Annotated
 
 from fastapi import APIRouter, Body, Request
 
-from schemas._base import Problem
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.paths import plan_request
+from service.errors import PROBLEM_RESPONSES
 
 __all__ = ["router"]
 
 router = APIRouter(prefix="/v1", tags=["paths"])
-
-PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
-    413: {"model": Problem, "description": "A size cap was exceeded (cells, vertices, ...)"},
-    422: {
-        "model": Problem,
-        "description": "Invalid input, start or goal in collision, no path, timeout, failed check",
-    },
-    503: {"model": Problem, "description": "Overloaded"},
-}
 
 
 @router.post(

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Body, Request
 from schemas.examples.plans import PLAN_EXAMPLES
 from schemas.plans import PlanRequest, PlanResponse
 from service.adapters.plans import plan_request
-from service.routes.paths import PROBLEM_RESPONSES
+from service.errors import PROBLEM_RESPONSES
 
 __all__ = ["router"]
 

@@ -6,21 +6,23 @@ from typing import Annotated
 
 from fastapi import APIRouter, Body, Request
 
-from schemas._base import Problem
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.trajectories import plan_request
+from service.errors import PROBLEM_RESPONSES
+from service.method_docs import method_examples, method_table
 from service.stored import StoreQuery, keep_if_asked
+from solvers.trajectory import COMMON_FIELDS, TRAJECTORY_METHODS
 
 __all__ = ["router"]
 
 router = APIRouter(prefix="/v1", tags=["trajectories"])
 
-PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
-    413: {"model": Problem, "description": "A size cap was exceeded"},
-    422: {"model": Problem, "description": "Invalid input, infeasible request or failed check"},
-    503: {"model": Problem, "description": "Overloaded"},
-}
+#: The request body's OpenAPI: per-method fields and examples, from the registry.
+TRAJECTORY_BODY = Body(
+    description=method_table(TRAJECTORY_METHODS, COMMON_FIELDS),
+    openapi_examples=method_examples(TRAJECTORY_EXAMPLES, TRAJECTORY_METHODS),
+)
 
 
 @router.post(
@@ -30,7 +32,7 @@ PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
 )
 async def create_trajectory(
     request: Request,
-    body: Annotated[TrajectoryRequest, Body(openapi_examples=TRAJECTORY_EXAMPLES)],
+    body: Annotated[TrajectoryRequest, TRAJECTORY_BODY],
     store: StoreQuery = False,
 ) -> TrajectoryResponse:
     """Plan with the requested method; the answer's certificate is recomputed from it."""

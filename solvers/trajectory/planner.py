@@ -20,7 +20,12 @@ from numpy.typing import NDArray
 
 from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import Infeasible, InvalidInput
-from solvers.trajectory.registry import LIMIT_DRIVEN, TRAJECTORY_METHODS, refuse_unused_fields
+from solvers.trajectory.registry import (
+    LIMIT_DRIVEN,
+    TRAJECTORY_METHODS,
+    given_fields,
+    refuse_unused_fields,
+)
 from solvers.trajectory.result import CertifiedMotion, MotionResult, certify_motion
 from solvers.trajectory.spec import ToolVelocities, TrajectorySpec
 
@@ -36,7 +41,6 @@ def solve(spec: TrajectorySpec, *, max_samples: int, strict: bool = True) -> Cer
     method's own refusals, and :class:`VerificationFailed` when ``strict`` and
     the certificate fails.
     """
-    refuse_unused_fields(spec.method, spec.given)
     tool_checks: list[CheckResult] = []
     if spec.tool is not None:
         spec = _with_tool_velocities(spec, spec.tool)
@@ -74,8 +78,12 @@ def _tool_velocity_checks(
 
 
 def plan_trajectory(spec: TrajectorySpec) -> MotionResult:
-    """Plan ``spec`` with its method and attach the request's limits to the promises."""
+    """Plan ``spec`` with its method and attach the request's limits to the promises.
+
+    A field the method does not read is refused first (``refuse_unused_fields``).
+    """
     info = TRAJECTORY_METHODS.info(spec.method)
+    refuse_unused_fields(spec.method, given_fields(spec))
     result = info.plan(spec)
     limits = dict(result.promises.limits)
     for d in (1, 2, 3):

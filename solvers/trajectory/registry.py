@@ -22,6 +22,7 @@ __all__ = [
     "METHOD_FIELDS",
     "TRAJECTORY_METHODS",
     "TrajectoryMethod",
+    "given_fields",
     "refuse_unused_fields",
 ]
 
@@ -57,6 +58,25 @@ METHOD_FIELDS = frozenset(
 LIMIT_DRIVEN = "limit_driven"
 
 
+#: Spec attributes (``None`` unless the request gave them) -> the request field they carry.
+_OPTIONAL_ATTRIBUTES = {
+    "times": "times",
+    "durations": "durations",
+    "velocities": "velocities",
+    "accelerations": "accelerations",
+    "blend_acceleration": "blend_acceleration",
+    "tool": "tool_velocities",
+}
+
+
+def given_fields(spec: TrajectorySpec) -> frozenset[str]:
+    """The request fields ``spec`` carries: ``spec.given`` and every optional array it has."""
+    present = {
+        name for attr, name in _OPTIONAL_ATTRIBUTES.items() if getattr(spec, attr) is not None
+    }
+    return frozenset(spec.given) | present
+
+
 def refuse_unused_fields(method: str, given: Iterable[str]) -> None:
     """Refuse every field in ``given`` that ``method`` does not read (422 naming both)."""
     info = TRAJECTORY_METHODS.info(method)
@@ -65,8 +85,10 @@ def refuse_unused_fields(method: str, given: Iterable[str]) -> None:
         return
     reads = ", ".join(sorted(info.fields)) or "none"
     first = unused[0]
+    hint = info.hints.get(first)
+    advice = hint if hint else "leave it out"
     raise InvalidInput(
-        f"{first} is not used by method {method!r}; leave it out (the fields {method!r} reads "
+        f"{first} is not used by method {method!r}; {advice} (the fields {method!r} reads "
         f"beyond {', '.join(sorted(COMMON_FIELDS))}: {reads})",
         loc=(first,),
         errors=[((name,), f"{name} is not used by method {method!r}") for name in unused],

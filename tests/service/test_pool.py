@@ -8,7 +8,7 @@ import threading
 import pytest
 
 from service.pool import PlannerPool
-from solvers.errors import Overloaded
+from service.errors import Overloaded
 
 
 def test_pool_refuses_when_full() -> None:

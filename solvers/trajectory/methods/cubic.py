@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from solvers.errors import InvalidInput
 from solvers.trajectory import polynomial
 from solvers.trajectory.registry import TRAJECTORY_METHODS
@@ -27,13 +25,10 @@ def via_mode(spec: TrajectorySpec) -> polynomial.ViaMode:
 @TRAJECTORY_METHODS.register(
     "cubic",
     fields={"times", "durations", "velocities", "via_velocities", "robot", "tool_velocities"},
+    hints={"accelerations": "a cubic cannot also meet accelerations; use method = 'quintic'"},
     summary="cubic per segment at the given times; via velocities heuristic, C2 "
     "(continuous_acceleration), given, or cartesian (tool twists through the Jacobian)",
 )
 def plan_cubic(spec: TrajectorySpec) -> MotionResult:
     """Plan a ``cubic`` request."""
-    if spec.accelerations is not None and not np.isnan(spec.accelerations).all():
-        raise InvalidInput(
-            "a cubic cannot also meet accelerations; use method = 'quintic'", loc=("accelerations",)
-        )
     return polynomial.cubic(spec.waypoints, spec.absolute_times(), spec.velocities, via_mode(spec))
