@@ -14,7 +14,13 @@ from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.motion import body_fields
 from service.adapters.robots import tool_velocity_matrix
 from solvers.errors import InvalidInput
-from solvers.trajectory import ToolVelocities, TrajectorySpec, as_matrix, solve
+from solvers.trajectory import (
+    TRAJECTORY_METHODS,
+    ToolVelocities,
+    TrajectorySpec,
+    as_matrix,
+    solve,
+)
 
 __all__ = ["plan_request", "to_spec"]
 
@@ -57,11 +63,12 @@ def to_spec(request: TrajectoryRequest) -> TrajectorySpec:
         robot, twists = tool_velocity_matrix(request, n)
         tool = ToolVelocities(robot, twists)
     else:
+        reads = TRAJECTORY_METHODS.info(request.method).fields
         for name in ("robot", "tool_velocities"):
-            if name in given:
+            if name in given and name in reads:
                 raise InvalidInput(
-                    f"{name} is only used with via_velocities = 'cartesian' (method 'cubic'); "
-                    f"leave it out, or set via_velocities = 'cartesian'",
+                    f"{name} is only used with via_velocities = 'cartesian'; leave it out, or "
+                    "set via_velocities = 'cartesian'",
                     loc=(name,),
                 )
     limits = request.limits

@@ -7,8 +7,8 @@ import threading
 
 import pytest
 
-from service.pool import PlannerPool
 from service.errors import Overloaded
+from service.pool import PlannerPool
 
 
 def test_pool_refuses_when_full() -> None:
