@@ -49,7 +49,13 @@ class JointLimits(StrictModel):
 
 
 class TrajectoryRequest(StrictModel):
-    """A joint-space trajectory request; which fields matter depends on ``method``."""
+    """A joint-space trajectory request; which fields apply depends on ``method``.
+
+    Each method reads ``method``, ``waypoints``, ``limits``, ``sample_rate``,
+    ``strict`` and its own fields (the table of the request body, generated
+    from the method registry); any other field set to a value other than null
+    is refused with a 422 naming the field and the method.
+    """
 
     method: TrajectoryMethod
     waypoints: Annotated[list[JointVector], Field(min_length=2, max_length=MAX_WAYPOINTS)] = Field(
@@ -71,8 +77,8 @@ class TrajectoryRequest(StrictModel):
     ) = Field(default=None, description="N x dof accelerations, null = free; ends default to rest")
     via_velocities: Literal["heuristic", "continuous_acceleration", "given", "cartesian"] = Field(
         default="heuristic",
-        description="heuristic: 0 where the slope changes sign, else the mean slope; "
-        "continuous_acceleration: C2 spline; given: from `velocities`; cartesian (cubic): "
+        description="cubic, quintic. heuristic: 0 where the slope changes sign, else the mean "
+        "slope; continuous_acceleration: C2 spline; given: from `velocities`; cartesian (cubic): "
         "from `tool_velocities` through the Jacobian of `robot`",
     )
     robot: RobotSpec | None = Field(
@@ -89,12 +95,17 @@ class TrajectoryRequest(StrictModel):
         PositiveVector
         | Annotated[list[PositiveVector], Field(min_length=2, max_length=MAX_WAYPOINTS)]
         | None
-    ) = Field(default=None, description="blend acceleration magnitudes per joint, or N x dof")
+    ) = Field(
+        default=None,
+        description="lspb, multi_lspb: blend acceleration magnitudes per joint, or N x dof "
+        "(multi_lspb)",
+    )
     limits: JointLimits | None = None
     sync: Literal["time", "none"] = Field(
         default="time",
-        description="time_optimal: time = every joint arrives together; none = each at its own "
-        "minimum time, then holds (continues at its goal velocity)",
+        description="ptp, lspb (without times), time_optimal: time = every joint arrives "
+        "together; none = each at its own minimum time, then holds (continues at its goal "
+        "velocity)",
     )
     objective: Literal["jerk", "snap", "min_jerk", "min_snap"] = Field(
         default="jerk",
