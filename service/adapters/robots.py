@@ -10,8 +10,6 @@ import numpy as np
 from schemas.cartesian import CartesianLimits
 from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits
 from schemas.trajectories import TrajectoryRequest
-from solvers.cartesian import tool_velocity_checks
-from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import InvalidInput
 from solvers.kinematics import (
     DHJoint,
@@ -19,18 +17,14 @@ from solvers.kinematics import (
     Pose,
     Robot,
     default_limits,
-    joint_velocities_from_tool,
     preset,
     quaternion_to_matrix,
 )
-from solvers.trajectory import PiecewisePolynomial, TrajectorySpec
 
 __all__ = [
-    "cartesian_via_velocities",
     "robot_from_spec",
     "target_pose",
     "tool_velocity_matrix",
-    "tool_velocity_promises",
 ]
 
 
@@ -166,32 +160,3 @@ def tool_velocity_matrix(request: TrajectoryRequest, n_points: int) -> tuple[Rob
             continue
         out[i] = row
     return robot_from_spec(request.robot, None), out
-
-
-def cartesian_via_velocities(request: TrajectoryRequest, waypoints: np.ndarray) -> np.ndarray:
-    """Joint velocities (N x dof) of the waypoints from the request's tool velocities."""
-    robot, twists = tool_velocity_matrix(request, waypoints.shape[0])
-    if waypoints.shape[1] != robot.dof:
-        raise InvalidInput(
-            f"waypoints have {waypoints.shape[1]} joints; {robot.name} has {robot.dof}",
-            loc=("waypoints",),
-        )
-    return joint_velocities_from_tool(robot, waypoints, twists)
-
-
-def tool_velocity_promises(
-    request: TrajectoryRequest, trajectory: PiecewisePolynomial, spec: TrajectorySpec
-) -> list[CheckResult]:
-    """Tool-velocity checks of a 'cartesian' request (none for other via modes)."""
-    if request.via_velocities != "cartesian":
-        return []
-    times = spec.absolute_times()
-    robot, twists = tool_velocity_matrix(request, times.size)
-    return tool_velocity_checks(
-        robot,
-        trajectory.breakpoints,
-        trajectory.coefficients,
-        [float(t) for t in times],
-        twists,
-        DEFAULT_TOLERANCE,
-    )
