@@ -13,7 +13,9 @@ import pytest
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 from schemas.programs import ReplayRequest
 from schemas.trajectories import TrajectoryMethod, TrajectoryRequest
+from service.adapters.programs import replay_request
 from service.adapters.trajectories import plan_request
+from service.storage import ProgramPointRecord, ProgramRecord
 from solvers.errors import InvalidInput
 from solvers.registry import Registry
 from solvers.trajectory import (
@@ -195,3 +197,14 @@ def test_every_method_has_a_named_example_that_works_over_http(
     r = http.post("/v1/trajectories", json=examples[0]["value"])
     assert r.status_code == 200, r.text
     assert r.json()["verification"]["ok"] is True
+
+
+def test_a_replay_sets_only_what_its_method_reads() -> None:
+    points = [ProgramPointRecord(i, [float(i), 0.0], None) for i in range(3)]
+    program = ProgramRecord("p", 0.0, "pick", 2, 1.0, {"velocity": [1.0, 1.0]}, points)
+    for method in METHODS:
+        replay = ReplayRequest.model_validate({"method": method})
+        request = replay_request(program, replay)
+        assert "via_velocities" not in request.model_fields_set
+        limit_driven = TRAJECTORY_METHODS.info(method).has(LIMIT_DRIVEN)
+        assert ("times" in request.model_fields_set) is not limit_driven, method
