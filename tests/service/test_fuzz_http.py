@@ -10,6 +10,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from solvers.trajectory import TRAJECTORY_METHODS
+
 pytestmark = pytest.mark.http
 
 scalars = st.one_of(
@@ -20,9 +22,7 @@ scalars = st.one_of(
     st.text(max_size=5),
 )
 values = st.recursive(scalars, lambda inner: st.lists(inner, max_size=4), max_leaves=20)
-methods = st.sampled_from(
-    ["ptp", "linear", "cubic", "quintic", "lspb", "multi_lspb", "time_optimal", "min_jerk", "bogus"]
-)
+methods = st.sampled_from([*TRAJECTORY_METHODS.names(), "bogus"])
 fields = st.sampled_from(
     [
         "waypoints",

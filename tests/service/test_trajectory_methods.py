@@ -208,3 +208,27 @@ def test_a_replay_sets_only_what_its_method_reads() -> None:
         assert "via_velocities" not in request.model_fields_set
         limit_driven = TRAJECTORY_METHODS.info(method).has(LIMIT_DRIVEN)
         assert ("times" in request.model_fields_set) is not limit_driven, method
+
+
+@pytest.mark.parametrize(
+    ("body", "why"),
+    [
+        ({"method": "lspb", "times": [0.0, 1.0], "blend_acceleration": [10.0]}, "with times"),
+        (
+            {"method": "time_optimal", "waypoints": [[0.0], [1.0], [0.5]]},
+            "through more than two waypoints",
+        ),
+    ],
+)
+def test_sync_is_refused_where_the_method_ignores_it(body: dict[str, Any], why: str) -> None:
+    request = TrajectoryRequest.model_validate(
+        {
+            "waypoints": [[0.0], [1.0]],
+            "limits": {"velocity": [1.0], "acceleration": [1.0]},
+            **body,
+            "sync": "time",
+        }
+    )
+    with pytest.raises(InvalidInput, match=why) as info:
+        plan_request(request, 10_000)
+    assert info.value.loc == ("sync",)

@@ -28,6 +28,12 @@ def plan_lspb(spec: TrajectorySpec) -> MotionResult:
             spec.method, spec.max_velocity, spec.max_acceleration
         )
         return ptp(spec.waypoints, velocity, acceleration, spec.sync, method_name="lspb")
+    if "sync" in spec.given:
+        raise InvalidInput(
+            "sync is not used by method 'lspb' with times or durations (every segment takes its "
+            "given time); leave it out",
+            loc=("sync",),
+        )
     acceleration = blend_acceleration_of(spec)
     if acceleration.ndim != 1:
         raise InvalidInput(
