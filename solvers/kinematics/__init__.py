@@ -1,5 +1,6 @@
 """Robot arms: models, forward and inverse kinematics, Jacobians and singularity measures."""
 
+from solvers.kinematics._chain import JointChain, axis_rotation
 from solvers.kinematics._fk import (
     frames,
     hand_pose,
@@ -27,10 +28,12 @@ __all__ = [
     "PRESETS",
     "DHJoint",
     "IKSolution",
+    "JointChain",
     "JointLimits",
     "Pose",
     "Robot",
     "Task",
+    "axis_rotation",
     "default_limits",
     "frames",
     "hand_pose",

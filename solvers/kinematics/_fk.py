@@ -36,6 +36,8 @@ def _batch(robot: Robot, q: ArrayLike) -> FloatArray:
 def frames(robot: Robot, q: ArrayLike) -> FloatArray:
     """Frames ``T_0 .. T_n`` of the chain in the base frame: shape ``(N, n+1, 4, 4)``."""
     qs = _batch(robot, q)
+    if robot.chain is not None:
+        return robot.chain.dh_frames(qs)
     count = qs.shape[0]
     out = np.empty((count, robot.dof + 1, 4, 4))
     current = np.broadcast_to(np.eye(4), (count, 4, 4)).copy()
@@ -92,9 +94,9 @@ def jacobian(robot: Robot, q: ArrayLike) -> FloatArray:
     f = frames(robot, q)
     hand = f[:, -1, :3, 3]
     out = np.zeros((f.shape[0], 6, robot.dof))
-    for i, joint in enumerate(robot.joints):
+    for i in range(robot.dof):
         z = f[:, i, :3, 2]
-        if joint.prismatic:
+        if robot.is_prismatic(i):
             out[:, :3, i] = z
         else:
             out[:, :3, i] = np.cross(z, hand - f[:, i, :3, 3])

@@ -194,7 +194,9 @@ def _damped_least_squares(
 
 
 def _casadi_pose(robot: Robot, q: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """Symbolic hand position and rotation (CasADi) of the standard DH chain."""
+    """Symbolic hand position and rotation (CasADi) of the chain."""
+    if robot.chain is not None:
+        return robot.chain.casadi_pose(q)
     t = ca.SX.eye(4)
     for i, joint in enumerate(robot.joints):
         qi = q[i]

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.errors import InvalidInput
+from solvers.kinematics._chain import JointChain
 
 __all__ = ["DHJoint", "JointLimits", "Robot", "Task"]
 
@@ -104,26 +105,35 @@ class JointLimits:
 
 @dataclass(frozen=True, eq=False)
 class Robot:
-    """A serial arm: DH table, joint limits and whether it is a planar arm."""
+    """A serial arm: DH table (or a joint-by-joint ``chain``), joint limits, planar or not.
+
+    A robot read from a URDF has ``chain`` set and ``joints`` empty; every
+    kinematic function reads whichever is given.
+    """
 
     name: str
     joints: tuple[DHJoint, ...]
     limits: JointLimits
     planar: bool = False
+    chain: JointChain | None = None
 
     def __post_init__(self) -> None:
-        if not self.joints:
+        if not self.joints and self.chain is None:
             raise InvalidInput("a robot needs at least one joint", loc=("robot",))
-        if self.limits.lower.size != len(self.joints):
+        if self.limits.lower.size != self.dof:
             raise InvalidInput(
-                f"joint limits have {self.limits.lower.size} entries for {len(self.joints)} joints",
+                f"joint limits have {self.limits.lower.size} entries for {self.dof} joints",
                 loc=("robot", "joint_limits"),
             )
 
     @property
     def dof(self) -> int:
         """Number of joints."""
-        return len(self.joints)
+        return self.chain.dof if self.chain is not None else len(self.joints)
+
+    def is_prismatic(self, i: int) -> bool:
+        """Tell whether joint ``i`` slides (else it turns)."""
+        return self.chain.prismatic[i] if self.chain is not None else self.joints[i].prismatic
 
     @property
     def position_dim(self) -> int:
@@ -151,6 +161,8 @@ class Robot:
         ``sum_i sqrt(a_i^2 + d_i^2)`` from the base (prismatic ``d`` at its
         largest magnitude within the limits).
         """
+        if self.chain is not None:
+            return self.chain.reach(self.limits.lower, self.limits.upper)
         total = 0.0
         for i, joint in enumerate(self.joints):
             d = abs(joint.d)
@@ -165,6 +177,9 @@ class Robot:
         A revolute joint moves the hand at ``|z_i x (p - o_i)| <= |p - o_i|``,
         at most the reach of the rest of the chain; a prismatic one at speed 1.
         """
+        if self.chain is not None:
+            tails = self.chain.reach_tail(self.limits.lower, self.limits.upper)
+            return np.where(np.array(self.chain.prismatic), 1.0, tails)
         out = np.zeros(self.dof)
         tail = 0.0
         for i in range(self.dof - 1, -1, -1):

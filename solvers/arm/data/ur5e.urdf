@@ -1,0 +1,36 @@
+<?xml version="1.0"?>
+<robot name="ur5e">
+  <link name="base_link">
+    <collision><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><cylinder radius="0.075" length="0.1"/></geometry></collision>
+  </link>
+  <link name="shoulder_link">
+    <collision><origin xyz="0 0 0.1625" rpy="0 0 0"/><geometry><cylinder radius="0.06" length="0.12"/></geometry></collision>
+    <collision><origin xyz="0 0 0.1625" rpy="0 0 0"/><geometry><sphere radius="0.075"/></geometry></collision>
+  </link>
+  <link name="upper_arm_link">
+    <collision><origin xyz="-0.2125 0 0.138" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.06" length="0.425"/></geometry></collision>
+    <collision><origin xyz="0 0 0.138" rpy="0 0 0"/><geometry><sphere radius="0.075"/></geometry></collision>
+    <collision><origin xyz="-0.425 0 0.138" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <link name="forearm_link">
+    <collision><origin xyz="-0.1961 0 0.007" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.3922"/></geometry></collision>
+    <collision><origin xyz="-0.3922 0 0.007" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <link name="wrist_1_link">
+    <collision><origin xyz="0 0 0.1333" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <link name="wrist_2_link">
+    <collision><origin xyz="0 0 0.0997" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <link name="wrist_3_link">
+    <collision><origin xyz="0 0 0.08" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.04"/></geometry></collision>
+  </link>
+  <link name="tool0"/>
+  <joint name="shoulder_pan_joint" type="revolute"><parent link="base_link"/><child link="shoulder_link"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="shoulder_lift_joint" type="revolute"><parent link="shoulder_link"/><child link="upper_arm_link"/><origin xyz="0 0 0.1625" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="elbow_joint" type="revolute"><parent link="upper_arm_link"/><child link="forearm_link"/><origin xyz="-0.425 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="wrist_1_joint" type="revolute"><parent link="forearm_link"/><child link="wrist_1_link"/><origin xyz="-0.3922 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="wrist_2_joint" type="revolute"><parent link="wrist_1_link"/><child link="wrist_2_link"/><origin xyz="0 0 0.1333" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="wrist_3_joint" type="revolute"><parent link="wrist_2_link"/><child link="wrist_3_link"/><origin xyz="0 0 0.0997" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/><limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150"/></joint>
+  <joint name="flange" type="fixed"><parent link="wrist_3_link"/><child link="tool0"/><origin xyz="0 0 0.0996" rpy="0 0 0"/></joint>
+</robot>
