@@ -1,0 +1,204 @@
+"""A proven lower bound of the clearance along a timed joint motion.
+
+Between two checked times ``t_a < t_b`` no point of any collision shape moves
+more than ``S = sum_i r_i TV_i`` (``r_i``: :attr:`ArmModel.lever`, ``TV_i``:
+joint ``i``'s total variation on ``[t_a, t_b]``). Every time at which a joint's
+velocity changes sign (the real roots of each segment's velocity polynomial)
+is a checked time, so each joint is monotone between checked times and
+``TV_i = |q_i(t_b) - q_i(t_a)|`` exactly. Each pair's distance is 1-Lipschitz
+in the motion of its points, so on ``[t_a, t_b]``
+
+    clearance(t) >= max(d_a - S(t_a, t), d_b - S(t, t_b)) >= (d_a + d_b - S) / 2
+
+(``S`` is additive), with ``2 S`` for self pairs (both links move). ``d`` is
+the exact smallest distance at a checked time (:class:`CollisionModel`) less
+FCL's tolerance. Intervals whose bound is below the margin are bisected until
+it holds or a sample cap is reached. This module evaluates the polynomial
+itself (Horner) and shares no arithmetic with the planner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.arm._collision import CollisionModel, Contact
+from solvers.arm._fcl import FCL_TOLERANCE
+from solvers.certificate import CheckResult
+
+__all__ = ["ClearanceProof", "prove_clearance", "velocity_roots"]
+
+FloatArray = NDArray[np.float64]
+
+#: Largest number of checked times of one proof.
+MAX_SAMPLES = 6000
+
+
+@dataclass(frozen=True)
+class ClearanceProof:
+    """The proven bound [m], where it is smallest, and how many times were checked."""
+
+    lower_bound: float
+    t: float
+    samples: int
+    margin: float
+    nearest: Contact | None
+    sample_minimum: float
+
+    @property
+    def ok(self) -> bool:
+        """Tell whether the bound reaches the margin."""
+        return bool(self.lower_bound >= self.margin)
+
+    def check(self, describe: str) -> CheckResult:
+        """The certificate line: expected = margin, actual = the proven bound."""
+        return CheckResult(
+            "clearance",
+            "min_distance",
+            self.margin,
+            self.lower_bound,
+            max(self.margin - self.lower_bound, 0.0),
+            self.ok,
+            t=self.t,
+            note=f"proven lower bound along the whole motion ({self.samples} checked times: "
+            f"FCL distance less sum_i r_i |dq_i|); nearest: {describe}",
+        )
+
+
+def _evaluate(breakpoints: FloatArray, coefficients: FloatArray, times: FloatArray) -> FloatArray:
+    seg = np.clip(np.searchsorted(breakpoints, times, side="right") - 1, 0, len(breakpoints) - 2)
+    tau = (times - breakpoints[seg])[:, None]
+    c = coefficients[seg]  # (N, dof, K)
+    out = c[:, :, -1].copy()
+    for k in range(c.shape[2] - 2, -1, -1):
+        out = out * tau + c[:, :, k]
+    return out
+
+
+def velocity_roots(breakpoints: FloatArray, coefficients: FloatArray) -> FloatArray:
+    """Times inside segments where some joint's velocity is zero (companion-matrix roots)."""
+    m, dof, order = coefficients.shape
+    if order < 3:
+        return np.zeros(0)
+    powers = np.arange(1, order)
+    vel = (coefficients[:, :, 1:] * powers).reshape(m * dof, order - 1)  # ascending
+    h = np.repeat(np.diff(breakpoints), dof)
+    start = np.repeat(breakpoints[:-1], dof)
+    scale = np.abs(vel).max(axis=1)
+    out: list[FloatArray] = []
+    significant = np.abs(vel) > 1e-13 * scale[:, None]
+    degree = np.where(
+        significant.any(axis=1), order - 2 - np.argmax(significant[:, ::-1], axis=1), 0
+    )
+    for d in range(1, order - 1):
+        rows = np.flatnonzero(degree == d)
+        if rows.size == 0:
+            continue
+        lead = vel[rows, d]
+        companion = np.zeros((rows.size, d, d))
+        companion[:, 1:, :-1] = np.eye(d - 1)
+        companion[:, :, -1] = -vel[rows, :d] / lead[:, None]
+        roots = np.linalg.eigvals(companion)
+        real = np.abs(roots.imag) <= 1e-7 * np.maximum(1.0, np.abs(roots.real))
+        tau = roots.real
+        inside = real & (tau > 0.0) & (tau < h[rows, None])
+        out.append((start[rows, None] + tau)[inside])
+    return np.concatenate(out) if out else np.zeros(0)
+
+
+def prove_clearance(
+    model: CollisionModel,
+    breakpoints: FloatArray,
+    coefficients: FloatArray,
+    margin: float,
+    *,
+    initial_step: float = 0.02,
+    max_samples: int = MAX_SAMPLES,
+) -> ClearanceProof:
+    """Prove ``clearance(t) >= lower_bound`` for every ``t`` of the motion.
+
+    ``initial_step`` [m]: the first checked times keep ``S`` below this between
+    neighbours; intervals are then bisected where the bound misses ``margin``.
+    """
+    lever = model.arm.lever
+    base = np.unique(np.concatenate([breakpoints, velocity_roots(breakpoints, coefficients)]))
+    q = _evaluate(breakpoints, coefficients, base)
+    sweep = np.abs(np.diff(q, axis=0)) @ lever
+    pieces = np.maximum(1, np.ceil(sweep / initial_step)).astype(int)
+    times = np.concatenate(
+        [
+            np.linspace(a, b, n, endpoint=False)
+            for a, b, n in zip(base[:-1], base[1:], pieces, strict=True)
+        ]
+        + [base[-1:]]
+    )
+    d_env = np.zeros(0)
+    d_self = np.zeros(0)
+    contacts: list[Contact | None] = []
+    done = np.zeros(0, dtype=bool)
+    while True:
+        q = _evaluate(breakpoints, coefficients, times)
+        d_env, d_self, contacts = _distances(model, q, times, d_env, d_self, contacts, done)
+        sweep = np.abs(np.diff(q, axis=0)) @ lever
+        bound = np.minimum(
+            (d_env[:-1] + d_env[1:] - sweep) / 2.0, (d_self[:-1] + d_self[1:] - 2.0 * sweep) / 2.0
+        )
+        bound = np.minimum(
+            bound,
+            np.minimum(np.minimum(d_env[:-1], d_env[1:]), np.minimum(d_self[:-1], d_self[1:])),
+        )
+        sample_min = np.minimum(d_env, d_self)
+        # refine only where the bound fails but both ends clear the margin
+        refine = (bound < margin) & (sample_min[:-1] >= margin) & (sample_min[1:] >= margin)
+        if not refine.any() or times.size + int(refine.sum()) > max_samples:
+            break
+        mids = (times[:-1][refine] + times[1:][refine]) / 2.0
+        order = np.argsort(np.concatenate([times, mids]), kind="stable")
+        done = np.concatenate([np.ones(times.size, dtype=bool), np.zeros(mids.size, dtype=bool)])[
+            order
+        ]
+        d_env = np.concatenate([d_env, np.zeros(mids.size)])[order]
+        d_self = np.concatenate([d_self, np.zeros(mids.size)])[order]
+        contacts = [(contacts + [None] * mids.size)[i] for i in order]
+        times = np.concatenate([times, mids])[order]
+    worst = int(np.argmin(bound))
+    sample_min = np.minimum(d_env, d_self)
+    at = worst if sample_min[worst] <= sample_min[worst + 1] else worst + 1
+    return ClearanceProof(
+        float(bound[worst]),
+        float(times[at]),
+        int(times.size),
+        margin,
+        contacts[at],
+        float(sample_min.min()),
+    )
+
+
+def _distances(
+    model: CollisionModel,
+    q: FloatArray,
+    times: FloatArray,
+    d_env: FloatArray,
+    d_self: FloatArray,
+    contacts: list[Contact | None],
+    done: NDArray[np.bool_],
+) -> tuple[FloatArray, FloatArray, list[Contact | None]]:
+    """Smallest environment and self distances (less FCL's tolerance) at the new times."""
+    if done.size != times.size:
+        d_env = np.zeros(times.size)
+        d_self = np.zeros(times.size)
+        contacts = [None] * times.size
+        done = np.zeros(times.size, dtype=bool)
+    todo = np.flatnonzero(~done)
+    poses = model.arm.shape_poses(q[todo])
+    bounds_env, bounds_self = model.batch_bounds(poses)
+    for j, k in enumerate(todo):
+        env, own = model.split_nearest(poses[j], (bounds_env[j], bounds_self[j]))
+        d_env[k] = np.inf if env is None else env.distance - FCL_TOLERANCE
+        d_self[k] = np.inf if own is None else own.distance - FCL_TOLERANCE
+        contacts[k] = (
+            env if own is None or (env is not None and env.distance <= own.distance) else own
+        )
+    return d_env, d_self, contacts
