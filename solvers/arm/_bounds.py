@@ -16,50 +16,54 @@ from numpy.typing import NDArray
 
 from solvers.arm._scene import Scene
 
-__all__ = ["ObstacleBounds"]
+__all__ = ["PairBounds"]
 
 FloatArray = NDArray[np.float64]
+IndexArray = NDArray[np.int64]
 
 
-class ObstacleBounds:
-    """Point-to-obstacle signed distances (or lower bounds) for every obstacle of a scene."""
+class PairBounds:
+    """Point-to-obstacle signed distances (or lower bounds) for a fixed list of pairs."""
 
-    def __init__(self, scene: Scene) -> None:
-        """Cache each obstacle's inverse pose and dimensions."""
-        objects = scene.objects
-        self.rotation = np.array([o.shape.pose[:3, :3] for o in objects]).reshape(-1, 3, 3)
-        self.origin = np.array([o.shape.pose[:3, 3] for o in objects]).reshape(-1, 3)
-        kinds = [o.shape.kind for o in objects]
-        self.box = np.array([k == "box" for k in kinds], dtype=bool)
-        self.cylinder = np.array([k == "cylinder" for k in kinds], dtype=bool)
-        self.sphere = np.array([k == "sphere" for k in kinds], dtype=bool)
-        self.exact = self.box | self.cylinder | self.sphere
-        self.half = np.array([o.shape.size / 2.0 for o in objects]).reshape(-1, 3)
-        self.radius = np.array([o.shape.radius for o in objects])
-        self.half_height = np.array([o.shape.height / 2.0 for o in objects])
-        self.bounding = np.array([o.shape.bounding_radius() for o in objects])
+    def __init__(self, scene: Scene, obj: IndexArray) -> None:
+        """Cache, per pair ``k`` (obstacle ``obj[k]``), the obstacle's pose and dimensions."""
+        shapes = [scene.objects[int(o)].shape for o in obj]
+        kinds = np.array([s.kind for s in shapes], dtype=object)
+        self.count = len(shapes)
+        # rotate into the obstacle's frame: local = R^T (p - t)
+        self.rotation_t = np.array([s.pose[:3, :3].T for s in shapes]).reshape(-1, 3, 3)
+        self.origin = np.array([s.pose[:3, 3] for s in shapes]).reshape(-1, 3)
+        self.bounding = np.array([s.bounding_radius() for s in shapes])
+        self.box = np.flatnonzero(kinds == "box")
+        self.cylinder = np.flatnonzero(kinds == "cylinder")
+        self.sphere = np.flatnonzero(kinds == "sphere")
+        self.half = np.array([s.size / 2.0 for s in shapes]).reshape(-1, 3)[self.box]
+        self.cyl_radius = np.array([s.radius for s in shapes])[self.cylinder]
+        self.cyl_half = np.array([s.height / 2.0 for s in shapes])[self.cylinder]
+        self.sph_radius = np.array([s.radius for s in shapes])[self.sphere]
+        self.exact = np.zeros(self.count, dtype=bool)
+        self.exact[np.concatenate([self.box, self.cylinder, self.sphere])] = True
 
-    def signed(self, points: FloatArray, obj: NDArray[np.int64]) -> FloatArray:
-        """Signed distance (exact kinds) or lower bound of ``points[..., k]`` to ``obj[k]``.
+    def signed(self, points: FloatArray) -> FloatArray:
+        """Signed distance (exact kinds) or lower bound of ``points[:, k]`` to pair k's obstacle.
 
-        ``points``: ``(N, P, 3)``; ``obj``: ``(P,)`` obstacle indices. Returns ``(N, P)``.
+        ``points``: ``(N, P, 3)``. Returns ``(N, P)``.
         """
-        rel = points - self.origin[obj]
-        local = np.einsum("pji,npj->npi", self.rotation[obj], rel, optimize=True)
-        out = np.sqrt(np.einsum("npi,npi->np", local, local)) - self.bounding[obj]
-        box = self.box[obj]
-        if box.any():
-            q = np.abs(local[:, box]) - self.half[obj][box]
-            outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
-            out[:, box] = outside + np.minimum(q.max(axis=-1), 0.0)
-        cyl = self.cylinder[obj]
-        if cyl.any():
-            p = local[:, cyl]
-            radial = np.hypot(p[..., 0], p[..., 1]) - self.radius[obj][cyl]
-            axial = np.abs(p[..., 2]) - self.half_height[obj][cyl]
-            outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
-            out[:, cyl] = outside + np.minimum(np.maximum(radial, axial), 0.0)
-        sph = self.sphere[obj]
-        if sph.any():
-            out[:, sph] = np.linalg.norm(local[:, sph], axis=-1) - self.radius[obj][sph]
+        rel = points - self.origin
+        local = np.matmul(self.rotation_t, rel[..., None])[..., 0]
+        out = np.sqrt(np.einsum("npi,npi->np", local, local))
+        sph = out[:, self.sphere] - self.sph_radius
+        out -= self.bounding
+        if self.box.size:
+            q = np.abs(local[:, self.box]) - self.half
+            outside = np.sqrt(np.einsum("npi,npi->np", *(2 * (np.maximum(q, 0.0),))))
+            out[:, self.box] = outside + np.minimum(q.max(axis=-1), 0.0)
+        if self.cylinder.size:
+            p = local[:, self.cylinder]
+            radial = np.sqrt(p[..., 0] ** 2 + p[..., 1] ** 2) - self.cyl_radius
+            axial = np.abs(p[..., 2]) - self.cyl_half
+            outside = np.sqrt(np.maximum(radial, 0.0) ** 2 + np.maximum(axial, 0.0) ** 2)
+            out[:, self.cylinder] = outside + np.minimum(np.maximum(radial, axial), 0.0)
+        if self.sphere.size:
+            out[:, self.sphere] = sph
         return out

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.arm._bounds import ObstacleBounds
+from solvers.arm._bounds import PairBounds
 from solvers.arm._fcl import PairDistance, fcl_object, pair_distance, set_pose
 from solvers.arm._model import ArmModel
 from solvers.arm._scene import Scene
@@ -51,7 +51,6 @@ class CollisionModel:
         self._objects = [fcl_object(o.shape) for o in scene.objects]
         self.robot_radius = np.array([s.bounding_radius() for s in shapes])
         self.robot_sphere = np.array([s.kind == "sphere" for s in shapes])
-        self.obstacles = ObstacleBounds(scene)
         pairs = [
             (s, o)
             for s, item in enumerate(arm.shapes)
@@ -62,7 +61,9 @@ class CollisionModel:
         self.env_shape, self.env_object = env[:, 0], env[:, 1]
         own = np.array(arm.self_pairs if self_collision else [], dtype=np.int64).reshape(-1, 2)
         self.self_a, self.self_b = own[:, 0], own[:, 1]
-        self.env_exact = self.robot_sphere[self.env_shape] & self.obstacles.exact[self.env_object]
+        self.pair_bounds = PairBounds(scene, self.env_object)
+        self.env_exact = self.robot_sphere[self.env_shape] & self.pair_bounds.exact
+        self._env_radius = self.robot_radius[self.env_shape]
         self._self_radius = self.robot_radius[self.self_a] + self.robot_radius[self.self_b]
         self.self_exact = self.robot_sphere[self.self_a] & self.robot_sphere[self.self_b]
 
@@ -79,8 +80,7 @@ class CollisionModel:
         cylinder, and for two robot spheres.
         """
         centres = poses[:, :, :3, 3]
-        env = self.obstacles.signed(centres[:, self.env_shape], self.env_object)
-        env -= self.robot_radius[self.env_shape]
+        env = self.pair_bounds.signed(centres[:, self.env_shape]) - self._env_radius
         gap = centres[:, self.self_a] - centres[:, self.self_b]
         own = np.sqrt(np.einsum("npi,npi->np", gap, gap)) - self._self_radius
         return env, own
@@ -146,9 +146,14 @@ class CollisionModel:
                 best = found
         return best
 
-    def within(self, poses: FloatArray, cutoff: float) -> list[Contact]:
+    def within(
+        self,
+        poses: FloatArray,
+        cutoff: float,
+        bounds: tuple[FloatArray, FloatArray] | None = None,
+    ) -> list[Contact]:
         """Every pair of one configuration closer than ``cutoff`` [m], measured exactly."""
-        env, own = self.bounds(poses)
+        env, own = self.bounds(poses) if bounds is None else bounds
         out = [self._measure_env(poses, int(k)) for k in np.flatnonzero(env < cutoff)]
         out += [self._measure_self(poses, int(k)) for k in np.flatnonzero(own < cutoff)]
         return [c for c in out if c.distance < cutoff]

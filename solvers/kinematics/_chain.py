@@ -54,19 +54,38 @@ class JointChain:
         """Number of moving joints."""
         return len(self.prismatic)
 
+    def _rodrigues(self) -> tuple[FloatArray, FloatArray]:
+        """Per joint, the cross-product matrix ``K`` of its axis and ``K^2`` (cached)."""
+        cached = self.__dict__.get("_k")
+        if cached is None:
+            k = np.zeros((self.dof, 3, 3))
+            for i, (x, y, z) in enumerate(self.axes):
+                k[i] = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
+            cached = (k, k @ k)
+            object.__setattr__(self, "_k", cached)
+        return cached
+
     def link_frames(self, q: FloatArray) -> FloatArray:
         """Frames of the base and of the link after each joint: ``(N, n+1, 4, 4)``."""
         count = q.shape[0]
-        out = np.empty((count, self.dof + 1, 4, 4))
-        current = np.broadcast_to(np.eye(4), (count, 4, 4)).copy()
-        out[:, 0] = current
+        k, k2 = self._rodrigues()
+        out = np.zeros((count, self.dof + 1, 4, 4))
+        out[:, 0] = np.eye(4)
+        s, c = np.sin(q), np.cos(q)
+        motion = np.zeros((count, self.dof, 4, 4))
+        motion[..., 3, 3] = 1.0
+        eye = np.eye(3)
         for i in range(self.dof):
-            motion = np.broadcast_to(np.eye(4), (count, 4, 4)).copy()
             if self.prismatic[i]:
-                motion[:, :3, 3] = q[:, i, None] * self.axes[i]
+                motion[:, i, :3, :3] = eye
+                motion[:, i, :3, 3] = q[:, i, None] * self.axes[i]
             else:
-                motion[:, :3, :3] = axis_rotation(self.axes[i], q[:, i])
-            current = current @ self.origins[i] @ motion
+                motion[:, i, :3, :3] = (
+                    eye + s[:, i, None, None] * k[i] + (1.0 - c[:, i, None, None]) * k2[i]
+                )
+        current = out[:, 0]
+        for i in range(self.dof):
+            current = (current @ self.origins[i]) @ motion[:, i]
             out[:, i + 1] = current
         return out
 
