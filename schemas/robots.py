@@ -1,8 +1,9 @@
 """Wire models of robot arms and hand poses.
 
 A robot is one of ``{"preset": ...}``, ``{"links": [...]}`` (a planar arm of
-revolute joints) or ``{"dh": [...]}`` (a standard DH table), each with
-optional ``joint_limits``. Positions are ``[x, y]`` for a planar arm and
+revolute joints), ``{"dh": [...]}`` (a standard DH table) or ``{"urdf": ...}``
+(a URDF's serial chain, with its collision geometry), each with optional
+``joint_limits``. Positions are ``[x, y]`` for a planar arm and
 ``[x, y, z]`` otherwise [m]; an orientation is an angle [rad] for a planar
 arm or a unit quaternion ``[w, x, y, z]``.
 """
@@ -25,9 +26,10 @@ __all__ = [
     "RobotJointLimits",
     "RobotSpec",
     "TargetPose",
+    "UrdfRobot",
 ]
 
-PresetName = Literal["planar_2r", "planar_3r", "puma560", "ur5e"]
+PresetName = Literal["planar_2r", "planar_3r", "puma560", "ur5e", "panda"]
 Angle = Annotated[float, Field(ge=-4 * math.pi, le=4 * math.pi)]
 """An angle [rad] within two turns either way."""
 Length = Annotated[float, Field(ge=-100.0, le=100.0)]
@@ -53,7 +55,7 @@ class RobotJointLimits(StrictModel):
 
 
 class PresetRobot(StrictModel):
-    """A preset arm: planar_2r, planar_3r, puma560 (Corke's standard DH), ur5e."""
+    """A preset arm: planar_2r, planar_3r, puma560 (Corke's DH), ur5e, panda (spherized URDF)."""
 
     preset: PresetName
     joint_limits: RobotJointLimits | None = None
@@ -85,9 +87,39 @@ class DHRobot(StrictModel):
     joint_limits: RobotJointLimits | None = None
 
 
+MAX_URDF_CHARS = 2_000_000
+LinkName = Annotated[str, Field(min_length=1, max_length=200)]
+
+
+class UrdfRobot(StrictModel):
+    """A URDF's serial chain from ``base_link`` to ``tip_link`` with its collision geometry."""
+
+    urdf: Annotated[str, Field(min_length=1, max_length=MAX_URDF_CHARS)] = Field(
+        description="the URDF's XML text"
+    )
+    srdf: Annotated[str, Field(min_length=1, max_length=MAX_URDF_CHARS)] | None = Field(
+        default=None, description="an SRDF's XML text: its disable_collisions pairs are skipped"
+    )
+    base_link: LinkName | None = Field(default=None, description="default: the URDF's root")
+    tip_link: LinkName | None = Field(
+        default=None, description="default: the end of the chain, when it is unambiguous"
+    )
+    fixed_joints: Annotated[dict[LinkName, Coordinate], Field(max_length=64)] | None = Field(
+        default=None, description="values [rad or m] of joints off the chain (default 0)"
+    )
+    meshes: (
+        Annotated[dict[str, Annotated[str, Field(max_length=MAX_URDF_CHARS)]], Field(max_length=64)]
+        | None
+    ) = Field(
+        default=None,
+        description="mesh file name as the URDF writes it -> the mesh's text (OBJ, ASCII STL)",
+    )
+    joint_limits: RobotJointLimits | None = None
+
+
 def _robot_kind(value: Any) -> str | None:
     if isinstance(value, dict):
-        for key in ("preset", "links", "dh"):
+        for key in ("preset", "links", "dh", "urdf"):
             if key in value:
                 return key
         return None
@@ -97,17 +129,20 @@ def _robot_kind(value: Any) -> str | None:
         return "links"
     if isinstance(value, DHRobot):
         return "dh"
+    if isinstance(value, UrdfRobot):
+        return "urdf"
     return None
 
 
 RobotSpec = Annotated[
     Annotated[PresetRobot, Tag("preset")]
     | Annotated[PlanarRobot, Tag("links")]
-    | Annotated[DHRobot, Tag("dh")],
+    | Annotated[DHRobot, Tag("dh")]
+    | Annotated[UrdfRobot, Tag("urdf")],
     Discriminator(
         _robot_kind,
         custom_error_type="robot_kind",
-        custom_error_message="robot needs one of the keys 'preset', 'links' or 'dh'",
+        custom_error_message="robot needs one of the keys 'preset', 'links', 'dh' or 'urdf'",
     ),
 ]
 

@@ -17,12 +17,15 @@ from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
 from service.pool import PlannerPool
 from service.routes import (
+    arm,
     cartesian,
     health,
     metrics,
     paths,
     plans,
     programs,
+    robots,
+    scenes,
     stored_trajectories,
     trajectories,
 )
@@ -72,6 +75,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)
+    app.include_router(arm.router)
+    app.include_router(scenes.router)
+    app.include_router(robots.router)
     return app
 
 

@@ -8,8 +8,9 @@ from dataclasses import replace
 import numpy as np
 
 from schemas.cartesian import CartesianLimits
-from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits
+from schemas.robots import DHRobot, PlanarRobot, PresetRobot, RobotJointLimits, UrdfRobot
 from schemas.trajectories import TrajectoryRequest
+from solvers.arm import ARM_PRESETS, ArmModel, arm_preset, load_urdf
 from solvers.cartesian import tool_velocity_checks
 from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import InvalidInput
@@ -27,6 +28,7 @@ from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory.planner import TrajectorySpec
 
 __all__ = [
+    "arm_from_spec",
     "cartesian_via_velocities",
     "robot_from_spec",
     "target_pose",
@@ -69,10 +71,38 @@ def _limits(
     return JointLimits(lower, upper, velocity, acceleration)
 
 
-def robot_from_spec(
-    spec: PresetRobot | PlanarRobot | DHRobot, overrides: CartesianLimits | None = None
-) -> Robot:
+RobotKind = PresetRobot | PlanarRobot | DHRobot | UrdfRobot
+
+
+def arm_from_spec(spec: RobotKind, overrides: CartesianLimits | None = None) -> ArmModel:
+    """The robot with its collision model (a URDF, or a preset that has one), limits applied."""
+    if isinstance(spec, UrdfRobot):
+        arm = load_urdf(
+            spec.urdf,
+            srdf=spec.srdf,
+            base_link=spec.base_link,
+            tip_link=spec.tip_link,
+            fixed_joints=spec.fixed_joints,
+            mesh_files=spec.meshes,
+        )
+    elif isinstance(spec, PresetRobot) and spec.preset in ARM_PRESETS:
+        arm = arm_preset(spec.preset)
+    else:
+        raise InvalidInput(
+            "robot needs a collision model here: give {'urdf': ...} or a preset with one "
+            f"({list(ARM_PRESETS)})",
+            loc=("robot",),
+        )
+    robot = arm.robot
+    limits = _limits(robot.limits, spec.joint_limits, overrides)
+    fitted = Robot(robot.name, robot.joints, limits, chain=robot.chain)
+    return replace(arm, robot=fitted, lever=np.zeros(0))
+
+
+def robot_from_spec(spec: RobotKind, overrides: CartesianLimits | None = None) -> Robot:
     """Build the robot, with its joint limits and the request's ``limits`` applied."""
+    if isinstance(spec, UrdfRobot) or (isinstance(spec, PresetRobot) and spec.preset == "panda"):
+        return arm_from_spec(spec, overrides).robot
     if isinstance(spec, PresetRobot):
         robot = preset(spec.preset)
     elif isinstance(spec, PlanarRobot):

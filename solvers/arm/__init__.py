@@ -1,7 +1,12 @@
 """Arms among obstacles: URDF robots, collision scenes, collision-free motion, clearance proofs."""
 
+from solvers.arm._certify import ClearanceProof, prove_clearance
+from solvers.arm._collision import CollisionModel, Contact
 from solvers.arm._model import ArmModel, LinkShape
+from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm
 from solvers.arm._presets import ARM_PRESETS, arm_preset, preset_text
+from solvers.arm._scene import Scene
+from solvers.arm._scene import SceneObject as SceneItem
 from solvers.arm._shapes import SHAPE_KINDS, Shape, pose_matrix
 from solvers.arm._srdf import disabled_pairs
 from solvers.arm._urdf import DEFAULT_ACCELERATION, load_urdf
@@ -11,11 +16,20 @@ __all__ = [
     "DEFAULT_ACCELERATION",
     "SHAPE_KINDS",
     "ArmModel",
+    "ArmPlan",
+    "ClearanceProof",
+    "CollisionModel",
+    "Contact",
     "LinkShape",
+    "Scene",
+    "SceneItem",
     "Shape",
     "arm_preset",
+    "check_endpoint",
     "disabled_pairs",
     "load_urdf",
+    "plan_arm",
     "pose_matrix",
     "preset_text",
+    "prove_clearance",
 ]

@@ -38,9 +38,10 @@ MAX_SAMPLES = 6000
 
 @dataclass(frozen=True)
 class ClearanceProof:
-    """The proven bound [m], where it is smallest, and how many times were checked."""
+    """Proven bounds [m] (obstacles; links among themselves), where, and how many times checked."""
 
     lower_bound: float
+    self_lower_bound: float
     t: float
     samples: int
     margin: float
@@ -49,22 +50,36 @@ class ClearanceProof:
 
     @property
     def ok(self) -> bool:
-        """Tell whether the bound reaches the margin."""
-        return bool(self.lower_bound >= self.margin)
+        """Tell whether obstacles clear the margin and no two links touch."""
+        return bool(self.lower_bound >= self.margin and self.self_lower_bound >= 0.0)
 
-    def check(self, describe: str) -> CheckResult:
-        """The certificate line: expected = margin, actual = the proven bound."""
-        return CheckResult(
-            "clearance",
-            "min_distance",
-            self.margin,
-            self.lower_bound,
-            max(self.margin - self.lower_bound, 0.0),
-            self.ok,
-            t=self.t,
-            note=f"proven lower bound along the whole motion ({self.samples} checked times: "
-            f"FCL distance less sum_i r_i |dq_i|); nearest: {describe}",
+    def checks(self, describe: str) -> list[CheckResult]:
+        """The certificate lines: obstacles against the margin, links against zero."""
+        note = (
+            f"proven lower bound along the whole motion ({self.samples} checked times: FCL "
+            "distance less sum_i r_i |dq_i|)"
         )
+        return [
+            CheckResult(
+                "clearance",
+                "min_distance",
+                self.margin,
+                self.lower_bound,
+                max(self.margin - self.lower_bound, 0.0),
+                self.lower_bound >= self.margin,
+                t=self.t,
+                note=f"robot to obstacles: {note}; nearest: {describe}",
+            ),
+            CheckResult(
+                "clearance",
+                "self_distance",
+                0.0,
+                self.self_lower_bound,
+                max(-self.self_lower_bound, 0.0),
+                self.self_lower_bound >= 0.0,
+                note=f"non-adjacent links not disabled by the SRDF: {note}",
+            ),
+        ]
 
 
 def _evaluate(breakpoints: FloatArray, coefficients: FloatArray, times: FloatArray) -> FloatArray:
@@ -142,13 +157,13 @@ def prove_clearance(
         q = _evaluate(breakpoints, coefficients, times)
         d_env, d_self, contacts = _distances(model, q, times, d_env, d_self, contacts, done)
         sweep = np.abs(np.diff(q, axis=0)) @ lever
-        bound = np.minimum(
-            (d_env[:-1] + d_env[1:] - sweep) / 2.0, (d_self[:-1] + d_self[1:] - 2.0 * sweep) / 2.0
+        bound_env = np.minimum(
+            (d_env[:-1] + d_env[1:] - sweep) / 2.0, np.minimum(d_env[:-1], d_env[1:])
         )
-        bound = np.minimum(
-            bound,
-            np.minimum(np.minimum(d_env[:-1], d_env[1:]), np.minimum(d_self[:-1], d_self[1:])),
+        bound_self = np.minimum(
+            (d_self[:-1] + d_self[1:] - 2.0 * sweep) / 2.0, np.minimum(d_self[:-1], d_self[1:])
         )
+        bound = np.minimum(bound_env, bound_self)
         sample_min = np.minimum(d_env, d_self)
         # refine only where the bound fails but both ends clear the margin
         refine = (bound < margin) & (sample_min[:-1] >= margin) & (sample_min[1:] >= margin)
@@ -167,7 +182,8 @@ def prove_clearance(
     sample_min = np.minimum(d_env, d_self)
     at = worst if sample_min[worst] <= sample_min[worst + 1] else worst + 1
     return ClearanceProof(
-        float(bound[worst]),
+        float(bound_env.min()),
+        float(bound_self.min()) - model.self_allowance,
         float(times[at]),
         int(times.size),
         margin,

@@ -10,8 +10,9 @@ over every pair while FCL sees only the few pairs near contact.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,9 +43,23 @@ class Contact:
 class CollisionModel:
     """An arm in a scene: batched bounds, exact minima and near-contact pairs."""
 
-    def __init__(self, arm: ArmModel, scene: Scene, *, self_collision: bool = True) -> None:
-        """Prepare FCL objects and the pair lists (allowed pairs left out)."""
+    def __init__(
+        self,
+        arm: ArmModel,
+        scene: Scene,
+        *,
+        self_collision: bool = True,
+        self_allowance: float = 0.0,
+    ) -> None:
+        """Prepare FCL objects and the pair lists (allowed pairs left out).
+
+        ``self_allowance`` [m] is added to every self-pair distance, so that one
+        threshold ``margin`` asks obstacles to clear ``margin`` and the links
+        only not to touch (``self_allowance = margin``); :meth:`true_distance`
+        takes it back off.
+        """
         self.arm = arm
+        self.self_allowance = self_allowance
         self.scene = scene
         shapes = [s.shape for s in arm.shapes]
         self._robot = [fcl_object(s, np.eye(4) @ s.pose) for s in shapes]
@@ -82,7 +97,7 @@ class CollisionModel:
         centres = poses[:, :, :3, 3]
         env = self.pair_bounds.signed(centres[:, self.env_shape]) - self._env_radius
         gap = centres[:, self.self_a] - centres[:, self.self_b]
-        own = np.sqrt(np.einsum("npi,npi->np", gap, gap)) - self._self_radius
+        own = np.sqrt(np.einsum("npi,npi->np", gap, gap)) - self._self_radius + self.self_allowance
         return env, own
 
     # -- exact measures -------------------------------------------------------------------
@@ -99,10 +114,16 @@ class CollisionModel:
             gap = ca - cb
             norm = float(np.linalg.norm(gap))
             normal = gap / norm if norm > 1e-12 else np.array([0.0, 0.0, 1.0])
-            return Contact(a, None, b, norm - ra - rb, ca - ra * normal, cb + rb * normal, normal)
+            d = norm - ra - rb + self.self_allowance
+            return Contact(a, None, b, d, ca - ra * normal, cb + rb * normal, normal)
         set_pose(self._robot[a], poses[a])
         set_pose(self._robot[b], poses[b])
-        return _contact(a, None, b, pair_distance(self._robot[a], self._robot[b]))
+        found = _contact(a, None, b, pair_distance(self._robot[a], self._robot[b]))
+        return replace(found, distance=found.distance + self.self_allowance)
+
+    def true_distance(self, contact: Contact) -> float:
+        """A contact's signed distance without the self allowance [m]."""
+        return contact.distance - (self.self_allowance if contact.obj is None else 0.0)
 
     def nearest(self, poses: FloatArray) -> Contact | None:
         """The exact closest pair (environment or self) of one configuration's shape poses."""
@@ -159,24 +180,26 @@ class CollisionModel:
         return [c for c in out if c.distance < cutoff]
 
     def per_link(self, poses: FloatArray) -> dict[str, Contact]:
-        """The closest pair of every link that has any pair to check."""
+        """The closest pair of every link that has any pair to check (FCL-measured)."""
         env, own = self.bounds(poses)
-        links = [s.link for s in self.arm.shapes]
+        link_of = np.array([s.link for s in self.arm.shapes], dtype=object)
         out: dict[str, Contact] = {}
-        candidates = [(float(v), 0, i) for i, v in enumerate(env)]
-        candidates += [(float(v), 1, i) for i, v in enumerate(own)]
-        for bound, kind, k in sorted(candidates):
-            names = (
-                [links[self.env_shape[k]]]
-                if kind == 0
-                else [links[self.self_a[k]], links[self.self_b[k]]]
-            )
-            if all(n in out and bound >= out[n].distance for n in names):
-                continue
-            found = self._measure_env(poses, k) if kind == 0 else self._measure_self(poses, k)
-            for n in names:
-                if n not in out or found.distance < out[n].distance:
-                    out[n] = found
+        groups = [
+            (env, self.env_exact, link_of[self.env_shape], None, self._measure_env),
+            (own, self.self_exact, link_of[self.self_a], link_of[self.self_b], self._measure_self),
+        ]
+        for link in self.arm.links:
+            for bounds, exact, first, second, measure in groups:
+                mask = first == link if second is None else (first == link) | (second == link)
+                if not mask.any():
+                    continue
+                found = self._closest(
+                    bounds[mask],
+                    exact[mask],
+                    functools.partial(_nth, measure, poses, np.flatnonzero(mask)),
+                )
+                if found is not None and (link not in out or found.distance < out[link].distance):
+                    out[link] = found
         return out
 
     def min_distances(self, q: FloatArray) -> tuple[FloatArray, list[Contact | None]]:
@@ -195,7 +218,7 @@ class CollisionModel:
             other = f"object {self.scene.name(contact.obj)!r}"
         else:
             other = f"link {self.arm.shapes[contact.other or 0].link!r}"
-        return f"link {link!r} and {other} at {contact.distance:.6g} m"
+        return f"link {link!r} and {other} at {self.true_distance(contact):.6g} m"
 
     def names(self, contact: Contact) -> tuple[str, str]:
         """The link and the object id (or other link) of a contact."""
@@ -207,3 +230,12 @@ class CollisionModel:
 
 def _contact(shape: int, obj: int | None, other: int | None, d: PairDistance) -> Contact:
     return Contact(shape, obj, other, d.distance, d.point_a, d.point_b, d.normal)
+
+
+def _nth(
+    measure: Callable[[FloatArray, int], Contact],
+    poses: FloatArray,
+    index: NDArray[np.int64],
+    k: int,
+) -> Contact:
+    return measure(poses, int(index[k]))

@@ -66,19 +66,16 @@ def check_endpoint(model: CollisionModel, q: FloatArray, margin: float, which: s
     if contact.distance >= margin:
         return contact.distance
     link, other = model.names(contact)
+    true = model.true_distance(contact)
     kind = "object" if contact.obj is not None else "link"
     error = StartInCollision if which == "start" else GoalInCollision
-    what = "penetrates" if contact.distance < 0 else f"is within the margin {margin:g} m of"
+    limit = margin if contact.obj is not None else 0.0
+    what = "penetrates" if true < 0 else f"is within the margin {limit:g} m of"
     raise error(
         f"{which}: link {link!r} {what} {kind} {other!r} (signed distance "
-        f"{contact.distance:.6g} m, depth {max(-contact.distance, 0.0):.6g} m)",
+        f"{true:.6g} m, depth {max(-true, 0.0):.6g} m)",
         loc=(which,),
-        extras={
-            "link": link,
-            "object": other,
-            "distance": contact.distance,
-            "depth": max(-contact.distance, 0.0),
-        },
+        extras={"link": link, "object": other, "distance": true, "depth": max(-true, 0.0)},
     )
 
 

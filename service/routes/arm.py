@@ -1,0 +1,33 @@
+"""``POST /v1/plans/arm``: collision-free, time-optimal arm motion with a clearance proof."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Request
+
+from schemas.arm import ArmPlanRequest, ArmPlanResponse
+from schemas.examples.arm import ARM_PLAN_EXAMPLES
+from service.adapters.arm import plan_arm_request
+from service.routes.trajectories import PROBLEM_RESPONSES
+from service.stored import StoreQuery, keep_if_asked
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/v1/plans", tags=["robot arms"])
+
+
+@router.post(
+    "/arm",
+    summary="Plan a collision-free arm motion among obstacles",
+    responses=PROBLEM_RESPONSES,
+)
+async def plan_arm_motion(
+    request: Request,
+    body: Annotated[ArmPlanRequest, Body(openapi_examples=ARM_PLAN_EXAMPLES)],
+    store: StoreQuery = False,
+) -> ArmPlanResponse:
+    """Sequential convex optimization over joint waypoints, timed, with proven clearance."""
+    settings = request.app.state.settings
+    answer = await request.app.state.pool.run(plan_arm_request, body, settings.max_samples)
+    return await keep_if_asked(request, answer, store)
