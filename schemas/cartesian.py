@@ -15,6 +15,7 @@ from schemas._base import (
     StrictModel,
 )
 from schemas.robots import Angle, Quaternion, RobotSpec, TargetPose
+from schemas.scenes import SceneSpec
 from schemas.trajectories import TrajectoryBody
 
 __all__ = [
@@ -64,6 +65,14 @@ class CartesianRequest(StrictModel):
         "algorithm); cubic / quintic: C2 cubic or C4 quintic spline through the via points",
     )
     limits: CartesianLimits | None = None
+    scene: SceneSpec | None = Field(
+        default=None,
+        description="obstacles (waypath or MoveIt shape); the robot needs a collision model "
+        "(urdf, or the panda / ur5e preset)",
+    )
+    margin: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        default=0.0, description="clearance to keep from the scene's obstacles [m]"
+    )
     min_manipulability: Threshold | None = Field(
         default=None,
         description="singularity margin: the line is refused where sqrt(det(J J^T)) is below it "
@@ -136,6 +145,14 @@ class TrackRequest(StrictModel):
         description="how long to follow the part after meeting it [s]"
     )
     limits: CartesianLimits | None = None
+    scene: SceneSpec | None = Field(
+        default=None,
+        description="obstacles (waypath or MoveIt shape); the robot needs a collision model "
+        "(urdf, or the panda / ur5e preset)",
+    )
+    margin: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        default=0.0, description="clearance to keep from the scene's obstacles [m]"
+    )
     min_manipulability: Threshold | None = None
     max_meeting_time: Annotated[float, Field(gt=0.0, le=600.0)] = Field(
         default=30.0, description="latest meeting time searched [s]"

@@ -20,18 +20,19 @@ from schemas.arm import (
     TrajectoryClearance,
 )
 from schemas.cartesian import CartesianLimits
-from schemas.robots import PresetRobot, TargetPose
-from schemas.scenes import LinkDistance, PairReport
+from schemas.robots import PresetRobot, RobotSpec, TargetPose
+from schemas.scenes import LinkDistance, PairReport, SceneSpec
 from service.adapters.motion import body_fields
 from service.adapters.robots import arm_from_spec, robot_from_spec, target_pose
 from service.adapters.scenes import scene_from_spec
 from solvers.arm import ARM_PRESETS, ArmModel, CollisionModel, Contact, plan_arm, prove_clearance
-from solvers.errors import GoalInCollision, InvalidInput, WaypathError
+from solvers.certificate import CheckResult
+from solvers.errors import GoalInCollision, Infeasible, InvalidInput, WaypathError
 from solvers.kinematics import PRESETS, inverse_kinematics
 from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import certify_motion
 
-__all__ = ["check_scene_request", "plan_arm_request", "robots_listing"]
+__all__ = ["check_scene_request", "plan_arm_request", "robots_listing", "scene_clearance_checks"]
 
 
 def _joints(arm: ArmModel, values: list[float], name: str) -> np.ndarray:
@@ -267,3 +268,43 @@ def robots_listing() -> RobotsResponse:
 def arm_preset_model(name: str) -> ArmModel:
     """The preset's collision model (the solver's cached one)."""
     return arm_from_spec(PresetRobot(preset=name))  # type: ignore[arg-type]
+
+
+def scene_clearance_checks(
+    robot: RobotSpec,
+    scene: SceneSpec | None,
+    margin: float,
+    trajectory: PiecewisePolynomial,
+    line_s: np.ndarray | None = None,
+) -> list[CheckResult]:
+    """The clearance proof of a Cartesian or tracking motion against ``scene`` (none: no lines).
+
+    A motion that touches the scene is a 422 naming the first colliding time, its
+    line parameter ``s`` (``line_s``: ``s`` at each breakpoint) and the pair.
+    """
+    if scene is None:
+        return []
+    arm = arm_from_spec(robot)
+    model = CollisionModel(arm, scene_from_spec(scene), self_allowance=margin)
+    b, c = trajectory.breakpoints, trajectory.coefficients
+    proof = prove_clearance(model, b, c, margin)
+    if not proof.ok:
+        times = np.linspace(b[0], b[-1], max(400, proof.samples))
+        values, contacts = model.min_distances(trajectory.evaluate(times))
+        hits = np.flatnonzero(values < margin)
+        if hits.size:
+            k = int(hits[0])
+            hit = contacts[k]
+            assert hit is not None
+            link, other = model.names(hit)
+            t = float(times[k])
+            s = None if line_s is None or line_s.size != b.size else float(np.interp(t, b, line_s))
+            where = f"s = {s:.6g}, " if s is not None else ""
+            distance = model.true_distance(hit)
+            raise Infeasible(
+                f"the motion hits the scene at {where}t = {t:.6g} s: link {link!r} and "
+                f"{other!r} at signed distance {distance:.6g} m (margin {margin:g} m)",
+                loc=("scene",),
+                extras={"s": s, "t": t, "link": link, "object": other, "distance": distance},
+            )
+    return proof.checks(model.describe(proof.nearest))

@@ -15,6 +15,7 @@ from schemas.cartesian import (
     TrackRequest,
     TrackResponse,
 )
+from service.adapters.arm import scene_clearance_checks
 from service.adapters.motion import body_fields
 from service.adapters.robots import robot_from_spec, target_pose
 from solvers.cartesian import (
@@ -61,7 +62,12 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
         sample_rate=request.sample_rate,
     )
     planned = time.perf_counter()
-    certified, report = certify_straight_line(robot, result, strict=request.strict)
+    scene = scene_clearance_checks(
+        request.robot, request.scene, request.margin, result.motion.trajectory, result.via_s
+    )
+    certified, report = certify_straight_line(
+        robot, result, strict=request.strict, extra_checks=scene
+    )
     traj = result.motion.trajectory
     turned = orientation_deviation(robot, result.line, traj.breakpoints, traj.coefficients)
     body = body_fields(certified, f"cartesian_{request.timing}", request.sample_rate, max_samples)
@@ -123,7 +129,10 @@ def plan_track_request(
         time_budget=time_budget,
     )
     planned = time.perf_counter()
-    certified, report = certify_track(robot, result, strict=request.strict)
+    scene = scene_clearance_checks(
+        request.robot, request.scene, request.margin, result.motion.trajectory
+    )
+    certified, report = certify_track(robot, result, strict=request.strict, extra_checks=scene)
     body = body_fields(certified, "track", request.sample_rate, max_samples)
     body["diagnostics"].timings.update(plan=planned - began, certify=time.perf_counter() - planned)
     body["diagnostics"].notes.extend(result.notes)

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,7 +31,7 @@ from solvers.cartesian._deviation import DeviationReport, MotionPiece, certified
 from solvers.cartesian._line import CartesianLine
 from solvers.cartesian._scan import LineScan, scan_line, scan_samples
 from solvers.cartesian._timing import joint_timing
-from solvers.certificate import DEFAULT_TOLERANCE
+from solvers.certificate import DEFAULT_TOLERANCE, CheckResult
 from solvers.errors import Infeasible, InvalidInput, TooLarge
 from solvers.kinematics import Pose, Robot, Task, inverse_kinematics, rotation_vector, task_of
 from solvers.trajectory._result import CertifiedMotion, MotionResult, certify_motion
@@ -239,9 +240,16 @@ def plan_straight_line(
 
 
 def certify_straight_line(
-    robot: Robot, result: StraightLineResult, *, strict: bool = True
+    robot: Robot,
+    result: StraightLineResult,
+    *,
+    strict: bool = True,
+    extra_checks: Sequence[CheckResult] = (),
 ) -> tuple[CertifiedMotion, DeviationReport]:
-    """Certify the joint motion (engine) and the hand's path (here) from the coefficients."""
+    """Certify the joint motion (engine) and the hand's path (here) from the coefficients.
+
+    ``extra_checks``: further lines of the same answer (the scene's clearance proof).
+    """
     traj = result.motion.trajectory
     poses = [result.line.pose(float(s)) for s in result.via_s]
     vias = hand_pose_checks(
@@ -263,5 +271,7 @@ def certify_straight_line(
         result.tolerance,
         result.min_manipulability,
     )
-    certified = certify_motion(result.motion, strict=strict, extra_checks=[*vias, *along])
+    certified = certify_motion(
+        result.motion, strict=strict, extra_checks=[*vias, *along, *extra_checks]
+    )
     return certified, report

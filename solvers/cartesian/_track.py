@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -429,7 +430,11 @@ def plan_track(
 
 
 def certify_track(
-    robot: Robot, result: TrackResult, *, strict: bool = True
+    robot: Robot,
+    result: TrackResult,
+    *,
+    strict: bool = True,
+    extra_checks: Sequence[CheckResult] = (),
 ) -> tuple[CertifiedMotion, DeviationReport]:
     """Certify the joint motion (engine) and the meeting and tracking (FK, J qdot)."""
     traj = result.motion.trajectory
@@ -518,5 +523,5 @@ def certify_track(
             f"{report.bound:.3g} m",
         )
     )
-    certified = certify_motion(result.motion, strict=strict, extra_checks=checks)
+    certified = certify_motion(result.motion, strict=strict, extra_checks=[*checks, *extra_checks])
     return certified, report

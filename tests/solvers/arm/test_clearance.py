@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from scipy.interpolate import PPoly
 
-from service.adapters.scenes import scene_from_spec
 from schemas.scenes import MoveItScene
+from service.adapters.scenes import scene_from_spec
 from solvers.arm import CollisionModel, arm_preset, plan_arm, preset_text, prove_clearance
 from solvers.trajectory import PiecewisePolynomial
 from tests.solvers.arm.mbm import need_data, problem
