@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import threading
 
+from solvers.arm._kernel import warm_up as warm_up_arm
 from solvers.paths import warm_up as warm_up_paths
 from solvers.trajectory._profile_kernel import warm_up as warm_up_profiles
 
@@ -17,9 +18,10 @@ __all__ = ["start_warm_up", "warm_up"]
 
 
 def warm_up() -> None:
-    """Every compiled kernel: the time-optimal profiles first, then the grid searches."""
+    """Every compiled kernel: the time-optimal profiles, the grid searches, the arm check."""
     warm_up_profiles()
     warm_up_paths()
+    warm_up_arm()
 
 
 def start_warm_up() -> threading.Thread:

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from solvers.arm._bounds import PairBounds
 from solvers.arm._fcl import PairDistance, fcl_object, pair_distance, set_pose
+from solvers.arm._kernel import FastCheck
 from solvers.arm._model import ArmModel
 from solvers.arm._scene import Scene
 
@@ -81,6 +82,11 @@ class CollisionModel:
         self._env_radius = self.robot_radius[self.env_shape]
         self._self_radius = self.robot_radius[self.self_a] + self.robot_radius[self.self_b]
         self.self_exact = self.robot_sphere[self.self_a] & self.robot_sphere[self.self_b]
+
+    @functools.cached_property
+    def fast(self) -> FastCheck:
+        """The compiled pass/fail test of the same bounds (for sampling planners)."""
+        return FastCheck(self)
 
     # -- bounds -------------------------------------------------------------------------
     def bounds(self, poses: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -94,10 +94,7 @@ def _dense_ok(model: CollisionModel, path: FloatArray, threshold: float) -> bool
     for a, b in itertools.pairwise(path):
         n = max(1, math.ceil(float(np.abs(b - a) @ model.arm.lever) / 0.005))
         pts.extend(a + (b - a) * k / n for k in range(1, n + 1))
-    poses = model.arm.shape_poses(np.array(pts))
-    env, own = model.batch_bounds(poses)
-    low = min(env.min(initial=math.inf), own.min(initial=math.inf))
-    return bool(low >= threshold)
+    return all(model.fast(p, threshold) for p in pts)
 
 
 def _time(

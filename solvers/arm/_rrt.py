@@ -8,7 +8,6 @@ joint space's extent). The path is simplified by OMPL's ``PathSimplifier``.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
@@ -42,10 +41,8 @@ def ompl_available() -> bool:
 
 
 def state_ok(model: CollisionModel, q: FloatArray, threshold: float) -> bool:
-    """Tell whether configuration ``q`` clears ``threshold`` [m] by the pair bounds."""
-    env, own = model.batch_bounds(model.arm.shape_poses(q))
-    low = min(env.min(initial=math.inf), own.min(initial=math.inf))
-    return bool(low >= threshold)
+    """Tell whether configuration ``q`` clears ``threshold`` [m] by the pair bounds (compiled)."""
+    return model.fast(q, threshold)
 
 
 def rrt_connect(

@@ -105,3 +105,36 @@ def test_branching_chain_needs_a_tip() -> None:
         load_urdf(text)
     model = load_urdf(text, tip_link="c")
     assert model.joint_names == ("k",) and model.robot.is_prismatic(0)
+
+
+def test_compiled_check_agrees_with_the_numpy_bounds() -> None:
+    from solvers.arm import CollisionModel, Scene, SceneItem, Shape, pose_matrix
+
+    arm = arm_preset("panda")
+    scene = Scene(
+        (
+            SceneItem(
+                "table",
+                Shape(
+                    "box", pose_matrix(np.array([0.5, 0.0, 0.1])), size=np.array([0.6, 0.8, 0.05])
+                ),
+            ),
+            SceneItem(
+                "can",
+                Shape(
+                    "cylinder",
+                    pose_matrix(np.array([0.4, 0.3, 0.4]), np.array([0.9, 0.3, 0.0, 0.3])),
+                    radius=0.05,
+                    height=0.2,
+                ),
+            ),
+            SceneItem("ball", Shape("sphere", pose_matrix(np.array([0.0, 0.5, 0.6])), radius=0.1)),
+        )
+    )
+    model = CollisionModel(arm, scene, self_allowance=0.01)
+    lim = arm.robot.limits
+    qs = RNG.uniform(lim.lower, lim.upper, (200, arm.dof))
+    env, own = model.batch_bounds(arm.shape_poses(qs))
+    low = np.minimum(env.min(axis=1), own.min(axis=1))
+    for q, value in zip(qs, low, strict=True):
+        assert model.fast(q, value - 1e-9) and not model.fast(q, value + 1e-9)
