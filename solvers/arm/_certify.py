@@ -149,13 +149,12 @@ def prove_clearance(
         ]
         + [base[-1:]]
     )
-    d_env = np.zeros(0)
-    d_self = np.zeros(0)
-    contacts: list[Contact | None] = []
-    done = np.zeros(0, dtype=bool)
+    d_env = np.zeros(times.size)
+    d_self = np.zeros(times.size)
+    done = np.zeros(times.size, dtype=bool)
     while True:
         q = _evaluate(breakpoints, coefficients, times)
-        d_env, d_self, contacts = _distances(model, q, times, d_env, d_self, contacts, done)
+        d_env, d_self = _distances(model, q, d_env, d_self, done)
         sweep = np.abs(np.diff(q, axis=0)) @ lever
         bound_env = np.minimum(
             (d_env[:-1] + d_env[1:] - sweep) / 2.0, np.minimum(d_env[:-1], d_env[1:])
@@ -176,18 +175,24 @@ def prove_clearance(
         ]
         d_env = np.concatenate([d_env, np.zeros(mids.size)])[order]
         d_self = np.concatenate([d_self, np.zeros(mids.size)])[order]
-        contacts = [(contacts + [None] * mids.size)[i] for i in order]
         times = np.concatenate([times, mids])[order]
     worst = int(np.argmin(bound))
     sample_min = np.minimum(d_env, d_self)
     at = worst if sample_min[worst] <= sample_min[worst + 1] else worst + 1
+    # FCL measures the closest pair where the bound is smallest; should it find
+    # the pair closer than the closed form, the bounds shift down by the gap
+    q_at = _evaluate(breakpoints, coefficients, times[at : at + 1])
+    env, own = model.split_nearest(model.arm.shape_poses(q_at)[0])
+    gap_env = 0.0 if env is None else max(d_env[at] + FCL_TOLERANCE - env.distance, 0.0)
+    gap_self = 0.0 if own is None else max(d_self[at] + FCL_TOLERANCE - own.distance, 0.0)
+    nearest = env if own is None or (env is not None and env.distance <= own.distance) else own
     return ClearanceProof(
-        float(bound_env.min()),
-        float(bound_self.min()) - model.self_allowance,
+        float(bound_env.min()) - gap_env,
+        float(bound_self.min()) - gap_self - model.self_allowance,
         float(times[at]),
         int(times.size),
         margin,
-        contacts[at],
+        nearest,
         float(sample_min.min()),
     )
 
@@ -195,26 +200,31 @@ def prove_clearance(
 def _distances(
     model: CollisionModel,
     q: FloatArray,
-    times: FloatArray,
     d_env: FloatArray,
     d_self: FloatArray,
-    contacts: list[Contact | None],
     done: NDArray[np.bool_],
-) -> tuple[FloatArray, FloatArray, list[Contact | None]]:
-    """Smallest environment and self distances (less FCL's tolerance) at the new times."""
-    if done.size != times.size:
-        d_env = np.zeros(times.size)
-        d_self = np.zeros(times.size)
-        contacts = [None] * times.size
-        done = np.zeros(times.size, dtype=bool)
+) -> tuple[FloatArray, FloatArray]:
+    """Smallest environment and self distances (less FCL's tolerance) at the new times.
+
+    Pairs whose bound is exact (robot spheres against spheres, boxes, cylinders,
+    and each other) give their distance in closed form for the whole batch; a
+    configuration where a pair of another kind comes closer is measured by FCL.
+    """
     todo = np.flatnonzero(~done)
     poses = model.arm.shape_poses(q[todo])
     bounds_env, bounds_self = model.batch_bounds(poses)
-    for j, k in enumerate(todo):
-        env, own = model.split_nearest(poses[j], (bounds_env[j], bounds_self[j]))
-        d_env[k] = np.inf if env is None else env.distance - FCL_TOLERANCE
-        d_self[k] = np.inf if own is None else own.distance - FCL_TOLERANCE
-        contacts[k] = (
-            env if own is None or (env is not None and env.distance <= own.distance) else own
-        )
-    return d_env, d_self, contacts
+    for bounds, exact, out, index in (
+        (bounds_env, model.env_exact, d_env, 0),
+        (bounds_self, model.self_exact, d_self, 1),
+    ):
+        if bounds.shape[1] == 0:
+            out[todo] = np.inf
+            continue
+        best = bounds[:, exact].min(axis=1) if exact.any() else np.full(todo.size, np.inf)
+        loose = ~exact
+        if loose.any():
+            for j in np.flatnonzero((bounds[:, loose] < best[:, None]).any(axis=1)):
+                found = model.split_nearest(poses[j], (bounds_env[j], bounds_self[j]))[index]
+                best[j] = np.inf if found is None else found.distance
+        out[todo] = best - FCL_TOLERANCE
+    return d_env, d_self

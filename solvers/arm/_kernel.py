@@ -10,10 +10,15 @@ numpy bounds (which the proof uses) on random configurations.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers._numba import numba
+
+if TYPE_CHECKING:
+    from solvers.arm._collision import CollisionModel
 
 __all__ = ["clears", "warm_up"]
 
@@ -128,17 +133,17 @@ def _clears(
 class FastCheck:
     """The compiled test bound to one collision model's arrays."""
 
-    def __init__(self, model: object) -> None:
+    def __init__(self, model: CollisionModel) -> None:
         """Gather the chain, shapes and pair data of ``model`` (a :class:`CollisionModel`)."""
-        arm = model.arm  # type: ignore[attr-defined]
+        arm = model.arm
         chain = arm.chain
         self.origins = np.ascontiguousarray(chain.origins)
         self.axes = np.ascontiguousarray(chain.axes)
         self.prismatic = np.array(chain.prismatic, dtype=np.bool_)
         self.frame = np.array([s.frame for s in arm.shapes], dtype=np.int64)
         self.local = np.array([s.shape.pose[:3, 3] for s in arm.shapes])
-        self.radius = np.asarray(model.robot_radius, dtype=float)  # type: ignore[attr-defined]
-        pb = model.pair_bounds  # type: ignore[attr-defined]
+        self.radius = np.asarray(model.robot_radius, dtype=np.float64)
+        pb = model.pair_bounds
         n = pb.count
         kind = np.full(n, 3, dtype=np.int64)
         dims = np.zeros((n, 3))
@@ -150,14 +155,14 @@ class FastCheck:
         dims[pb.cylinder, 1] = pb.cyl_half
         kind[pb.sphere] = 2
         dims[pb.sphere, 0] = pb.sph_radius
-        self.env_shape = np.asarray(model.env_shape, dtype=np.int64)  # type: ignore[attr-defined]
+        self.env_shape = np.asarray(model.env_shape, dtype=np.int64)
         self.env_kind = kind
         self.env_rot_t = np.ascontiguousarray(pb.rotation_t)
         self.env_origin = np.ascontiguousarray(pb.origin)
         self.env_dims = dims
-        self.self_a = np.asarray(model.self_a, dtype=np.int64)  # type: ignore[attr-defined]
-        self.self_b = np.asarray(model.self_b, dtype=np.int64)  # type: ignore[attr-defined]
-        self.self_allowance = float(model.self_allowance)  # type: ignore[attr-defined]
+        self.self_a = np.asarray(model.self_a, dtype=np.int64)
+        self.self_b = np.asarray(model.self_b, dtype=np.int64)
+        self.self_allowance = float(model.self_allowance)
 
     def __call__(self, q: FloatArray, threshold: float) -> bool:
         """Tell whether every pair's lower bound at ``q`` is at least ``threshold`` [m]."""
@@ -183,7 +188,7 @@ class FastCheck:
         )
 
 
-def clears(model: object, q: FloatArray, threshold: float) -> bool:
+def clears(model: CollisionModel, q: FloatArray, threshold: float) -> bool:
     """One-off :class:`FastCheck` call (planners keep their own instance)."""
     return FastCheck(model)(q, threshold)
 

@@ -154,8 +154,8 @@ def plan_arm(
     iterations = 0
     seeds = _seeds(start, goal, model)
     stages: list[tuple[str, FloatArray | None, float]] = [
-        (seeds[0][0], seeds[0][1], 0.25),
-        ("rrt_connect", None, 0.8),
+        (seeds[0][0], seeds[0][1], 0.2),
+        ("rrt_connect", None, 0.85),
         (seeds[1][0], seeds[1][1], 0.5),
         (seeds[2][0], seeds[2][1], 1.0),
     ]
@@ -170,7 +170,8 @@ def plan_arm(
             )
         stage_deadline = now + share * (deadline - now)
         if seed is None:
-            rrt = rrt_connect(model, start, goal, target, time_limit=0.6 * (stage_deadline - now))
+            loose = margin + 0.25 * (target - margin)  # narrow passages: the optimizer widens
+            rrt = rrt_connect(model, start, goal, loose, time_limit=0.7 * (stage_deadline - now))
             timings["rrt_connect"] = rrt.seconds
             if rrt.path is None:
                 tried.append(f"rrt_connect (no path in {rrt.seconds:.3g} s, {rrt.checks} checks)")
