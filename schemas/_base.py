@@ -74,18 +74,37 @@ class Check(ResponseModel):
         "number (e.g. a distance with nothing to measure it to)"
     )
     residual: float | None = Field(
-        description="|actual - expected|, or how far a limit is exceeded; null when not finite"
+        description="|actual - expected|, or how far a limit is exceeded (for a limit: by "
+        "actual plus its error bound); null when not finite"
     )
-    ok: bool
+    ok: bool = Field(description="exactly: residual <= tolerance (this check's own tolerance)")
     segment: int | None = Field(default=None, description="segment or knot index, if relevant")
     note: str | None = None
+    tolerance: float | None = Field(
+        default=None,
+        description="the tolerance actually applied to this check: ok means residual <= "
+        "tolerance (docs/certificate.md gives the rule of each kind)",
+    )
+    scale: float | None = Field(
+        default=None,
+        description="the magnitude the tolerance came from: tolerance = base tolerance x scale, "
+        "or, when capped, the request's own scale of the quantity (see the note)",
+    )
+    error: float | None = Field(
+        default=None,
+        description="a bound on |actual - exact value| of the returned answer (0: exact); "
+        "null when actual is not measured on the answer (e.g. a method's own number)",
+    )
 
 
 class Verification(ResponseModel):
     """The certificate: every promise of the answer, checked again from the answer alone."""
 
     ok: bool
-    tolerance: float
+    tolerance: float = Field(
+        description="the base relative tolerance; each check carries the tolerance actually "
+        "applied to it (its own tolerance and scale)"
+    )
     checks: list[Check]
 
 

@@ -20,6 +20,10 @@ def _finite_or_none(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
 
+def _optional(value: float | None) -> float | None:
+    return None if value is None else _finite_or_none(value)
+
+
 def verification_model(certificate: Certificate) -> Verification:
     """The certificate on the wire (a value that is not a finite number is null)."""
     return Verification(
@@ -37,6 +41,9 @@ def verification_model(certificate: Certificate) -> Verification:
                 ok=c.ok,
                 segment=c.segment,
                 note=c.note,
+                tolerance=_optional(c.tolerance),
+                scale=_optional(c.scale),
+                error=_optional(c.error),
             )
             for c in certificate.checks
         ],

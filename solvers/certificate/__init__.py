@@ -1,10 +1,10 @@
 """Certificates: promises of an answer, checked again from the answer alone."""
 
+from solvers.certificate._certify import certify, verification_failed
 from solvers.certificate._checks import (
     DEFAULT_TOLERANCE,
     Certificate,
     CheckResult,
-    certify,
     combine,
 )
 from solvers.certificate._promises import (
@@ -13,8 +13,10 @@ from solvers.certificate._promises import (
     Promises,
     ViaPoint,
 )
+from solvers.certificate._scales import CAP_FRACTION
 
 __all__ = [
+    "CAP_FRACTION",
     "DEFAULT_TOLERANCE",
     "BoundaryCondition",
     "Certificate",
@@ -24,4 +26,5 @@ __all__ = [
     "ViaPoint",
     "certify",
     "combine",
+    "verification_failed",
 ]

@@ -12,8 +12,8 @@ from solvers.certificate import (
     Promises,
     certify,
     combine,
+    verification_failed,
 )
-from solvers.errors import VerificationFailed
 from solvers.trajectory._ppoly import PiecewisePolynomial
 
 __all__ = ["CertifiedMotion", "MotionResult", "certify_motion"]
@@ -59,27 +59,5 @@ def certify_motion(
     if extra_checks:
         certificate = combine(tolerance, certificate.checks, extra_checks)
     if strict and not certificate.ok:
-        failures = certificate.failures()
-        first = failures[0]
-        where = f" of joint {first.joint}" if first.joint is not None else ""
-        at = f" at t = {first.t:.6g} s" if first.t is not None else ""
-        raise VerificationFailed(
-            f"the answer failed {len(failures)} of {len(certificate.checks)} checks; first: "
-            f"{first.kind} {first.quantity}{where}{at}: expected {first.expected:.9g}, "
-            f"got {first.actual:.9g} (residual {first.residual:.3g}, tolerance {tolerance:g})",
-            extras={
-                "failed_checks": [
-                    {
-                        "kind": c.kind,
-                        "quantity": c.quantity,
-                        "joint": c.joint,
-                        "t": c.t,
-                        "expected": c.expected,
-                        "actual": c.actual,
-                        "residual": c.residual,
-                    }
-                    for c in failures[:20]
-                ]
-            },
-        )
+        raise verification_failed(certificate)
     return CertifiedMotion(motion, certificate)

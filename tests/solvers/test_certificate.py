@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from solvers.certificate import (
     BoundaryCondition,
+    CheckResult,
     FeasibilityCondition,
     Promises,
     ViaPoint,
@@ -123,16 +124,23 @@ def test_exact_limits_equal_a_per_segment_polyroots_oracle(segments, dof, k, see
 
 def test_value_tolerance_scales_with_the_terms_it_is_computed_from() -> None:
     # v(tau) = 3e6 tau - 3e6 tau^2 on [0, 1]: v(1) = 0 from terms of 6e6, which double
-    # precision resolves only to ~1e-9; the tolerance is 1e-9 of the terms (6e-3), no finer
+    # precision resolves only to ~1e-9; the tolerance is 1e-9 of the terms (6e-3), no finer,
+    # as long as the request itself is on that scale (here: a velocity limit of 1e6)
     breaks = np.array([0.0, 1.0])
     coeffs = np.array([[[0.0, 0.0, 1.5e6, -1e6]]])
+    fast = {1: np.array([1e6])}
 
-    def ok(velocity: float) -> bool:
-        promise = Promises(boundary=[BoundaryCondition(1.0, 0, 1, velocity)])
-        return certify(breaks, coeffs, promise).ok
+    def check(velocity: float, limits: dict[int, np.ndarray]) -> CheckResult:
+        promise = Promises(boundary=[BoundaryCondition(1.0, 0, 1, velocity)], limits=limits)
+        return next(c for c in certify(breaks, coeffs, promise).checks if c.kind == "boundary")
 
-    assert ok(0.0) and ok(1e-3)  # within the rounding scale of the terms
-    assert not ok(1e-1)  # a real error on that scale still fails
+    assert check(0.0, fast).ok and check(1e-3, fast).ok  # within the rounding scale
+    assert check(1e-3, fast).tolerance == pytest.approx(6e-3)
+    assert not check(1e-1, fast).ok  # a real error on that scale still fails
+    # a request whose own velocities are ~1 cannot be certified to 6e-3: held to 1e-6
+    capped = check(1e-3, {})
+    assert not capped.ok and capped.tolerance == 1e-6 and "ill-conditioned" in str(capped.note)
+    assert check(0.0, {}).ok  # the exact value 0 still passes the cap
     # a value from small terms keeps the absolute 1e-9 floor
     small = np.array([[[0.0, 0.0, 1.5, -1.0]]])
     promise = Promises(boundary=[BoundaryCondition(1.0, 0, 1, 1e-6)])

@@ -182,9 +182,12 @@ def test_jerk_limit_on_a_c1_cubic_is_refused_not_certified() -> None:
     assert certify_motion(plan_trajectory(spline)).certificate.ok
 
 
-def test_quintic_with_segment_times_over_seven_decades_is_certified() -> None:
-    # segments of 0.23 s, 6 230 s and 0.0016 s in one square system: without row
-    # equilibration and iterative refinement its via velocity came out 1.6e-8 off (relative)
+def test_quintic_with_segment_times_over_seven_decades_is_refused_honestly() -> None:
+    # segments of 0.23 s, 6 230 s and 0.0016 s in one square system: the middle piece's
+    # terms reach 8.6e7 m for waypoints within 120 m, and its position jumps by 0.013 m at
+    # a knot (exactly; far above the 1e-8 rounding of those terms). The term-scaled
+    # tolerance (0.086 m) used to accept that; it is more than 1e-6 of the request's own
+    # position scale, so the check is held to 1.2e-4 m and fails as ill-conditioned.
     from solvers.trajectory._result import certify_motion
     from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
@@ -194,4 +197,9 @@ def test_quintic_with_segment_times_over_seven_decades_is_certified() -> None:
         times=np.array([0.0, 2.25164732e-01, 6.22994593e03, 6.22994757e03]),
     )
     certificate = certify_motion(plan_trajectory(spec), strict=False).certificate
-    assert certificate.ok, certificate.failures()
+    failures = certificate.failures()
+    assert failures and all("ill-conditioned" in str(c.note) for c in failures)
+    for check in certificate.checks:
+        assert check.ok == (check.residual <= check.tolerance)
+        if check.kind == "continuity" and check.quantity == "position":
+            assert check.tolerance <= 1e-6 * 119.65206475 * (1 + 1e-12)

@@ -1,0 +1,142 @@
+"""The certificate: every promise recomputed from the returned coefficients alone.
+
+:func:`certify` runs one function per kind of promise on one shared
+:class:`~solvers.certificate._answer.Answer`: :func:`finite_check`,
+``boundary_checks`` and ``via_checks`` (``_values``), ``continuity_checks``
+(``_continuity``), ``limit_checks`` and ``position_bound_checks`` (``_limits``)
+and :func:`feasibility_checks`. It shares no arithmetic with the solvers; every
+rule is specified in ``docs/certificate.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import _tables as tables
+from solvers.certificate._answer import Answer
+from solvers.certificate._checks import (
+    DEFAULT_TOLERANCE,
+    Certificate,
+    CheckResult,
+    combine,
+    finite_or_nan,
+)
+from solvers.certificate._continuity import continuity_checks
+from solvers.certificate._limits import limit_checks, position_bound_checks
+from solvers.certificate._promises import FeasibilityCondition, Promises
+from solvers.certificate._values import boundary_checks, via_checks
+from solvers.errors import VerificationFailed
+
+__all__ = ["certify", "feasibility_checks", "finite_check", "verification_failed"]
+
+
+def finite_check(
+    breakpoints: NDArray[np.float64], coefficients: NDArray[np.float64]
+) -> CheckResult:
+    """Every coefficient finite and the breakpoints strictly increasing."""
+    good = bool(tables.finite_and_increasing(breakpoints, coefficients))
+    return CheckResult(
+        "feasibility",
+        "finite_and_increasing",
+        1.0,
+        float(good),
+        0.0 if good else 1.0,
+        good,
+        note="every coefficient finite, breakpoints strictly increasing",
+        tolerance=0.0,
+        scale=1.0,
+        error=0.0,
+    )
+
+
+def feasibility_checks(
+    conditions: list[FeasibilityCondition], tolerance: float
+) -> list[CheckResult]:
+    """A method's scalar conditions (``actual`` is the method's number, not re-measured)."""
+    checks = []
+    for f in conditions:
+        scale = max(1.0, abs(f.required))
+        if f.relation == ">=":
+            residual = max(0.0, f.required - f.actual)
+        elif f.relation == "<=":
+            residual = max(0.0, f.actual - f.required)
+        else:
+            residual = abs(f.actual - f.required)
+        residual = finite_or_nan(residual)
+        checks.append(
+            CheckResult(
+                "feasibility",
+                f.quantity,
+                f.required,
+                f.actual,
+                residual,
+                residual <= tolerance * scale,
+                f.joint,
+                segment=f.segment,
+                note=f.note,
+                tolerance=tolerance * scale,
+                scale=scale,
+            )
+        )
+    return checks
+
+
+def certify(
+    breakpoints: NDArray[np.float64],
+    coefficients: NDArray[np.float64],
+    promises: Promises,
+    tolerance: float = DEFAULT_TOLERANCE,
+) -> Certificate:
+    """Check every promise on the returned ``breakpoints`` and ``coefficients``."""
+    breakpoints = np.ascontiguousarray(breakpoints, dtype=float)
+    coefficients = np.ascontiguousarray(coefficients, dtype=float)
+    first = finite_check(breakpoints, coefficients)
+    if not first.ok:
+        return combine(tolerance, [first])
+    answer = Answer(breakpoints, coefficients, promises, tolerance)
+    groups = [
+        [first],
+        boundary_checks(answer, promises.boundary),
+        via_checks(answer, promises.vias),
+        continuity_checks(answer, promises.continuity_order),
+    ]
+    groups += [limit_checks(answer, d, limit) for d, limit in sorted(promises.limits.items())]
+    if promises.position_bounds is not None:
+        groups.append(position_bound_checks(answer, promises.position_bounds))
+    groups.append(feasibility_checks(promises.feasibility, tolerance))
+    return combine(tolerance, *groups)
+
+
+def verification_failed(certificate: Certificate) -> VerificationFailed:
+    """The 422 for a certificate that failed: the first failing check, its tolerance and why."""
+    failures = certificate.failures()
+    first = failures[0]
+    where = f" of joint {first.joint}" if first.joint is not None else ""
+    at = f" at t = {first.t:.6g} s" if first.t is not None else ""
+    applied = first.tolerance if first.tolerance is not None else certificate.tolerance
+    why = f"; {first.note}" if first.note and first.note.startswith("ill-conditioned") else ""
+    if first.note and "ill-conditioned" in first.note and not why:
+        why = "; " + first.note[first.note.index("ill-conditioned") :]
+    return VerificationFailed(
+        f"the answer failed {len(failures)} of {len(certificate.checks)} checks; first: "
+        f"{first.kind} {first.quantity}{where}{at}: expected {first.expected:.9g}, "
+        f"got {first.actual:.9g} (residual {first.residual:.3g}, tolerance {applied:.3g})"
+        f"{why}",
+        extras={
+            "failed_checks": [
+                {
+                    "kind": c.kind,
+                    "quantity": c.quantity,
+                    "joint": c.joint,
+                    "t": c.t,
+                    "expected": c.expected,
+                    "actual": c.actual,
+                    "residual": c.residual,
+                    "tolerance": c.tolerance,
+                    "scale": c.scale,
+                }
+                for c in failures[:20]
+            ]
+        },
+    )

@@ -1,0 +1,197 @@
+"""Compiled check tables: tolerances, residuals and decisions for whole arrays of checks.
+
+These turn the kernel's values and error bounds into what a check states
+(``docs/certificate.md``), for every check of one kind in one call, so the
+Python side only assembles the lines. Flags mark the entries whose float error
+bound cannot decide ``ok`` (``unsure``) or is not small against the tolerance
+(``refine``): those few are recomputed exactly by the caller.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers._numba import numba
+from solvers.certificate._kernel import _derivative, _horner, extrema
+
+__all__ = ["finite_and_increasing", "jump_table", "limit_table", "value_table"]
+
+_U = 2.0**-53
+
+
+@numba.njit(cache=True)
+def finite_and_increasing(t: NDArray[np.float64], c: NDArray[np.float64]) -> bool:
+    """Every coefficient and breakpoint finite, breakpoints strictly increasing."""
+    for i in range(t.size):
+        if not np.isfinite(t[i]) or (i > 0 and not t[i] > t[i - 1]):
+            return False
+    return bool(np.all(np.isfinite(c)))
+
+
+@numba.njit(cache=True)
+def value_table(
+    t: NDArray[np.float64],
+    c: NDArray[np.float64],
+    points: tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]],
+    rule: tuple[float, float, float, NDArray[np.float64]],
+) -> NDArray[np.float64]:
+    """Rows (value, residual, tolerance, scale, error, segment, capped, ok, unsure, refine).
+
+    ``points``: times, joints, orders, expected values; ``rule``: base tolerance,
+    the Horner error factor, the precision fraction and the caps per order.
+    """
+    times, joints, orders, expected = points
+    base, factor, precision, caps = rule
+    n = times.size
+    out = np.zeros((10, n))
+    a = np.zeros(c.shape[2])
+    segments = c.shape[0]
+    for i in range(n):
+        m = np.searchsorted(t, times[i], side="right") - 1
+        m = min(max(m, 0), segments - 1)
+        count = _derivative(c, m, joints[i], orders[i], a)
+        value, size = _horner(a, count, times[i] - t[m])
+        scale = max(1.0, abs(expected[i]), size)
+        cap = caps[min(orders[i], caps.size - 1)]
+        tol = min(base * scale, cap)
+        error = factor * size
+        residual = abs(value - expected[i])
+        finite = np.isfinite(value)
+        out[0, i], out[1, i], out[2, i], out[3, i], out[4, i] = value, residual, tol, scale, error
+        out[5, i] = m
+        out[6, i] = 1.0 if base * scale > cap else 0.0
+        out[7, i] = 1.0 if finite and residual <= tol else 0.0
+        unsure = finite and abs(residual - tol) <= error + _U * residual
+        out[8, i] = 1.0 if unsure else 0.0
+        out[9, i] = 1.0 if unsure or (finite and error > precision * tol) else 0.0
+    return out
+
+
+@numba.njit(cache=True)
+def jump_table(
+    t: NDArray[np.float64], c: NDArray[np.float64], d: int, rule: tuple[float, float, float, float]
+) -> NDArray[np.float64]:
+    """Planes (gap, error, ok, tolerance, scale, capped, unsure, refine), each (M - 1, dof).
+
+    ``rule``: base tolerance, Horner error factor, precision fraction, cap of order d.
+    """
+    base, factor, precision, cap = rule
+    segments, dof, k = c.shape
+    a = np.zeros(k)
+    out = np.zeros((8, max(segments - 1, 0), dof))
+    for m in range(segments - 1):
+        h = t[m + 1] - t[m]
+        for j in range(dof):
+            n = _derivative(c, m, j, d, a)
+            left, size = _horner(a, n, h)
+            n = _derivative(c, m + 1, j, d, a)
+            right = a[0] if n > 0 else 0.0
+            gap = abs(left - right)
+            scale = max(1.0, size, abs(left), abs(right))
+            tol = min(base * scale, cap)
+            error = factor * (size + abs(right)) + _U * gap
+            finite = np.isfinite(gap)
+            unsure = finite and abs(gap - tol) <= error
+            out[0, m, j], out[1, m, j], out[3, m, j], out[4, m, j] = gap, error, tol, scale
+            out[2, m, j] = 1.0 if finite and gap <= tol else 0.0
+            out[5, m, j] = 1.0 if base * scale > cap else 0.0
+            out[6, m, j] = 1.0 if unsure else 0.0
+            out[7, m, j] = 1.0 if unsure or (finite and error > precision * tol) else 0.0
+    return out
+
+
+@numba.njit(cache=True)
+def jump_summary(planes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Per joint, rows: knot of the largest jump, largest error, all ok, and more.
+
+    Rows 0-3: the largest-jump knot, the largest error of any knot, all knots ok,
+    the failing knot furthest beyond its tolerance (or -1); rows 4-8: gap, ok,
+    tolerance, scale and capped at the largest-jump knot.
+    """
+    knots, dof = planes.shape[1], planes.shape[2]
+    out = np.zeros((9, dof))
+    for j in range(dof):
+        worst, best = 0, -1.0
+        ratio_at, ratio = -1, -1.0
+        err, all_ok = 0.0, True
+        for m in range(knots):
+            gap = planes[0, m, j]
+            g = np.inf if not np.isfinite(gap) else gap
+            if g > best:
+                worst, best = m, g
+            err = max(err, planes[1, m, j])
+            if planes[2, m, j] == 0.0:
+                all_ok = False
+                r = np.inf if planes[3, m, j] == 0.0 else g / planes[3, m, j]
+                if r > ratio:
+                    ratio_at, ratio = m, r
+        out[0, j], out[1, j], out[2, j], out[3, j] = worst, err, 1.0 if all_ok else 0.0, ratio_at
+        gap = planes[0, worst, j]
+        out[4, j] = gap if np.isfinite(gap) else np.nan
+        for row in range(4):
+            out[5 + row, j] = planes[(2, 3, 4, 5)[row], worst, j]
+    return out
+
+
+@numba.njit(cache=True)
+def limit_table(
+    t: NDArray[np.float64],
+    c: NDArray[np.float64],
+    d: int,
+    limit: NDArray[np.float64],
+    rule: tuple[float, float],
+) -> NDArray[np.float64]:
+    """Rows (peak, time, segment, tau, error, tolerance, scale, near) per joint.
+
+    ``rule``: base tolerance and the extremum error factor. ``near``: the float
+    bound cannot decide ``ok`` (the caller evaluates that extremum exactly).
+    """
+    base, factor = rule
+    hi, hi_m, hi_tau, lo, lo_m, lo_tau, size = extrema(t, c, d)
+    dof = limit.size
+    out = np.zeros((8, dof))
+    for j in range(dof):
+        upper = hi[j] >= -lo[j]
+        peak = hi[j] if upper else -lo[j]
+        m = hi_m[j] if upper else lo_m[j]
+        tau = hi_tau[j] if upper else lo_tau[j]
+        error = factor * size[j]
+        scale = max(1.0, limit[j])
+        tol = base * scale
+        out[0, j], out[1, j], out[2, j], out[3, j] = peak, t[m] + tau, m, tau
+        out[4, j], out[5, j], out[6, j] = error, tol, scale
+        near = np.isfinite(peak) and abs(peak + error - limit[j] - tol) <= 2.0 * error
+        out[7, j] = 1.0 if near else 0.0
+    return out
+
+
+@numba.njit(cache=True)
+def survey(
+    t: NDArray[np.float64],
+    c: NDArray[np.float64],
+    points: tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]],
+    rule: tuple[float, float, float, float, NDArray[np.float64]],
+    jump_orders: int,
+    limits: tuple[NDArray[np.int64], NDArray[np.float64]],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Every table of one answer in one call: values, jump planes and summaries, limits.
+
+    ``rule``: base tolerance, Horner and extremum error factors, precision
+    fraction, caps per order; ``jump_orders``: derivatives 0 .. jump_orders - 1
+    get jump planes; ``limits``: the orders with limits and the limits (L, dof).
+    """
+    base, factor, extremum, precision, caps = rule
+    values = value_table(t, c, points, (base, factor, precision, caps))
+    segments, dof = c.shape[0], c.shape[1]
+    planes = np.zeros((jump_orders, 8, max(segments - 1, 0), dof))
+    summaries = np.zeros((jump_orders, 9, dof))
+    for d in range(jump_orders):
+        cap = caps[min(d, caps.size - 1)]
+        planes[d] = jump_table(t, c, d, (base, factor, precision, cap))
+        summaries[d] = jump_summary(planes[d])
+    orders, bounds = limits
+    tables = np.zeros((orders.size, 8, dof))
+    for i in range(orders.size):
+        tables[i] = limit_table(t, c, orders[i], bounds[i], (base, extremum))
+    return values, planes, summaries, tables
