@@ -109,6 +109,8 @@ def hand_pose_checks(
                 t=float(t),
                 segment=segment,
                 note="distance [m] of the hand (FK of the returned polynomial) from the pose",
+                tolerance=tolerance * scale,
+                scale=scale,
             )
         )
         if task is Task.POSE and pose.orientation is not None:
@@ -124,6 +126,8 @@ def hand_pose_checks(
                     t=float(t),
                     segment=segment,
                     note="rotation angle [rad] between the hand's and the wanted orientation",
+                    tolerance=tolerance,
+                    scale=1.0,
                 )
             )
     return checks
@@ -165,6 +169,8 @@ def line_checks(
             report.bound <= tolerance,
             t=report.t,
             note=f"largest distance of the hand from the line <= tolerance: {where}",
+            tolerance=0.0,
+            scale=tolerance,
         )
     else:
         deviation = CheckResult(
@@ -176,6 +182,8 @@ def line_checks(
             report.max_sampled <= report.bound,
             t=report.t,
             note=f"no tolerance requested, reported for information: {where}",
+            tolerance=0.0,
+            scale=report.bound,
         )
     dense = np.linspace(float(breakpoints[0]), float(breakpoints[-1]), 20 * breakpoints.size + 1)
     measure = manipulability(task_jacobian(robot, motion(dense), task))
@@ -189,6 +197,8 @@ def line_checks(
         float(measure[k]) >= min_manipulability,
         t=float(dense[k]),
         note=f"smallest sqrt(det(J J^T)) over {dense.size} evenly spaced times (sampled)",
+        tolerance=0.0,
+        scale=min_manipulability,
     )
     return [deviation, manip], report
 
@@ -253,6 +263,8 @@ def tool_velocity_checks(
                 t=float(t[k]),
                 segment=k,
                 note="|J(q) qdot - tool velocity| at the waypoint, from the polynomial",
+                tolerance=tolerance * scale,
+                scale=scale,
             )
         )
     return checks

@@ -165,6 +165,9 @@ def _boundary_checks(
                     joint=j,
                     segment=0 if name == "start" else len(path) - 1,
                     note=f"path[{0 if name == 'start' else -1}] equals the {name} exactly",
+                    tolerance=0.0,
+                    scale=max(1.0, abs(float(want))),
+                    error=0.0,
                 )
             )
     return checks
@@ -194,6 +197,9 @@ def verify_path(
             0.0 if finite else 1.0,
             finite,
             note=f"{len(path)} waypoints, all coordinates finite",
+            tolerance=0.0,
+            scale=1.0,
+            error=0.0,
         )
     )
     if not finite:
@@ -221,6 +227,8 @@ def verify_path(
             min_clearance >= clearance - tolerance,
             segment=int(owner[worst]),
             note=f"shapely: {how}; nearest: {obstacles[nearest[worst]].label}",
+            tolerance=tolerance,
+            scale=scale,
         )
     )
     # FCL cross-check on the obstacles near the path (farther ones cannot be the minimum).
@@ -250,6 +258,8 @@ def verify_path(
                 f"python-fcl on {len(near)} obstacle prisms within {cutoff:.6g} m "
                 f"of the path (tolerance {fcl_tolerance:.3g} m)"
             ),
+            tolerance=fcl_tolerance,
+            scale=scale,
         )
     )
     ok = all(c.ok for c in checks)

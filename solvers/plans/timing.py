@@ -128,5 +128,7 @@ def motion_clearance(
         note=f"proven lower bound over the continuous motion: smallest clearance of the "
         f"{t.size - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
         f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m",
+        tolerance=tolerance * max(1.0, required),
+        scale=max(1.0, required),
     )
     return check, bound
