@@ -203,6 +203,42 @@ def _fmt(x: float | None, unit: float = 1.0, digits: int = 4) -> str:
     return "-" if x is None else f"{x * unit:.{digits}g}"
 
 
+def _certificate_rows(repeats: int) -> list[str]:
+    """Planner vs its certificate on the same answer (issue 11's target: at most 1x)."""
+    from solvers.trajectory._result import certify_motion
+    from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+    specs = {
+        "6-joint double-S time_optimal": TrajectorySpec(
+            "time_optimal",
+            np.vstack([START, GOAL]),
+            max_velocity=VMAX,
+            max_acceleration=AMAX,
+            max_jerk=10.0 * AMAX,
+        ),
+        "6-joint rest-to-rest quintic, 3 s": TrajectorySpec(
+            "quintic", np.vstack([START, GOAL]), times=np.array([0.0, DURATION])
+        ),
+        "6-joint quintic through 4 waypoints": TrajectorySpec(
+            "quintic", VIAS, times=SEGMENT * np.arange(VIAS.shape[0])
+        ),
+    }
+    lines = [
+        "| answer | checks | planner [us] | certificate [us] | certificate / planner |",
+        "| --- | ---: | ---: | ---: | ---: |",
+    ]
+    for name, spec in specs.items():
+        motion = plan_trajectory(spec)
+        checks = len(certify_motion(motion).certificate.checks)
+        planner = _median_time(lambda spec=spec: plan_trajectory(spec), repeats)
+        certificate = _median_time(lambda motion=motion: certify_motion(motion), repeats)
+        lines.append(
+            f"| {name} | {checks} | {planner * 1e6:.1f} | {certificate * 1e6:.1f} | "
+            f"{certificate / planner:.2f}x |"
+        )
+    return lines
+
+
 def main(quick: bool) -> str:
     """Markdown table: ours vs robotics-toolbox-python and ruckig on the same inputs."""
     repeats = 5 if quick else 31
@@ -223,4 +259,6 @@ def main(quick: bool) -> str:
             f"{_fmt(r.our_time, 1e6)} | {_fmt(r.peer_time, 1e6)} | {_fmt(ratio, digits=3)} | "
             f"{r.remark} |"
         )
+    lines += ["", "Certificate cost (same answer, medians; target: at most 1x the planner):", ""]
+    lines += _certificate_rows(repeats * 3)
     return "\n".join(lines)

@@ -12,59 +12,15 @@ fails (``verification-failed``) if the answer is not that accurate.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers._numba import numba
-from solvers.certificate._promises import Promises
 
-__all__ = ["CAP_FRACTION", "request_scales", "scales_from_points"]
+__all__ = ["CAP_FRACTION", "scales_from_points"]
 
 #: Largest tolerance of a check, as a fraction of the request's scale for its quantity.
 CAP_FRACTION = 1e-6
-
-
-def request_scales(
-    promises: Promises, breakpoints: NDArray[np.float64], orders: int
-) -> list[float]:
-    """``R_d`` for d = 0 .. orders - 1 (each at least 1), from the promises alone.
-
-    ``R_0``: the largest |promised position| (boundary positions, vias, finite
-    position bounds). ``R_d`` (d >= 1): the largest of the promised values of
-    order d, the finite limits of order d, ``range / dt^d`` (the largest spread
-    of one joint's promised positions over the shortest gap ``dt`` between two
-    promised times; the motion's duration if only one time is promised) and
-    ``R_e / dt^(d - e)`` for 1 <= e < d.
-    """
-    values: list[list[float]] = [[] for _ in range(max(orders, 1))]
-    times = [bc.time for bc in promises.boundary] + [v.time for v in promises.vias]
-    positions: dict[int, list[float]] = {}
-    for _, joint, derivative, value, _ in promises.boundary:
-        if derivative < len(values):
-            values[derivative].append(abs(value))
-        if derivative == 0:
-            positions.setdefault(joint, []).append(value)
-    for via in promises.vias:
-        values[0].append(abs(via.value))
-        positions.setdefault(via.joint, []).append(via.value)
-    if promises.position_bounds is not None:
-        for bound in promises.position_bounds:
-            values[0].extend(np.abs(bound[np.isfinite(bound)]).tolist())
-    for d, limit in promises.limits.items():
-        if d < len(values):
-            values[d].extend(limit[np.isfinite(limit)].tolist())
-    distinct = sorted(set(times))
-    gaps = [b - a for a, b in itertools.pairwise(distinct)]
-    dt = min(gaps) if gaps else float(breakpoints[-1] - breakpoints[0])
-    dt = dt if dt > 0.0 else 1.0
-    spread = max((max(v) - min(v) for v in positions.values()), default=0.0)
-    scales = [max([1.0, *values[0]])]
-    for d in range(1, orders):
-        implied = [spread / dt**d] + [scales[e] / dt ** (d - e) for e in range(1, d)]
-        scales.append(max([1.0, *values[d], *implied]))
-    return scales
 
 
 @numba.njit(cache=True)
@@ -75,9 +31,17 @@ def scales_from_points(
     orders: int,
     duration: float,
 ) -> NDArray[np.float64]:
-    """:func:`request_scales` from the promised points (times, joints, orders, values).
+    """``R_d`` for d = 0 .. orders - 1 (each at least 1), from the promises alone.
 
-    ``limits``: orders and per-joint limits (L, dof); ``positions``: the largest
+    ``R_0``: the largest |promised position| (boundary positions, vias, finite
+    position bounds). ``R_d`` (d >= 1): the largest of the promised values of
+    order d, the finite limits of order d, ``range / dt^d`` (the largest spread
+    of one joint's promised positions over the shortest gap ``dt`` between two
+    promised times; the motion's duration if only one time is promised) and
+    ``R_e / dt^(d - e)`` for 1 <= e < d.
+
+    ``points``: the promised (times, joints, orders, values); ``limits``:
+    orders and per-joint limits (L, dof); ``positions``: the largest
     finite |position bound| (0 if none); ``duration``: the fallback ``dt``.
     """
     times, joints, derivs, values = points

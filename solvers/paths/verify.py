@@ -26,6 +26,7 @@ certificate.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,7 @@ from shapely.geometry.base import BaseGeometry
 
 from solvers.certificate import Certificate, CheckResult
 from solvers.errors import TooLarge
-from solvers.paths.collision import FclScene
+from solvers.paths.collision import FclScene, PlanarDistances
 from solvers.paths.world import Robot, World
 
 __all__ = [
@@ -94,10 +95,17 @@ def _pieces(
     path: NDArray[np.float64], robot: Robot, eps: float
 ) -> tuple[list[BaseGeometry], NDArray[np.int64], NDArray[np.float64]]:
     """Query shapes, the piece each belongs to, and the slack to subtract from its distance."""
+    turning = path.shape[1] == 3
+    disc = robot.shape in ("point", "circle") and len(path) > 1
+    if disc and (not turning or not np.any(np.diff(path[:, 2]))):
+        # a disc's sweep is its centre's segment: every piece at once
+        pairs = np.ascontiguousarray(np.stack([path[:-1, :2], path[1:, :2]], axis=1))
+        lines = shapely.linestrings(pairs)
+        count = len(path) - 1
+        return list(lines), np.arange(count, dtype=np.int64), np.zeros(count)
     shapes: list[BaseGeometry] = []
     owner: list[int] = []
     slack: list[float] = []
-    turning = path.shape[1] == 3
     if len(path) == 1:
         theta = float(path[0, 2]) if turning else None
         return [robot.footprint(path[0, 0], path[0, 1], theta)], np.zeros(1, int), np.zeros(1)
@@ -132,6 +140,28 @@ def _pieces(
             owner.append(k)
             slack.append(motion / (2.0 * steps))
     return shapes, np.asarray(owner, dtype=np.int64), np.asarray(slack)
+
+
+#: Pieces the FCL cross-check re-measures (the nearest by shapely), besides any too close.
+FCL_PIECES = 16
+_TREES: weakref.WeakKeyDictionary[PlanarDistances, shapely.STRtree] = weakref.WeakKeyDictionary()
+
+
+def _fcl_pieces(gaps: NDArray[np.float64], below: float) -> NDArray[np.int64]:
+    """The ``FCL_PIECES`` smallest gaps and every gap under ``below`` (indices, sorted)."""
+    count = min(FCL_PIECES, gaps.size)
+    nearest = np.argpartition(gaps, count - 1)[:count]
+    return np.union1d(nearest, np.flatnonzero(gaps < below)).astype(np.int64)
+
+
+def _obstacle_tree(world: World) -> shapely.STRtree:
+    """An STRtree of every obstacle region of ``world``, built once per world."""
+    key = world.distances  # built once per world, hashable by identity
+    tree = _TREES.get(key)
+    if tree is None:
+        tree = shapely.STRtree([o.region for o in world.all_obstacles])
+        _TREES[key] = tree
+    return tree
 
 
 def segment_clearances(
@@ -231,18 +261,22 @@ def verify_path(
             scale=scale,
         )
     )
-    # FCL cross-check on the obstacles near the path (farther ones cannot be the minimum).
-    cutoff = max(0.0, float(np.min(raw))) + float(np.max(slack)) + fcl_tolerance
-    tree = shapely.STRtree([o.region for o in obstacles])
-    near = np.unique(tree.query(np.asarray(shapes, dtype=object), "dwithin", cutoff)[1])
+    # FCL cross-check of the nearest pieces on the obstacles near them (farther ones
+    # cannot be their minimum): the pieces that shapely finds nearest, and every piece
+    # that shapely puts below the requested clearance plus FCL's tolerance.
+    picked = _fcl_pieces(gaps, float(clearance) + 2.0 * fcl_tolerance)
+    chosen = [shapes[i] for i in picked]
+    cutoff = max(0.0, float(np.min(raw[picked]))) + float(np.max(slack[picked])) + fcl_tolerance
+    tree = _obstacle_tree(world)
+    near = np.unique(tree.query(np.asarray(chosen, dtype=object), "dwithin", cutoff)[1])
     scene = FclScene([obstacles[i] for i in near], half_height=10.0 * scale)
     if len(near):
         fcl_gaps = (
-            np.array([scene.signed_distance(s, robot.inflation) for s in shapes], dtype=float)
-            - slack
+            np.array([scene.signed_distance(s, robot.inflation) for s in chosen], dtype=float)
+            - slack[picked]
         )
-        fcl_worst = int(np.argmin(fcl_gaps))
-        fcl_clearance = float(fcl_gaps[fcl_worst])
+        fcl_worst = int(picked[int(np.argmin(fcl_gaps))])
+        fcl_clearance = float(np.min(fcl_gaps))
     else:
         fcl_worst, fcl_clearance = worst, min_clearance
     checks.append(
@@ -255,8 +289,9 @@ def verify_path(
             fcl_clearance >= clearance - fcl_tolerance,
             segment=int(owner[fcl_worst]),
             note=(
-                f"python-fcl on {len(near)} obstacle prisms within {cutoff:.6g} m "
-                f"of the path (tolerance {fcl_tolerance:.3g} m)"
+                f"python-fcl on the {len(picked)} of {len(shapes)} pieces nearest by shapely "
+                f"(and any below the clearance), {len(near)} obstacle prisms within "
+                f"{cutoff:.6g} m of them (tolerance {fcl_tolerance:.3g} m)"
             ),
             tolerance=fcl_tolerance,
             scale=scale,
