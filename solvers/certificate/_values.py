@@ -51,6 +51,17 @@ def _value_checks(
     times, joints, orders, expected = (col[rows].tolist() for col in answer.points)
     table = answer.values[:, rows]
     refine = table[9].any()
+    names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
+    if not refine and not table[6].any():  # the common case: every line as measured
+        value, residual, tol, scale, error, _, _, ok, _, _ = table.tolist()
+        notes = notes if notes is not None else [None] * len(times)
+        return [
+            CheckResult(kind, *line)
+            for line in zip(
+                names, expected, value, residual, [bool(f) for f in ok], joints, times,
+                [None] * len(times), notes, tol, scale, error, strict=True,
+            )
+        ]  # fmt: skip
     checks = []
     for i, row in enumerate(zip(*table.tolist(), strict=True)):
         value, residual, tol, scale, error, segment, capped, ok, _, again = row
@@ -67,7 +78,7 @@ def _value_checks(
         checks.append(
             CheckResult(
                 kind,
-                QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d),
+                names[i],
                 expected[i],
                 value if math.isfinite(value) else math.nan,
                 residual if math.isfinite(residual) else math.nan,

@@ -18,9 +18,11 @@ turns by more than pi says so in its numbers).
   bound of the clearance. ``m`` is chosen so that ``eps <= sweep_tolerance``.
 
 Two independent distance computations are reported: shapely/GEOS (exact, the
-``min_clearance``) and python-fcl on tall prisms (a cross-check within FCL's
-own tolerance). Either one below the requested clearance fails the
-certificate.
+``min_clearance``, every piece in one vectorized query) and python-fcl on tall
+prisms (a cross-check within FCL's own tolerance) of the ``FCL_PIECES`` pieces
+shapely finds nearest and of every piece shapely puts below the requested
+clearance plus twice FCL's tolerance. Either one below the requested clearance
+fails the certificate. The obstacle tree is built once per world.
 """
 
 from __future__ import annotations
