@@ -136,11 +136,14 @@ class Answer:
         planes, summary = self._jumps[d]
         if d not in self._refined:
             self._refined.add(d)
-            if planes[7].any():
+            for _ in range(2):  # rivals of a resolved largest jump may be marked once more
+                if not planes[7].any():
+                    break
                 for m, j in zip(*np.nonzero(planes[7]), strict=True):
                     self._exact_jump(d, int(m), int(j), planes)
+                planes[7] = 0.0
                 summary = tables.jump_summary(planes)
-                self._jumps[d] = (planes, summary)
+            self._jumps[d] = (planes, summary)
         return planes, summary
 
     def _exact_jump(self, d: int, m: int, j: int, planes: NDArray[np.float64]) -> None:

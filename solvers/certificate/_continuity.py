@@ -56,7 +56,7 @@ def continuity_checks(answer: Answer, order: int) -> list[CheckResult]:
     for d in range(order + 1):
         _, summary = answer.jumps(d)
         quantity = Promises.quantity(d)
-        rows = zip(*summary.tolist(), strict=True)
+        rows = zip(*summary[:9].tolist(), strict=True)
         for j, (m, err, all_ok, beyond, gap, ok, tol, scale, capped) in enumerate(rows):
             m = int(m)
             if capped:

@@ -103,29 +103,41 @@ def jump_table(
 
 @numba.njit(cache=True)
 def jump_summary(planes: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Per joint, rows: knot of the largest jump, largest error, all ok, and more.
+    """Per joint, rows: knot of the largest jump, its error, all ok, and more.
 
-    Rows 0-3: the largest-jump knot, the largest error of any knot, all knots ok,
-    the failing knot furthest beyond its tolerance (or -1); rows 4-8: gap, ok,
-    tolerance, scale and capped at the largest-jump knot.
+    Rows 0-3: the largest-jump knot ``w``, the error of the largest jump
+    (``max(E_w, max_m (g_m + E_m) - g_w)``: the exact largest jump is within it),
+    all knots ok, the failing knot furthest beyond its tolerance (or -1); rows
+    4-8: gap, ok, tolerance, scale and capped at ``w``; row 9: 1 where a resolved
+    largest jump (``g_w > 10 E_w`` and above 1e-5 of its tolerance, i.e. more than
+    rounding) has rivals whose error bound could make them
+    larger (they are marked in ``planes[7]`` for exact recomputation).
     """
     knots, dof = planes.shape[1], planes.shape[2]
-    out = np.zeros((9, dof))
+    out = np.zeros((10, dof))
     for j in range(dof):
         worst, best = 0, -1.0
         ratio_at, ratio = -1, -1.0
-        err, all_ok = 0.0, True
+        all_ok = True
         for m in range(knots):
             gap = planes[0, m, j]
             g = np.inf if not np.isfinite(gap) else gap
             if g > best:
                 worst, best = m, g
-            err = max(err, planes[1, m, j])
             if planes[2, m, j] == 0.0:
                 all_ok = False
                 r = np.inf if planes[3, m, j] == 0.0 else g / planes[3, m, j]
                 if r > ratio:
                     ratio_at, ratio = m, r
+        err = planes[1, worst, j]
+        resolved = best > 10.0 * err and best > 1e-5 * planes[3, worst, j]
+        for m in range(knots):
+            reach = planes[0, m, j] + planes[1, m, j] - best
+            err = max(err, reach)
+            exact = planes[1, m, j] <= 2.3e-16 * planes[0, m, j]
+            if resolved and m != worst and reach > 0.0 and not exact:
+                planes[7, m, j] = 1.0
+                out[9, j] = 1.0
         out[0, j], out[1, j], out[2, j], out[3, j] = worst, err, 1.0 if all_ok else 0.0, ratio_at
         gap = planes[0, worst, j]
         out[4, j] = gap if np.isfinite(gap) else np.nan
@@ -185,7 +197,7 @@ def survey(
     values = value_table(t, c, points, (base, factor, precision, caps))
     segments, dof = c.shape[0], c.shape[1]
     planes = np.zeros((jump_orders, 8, max(segments - 1, 0), dof))
-    summaries = np.zeros((jump_orders, 9, dof))
+    summaries = np.zeros((jump_orders, 10, dof))
     for d in range(jump_orders):
         cap = caps[min(d, caps.size - 1)]
         planes[d] = jump_table(t, c, d, (base, factor, precision, cap))
