@@ -63,9 +63,9 @@ def limit_checks(answer: Answer, d: int, limit: NDArray[np.float64]) -> list[Che
     quantity = Promises.quantity(d)
     checks: list[CheckResult] = []
     smooth = [True] * limit.size
-    if answer.t.size > 2:
-        for e in range(d):
-            smooth = [a and bool(b) for a, b in zip(smooth, answer.jumps(e)[1][2], strict=True)]
+    if answer.t.size > 2 and d > 0:
+        rows = [answer.jumps(e)[1][2] for e in range(d)]
+        smooth = np.logical_and.reduce(rows).tolist() if d > 1 else rows[0].astype(bool).tolist()
     for j, bound in enumerate(limit.tolist()):
         if not math.isfinite(bound):
             continue
