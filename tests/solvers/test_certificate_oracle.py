@@ -27,7 +27,18 @@ def wire_answer(spec: TrajectorySpec) -> dict[str, Any]:
     }
 
 
+W4 = ARR([[0.0, 1.0], [2.0, -1.0], [0.5, 3.0], [1.0, 0.0]])
+T4 = ARR([0, 1, 3.0, 4.0])
+LIMITS = {"max_velocity": ARR([1.0, 1.0]), "max_acceleration": ARR([2.0, 2.0])}
 SPECS = {
+    "min_jerk": TrajectorySpec("min_jerk", W4, times=T4),
+    "multi_lspb": TrajectorySpec("multi_lspb", W4, times=T4, blend_acceleration=ARR([20.0, 20.0])),
+    "linear": TrajectorySpec("linear", W4, times=T4),
+    "ptp": TrajectorySpec("ptp", W4[:2], **LIMITS),
+    "cubic c2 with jerk limit": TrajectorySpec(
+        "cubic", W4, times=T4, via_velocities="continuous_acceleration", max_jerk=ARR([1e3, 1e3])
+    ),
+    "time_optimal through vias": TrajectorySpec("time_optimal", W4, **LIMITS),
     "cubic": TrajectorySpec(
         "cubic", ARR([[0.0, 1.0], [2.0, -1.0], [0.5, 3.0]]), times=ARR([0, 1, 3.0])
     ),
