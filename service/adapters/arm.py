@@ -29,8 +29,7 @@ from solvers.arm import ARM_PRESETS, ArmModel, CollisionModel, Contact, plan_arm
 from solvers.certificate import CheckResult
 from solvers.errors import GoalInCollision, Infeasible, InvalidInput, WaypathError
 from solvers.kinematics import PRESETS, inverse_kinematics
-from solvers.trajectory import PiecewisePolynomial
-from solvers.trajectory._result import certify_motion
+from solvers.trajectory import PiecewisePolynomial, certify_motion
 
 __all__ = ["check_scene_request", "plan_arm_request", "robots_listing", "scene_clearance_checks"]
 

@@ -29,8 +29,7 @@ from solvers.arm._collision import CollisionModel
 from solvers.arm._rrt import rrt_connect
 from solvers.arm._sco import optimize_path
 from solvers.errors import GoalInCollision, NoPath, SolverTimeout, StartInCollision, WaypathError
-from solvers.trajectory._result import MotionResult
-from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 
 __all__ = ["ArmPlan", "check_endpoint", "plan_arm"]
 
