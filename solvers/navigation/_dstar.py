@@ -1,0 +1,278 @@
+"""Compiled D* Lite (Koenig and Likhachev 2002, the optimized version with ``km``).
+
+Nodes are ``i * cols + j``. The search runs from the goal towards the robot:
+``g[s]`` and ``rhs[s]`` estimate the cost [cells] from ``s`` to the goal;
+``key(s) = [min(g, rhs) + h(start, s) + km, min(g, rhs)]`` with the octile
+heuristic. Moves are the 8 planar neighbours (cost 1 or sqrt 2) between free
+cells; without corner cutting a diagonal needs both side cells free (the rule
+of ``/v1/paths`` ``grid``, :func:`solvers.paths._astar.move_mask`). Moves are
+symmetric, so successors and predecessors are the same cells.
+
+The open list is an indexed binary heap (``pos[s]`` is ``s``'s place, -1 when
+absent) with lexicographic keys, so ``U.Update`` and ``U.Remove`` are
+``O(log n)``. An edge change is handled by recomputing ``rhs`` of every cell
+whose outgoing moves changed (the 3 x 3 block around each changed cell,
+which holds every diagonal whose corner rule the cell takes part in) and
+``UpdateVertex``; this is the paper's treatment of increases and decreases
+alike.
+
+Keys compare with a tolerance ``TIE``: ties in the first component are
+common (the octile heuristic is exact in open space) and the second
+component must decide them, which it cannot if rounding has already split
+two equal first components by an ulp (the search then stops early with a
+too short path). Lattice costs are ``a + b sqrt 2``, so two different ones
+are far apart and the tolerant order is the exact order of the true values.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from solvers._numba import numba
+
+__all__ = ["DI", "DJ", "MOVE_COST", "compute", "extract_path", "initialize", "update_cells"]
+
+SQRT2 = math.sqrt(2.0)
+#: Move ``m``: row step, column step, cost [cells] (the order of ``_astar.move_mask``).
+DI = np.array([-1, 1, 0, 0, -1, -1, 1, 1], dtype=np.int64)
+DJ = np.array([0, 0, -1, 1, -1, 1, -1, 1], dtype=np.int64)
+MOVE_COST = np.array([1.0, 1.0, 1.0, 1.0, SQRT2, SQRT2, SQRT2, SQRT2])
+#: Keys closer than this [cells] are equal: above the rounding of sums of 1 and sqrt 2
+#: along any path (< 1e-8 on a 4096-cell side), below the smallest gap between two
+#: different lattice costs ``a + b sqrt 2`` of that size (> 5e-5).
+TIE = 1e-7
+
+
+@numba.njit(cache=True, inline="always")
+def _octile(a: int, b: int, cols: int) -> float:  # pragma: no cover - jitted
+    di = abs(a // cols - b // cols)
+    dj = abs(a % cols - b % cols)
+    return (di + dj) + (SQRT2 - 2.0) * min(di, dj)
+
+
+@numba.njit(cache=True, inline="always")
+def _less(a1: float, a2: float, b1: float, b2: float) -> bool:  # pragma: no cover - jitted
+    """Key ``a`` before key ``b``: lexicographic, values within ``TIE`` equal."""
+    if a1 < b1 - TIE:
+        return True
+    if a1 > b1 + TIE:
+        return False
+    return a2 < b2 - TIE
+
+
+@numba.njit(cache=True)
+def _sift_up(heap, k1, k2, pos, at):  # type: ignore[no-untyped-def]  # pragma: no cover
+    node = heap[at]
+    a1, a2 = k1[at], k2[at]
+    while at > 0:
+        up = (at - 1) >> 1
+        if not _less(a1, a2, k1[up], k2[up]):
+            break
+        heap[at], k1[at], k2[at] = heap[up], k1[up], k2[up]
+        pos[heap[at]] = at
+        at = up
+    heap[at], k1[at], k2[at] = node, a1, a2
+    pos[node] = at
+
+
+@numba.njit(cache=True)
+def _sift_down(heap, k1, k2, pos, at, size):  # type: ignore[no-untyped-def]  # pragma: no cover
+    node = heap[at]
+    a1, a2 = k1[at], k2[at]
+    while True:
+        child = 2 * at + 1
+        if child >= size:
+            break
+        if child + 1 < size and _less(k1[child + 1], k2[child + 1], k1[child], k2[child]):
+            child += 1
+        if not _less(k1[child], k2[child], a1, a2):
+            break
+        heap[at], k1[at], k2[at] = heap[child], k1[child], k2[child]
+        pos[heap[at]] = at
+        at = child
+    heap[at], k1[at], k2[at] = node, a1, a2
+    pos[node] = at
+
+
+@numba.njit(cache=True)
+def _heap_set(heap, k1, k2, pos, size, node, a1, a2):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Insert ``node`` or change its key; return the new size."""
+    at = pos[node]
+    if at < 0:
+        at = size
+        size += 1
+        heap[at] = node
+        pos[node] = at
+        k1[at], k2[at] = a1, a2
+        _sift_up(heap, k1, k2, pos, at)
+        return size
+    old1, old2 = k1[at], k2[at]
+    k1[at], k2[at] = a1, a2
+    if _less(a1, a2, old1, old2):
+        _sift_up(heap, k1, k2, pos, at)
+    else:
+        _sift_down(heap, k1, k2, pos, at, size)
+    return size
+
+
+@numba.njit(cache=True)
+def _heap_remove(heap, k1, k2, pos, size, node):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Remove ``node`` (present); return the new size."""
+    at = pos[node]
+    pos[node] = -1
+    size -= 1
+    if at == size:
+        return size
+    moved = heap[size]
+    heap[at], k1[at], k2[at] = moved, k1[size], k2[size]
+    pos[moved] = at
+    _sift_up(heap, k1, k2, pos, at)
+    _sift_down(heap, k1, k2, pos, pos[moved], size)
+    return size
+
+
+@numba.njit(cache=True, inline="always")
+def _cost(free, rows, cols, corner_cutting, u, m):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Cost of move ``m`` from ``u`` (inf when not allowed)."""
+    i = u // cols + DI[m]
+    j = u % cols + DJ[m]
+    if i < 0 or i >= rows or j < 0 or j >= cols:
+        return np.inf
+    if not free[u] or not free[i * cols + j]:
+        return np.inf
+    side_blocked = not free[i * cols + u % cols] or not free[(u // cols) * cols + j]
+    if m >= 4 and not corner_cutting and side_blocked:
+        return np.inf
+    return MOVE_COST[m]
+
+
+@numba.njit(cache=True)
+def _best_rhs(free, g, rows, cols, corner_cutting, u):  # type: ignore[no-untyped-def]  # pragma: no cover
+    best = np.inf
+    for m in range(8):
+        c = _cost(free, rows, cols, corner_cutting, u, m)
+        if c < np.inf:
+            v = u + DI[m] * cols + DJ[m]
+            if c + g[v] < best:
+                best = c + g[v]
+    return best
+
+
+@numba.njit(cache=True)
+def _update_vertex(g, rhs, heap, k1, k2, pos, size, u, start, km, cols):  # type: ignore[no-untyped-def]  # pragma: no cover
+    if g[u] != rhs[u]:
+        low = min(g[u], rhs[u])
+        return _heap_set(heap, k1, k2, pos, size, u, low + _octile(start, u, cols) + km, low)
+    if pos[u] >= 0:
+        return _heap_remove(heap, k1, k2, pos, size, u)
+    return size
+
+
+@numba.njit(cache=True)
+def initialize(g, rhs, heap, k1, k2, pos, goal, start, cols):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Reset every value; the goal alone is open. Returns the heap size (1)."""
+    g[:] = np.inf
+    rhs[:] = np.inf
+    pos[:] = -1
+    rhs[goal] = 0.0
+    return _heap_set(heap, k1, k2, pos, 0, goal, _octile(start, goal, cols), 0.0)
+
+
+@numba.njit(cache=True)
+def update_cells(  # type: ignore[no-untyped-def]
+    free, g, rhs, heap, k1, k2, pos, size, changed, goal, start, km, rows, cols, corner_cutting
+):  # pragma: no cover
+    """Recompute ``rhs`` of every cell whose moves changed with the ``changed`` cells."""
+    for c in range(len(changed)):
+        ci = changed[c] // cols
+        cj = changed[c] % cols
+        for i in range(max(0, ci - 1), min(rows, ci + 2)):
+            for j in range(max(0, cj - 1), min(cols, cj + 2)):
+                u = i * cols + j
+                if u != goal:
+                    rhs[u] = _best_rhs(free, g, rows, cols, corner_cutting, u)
+                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, u, start, km, cols)
+    return size
+
+
+@numba.njit(cache=True)
+def compute(free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, corner_cutting):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """ComputeShortestPath (optimized version). Returns ``(heap size, expansions)``."""
+    expanded = 0
+    while size > 0:
+        low = min(g[start], rhs[start])
+        s1 = low + km  # h(start, start) = 0
+        top = heap[0]
+        if not (_less(k1[0], k2[0], s1, low) or rhs[start] > g[start] + TIE):
+            break
+        old1, old2 = k1[0], k2[0]
+        u_low = min(g[top], rhs[top])
+        new1 = u_low + _octile(start, top, cols) + km
+        if _less(old1, old2, new1, u_low):
+            size = _heap_set(heap, k1, k2, pos, size, top, new1, u_low)
+            continue
+        expanded += 1
+        if g[top] > rhs[top]:
+            g[top] = rhs[top]
+            size = _heap_remove(heap, k1, k2, pos, size, top)
+            for m in range(8):
+                c = _cost(free, rows, cols, corner_cutting, top, m)
+                if c < np.inf:
+                    s = top + DI[m] * cols + DJ[m]
+                    if s != goal and c + g[top] < rhs[s]:
+                        rhs[s] = c + g[top]
+                    size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, start, km, cols)
+        else:
+            g_old = g[top]
+            g[top] = np.inf
+            for m in range(9):
+                if m == 8:
+                    s = top
+                    c = 0.0
+                else:
+                    c = _cost(free, rows, cols, corner_cutting, top, m)
+                    if c == np.inf:
+                        continue
+                    s = top + DI[m] * cols + DJ[m]
+                if s != goal and (m == 8 or rhs[s] == c + g_old):
+                    rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s)
+                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, start, km, cols)
+    return size, expanded
+
+
+@numba.njit(cache=True)
+def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Cells from ``start`` to ``goal`` by the first move minimising ``c + g`` (empty: none).
+
+    Ties (within ``TIE`` of the smallest ``c + g``, far below the gap between
+    two different lattice costs) go to the first move in the fixed order, so
+    the path is a function of the known map alone.
+    """
+    out = np.empty(rows * cols, dtype=np.int64)
+    if rhs[start] == np.inf:
+        return out[:0]
+    out[0] = start
+    count = 1
+    here = start
+    while here != goal and count < rows * cols:
+        best = np.inf
+        for m in range(8):
+            c = _cost(free, rows, cols, corner_cutting, here, m)
+            if c < np.inf:
+                best = min(best, c + g[here + DI[m] * cols + DJ[m]])
+        if best == np.inf:
+            return out[:0]
+        for m in range(8):
+            c = _cost(free, rows, cols, corner_cutting, here, m)
+            if c < np.inf:
+                v = here + DI[m] * cols + DJ[m]
+                if c + g[v] <= best + TIE:
+                    here = v
+                    break
+        out[count] = here
+        count += 1
+    if here != goal:
+        return out[:0]
+    return out[:count]

@@ -1,0 +1,163 @@
+"""D* Lite on a known-so-far grid: a first plan, then incremental repairs.
+
+:class:`DStarLite` keeps the search state of :mod:`solvers.navigation._dstar`
+(``g``, ``rhs``, the indexed heap, ``km``, the last start) between repairs.
+:meth:`DStarLite.repair` takes the lattice cells whose freedom changed and,
+optionally, the robot's new cell: ``km`` grows by the heuristic from the last
+start to the new one, the changed cells' neighbourhoods are brought up to
+date and ComputeShortestPath runs again. :meth:`arrays` and
+:meth:`from_arrays` give the whole state as plain arrays (a session stored
+between requests).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.navigation import _dstar
+
+__all__ = ["DStarLite", "Plan"]
+
+
+class Plan:
+    """A lattice path: flat cells from the robot to the goal (empty: no path) and its cost."""
+
+    def __init__(self, cells: NDArray[np.int64], cost: float, expansions: int) -> None:
+        self.cells = cells
+        self.cost = cost
+        self.expansions = expansions
+
+    @property
+    def found(self) -> bool:
+        """True when a path exists on the known map."""
+        return len(self.cells) > 0
+
+
+def octile_cells(a: int, b: int, cols: int) -> float:
+    """Octile distance [cells] between flat cells ``a`` and ``b``."""
+    di, dj = abs(a // cols - b // cols), abs(a % cols - b % cols)
+    return (di + dj) + (math.sqrt(2.0) - 2.0) * min(di, dj)
+
+
+class DStarLite:
+    """D* Lite from the robot (``start``) to ``goal`` on the lattice ``free`` (rows x cols)."""
+
+    def __init__(
+        self,
+        free: NDArray[np.bool_],
+        start: int,
+        goal: int,
+        *,
+        corner_cutting: bool = False,
+        state: dict[str, NDArray[np.generic]] | None = None,
+    ) -> None:
+        rows, cols = free.shape
+        self.rows, self.cols = int(rows), int(cols)
+        self.free = free.reshape(-1)  # a view: the caller's lattice updates show through
+        self.goal = int(goal)
+        self.corner_cutting = bool(corner_cutting)
+        n = self.rows * self.cols
+        if state is None:
+            self.g = np.empty(n)
+            self.rhs = np.empty(n)
+            self.heap = np.empty(n, dtype=np.int64)
+            self.k1 = np.empty(n)
+            self.k2 = np.empty(n)
+            self.pos = np.empty(n, dtype=np.int64)
+            self.start = self.last = int(start)
+            self.km = 0.0
+            self.size = int(
+                _dstar.initialize(
+                    self.g,
+                    self.rhs,
+                    self.heap,
+                    self.k1,
+                    self.k2,
+                    self.pos,
+                    self.goal,
+                    self.start,
+                    self.cols,
+                )
+            )
+            self.fresh = True
+        else:
+            self.g = np.asarray(state["g"], dtype=np.float64)
+            self.rhs = np.asarray(state["rhs"], dtype=np.float64)
+            self.heap = np.asarray(state["heap"], dtype=np.int64)
+            self.k1 = np.asarray(state["k1"], dtype=np.float64)
+            self.k2 = np.asarray(state["k2"], dtype=np.float64)
+            self.pos = np.asarray(state["pos"], dtype=np.int64)
+            scalars = state["scalars"]
+            self.start, self.last, self.size = (int(v) for v in scalars[:3])
+            self.km = float(state["km"][0])
+            self.fresh = False
+
+    def arrays(self) -> dict[str, NDArray[np.generic]]:
+        """The search state as arrays (heap entries past ``size`` are dropped)."""
+        return {
+            "g": self.g,
+            "rhs": self.rhs,
+            "heap": self.heap,
+            "k1": self.k1,
+            "k2": self.k2,
+            "pos": self.pos,
+            "scalars": np.array([self.start, self.last, self.size], dtype=np.int64),
+            "km": np.array([self.km]),
+        }
+
+    def _compute(self) -> int:
+        self.size, expanded = _dstar.compute(
+            self.free, self.g, self.rhs, self.heap, self.k1, self.k2, self.pos, self.size,
+            self.goal, self.start, self.km, self.rows, self.cols, self.corner_cutting,
+        )  # fmt: skip
+        return int(expanded)
+
+    def plan(self) -> Plan:
+        """The first plan (ComputeShortestPath from scratch)."""
+        return self._path(self._compute())
+
+    def repair(self, changed: NDArray[np.int64], start: int | None = None) -> Plan:
+        """Move the robot to ``start`` (if given), update ``changed`` cells, repair the path."""
+        if start is not None:
+            self.start = int(start)
+        if self.start != self.last:
+            self.km += octile_cells(self.last, self.start, self.cols)
+            self.last = self.start
+        if changed.size:
+            self.size = int(
+                _dstar.update_cells(
+                    self.free,
+                    self.g,
+                    self.rhs,
+                    self.heap,
+                    self.k1,
+                    self.k2,
+                    self.pos,
+                    self.size,
+                    changed.astype(np.int64),
+                    self.goal,
+                    self.start,
+                    self.km,
+                    self.rows,
+                    self.cols,
+                    self.corner_cutting,
+                )
+            )
+        return self._path(self._compute())
+
+    def _path(self, expanded: int) -> Plan:
+        cells = _dstar.extract_path(
+            self.free,
+            self.g,
+            self.rhs,
+            self.start,
+            self.goal,
+            self.rows,
+            self.cols,
+            self.corner_cutting,
+        )
+        cost = float(self.rhs[self.start]) if len(cells) else math.inf
+        return Plan(np.asarray(cells, dtype=np.int64), cost, expanded)

@@ -1,0 +1,71 @@
+"""What a range sensor sees from the robot's cell on the true map.
+
+``disc``: every cell whose centre is within ``range_cells`` of the robot
+cell's centre. ``rays``: those of them in line of sight: the Bresenham line
+from the robot's cell to the cell passes only free cells before it (the first
+blocked cell on a line is seen, the cells behind it are not).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers._numba import numba
+
+__all__ = ["SENSOR_MODELS", "sense"]
+
+SENSOR_MODELS = ("disc", "rays")
+
+
+@numba.njit(cache=True)
+def _rays(blocked, ri, rj, reach):  # type: ignore[no-untyped-def]  # pragma: no cover - jitted
+    rows, cols = blocked.shape
+    seen = np.zeros((2 * reach + 1, 2 * reach + 1), dtype=np.bool_)
+    limit = reach * reach
+    for ti in range(max(0, ri - reach), min(rows, ri + reach + 1)):
+        for tj in range(max(0, rj - reach), min(cols, rj + reach + 1)):
+            if (ti - ri) ** 2 + (tj - rj) ** 2 > limit:
+                continue
+            # Bresenham from (ri, rj) to (ti, tj): visible if no blocked cell before it
+            i, j = ri, rj
+            di, dj = abs(ti - ri), abs(tj - rj)
+            si = 1 if ti > ri else -1
+            sj = 1 if tj > rj else -1
+            err = di - dj
+            visible = True
+            while i != ti or j != tj:
+                if blocked[i, j] and (i != ri or j != rj):
+                    visible = False
+                    break
+                e2 = 2 * err
+                if e2 > -dj:
+                    err -= dj
+                    i += si
+                if e2 < di:
+                    err += di
+                    j += sj
+            if visible:
+                seen[ti - ri + reach, tj - rj + reach] = True
+    return seen
+
+
+def sense(
+    blocked: NDArray[np.bool_], cell: tuple[int, int], range_cells: float, model: str
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Flat indices of the cells seen blocked and seen free from ``cell``."""
+    rows, cols = blocked.shape
+    reach = max(0, math.floor(range_cells + 1e-9))
+    ri, rj = cell
+    i0, i1 = max(0, ri - reach), min(rows, ri + reach + 1)
+    j0, j1 = max(0, rj - reach), min(cols, rj + reach + 1)
+    ii, jj = np.mgrid[i0:i1, j0:j1]
+    mask = (ii - ri) ** 2 + (jj - rj) ** 2 <= range_cells**2 + 1e-9
+    if model == "rays":
+        seen = _rays(blocked, ri, rj, reach)
+        mask &= seen[i0 - ri + reach : i1 - ri + reach, j0 - rj + reach : j1 - rj + reach]
+    flat = (ii * cols + jj)[mask]
+    hit = blocked.reshape(-1)[flat]
+    return flat[hit].astype(np.int64), flat[~hit].astype(np.int64)

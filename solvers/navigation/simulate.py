@@ -1,0 +1,309 @@
+"""The sense-plan-move loop on a hidden true map, and its certificate.
+
+The robot starts with every cell unknown, senses (:mod:`.sensor`), plans on
+what it knows (unknown cells free), takes one lattice step along the plan,
+senses again, and replans whenever its lattice changed, until it reaches
+the goal, the known map has no path, or (potential field) it is stuck.
+``dstar_lite`` and ``astar`` plans are cross-checked at every replan: the
+other planner runs in the same loop on the same known map from the same cell
+and is the oracle of the plan's length (compared exactly, as counts of
+straight and diagonal moves). The certificate also replays every step on the
+true lattice: both cells free and, for a diagonal, both side cells.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers.certificate import Certificate, CheckResult, combine
+from solvers.errors import (
+    GoalInCollision,
+    InvalidInput,
+    NoPath,
+    SolverTimeout,
+    StartInCollision,
+)
+from solvers.navigation.dstar_lite import Plan
+from solvers.navigation.known_map import UNKNOWN, KnownMap, dilate, move_counts, octile_length
+from solvers.navigation.planners import AStarPlanner, DStarPlanner, astar_plan
+from solvers.navigation.potential import PotentialStepper
+from solvers.navigation.sensor import sense
+
+__all__ = ["PlannerStats", "Simulation", "SimulationProblem", "simulate"]
+
+PLANNERS = ("dstar_lite", "astar", "potential_field")
+
+
+@dataclass(frozen=True)
+class SimulationProblem:
+    """A hidden map, the robot and its sensor, in cells (see :class:`KnownMap`)."""
+
+    truth: NDArray[np.bool_]
+    resolution: float
+    origin: tuple[float, float]
+    reach_cells: float
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    range_cells: float
+    model: str
+    planner: str = "dstar_lite"
+    corner_cutting: bool = False
+    time_budget: float = 20.0
+
+
+@dataclass
+class PlannerStats:
+    """What one planner did over the loop; times [s] of its searches alone."""
+
+    name: str
+    plans: int = 0
+    expansions: int = 0
+    time: float = 0.0
+    expansions_per_plan: list[int] = field(default_factory=list)
+    times: list[float] = field(default_factory=list)
+
+    def add(self, plan: Plan, elapsed: float) -> None:
+        """Count one plan."""
+        self.plans += 1
+        self.expansions += plan.expansions
+        self.time += elapsed
+        self.expansions_per_plan.append(plan.expansions)
+        self.times.append(elapsed)
+
+
+@dataclass
+class Simulation:
+    """The loop's outcome: ``status`` is ``reached``, ``no-path`` or ``stuck``."""
+
+    status: str
+    travelled: NDArray[np.float64]
+    travelled_cells: NDArray[np.int64]
+    length: float
+    optimal_length: float
+    replans: int
+    expansions: int
+    stats: list[PlannerStats]
+    certificate: Certificate
+    notes: list[str]
+
+
+def _step_ok(free: NDArray[np.bool_], a: int, b: int, cols: int, corner_cutting: bool) -> bool:
+    """A lattice move from ``a`` to ``b`` on ``free`` (rows x cols), checked afresh."""
+    ai, aj, bi, bj = a // cols, a % cols, b // cols, b % cols
+    if max(abs(ai - bi), abs(aj - bj)) != 1 or not (free[ai, aj] and free[bi, bj]):
+        return False
+    if ai != bi and aj != bj and not corner_cutting:
+        return bool(free[ai, bj] and free[bi, aj])
+    return True
+
+
+def _lattice(problem: SimulationProblem) -> tuple[NDArray[np.bool_], int, int]:
+    truth_free = ~dilate(problem.truth, problem.reach_cells)
+    cols = problem.truth.shape[1]
+    start = problem.start[0] * cols + problem.start[1]
+    goal = problem.goal[0] * cols + problem.goal[1]
+    if not truth_free.reshape(-1)[start]:
+        raise StartInCollision(f"start cell {list(problem.start)} is blocked", loc=("start",))
+    if not truth_free.reshape(-1)[goal]:
+        raise GoalInCollision(f"goal cell {list(problem.goal)} is blocked", loc=("goal",))
+    return truth_free, start, goal
+
+
+def simulate(problem: SimulationProblem) -> Simulation:
+    """Run the loop (see the module docstring)."""
+    if problem.planner not in PLANNERS:
+        raise InvalidInput(
+            f"planner = {problem.planner!r} is not one of {PLANNERS}", loc=("planner",)
+        )
+    truth_free, start, goal = _lattice(problem)
+    _rows, cols = problem.truth.shape
+    optimal, _ = astar_plan(
+        truth_free,
+        start,
+        goal,
+        corner_cutting=problem.corner_cutting,
+        jump_points=not problem.corner_cutting,
+    )
+    if not optimal.found:
+        raise NoPath(
+            f"the true map has no path from start {list(problem.start)} "
+            f"to goal {list(problem.goal)}",
+            loc=("goal",),
+        )
+    known = KnownMap(
+        np.full(problem.truth.shape, UNKNOWN, dtype=np.uint8),
+        problem.resolution,
+        problem.origin,
+        problem.reach_cells,
+    )
+    deadline = time.perf_counter() + problem.time_budget
+    if problem.planner == "potential_field":
+        return _reactive(problem, known, truth_free, start, goal, optimal, deadline)
+    driver_type: type[DStarPlanner | AStarPlanner] = DStarPlanner
+    oracle_type: type[DStarPlanner | AStarPlanner] = AStarPlanner
+    if problem.planner == "astar":
+        driver_type, oracle_type = AStarPlanner, DStarPlanner
+    driver = driver_type(known.free, goal, problem.corner_cutting)
+    oracle = oracle_type(known.free, goal, problem.corner_cutting)
+    stats = [PlannerStats(driver.name), PlannerStats(oracle.name)]
+    worst_excess = 0.0
+    robot = start
+    travelled = [robot]
+    changed = known.observe(
+        *sense(problem.truth, problem.start, problem.range_cells, problem.model)
+    )
+    plan = None
+    replans = -1
+    status = "reached"
+    while robot != goal:
+        _check_time(deadline)
+        if plan is None or changed.size:
+            plan, elapsed = driver.replan(changed, robot)
+            stats[0].add(plan, elapsed)
+            check, elapsed = oracle.replan(changed, robot)
+            stats[1].add(check, elapsed)
+            worst_excess = max(worst_excess, _excess(plan, check, cols, problem.resolution))
+            replans += 1
+            step = 0
+        if not plan.found:
+            status = "no-path"
+            break
+        step += 1
+        robot = int(plan.cells[step])
+        travelled.append(robot)
+        blocked, free = sense(
+            problem.truth, (robot // cols, robot % cols), problem.range_cells, problem.model
+        )
+        changed = known.observe(blocked, free)
+    checks = [
+        _steps_check(truth_free, travelled, cols, problem.corner_cutting),
+        CheckResult(
+            kind="feasibility",
+            quantity="plan length over the oracle's",
+            expected=0.0,
+            actual=worst_excess,
+            residual=worst_excess,
+            ok=worst_excess == 0.0,
+            note=f"{stats[0].plans} plans by {stats[0].name}, each as long as {stats[1].name} "
+            "from scratch on the map known then (counts of straight and diagonal moves)",
+        ),
+    ]
+    if status == "reached":
+        checks.append(_goal_check(travelled, goal, cols, problem.resolution))
+    return _result(problem, known, status, travelled, optimal, max(replans, 0), stats, checks)
+
+
+def _check_time(deadline: float) -> None:
+    if time.perf_counter() > deadline:
+        raise SolverTimeout("the navigation loop ran out of its time budget", loc=("time_budget",))
+
+
+def _excess(plan: Plan, check: Plan, cols: int, resolution: float) -> float:
+    """|length of ``plan`` - length of ``check``| [m], exact in moves (inf if one is missing)."""
+    if plan.found != check.found:
+        return math.inf
+    if not plan.found:
+        return 0.0
+    a = move_counts(np.column_stack([plan.cells // cols, plan.cells % cols]))
+    b = move_counts(np.column_stack([check.cells // cols, check.cells % cols]))
+    return 0.0 if a == b else abs(octile_length(a, resolution) - octile_length(b, resolution))
+
+
+def _steps_check(
+    free: NDArray[np.bool_], travelled: list[int], cols: int, corner_cutting: bool
+) -> CheckResult:
+    bad = sum(
+        not _step_ok(free, a, b, cols, corner_cutting) for a, b in itertools.pairwise(travelled)
+    )
+    return CheckResult(
+        kind="feasibility",
+        quantity="steps in collision on the true map",
+        expected=0.0,
+        actual=float(bad),
+        residual=float(bad),
+        ok=bad == 0,
+        note=f"{len(travelled) - 1} steps between free cells of the true map (the robot "
+        "grown by its radius), diagonals with both side cells free",
+    )
+
+
+def _goal_check(travelled: list[int], goal: int, cols: int, resolution: float) -> CheckResult:
+    end = travelled[-1]
+    miss = math.hypot(end // cols - goal // cols, end % cols - goal % cols) * resolution
+    return CheckResult(
+        kind="boundary", quantity="position", expected=0.0, actual=miss, residual=miss,
+        ok=miss == 0.0, note="distance [m] from the last cell to the goal cell",
+    )  # fmt: skip
+
+
+def _reactive(
+    problem: SimulationProblem,
+    known: KnownMap,
+    truth_free: NDArray[np.bool_],
+    start: int,
+    goal: int,
+    optimal: Plan,
+    deadline: float,
+) -> Simulation:
+    cols = problem.truth.shape[1]
+    stepper = PotentialStepper(known, goal, problem.corner_cutting)
+    robot = start
+    travelled = [robot]
+    known.observe(*sense(problem.truth, problem.start, problem.range_cells, problem.model))
+    status = "reached"
+    while robot != goal:
+        _check_time(deadline)
+        nxt = stepper.step(robot)
+        if nxt is None:
+            status = "stuck"
+            break
+        robot = nxt
+        travelled.append(robot)
+        known.observe(
+            *sense(problem.truth, (robot // cols, robot % cols), problem.range_cells, problem.model)
+        )
+    checks = [_steps_check(truth_free, travelled, cols, problem.corner_cutting)]
+    if status == "reached":
+        checks.append(_goal_check(travelled, goal, cols, problem.resolution))
+    stats = PlannerStats(
+        "potential_field", plans=len(travelled) - 1, expansions=stepper.evaluations
+    )
+    return _result(problem, known, status, travelled, optimal, 0, [stats], checks, stepper.note)
+
+
+def _result(
+    problem: SimulationProblem,
+    known: KnownMap,
+    status: str,
+    travelled: list[int],
+    optimal: Plan,
+    replans: int,
+    stats: list[PlannerStats],
+    checks: list[CheckResult],
+    note: str | None = None,
+) -> Simulation:
+    cols = problem.truth.shape[1]
+    cells = np.array(travelled, dtype=np.int64)
+    pairs = np.column_stack([cells // cols, cells % cols])
+    opt = np.column_stack([optimal.cells // cols, optimal.cells % cols])
+    notes = [f"{int(np.count_nonzero(known.state != UNKNOWN))} of {known.state.size} cells seen"]
+    if note:
+        notes.append(note)
+    return Simulation(
+        status=status,
+        travelled=known.centres(pairs),
+        travelled_cells=pairs,
+        length=octile_length(move_counts(pairs), problem.resolution),
+        optimal_length=octile_length(move_counts(opt), problem.resolution),
+        replans=replans,
+        expansions=stats[0].expansions,
+        stats=stats,
+        certificate=combine(0.0, checks),
+        notes=notes,
+    )

@@ -1,0 +1,134 @@
+"""D* Lite against A* from scratch: every repaired path is exactly as long (octile moves)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solvers.navigation import BLOCKED, UNKNOWN, DStarLite, KnownMap, dilate, move_counts
+from solvers.navigation.planners import astar_plan
+from solvers.navigation.sensor import sense
+from solvers.paths.world import occupancy_from_rows
+from tests.solvers.paths.movingai import read_map, require_data
+
+
+def _counts(cells: np.ndarray, cols: int) -> tuple[int, int]:
+    return move_counts(np.column_stack([cells // cols, cells % cols]))
+
+
+def _assert_same_length(free: np.ndarray, plan_cells: np.ndarray, start: int, goal: int) -> None:
+    """The plan is a valid walk on ``free`` and as long as A* from scratch (exactly)."""
+    cols = free.shape[1]
+    oracle, _ = astar_plan(free, start, goal, jump_points=False)
+    assert (len(plan_cells) > 0) == oracle.found
+    if not oracle.found:
+        return
+    assert plan_cells[0] == start and plan_cells[-1] == goal
+    flat = free.reshape(-1)
+    assert flat[plan_cells].all()
+    i, j = plan_cells // cols, plan_cells % cols
+    di, dj = np.diff(i), np.diff(j)
+    assert np.all(np.maximum(np.abs(di), np.abs(dj)) == 1)
+    diag = (di != 0) & (dj != 0)
+    # no corner cutting: both side cells of a diagonal free
+    assert flat[(i[:-1] + di)[diag] * cols + j[:-1][diag]].all()
+    assert flat[i[:-1][diag] * cols + (j[:-1] + dj)[diag]].all()
+    assert _counts(plan_cells, cols) == _counts(oracle.cells, cols)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    rows=st.integers(2, 24),
+    cols=st.integers(2, 24),
+    density=st.floats(0.0, 0.45),
+)
+def test_random_changes_match_astar(seed: int, rows: int, cols: int, density: float) -> None:
+    """Cells flip both ways while the robot walks the plan; each repair matches A*."""
+    rng = np.random.default_rng(seed)
+    free = rng.random((rows, cols)) >= density
+    start, goal = (int(v) for v in rng.integers(0, rows * cols, 2))
+    free.reshape(-1)[[start, goal]] = True
+    search = DStarLite(free, start, goal)
+    plan = search.plan()
+    _assert_same_length(free, plan.cells, start, goal)
+    for _ in range(6):
+        before = free.copy()
+        flips = rng.integers(0, rows * cols, int(rng.integers(1, 6)))
+        free.reshape(-1)[flips] = ~free.reshape(-1)[flips]
+        if plan.found and len(plan.cells) > 1:
+            start = int(plan.cells[1])
+        free.reshape(-1)[[start, goal]] = True
+        changed = np.flatnonzero(before.reshape(-1) != free.reshape(-1))
+        plan = search.repair(changed, start)
+        _assert_same_length(free, plan.cells, start, goal)
+
+
+def test_state_round_trip_continues_the_search() -> None:
+    """A search rebuilt from its arrays repairs exactly as the original would."""
+    rng = np.random.default_rng(7)
+    free = rng.random((20, 30)) >= 0.25
+    free.reshape(-1)[[0, 599]] = True
+    one = DStarLite(free, 0, 599)
+    one.plan()
+    two = DStarLite(free, 0, 599, state={k: v.copy() for k, v in one.arrays().items()})
+    free.reshape(-1)[[31, 62, 93]] = False
+    changed = np.array([31, 62, 93])
+    a, b = one.repair(changed, 0), two.repair(changed, 0)
+    assert np.array_equal(a.cells, b.cells) and a.expansions == b.expansions
+
+
+@pytest.mark.parametrize("reach", [0.0, 0.7, 2.3])
+def test_window_dilation_equals_whole_map(reach: float) -> None:
+    """The known map's windowed lattice update equals dilating the whole map again."""
+    rng = np.random.default_rng(3)
+    state = np.full((40, 50), UNKNOWN, dtype=np.uint8)
+    known = KnownMap(state, 1.0, (0.0, 0.0), reach)
+    for _ in range(20):
+        blocked = rng.integers(0, state.size, 5)
+        free = rng.integers(0, state.size, 5)
+        before = known.free.copy()
+        changed = known.observe(blocked.astype(np.int64), free.astype(np.int64))
+        whole = ~dilate(known.state == BLOCKED, reach)
+        assert np.array_equal(known.free, whole)
+        assert set(changed.tolist()) == set(np.flatnonzero(before != whole).tolist())
+
+
+def test_rays_stop_at_the_first_blocked_cell() -> None:
+    """A wall hides the cells behind it from rays, not from the disc."""
+    truth = np.zeros((11, 11), dtype=bool)
+    truth[:, 7] = True
+    blocked, free = sense(truth, (5, 5), 5.0, "rays")
+    seen = set(blocked.tolist()) | set(free.tolist())
+    assert 5 * 11 + 7 in blocked.tolist() and 5 * 11 + 8 not in seen
+    blocked_d, free_d = sense(truth, (5, 5), 5.0, "disc")
+    assert 5 * 11 + 8 in free_d.tolist() and 5 * 11 + 10 in free_d.tolist()
+    assert seen < set(blocked_d.tolist()) | set(free_d.tolist())
+    # everything within range and nothing beyond it
+    assert all((c // 11 - 5) ** 2 + (c % 11 - 5) ** 2 <= 25 for c in free_d.tolist())
+
+
+def test_movingai_map_discovered_cell_by_cell() -> None:
+    """On a Moving AI map, unknown at start, every repair while walking matches A*."""
+    require_data()
+    truth = occupancy_from_rows(read_map("arena2.map"), 1.0, (0.0, 0.0), 10**7).blocked
+    cols = truth.shape[1]
+    known = KnownMap(np.full(truth.shape, UNKNOWN, dtype=np.uint8), 1.0, (0.0, 0.0), 0.0)
+    start, goal = 112 * cols + 5, 181 * cols + 275  # the last scenario of arena2.map.scen
+    assert not truth.reshape(-1)[[start, goal]].any()
+    known.observe(*sense(truth, divmod(start, cols), 5.0, "rays"))
+    search = DStarLite(known.free, start, goal)
+    plan = search.plan()
+    robot, repairs = start, 0
+    while robot != goal and repairs < 40:
+        robot = int(plan.cells[1])
+        changed = known.observe(*sense(truth, divmod(robot, cols), 5.0, "rays"))
+        if changed.size:
+            plan = search.repair(changed, robot)
+            _assert_same_length(known.free, plan.cells, robot, goal)
+            repairs += 1
+        else:
+            plan.cells = plan.cells[1:]
+    assert repairs > 10
