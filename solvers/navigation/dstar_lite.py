@@ -117,10 +117,15 @@ class DStarLite:
 
     def plan(self) -> Plan:
         """The first plan (ComputeShortestPath from scratch)."""
-        return self._path(self._compute())
+        return self.path(self._compute())
 
-    def repair(self, changed: NDArray[np.int64], start: int | None = None) -> Plan:
-        """Move the robot to ``start`` (if given), update ``changed`` cells, repair the path."""
+    def update(self, changed: NDArray[np.int64], start: int | None = None) -> int:
+        """Move the robot to ``start`` (if given), update ``changed`` cells, recompute.
+
+        This is the paper's replanning step; the robot then moves to the
+        neighbour minimising ``c + g`` (:meth:`path` extracts the whole walk).
+        Returns the number of expansions.
+        """
         if start is not None:
             self.start = int(start)
         if self.start != self.last:
@@ -146,18 +151,17 @@ class DStarLite:
                     self.corner_cutting,
                 )
             )
-        return self._path(self._compute())
+        return self._compute()
 
-    def _path(self, expanded: int) -> Plan:
+    def repair(self, changed: NDArray[np.int64], start: int | None = None) -> Plan:
+        """:meth:`update`, then the repaired path."""
+        return self.path(self.update(changed, start))
+
+    def path(self, expanded: int = 0) -> Plan:
+        """The path from the robot to the goal on the current values (``expanded``: reported)."""
         cells = _dstar.extract_path(
-            self.free,
-            self.g,
-            self.rhs,
-            self.start,
-            self.goal,
-            self.rows,
-            self.cols,
+            self.free, self.g, self.rhs, self.start, self.goal, self.rows, self.cols,
             self.corner_cutting,
-        )
+        )  # fmt: skip
         cost = float(self.rhs[self.start]) if len(cells) else math.inf
         return Plan(np.asarray(cells, dtype=np.int64), cost, expanded)
