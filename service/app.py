@@ -20,6 +20,7 @@ from service.routes import (
     cartesian,
     health,
     metrics,
+    navigation,
     paths,
     plans,
     programs,
@@ -72,6 +73,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)
+    app.include_router(navigation.router)
     return app
 
 

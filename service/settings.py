@@ -26,6 +26,12 @@ class Settings(BaseSettings):
     """How long a request may wait for a free planner slot [s] before a 503."""
     solve_timeout: float = 20.0
     """Budget of one planner call [s]; back-ends get it as their time limit."""
+    navigation_max_sessions: int = 64
+    """Most navigation sessions stored at once; opening one more is a 413."""
+    navigation_max_cells: int = 1_048_576
+    """Most cells of a navigation grid (a session or a simulation)."""
+    navigation_idle_timeout: float = 3600.0
+    """A navigation session unused for this long [s] expires."""
 
 
 @lru_cache(maxsize=1)

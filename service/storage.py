@@ -57,6 +57,11 @@ CREATE TABLE IF NOT EXISTS program_points (
     speed      REAL,
     PRIMARY KEY (program_id, position)
 );
+CREATE TABLE IF NOT EXISTS navigation_sessions (
+    id         TEXT PRIMARY KEY,
+    updated_at REAL NOT NULL,
+    state      BLOB NOT NULL
+);
 """
 
 
@@ -259,6 +264,44 @@ class Storage:
         with self._transaction() as conn:
             cursor = conn.execute("DELETE FROM programs WHERE id = ?", (program_id,))
         return cursor.rowcount > 0
+
+    # -- navigation sessions (branch nav: one table, these five methods) ----
+
+    def put_navigation(self, session_id: str, blob: bytes, now: float) -> None:
+        """Insert or replace a navigation session's state (an opaque blob) used at ``now``."""
+        with self._transaction() as conn:
+            conn.execute(
+                "INSERT OR REPLACE INTO navigation_sessions (id, updated_at, state) "
+                "VALUES (?, ?, ?)",
+                (session_id, now, blob),
+            )
+
+    def get_navigation(self, session_id: str) -> tuple[bytes, float] | None:
+        """A session's blob and last use [s since the epoch], or None."""
+        with self._locked() as conn:
+            row = conn.execute(
+                "SELECT state, updated_at FROM navigation_sessions WHERE id = ?", (session_id,)
+            ).fetchone()
+        return None if row is None else (bytes(row[0]), float(row[1]))
+
+    def delete_navigation(self, session_id: str) -> bool:
+        """Delete a session; False if there was none."""
+        with self._transaction() as conn:
+            cursor = conn.execute("DELETE FROM navigation_sessions WHERE id = ?", (session_id,))
+        return cursor.rowcount > 0
+
+    def expire_navigation(self, older_than: float) -> int:
+        """Delete the sessions last used before ``older_than``; return how many."""
+        with self._transaction() as conn:
+            cursor = conn.execute(
+                "DELETE FROM navigation_sessions WHERE updated_at < ?", (older_than,)
+            )
+        return int(cursor.rowcount)
+
+    def count_navigation(self) -> int:
+        """How many sessions are stored."""
+        with self._locked() as conn:
+            return int(conn.execute("SELECT COUNT(*) FROM navigation_sessions").fetchone()[0])
 
 
 def _program(row: tuple[Any, ...], points: list[tuple[Any, ...]]) -> ProgramRecord:

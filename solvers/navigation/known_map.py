@@ -16,8 +16,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.errors import InvalidInput
+from solvers.errors import InvalidInput, TooLarge
 from solvers.paths.grid import _dilate_occupancy
+from solvers.paths.world import occupancy_from_rows
 
 __all__ = [
     "BLOCKED",
@@ -25,6 +26,7 @@ __all__ = [
     "UNKNOWN",
     "KnownMap",
     "dilate",
+    "grid_states",
     "move_counts",
     "octile_length",
 ]
@@ -35,6 +37,39 @@ UNKNOWN, FREE, BLOCKED = 0, 1, 2
 def dilate(blocked: NDArray[np.bool_], reach_cells: float) -> NDArray[np.bool_]:
     """Lattice cells a robot of radius ``reach_cells`` [cells] cannot occupy."""
     return _dilate_occupancy(blocked, reach_cells)
+
+
+def grid_states(
+    rows: list[str] | int, cols: int | None, unknown: bool, max_cells: int, loc: tuple[str, ...]
+) -> NDArray[np.uint8]:
+    """Cell states of a grid in Moving AI characters with ``?`` unknown.
+
+    ``unknown`` makes every cell unknown; ``rows`` may then be a count with ``cols``.
+    """
+    if isinstance(rows, int):
+        shape = (rows, int(cols or 0))
+        if shape[0] * shape[1] > max_cells:
+            raise TooLarge(
+                f"{'.'.join(loc)} has {shape[0]} x {shape[1]} = {shape[0] * shape[1]} cells; "
+                f"the limit is {max_cells}",
+                loc=loc,
+                extras={"limit": max_cells, "cells": shape[0] * shape[1]},
+            )
+        return np.full(shape, UNKNOWN, dtype=np.uint8)
+    try:
+        grid = occupancy_from_rows(rows, 1.0, (0.0, 0.0), max_cells)
+    except (InvalidInput, TooLarge) as exc:  # name this request's field, not /v1/paths'
+        exc.loc = (*loc, *exc.loc[1:])
+        exc.errors = [(exc.loc, exc.detail.replace("occupancy", loc[0], 1))]
+        exc.detail = exc.errors[0][1]
+        raise
+    state = np.where(grid.blocked, BLOCKED, FREE).astype(np.uint8)
+    if unknown:
+        state[:] = UNKNOWN
+        return state
+    text = np.frombuffer("".join(r.rstrip("\r\n") for r in rows).encode("ascii"), dtype=np.uint8)
+    state.reshape(-1)[text == ord("?")] = UNKNOWN
+    return state
 
 
 def move_counts(cells: NDArray[np.int64]) -> tuple[int, int]:

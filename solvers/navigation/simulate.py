@@ -13,8 +13,6 @@ true lattice: both cells free and, for a diagonal, both side cells.
 
 from __future__ import annotations
 
-import itertools
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -29,6 +27,7 @@ from solvers.errors import (
     SolverTimeout,
     StartInCollision,
 )
+from solvers.navigation.checks import goal_check, length_check, length_excess, steps_check
 from solvers.navigation.dstar_lite import Plan
 from solvers.navigation.known_map import UNKNOWN, KnownMap, dilate, move_counts, octile_length
 from solvers.navigation.planners import AStarPlanner, DStarPlanner, astar_plan
@@ -91,16 +90,6 @@ class Simulation:
     stats: list[PlannerStats]
     certificate: Certificate
     notes: list[str]
-
-
-def _step_ok(free: NDArray[np.bool_], a: int, b: int, cols: int, corner_cutting: bool) -> bool:
-    """A lattice move from ``a`` to ``b`` on ``free`` (rows x cols), checked afresh."""
-    ai, aj, bi, bj = a // cols, a % cols, b // cols, b % cols
-    if max(abs(ai - bi), abs(aj - bj)) != 1 or not (free[ai, aj] and free[bi, bj]):
-        return False
-    if ai != bi and aj != bj and not corner_cutting:
-        return bool(free[ai, bj] and free[bi, aj])
-    return True
 
 
 def _lattice(problem: SimulationProblem) -> tuple[NDArray[np.bool_], int, int]:
@@ -168,7 +157,7 @@ def simulate(problem: SimulationProblem) -> Simulation:
             stats[0].add(plan, elapsed)
             check, elapsed = oracle.replan(changed, robot)
             stats[1].add(check, elapsed)
-            worst_excess = max(worst_excess, _excess(plan, check, cols, problem.resolution))
+            worst_excess = max(worst_excess, length_excess(plan, check, cols, problem.resolution))
             replans += 1
             step = 0
         if not plan.found:
@@ -182,64 +171,17 @@ def simulate(problem: SimulationProblem) -> Simulation:
         )
         changed = known.observe(blocked, free)
     checks = [
-        _steps_check(truth_free, travelled, cols, problem.corner_cutting),
-        CheckResult(
-            kind="feasibility",
-            quantity="plan length over the oracle's",
-            expected=0.0,
-            actual=worst_excess,
-            residual=worst_excess,
-            ok=worst_excess == 0.0,
-            note=f"{stats[0].plans} plans by {stats[0].name}, each as long as {stats[1].name} "
-            "from scratch on the map known then (counts of straight and diagonal moves)",
-        ),
+        steps_check(truth_free, travelled, cols, problem.corner_cutting),
+        length_check(worst_excess, stats[0].plans, stats[0].name, stats[1].name),
     ]
     if status == "reached":
-        checks.append(_goal_check(travelled, goal, cols, problem.resolution))
+        checks.append(goal_check(travelled, goal, cols, problem.resolution))
     return _result(problem, known, status, travelled, optimal, max(replans, 0), stats, checks)
 
 
 def _check_time(deadline: float) -> None:
     if time.perf_counter() > deadline:
         raise SolverTimeout("the navigation loop ran out of its time budget", loc=("time_budget",))
-
-
-def _excess(plan: Plan, check: Plan, cols: int, resolution: float) -> float:
-    """|length of ``plan`` - length of ``check``| [m], exact in moves (inf if one is missing)."""
-    if plan.found != check.found:
-        return math.inf
-    if not plan.found:
-        return 0.0
-    a = move_counts(np.column_stack([plan.cells // cols, plan.cells % cols]))
-    b = move_counts(np.column_stack([check.cells // cols, check.cells % cols]))
-    return 0.0 if a == b else abs(octile_length(a, resolution) - octile_length(b, resolution))
-
-
-def _steps_check(
-    free: NDArray[np.bool_], travelled: list[int], cols: int, corner_cutting: bool
-) -> CheckResult:
-    bad = sum(
-        not _step_ok(free, a, b, cols, corner_cutting) for a, b in itertools.pairwise(travelled)
-    )
-    return CheckResult(
-        kind="feasibility",
-        quantity="steps in collision on the true map",
-        expected=0.0,
-        actual=float(bad),
-        residual=float(bad),
-        ok=bad == 0,
-        note=f"{len(travelled) - 1} steps between free cells of the true map (the robot "
-        "grown by its radius), diagonals with both side cells free",
-    )
-
-
-def _goal_check(travelled: list[int], goal: int, cols: int, resolution: float) -> CheckResult:
-    end = travelled[-1]
-    miss = math.hypot(end // cols - goal // cols, end % cols - goal % cols) * resolution
-    return CheckResult(
-        kind="boundary", quantity="position", expected=0.0, actual=miss, residual=miss,
-        ok=miss == 0.0, note="distance [m] from the last cell to the goal cell",
-    )  # fmt: skip
 
 
 def _reactive(
@@ -268,9 +210,9 @@ def _reactive(
         known.observe(
             *sense(problem.truth, (robot // cols, robot % cols), problem.range_cells, problem.model)
         )
-    checks = [_steps_check(truth_free, travelled, cols, problem.corner_cutting)]
+    checks = [steps_check(truth_free, travelled, cols, problem.corner_cutting)]
     if status == "reached":
-        checks.append(_goal_check(travelled, goal, cols, problem.resolution))
+        checks.append(goal_check(travelled, goal, cols, problem.resolution))
     stats = PlannerStats(
         "potential_field", plans=len(travelled) - 1, expansions=stepper.evaluations
     )
