@@ -3,10 +3,19 @@
 A replay builds the :class:`TrajectoryRequest` a client would have sent to
 ``POST /v1/trajectories`` and plans it with the same adapter, so a replayed
 program gets exactly the planning and the certificate of any other trajectory.
+
+Every method honours the replay's ``start_time`` and ``speed``. Time-based
+methods get their times from the speeds (a move takes ``max_j |dq_j| / speed``)
+starting at ``start_time``. Methods that place their own times from the limits
+(``ptp``, ``time_optimal``, ``min_jerk``) take ``speed`` as a cap on every
+joint's velocity limit, and are planned from 0 and then moved to start at
+``start_time`` (breakpoints and promised times shifted together) before the
+certificate is computed on the shifted answer.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -14,10 +23,12 @@ from pydantic import ValidationError
 
 from schemas.programs import PointCreate, Program, ProgramCreate, ProgramPoint, ReplayRequest
 from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryResponse
-from service.adapters.trajectories import plan_request
+from service.adapters.motion import body_fields
+from service.adapters.trajectories import plan_request, to_spec
 from service.storage import ProgramPointRecord, ProgramRecord
 from solvers.errors import InvalidInput
-from solvers.trajectory.planner import LIMIT_DRIVEN
+from solvers.trajectory._result import MotionResult, certify_motion
+from solvers.trajectory.planner import LIMIT_DRIVEN, plan_trajectory
 
 __all__ = [
     "MAX_SEGMENT_DURATION",
@@ -127,8 +138,12 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
         durations = segment_durations(program, replay.speed)
         offsets = np.concatenate([[0.0], np.cumsum(durations)])
         fields["times"] = (replay.start_time + offsets).tolist()
-    if program.limits is not None:
-        fields["limits"] = program.limits
+    limits = dict(program.limits or {})
+    if replay.method in LIMIT_DRIVEN and replay.speed is not None:
+        velocity = limits.get("velocity") or [replay.speed] * program.dof
+        limits["velocity"] = [min(float(v), replay.speed) for v in velocity]
+    if limits:
+        fields["limits"] = limits
     if replay.blend_acceleration is not None:
         fields["blend_acceleration"] = replay.blend_acceleration
     try:
@@ -143,9 +158,39 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
         ) from exc
 
 
+def shifted(motion: MotionResult, offset: float) -> MotionResult:
+    """The same motion ``offset`` [s] later: breakpoints and promised times moved together."""
+    traj = motion.trajectory
+    promises = motion.promises
+    moved = dataclasses.replace(
+        promises,
+        boundary=[bc._replace(time=bc.time + offset) for bc in promises.boundary],
+        vias=[dataclasses.replace(v, time=v.time + offset) for v in promises.vias],
+    )
+    return dataclasses.replace(
+        motion,
+        trajectory=dataclasses.replace(traj, breakpoints=traj.breakpoints + offset),
+        promises=moved,
+    )
+
+
+def _plan_from(
+    request: TrajectoryRequest, start_time: float, max_samples: int
+) -> TrajectoryResponse:
+    """Plan a limit-driven request from 0, move it to ``start_time``, then certify it."""
+    motion = shifted(plan_trajectory(to_spec(request)), start_time)
+    certified = certify_motion(motion, strict=request.strict)
+    fields = body_fields(certified, request.method, request.sample_rate, max_samples)
+    return TrajectoryResponse(**fields)
+
+
 def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
     """Plan and certify the replay of ``program`` (runs in a worker thread)."""
-    answer = plan_request(replay_request(program, request), max_samples)
+    trajectory_request = replay_request(program, request)
+    if request.method in LIMIT_DRIVEN and request.start_time != 0.0:
+        answer = _plan_from(trajectory_request, request.start_time, max_samples)
+    else:
+        answer = plan_request(trajectory_request, max_samples)
     note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
     diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
     return answer.model_copy(update={"diagnostics": diagnostics})
