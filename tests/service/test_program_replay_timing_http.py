@@ -1,0 +1,71 @@
+"""Every replay method honours the replay's ``start_time`` and ``speed`` (over HTTP)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import httpx
+import numpy as np
+import pytest
+
+from schemas.trajectories import TrajectoryMethod
+from solvers.trajectory.planner import LIMIT_DRIVEN
+
+pytestmark = pytest.mark.http
+
+METHODS: tuple[str, ...] = TrajectoryMethod.__args__  # type: ignore[attr-defined]
+POINTS = [[0.0, 0.0], [1.0, 0.5], [0.2, 1.5]]
+
+
+def _replay(http: httpx.Client, method: str, **fields: Any) -> dict[str, Any]:
+    # linear cannot keep an acceleration limit (its velocity jumps): velocity only for it
+    limits = {"velocity": [1.0, 1.0]}
+    if method != "linear":
+        limits["acceleration"] = [2.0, 2.0]
+    program = http.post(
+        "/v1/programs", json={"name": method, "dof": 2, "speed": 0.5, "limits": limits}
+    ).json()
+    for point in POINTS:
+        assert http.post(
+            f"/v1/programs/{program['id']}/points", json={"positions": point}
+        ).is_success
+    body: dict[str, Any] = {"method": method, **fields}
+    if method in ("lspb", "multi_lspb"):
+        body["blend_acceleration"] = [2.0, 2.0]
+    r = http.post(f"/v1/programs/{program['id']}/replay", json=body)
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["verification"]["ok"]
+    return dict(answer)
+
+
+def _peak_velocity(answer: dict[str, Any]) -> float:
+    return max(
+        c["actual"]
+        for c in answer["verification"]["checks"]
+        if c["kind"] == "limit" and c["quantity"] == "velocity"
+    )
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_start_time_and_speed(http: httpx.Client, method: str) -> None:
+    base = _replay(http, method)
+    late = _replay(http, method, start_time=5.0)
+    slow = _replay(http, method, start_time=5.0, speed=0.25)
+    assert base["breakpoints"][0] == 0.0
+    assert late["breakpoints"][0] == 5.0 and slow["breakpoints"][0] == 5.0
+    # the same motion, 5 s later
+    assert late["duration"] == pytest.approx(base["duration"], rel=1e-12)
+    assert [b - 5.0 for b in late["breakpoints"]] == pytest.approx(base["breakpoints"], abs=1e-12)
+    np.testing.assert_allclose(late["coefficients"], base["coefficients"], rtol=1e-9, atol=1e-12)
+    for check in late["verification"]["checks"]:
+        if check["t"] is not None:
+            assert 5.0 - 1e-12 <= check["t"] <= late["breakpoints"][-1] + 1e-12
+    if method in LIMIT_DRIVEN:
+        # speed caps every joint's velocity: slower and within it
+        assert _peak_velocity(slow) <= 0.25 * (1 + 1e-9)
+        assert slow["duration"] > base["duration"]
+    else:
+        # a move takes max_j |dq_j| / speed: 1.0 and 1.0 rad at 0.25 rad/s
+        assert slow["duration"] == pytest.approx(8.0, rel=1e-12)
+        assert base["duration"] == pytest.approx(4.0, rel=1e-12)
