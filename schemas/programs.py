@@ -9,6 +9,7 @@ from pydantic import Field
 from schemas._base import (
     MAX_DOF,
     Coordinate,
+    Duration,
     Positive,
     ResponseModel,
     SampleRate,
@@ -106,6 +107,11 @@ class ReplayRequest(StrictModel):
         default=None, description="one speed for every move, overriding the taught ones"
     )
     start_time: Time = Field(default=0.0, description="time of the first point [s]")
+    dwell: Duration = Field(
+        default=1.0,
+        description="how long the robot waits [s] where a point was taught twice in a row "
+        "(each repetition is one dwell)",
+    )
     via_velocities: Literal["heuristic", "continuous_acceleration"] = "heuristic"
     blend_acceleration: (
         Annotated[list[Positive], Field(min_length=1, max_length=MAX_DOF)] | None

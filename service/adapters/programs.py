@@ -16,6 +16,7 @@ certificate is computed on the shifted answer.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -23,6 +24,7 @@ from pydantic import ValidationError
 
 from schemas.programs import PointCreate, Program, ProgramCreate, ProgramPoint, ReplayRequest
 from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryResponse
+from service.adapters._dwell import has_dwell, join_with_dwells
 from service.adapters.motion import body_fields
 from service.adapters.trajectories import plan_request, to_spec
 from service.storage import ProgramPointRecord, ProgramRecord
@@ -174,23 +176,34 @@ def shifted(motion: MotionResult, offset: float) -> MotionResult:
     )
 
 
-def _plan_from(
-    request: TrajectoryRequest, start_time: float, max_samples: int
-) -> TrajectoryResponse:
-    """Plan a limit-driven request from 0, move it to ``start_time``, then certify it."""
-    motion = shifted(plan_trajectory(to_spec(request)), start_time)
+def _respond(motion: MotionResult, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
+    """Certify ``motion`` and put it on the wire."""
     certified = certify_motion(motion, strict=request.strict)
     fields = body_fields(certified, request.method, request.sample_rate, max_samples)
     return TrajectoryResponse(**fields)
 
 
+def _plan_at(request: ReplayRequest) -> Callable[[ProgramRecord, float], MotionResult]:
+    """Plan (a run of) a program so that it starts at a given time [s]."""
+
+    def plan(part: ProgramRecord, start: float) -> MotionResult:
+        trajectory_request = replay_request(part, request.model_copy(update={"start_time": start}))
+        motion = plan_trajectory(to_spec(trajectory_request))
+        return shifted(motion, start) if request.method in LIMIT_DRIVEN else motion
+
+    return plan
+
+
 def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
     """Plan and certify the replay of ``program`` (runs in a worker thread)."""
-    trajectory_request = replay_request(program, request)
-    if request.method in LIMIT_DRIVEN and request.start_time != 0.0:
-        answer = _plan_from(trajectory_request, request.start_time, max_samples)
+    if len(program.points) >= 2 and has_dwell(program):
+        motion = join_with_dwells(program, request, _plan_at(request))
+        answer = _respond(motion, request, max_samples)
+    elif request.method in LIMIT_DRIVEN and request.start_time != 0.0:
+        motion = _plan_at(request)(program, request.start_time)
+        answer = _respond(motion, request, max_samples)
     else:
-        answer = plan_request(trajectory_request, max_samples)
+        answer = plan_request(replay_request(program, request), max_samples)
     note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
     diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
     return answer.model_copy(update={"diagnostics": diagnostics})

@@ -69,3 +69,45 @@ def test_start_time_and_speed(http: httpx.Client, method: str) -> None:
         # a move takes max_j |dq_j| / speed: 1.0 and 1.0 rad at 0.25 rad/s
         assert slow["duration"] == pytest.approx(8.0, rel=1e-12)
         assert base["duration"] == pytest.approx(4.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_point_taught_twice_is_a_dwell(http: httpx.Client, method: str) -> None:
+    """The robot waits ``dwell`` seconds at a repeated point: position held, at rest."""
+    limits = {"velocity": [1.0, 1.0]} if method == "linear" else {"velocity": [1.0, 1.0],
+              "acceleration": [2.0, 2.0]}  # fmt: skip
+    program = http.post(
+        "/v1/programs", json={"name": "dwell", "dof": 2, "speed": 0.5, "limits": limits}
+    ).json()
+    taught = [POINTS[0], POINTS[1], POINTS[1], POINTS[2]]
+    for point in taught:
+        assert http.post(
+            f"/v1/programs/{program['id']}/points", json={"positions": point}
+        ).is_success
+    body: dict[str, Any] = {"method": method, "dwell": 1.5, "start_time": 2.0, "sample_rate": 50.0}
+    if method in ("lspb", "multi_lspb"):
+        body["blend_acceleration"] = [2.0, 2.0]
+    r = http.post(f"/v1/programs/{program['id']}/replay", json=body)
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["verification"]["ok"] and answer["breakpoints"][0] == 2.0
+    t = np.array(answer["samples"]["t"])
+    position = np.array(answer["samples"]["position"])
+    velocity = np.array(answer["samples"]["velocity"])
+    arrive = min(b for b in answer["breakpoints"] if np.allclose(_at(answer, b), POINTS[1]))
+    held = (t > arrive) & (t < arrive + 1.5)  # linear jumps in velocity at the ends
+    assert held.sum() >= 70  # 1.5 s at 50 Hz, ends excluded
+    np.testing.assert_allclose(position[held], np.tile(POINTS[1], (held.sum(), 1)), atol=1e-12)
+    np.testing.assert_allclose(velocity[held], 0.0, atol=1e-12)
+    np.testing.assert_allclose(position[-1], POINTS[2], atol=1e-12)
+    assert "dwell" in answer["diagnostics"]["formulation"]
+
+
+def _at(answer: dict[str, Any], time: float) -> list[float]:
+    """Position at a breakpoint, from the coefficients."""
+    b = answer["breakpoints"]
+    m = min(range(len(b) - 1), key=lambda k: abs(b[k] - time))
+    if b[m] != time:
+        m = max(k for k in range(len(b) - 1) if b[k] <= time)
+    tau = time - b[m]
+    return [sum(c * tau**k for k, c in enumerate(row)) for row in answer["coefficients"][m]]

@@ -139,9 +139,14 @@ def test_replay_needs_two_points_and_a_speed(http: httpx.Client) -> None:
     assert "no speed" in r.json()["detail"]
 
 
-def test_replay_refuses_a_repeated_point(http: httpx.Client) -> None:
+def test_replay_of_a_repeated_point_is_a_dwell(http: httpx.Client) -> None:
     program = _program(http, speed=1.0)
     _teach(http, program["id"], {"positions": [0.5, 0.5]}, {"positions": [0.5, 0.5]})
+    r = http.post(f"/v1/programs/{program['id']}/replay", json={"dwell": 2.5})
+    assert r.status_code == 200, r.text
+    assert r.json()["breakpoints"] == [0.0, 2.5] and r.json()["verification"]["ok"]
+    # a move too short for its speed (not a repetition) is still refused
+    _teach(http, program["id"], {"positions": [0.5, 0.5 + 1e-9]})
     r = http.post(f"/v1/programs/{program['id']}/replay", json={})
     assert r.status_code == 422
     assert "point 0 to point 1" in r.json()["detail"]
