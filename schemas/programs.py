@@ -16,7 +16,7 @@ from schemas._base import (
     StrictModel,
     Time,
 )
-from schemas.trajectories import JointLimits, TrajectoryMethod
+from schemas.trajectories import JointLimits, TrajectoryBody, TrajectoryMethod
 
 __all__ = [
     "MAX_PROGRAM_PAGE",
@@ -26,8 +26,13 @@ __all__ = [
     "ProgramList",
     "ProgramPoint",
     "ProgramSummary",
+    "RecordingRequest",
+    "RecordingResponse",
     "ReplayRequest",
 ]
+
+#: Most readings in one recording.
+MAX_READINGS = 200_000
 
 #: Most programs in one page of ``GET /v1/programs``.
 MAX_PROGRAM_PAGE = 500
@@ -119,4 +124,28 @@ class ReplayRequest(StrictModel):
     sample_rate: SampleRate = Field(default=0.0, description="samples per second [Hz], 0 = none")
     strict: bool = Field(
         default=True, description="false: return an answer even if its certificate fails"
+    )
+
+
+class RecordingRequest(StrictModel):
+    """``POST /v1/programs/{id}/recording``: joint readings taught by demonstration."""
+
+    times: list[Time] = Field(
+        min_length=4, max_length=MAX_READINGS, description="reading times [s], increasing"
+    )
+    positions: list[Annotated[list[Coordinate], Field(min_length=1, max_length=MAX_DOF)]] = Field(
+        min_length=4, max_length=MAX_READINGS, description="one row of joint positions a reading"
+    )
+    tolerance: Positive = Field(
+        description="largest deviation [rad or m] of the stored motion from any reading"
+    )
+    sample_rate: SampleRate = Field(default=0.0, description="samples per second [Hz], 0 = none")
+
+
+class RecordingResponse(TrajectoryBody):
+    """The stored smooth motion (its ``id`` replays, tables and streams it)."""
+
+    readings: int
+    max_deviation: list[float] = Field(
+        description="per joint, the largest |q(t_i) - reading_i| [rad or m] over the readings"
     )

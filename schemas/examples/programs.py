@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-__all__ = ["POINT_EXAMPLES", "PROGRAM_EXAMPLES", "REPLAY_EXAMPLES"]
+__all__ = ["POINT_EXAMPLES", "PROGRAM_EXAMPLES", "RECORDING_EXAMPLES", "REPLAY_EXAMPLES"]
 
 PROGRAM_EXAMPLES: dict[str, dict[str, Any]] = {
     "two_joint_pick": {
@@ -38,5 +39,20 @@ REPLAY_EXAMPLES: dict[str, dict[str, Any]] = {
     "quintic_fixed_speed": {
         "summary": "quintic, every move at 0.25 rad/s",
         "value": {"method": "quintic", "speed": 0.25},
+    },
+}
+
+_READING_TIMES = [round(0.05 * k, 2) for k in range(41)]
+
+RECORDING_EXAMPLES: dict[str, dict[str, Any]] = {
+    "two_joint_demonstration": {
+        "summary": "41 readings of a 2-joint demonstration, kept within 1 mrad",
+        "value": {
+            "times": _READING_TIMES,
+            "positions": [
+                [round(0.5 * math.sin(2.0 * t), 6), round(0.2 * t * t, 6)] for t in _READING_TIMES
+            ],
+            "tolerance": 0.001,
+        },
     },
 }

@@ -19,8 +19,8 @@ import numpy as np
 
 from schemas.programs import ReplayRequest
 from service.storage import ProgramPointRecord, ProgramRecord
-from solvers.certificate._promises import Promises, ViaPoint
-from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.certificate import Promises, ViaPoint
+from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
 
 __all__ = ["has_dwell", "join_with_dwells"]

@@ -22,13 +22,24 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from schemas.programs import PointCreate, Program, ProgramCreate, ProgramPoint, ReplayRequest
+from schemas.programs import (
+    PointCreate,
+    Program,
+    ProgramCreate,
+    ProgramPoint,
+    RecordingRequest,
+    RecordingResponse,
+    ReplayRequest,
+)
 from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryResponse
 from service.adapters._dwell import has_dwell, join_with_dwells
 from service.adapters.motion import body_fields
 from service.adapters.trajectories import plan_request, to_spec
 from service.storage import ProgramPointRecord, ProgramRecord
+from solvers.certificate import CheckResult, Promises
 from solvers.errors import InvalidInput
+from solvers.recording import deviations, fit_recording
+from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult, certify_motion
 from solvers.trajectory.planner import LIMIT_DRIVEN, plan_trajectory
 
@@ -39,6 +50,7 @@ __all__ = [
     "check_point",
     "point_model",
     "program_model",
+    "record",
     "replay",
     "replay_request",
     "segment_durations",
@@ -207,3 +219,52 @@ def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> 
     note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
     diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
     return answer.model_copy(update={"diagnostics": diagnostics})
+
+
+def record(program: ProgramRecord, body: RecordingRequest, max_samples: int) -> RecordingResponse:
+    """Fit the readings within the tolerance and certify the fit (runs in a worker thread)."""
+    times = np.asarray(body.times, dtype=float)
+    positions = np.asarray(body.positions, dtype=float) if body.positions else np.zeros((0, 0))
+    if len({len(row) for row in body.positions}) != 1 or positions.shape[1] != program.dof:
+        raise InvalidInput(
+            f"every row of positions must have dof = {program.dof} entries "
+            f"(program {program.id!r})",
+            loc=("positions",),
+        )
+    fit = fit_recording(times, positions, body.tolerance)
+    trajectory = PiecewisePolynomial(fit.breakpoints, fit.coefficients)
+    limits = {
+        d: np.asarray(program.limits[name], dtype=float)
+        for d, name in ((1, "velocity"), (2, "acceleration"), (3, "jerk"))
+        if program.limits is not None and program.limits.get(name) is not None
+    }
+    motion = MotionResult(
+        trajectory,
+        Promises(continuity_order=2, limits=limits),
+        formulation=f"{fit.method} through {times.size} readings, shared knots, C2",
+        solver="scipy.interpolate",
+        iterations=fit.rounds,
+    )
+    gaps = deviations(fit.breakpoints, fit.coefficients, times, positions)
+    worst = gaps.argmax(axis=0)
+    checks = [
+        CheckResult(
+            kind="feasibility",
+            quantity="deviation from the readings",
+            expected=body.tolerance,
+            actual=float(gaps[worst[j], j]),
+            residual=max(0.0, float(gaps[worst[j], j]) - body.tolerance),
+            ok=bool(gaps[worst[j], j] <= body.tolerance),
+            joint=j,
+            t=float(times[worst[j]]),
+            note=f"largest |q(t_i) - reading_i| over the {times.size} reading times",
+        )
+        for j in range(program.dof)
+    ]
+    certified = certify_motion(motion, strict=True, extra_checks=checks)
+    fields = body_fields(certified, "recording", body.sample_rate, max_samples)
+    return RecordingResponse(
+        **fields,
+        readings=int(times.size),
+        max_deviation=[float(gaps[:, j].max()) for j in range(program.dof)],
+    )

@@ -8,7 +8,12 @@ from fastapi import APIRouter, Body, Path, Query, Request, Response
 from starlette.concurrency import run_in_threadpool
 
 from schemas._base import MAX_WAYPOINTS, Problem
-from schemas.examples.programs import POINT_EXAMPLES, PROGRAM_EXAMPLES, REPLAY_EXAMPLES
+from schemas.examples.programs import (
+    POINT_EXAMPLES,
+    PROGRAM_EXAMPLES,
+    RECORDING_EXAMPLES,
+    REPLAY_EXAMPLES,
+)
 from schemas.programs import (
     MAX_PROGRAM_PAGE,
     PointCreate,
@@ -17,6 +22,8 @@ from schemas.programs import (
     ProgramList,
     ProgramPoint,
     ProgramSummary,
+    RecordingRequest,
+    RecordingResponse,
     ReplayRequest,
 )
 from schemas.trajectories import TrajectoryResponse
@@ -25,6 +32,7 @@ from service.adapters.programs import (
     check_point,
     point_model,
     program_model,
+    record,
     replay,
 )
 from service.errors import NotFound
@@ -140,3 +148,27 @@ async def replay_program(
     options = body or ReplayRequest()
     answer = await request.app.state.pool.run(replay, program, options, max_samples)
     return await keep_if_asked(request, answer, store)
+
+
+@router.post(
+    "/{program_id}/recording",
+    status_code=201,
+    summary="Teach by demonstration: store a smooth motion through timestamped readings",
+    responses={**RESPONSES, 503: {"model": Problem, "description": "Overloaded"}},
+)
+async def record_program(
+    request: Request,
+    program_id: ProgramId,
+    storage: StorageDep,
+    body: Annotated[RecordingRequest, Body(openapi_examples=RECORDING_EXAMPLES)],
+) -> RecordingResponse:
+    """A C2 cubic spline within `tolerance` of every reading, stored as a trajectory.
+
+    The answer's `id` works with `GET /v1/trajectories/{id}`, its `/table` and
+    its `/stream`, like any stored trajectory.
+    """
+    program = await run_in_threadpool(_program, storage, program_id)
+    max_samples = request.app.state.settings.max_samples
+    answer = await request.app.state.pool.run(record, program, body, max_samples)
+    new_id = await run_in_threadpool(storage.save_trajectory, answer.model_dump(mode="json"))
+    return answer.model_copy(update={"id": new_id})
