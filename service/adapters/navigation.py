@@ -205,8 +205,12 @@ def show_session(session_id: str, settings: Settings, storage: Storage) -> Navig
 
 
 def delete_session(session_id: str, storage: Storage) -> None:
-    """Forget a session (404 when there is none)."""
-    if not storage.delete_navigation(session_id):
+    """Forget a session (404 when there is none); waits for an observation in progress."""
+    with _session_lock(session_id):
+        deleted = storage.delete_navigation(session_id)
+    with _locks_guard:
+        _locks.pop(session_id, None)
+    if not deleted:
         raise NotFound("navigation", session_id)
 
 
