@@ -143,10 +143,11 @@ class KnownMap:
         edge give the walls as the whole-map dilation does.
         """
         flat = self.state.reshape(-1)
-        was_blocked = flat == BLOCKED
+        seen = np.concatenate([blocked, free]).astype(np.int64)
+        was_blocked = flat[seen] == BLOCKED
         flat[free] = FREE
         flat[blocked] = BLOCKED
-        flips = np.flatnonzero(was_blocked != (flat == BLOCKED))
+        flips = np.unique(seen[was_blocked != (flat[seen] == BLOCKED)])
         if flips.size == 0:
             return flips.astype(np.int64)
         rows, cols = self.shape

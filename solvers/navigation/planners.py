@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.navigation.dstar_lite import DStarLite, Plan
-from solvers.paths._astar import Lattice
+from solvers.paths._astar import Lattice, move_mask
 
 __all__ = ["AStarPlanner", "DStarPlanner", "astar_plan"]
 
@@ -32,10 +32,14 @@ def astar_plan(
     jump_points: bool = False,
 ) -> tuple[Plan, float]:
     """A* from scratch on ``free`` between flat cells; the plan and the search time [s]."""
-    _rows, cols = free.shape
     lattice = Lattice(
         free[None], diagonal=True, corner_cutting=corner_cutting, jump_points=jump_points
     )
+    return _search(lattice, start, goal, free.shape[1])
+
+
+def _search(lattice: Lattice, start: int, goal: int, cols: int) -> tuple[Plan, float]:
+    """One timed search on a prepared lattice between flat cells."""
     t0 = time.perf_counter()
     nodes, expanded, cost = lattice.search(
         [((0, start // cols, start % cols), 0.0)], [((0, goal // cols, goal % cols), 0.0)]
@@ -68,7 +72,12 @@ class DStarPlanner:
 
 
 class AStarPlanner:
-    """A* from scratch at every replan."""
+    """A* from scratch at every replan; its move mask is kept up to date window by window.
+
+    The search itself starts afresh every time; only the lattice's per-cell
+    move bits (which depend on the 3 x 3 block around a cell) are refreshed
+    around the changed cells instead of being rebuilt for the whole map.
+    """
 
     name = "astar"
 
@@ -76,7 +85,33 @@ class AStarPlanner:
         self.free = free
         self.goal = goal
         self.corner_cutting = corner_cutting
+        self.lattice: Lattice | None = None
+
+    def _refresh(self, changed: NDArray[np.int64]) -> Lattice:
+        rows, cols = self.free.shape
+        if self.lattice is None:
+            self.lattice = Lattice(
+                self.free[None], diagonal=True, corner_cutting=self.corner_cutting,
+                jump_points=False,
+            )  # fmt: skip
+            return self.lattice
+        if changed.size == 0:
+            return self.lattice
+        ci, cj = changed // cols, changed % cols
+        i0, i1 = max(0, int(ci.min()) - 2), min(rows, int(ci.max()) + 3)
+        j0, j1 = max(0, int(cj.min()) - 2), min(cols, int(cj.max()) + 3)
+        window = self.free[i0:i1, j0:j1]
+        mask = move_mask(window[None], True, self.corner_cutting)[0]
+        # a cell's bits need its 8 neighbours: trust the window's edge rows only at the map's
+        a0, a1 = (i0 if i0 == 0 else i0 + 1), (i1 if i1 == rows else i1 - 1)
+        b0, b1 = (j0 if j0 == 0 else j0 + 1), (j1 if j1 == cols else j1 - 1)
+        self.lattice.flat_mask.reshape(rows, cols)[a0:a1, b0:b1] = mask[
+            a0 - i0 : a1 - i0, b0 - j0 : b1 - j0
+        ]
+        self.lattice.flat_free.reshape(rows, cols)[i0:i1, j0:j1] = window
+        return self.lattice
 
     def replan(self, changed: NDArray[np.int64], robot: int) -> tuple[Plan, float]:
         """Search again from the robot; the plan and the search time [s]."""
-        return astar_plan(self.free, robot, self.goal, corner_cutting=self.corner_cutting)
+        lattice = self._refresh(changed)
+        return _search(lattice, robot, self.goal, self.free.shape[1])

@@ -132,3 +132,26 @@ def test_movingai_map_discovered_cell_by_cell() -> None:
         else:
             plan.cells = plan.cells[1:]
     assert repairs > 10
+
+
+def test_astar_planner_mask_refresh_equals_a_fresh_lattice() -> None:
+    """The A* planner's windowed move-mask refresh gives A* on a freshly built lattice."""
+    from solvers.navigation.planners import AStarPlanner
+    from solvers.paths._astar import move_mask
+
+    rng = np.random.default_rng(11)
+    free = np.ones((30, 40), dtype=bool)
+    planner = AStarPlanner(free, 30 * 40 - 1, corner_cutting=False)
+    planner.replan(np.zeros(0, dtype=np.int64), 0)
+    for _ in range(30):
+        before = free.copy()
+        flips = rng.integers(1, free.size - 1, int(rng.integers(1, 8)))
+        free.reshape(-1)[flips] = ~free.reshape(-1)[flips]
+        changed = np.flatnonzero(before.reshape(-1) != free.reshape(-1))
+        plan, _ = planner.replan(changed, 0)
+        assert planner.lattice is not None
+        assert np.array_equal(
+            planner.lattice.flat_mask, move_mask(free[None], True, False).reshape(-1)
+        )
+        oracle, _ = astar_plan(free, 0, free.size - 1)
+        assert plan.found == oracle.found and (not plan.found or plan.cost == oracle.cost)
