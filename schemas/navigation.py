@@ -70,15 +70,15 @@ class NavigationGrid(StrictModel):
 
 
 class NavigationRobot(StrictModel):
-    """A point or a disc (``circle`` with ``radius`` [m]); blocked cells grow by the radius."""
+    """A point or a disc (``circle`` or ``disc``, ``radius`` [m]); cells grow by the radius."""
 
-    shape: Literal["point", "circle"] = "point"
+    shape: Literal["point", "circle", "disc"] = "point"
     radius: Length = 0.0
 
     @model_validator(mode="after")
     def _radius(self) -> NavigationRobot:
-        if self.shape == "circle" and self.radius <= 0.0:
-            raise ValueError(f"robot.radius = {self.radius} must be > 0 for a circle robot")
+        if self.shape != "point" and self.radius <= 0.0:
+            raise ValueError(f"robot.radius = {self.radius} must be > 0 for a {self.shape} robot")
         return self
 
 

@@ -57,7 +57,7 @@ def _session_lock(session_id: str) -> Iterator[None]:
 
 def _known(grid: NavigationGrid, robot: NavigationRobot, max_cells: int, field: str) -> KnownMap:
     state = grid_states(grid.rows, grid.cols, grid.unknown, max_cells, (field, "rows"))
-    reach = robot.radius / grid.resolution if robot.shape == "circle" else 0.0
+    reach = robot.radius / grid.resolution if robot.shape != "point" else 0.0
     origin = (float(grid.origin[0]), float(grid.origin[1]))
     return KnownMap(state, float(grid.resolution), origin, reach)
 

@@ -162,6 +162,10 @@ def test_simulate_disc_robot_and_errors(http: httpx.Client) -> None:
     r = http.post("/v1/navigation/simulate", json=body)
     assert r.status_code == 200, r.text
     assert r.json()["status"] == "reached" and r.json()["verification"]["ok"]
+    alias = http.post(
+        "/v1/navigation/simulate", json={**body, "robot": {"shape": "disc", "radius": 0.2}}
+    )
+    assert alias.status_code == 200 and alias.json()["travelled"] == r.json()["travelled"]
     body["sensor"] = {"range": 1.0}
     r = http.post("/v1/navigation/simulate", json=body)
     assert r.status_code == 422 and r.json()["errors"][0]["loc"][-2:] == ["sensor", "range"]
