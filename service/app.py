@@ -21,6 +21,7 @@ from service.routes import (
     cartesian,
     health,
     metrics,
+    navigation,
     paths,
     plans,
     programs,
@@ -78,6 +79,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(arm.router)
     app.include_router(scenes.router)
     app.include_router(robots.router)
+    app.include_router(navigation.router)
     return app
 
 

@@ -3,21 +3,50 @@
 A replay builds the :class:`TrajectoryRequest` a client would have sent to
 ``POST /v1/trajectories`` and plans it with the same adapter, so a replayed
 program gets exactly the planning and the certificate of any other trajectory.
+
+Every method honours the replay's ``start_time`` and ``speed``. Time-based
+methods get their times from the speeds (a move takes ``max_j |dq_j| / speed``)
+starting at ``start_time``. Methods that place their own times from the limits
+(``ptp``, ``time_optimal``, ``min_jerk``) take ``speed`` as a cap on every
+joint's velocity limit, and are planned from 0 and then moved to start at
+``start_time`` (breakpoints and promised times shifted together) before the
+certificate is computed on the shifted answer.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
 
-from schemas.programs import PointCreate, Program, ProgramCreate, ProgramPoint, ReplayRequest
+from schemas.programs import (
+    PointCreate,
+    Program,
+    ProgramCreate,
+    ProgramPoint,
+    RecordingRequest,
+    RecordingResponse,
+    ReplayRequest,
+)
 from schemas.trajectories import JointLimits, TrajectoryRequest, TrajectoryResponse
-from service.adapters.trajectories import plan_request
+from service.adapters._dwell import has_dwell, join_with_dwells
+from service.adapters.motion import body_fields
+from service.adapters.trajectories import plan_request, to_spec
 from service.storage import ProgramPointRecord, ProgramRecord
+from solvers.certificate import CheckResult, Promises
 from solvers.errors import InvalidInput
-from solvers.trajectory import LIMIT_DRIVEN, TRAJECTORY_METHODS
+from solvers.recording import deviations, fit_recording
+from solvers.trajectory import (
+    LIMIT_DRIVEN,
+    TRAJECTORY_METHODS,
+    MotionResult,
+    PiecewisePolynomial,
+    certify_motion,
+    plan_trajectory,
+)
 
 __all__ = [
     "MAX_SEGMENT_DURATION",
@@ -26,6 +55,7 @@ __all__ = [
     "check_point",
     "point_model",
     "program_model",
+    "record",
     "replay",
     "replay_request",
     "segment_durations",
@@ -124,12 +154,16 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
     }
     if "via_velocities" in replay.model_fields_set:
         fields["via_velocities"] = replay.via_velocities
-    if not TRAJECTORY_METHODS.info(replay.method).has(LIMIT_DRIVEN):
+    if not _limit_driven(replay.method):
         durations = segment_durations(program, replay.speed)
         offsets = np.concatenate([[0.0], np.cumsum(durations)])
         fields["times"] = (replay.start_time + offsets).tolist()
-    if program.limits is not None:
-        fields["limits"] = program.limits
+    limits = dict(program.limits or {})
+    if _limit_driven(replay.method) and replay.speed is not None:
+        velocity = limits.get("velocity") or [replay.speed] * program.dof
+        limits["velocity"] = [min(float(v), replay.speed) for v in velocity]
+    if limits:
+        fields["limits"] = limits
     if replay.blend_acceleration is not None:
         fields["blend_acceleration"] = replay.blend_acceleration
     try:
@@ -144,9 +178,104 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
         ) from exc
 
 
+def _limit_driven(method: str) -> bool:
+    """Whether ``method`` places the times itself from the limits (registry flag)."""
+    return TRAJECTORY_METHODS.info(method).has(LIMIT_DRIVEN)
+
+
+def shifted(motion: MotionResult, offset: float) -> MotionResult:
+    """The same motion ``offset`` [s] later: breakpoints and promised times moved together."""
+    traj = motion.trajectory
+    promises = motion.promises
+    moved = dataclasses.replace(
+        promises,
+        boundary=[bc._replace(time=bc.time + offset) for bc in promises.boundary],
+        vias=[dataclasses.replace(v, time=v.time + offset) for v in promises.vias],
+    )
+    return dataclasses.replace(
+        motion,
+        trajectory=dataclasses.replace(traj, breakpoints=traj.breakpoints + offset),
+        promises=moved,
+    )
+
+
+def _respond(motion: MotionResult, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
+    """Certify ``motion`` and put it on the wire."""
+    certified = certify_motion(motion, strict=request.strict)
+    fields = body_fields(certified, request.method, request.sample_rate, max_samples)
+    return TrajectoryResponse(**fields)
+
+
+def _plan_at(request: ReplayRequest) -> Callable[[ProgramRecord, float], MotionResult]:
+    """Plan (a run of) a program so that it starts at a given time [s]."""
+
+    def plan(part: ProgramRecord, start: float) -> MotionResult:
+        trajectory_request = replay_request(part, request.model_copy(update={"start_time": start}))
+        motion = plan_trajectory(to_spec(trajectory_request))
+        return shifted(motion, start) if _limit_driven(request.method) else motion
+
+    return plan
+
+
 def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
     """Plan and certify the replay of ``program`` (runs in a worker thread)."""
-    answer = plan_request(replay_request(program, request), max_samples)
+    if len(program.points) >= 2 and has_dwell(program):
+        motion = join_with_dwells(program, request, _plan_at(request))
+        answer = _respond(motion, request, max_samples)
+    elif _limit_driven(request.method) and request.start_time != 0.0:
+        motion = _plan_at(request)(program, request.start_time)
+        answer = _respond(motion, request, max_samples)
+    else:
+        answer = plan_request(replay_request(program, request), max_samples)
     note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
     diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
     return answer.model_copy(update={"diagnostics": diagnostics})
+
+
+def record(program: ProgramRecord, body: RecordingRequest, max_samples: int) -> RecordingResponse:
+    """Fit the readings within the tolerance and certify the fit (runs in a worker thread)."""
+    times = np.asarray(body.times, dtype=float)
+    positions = np.asarray(body.positions, dtype=float) if body.positions else np.zeros((0, 0))
+    if len({len(row) for row in body.positions}) != 1 or positions.shape[1] != program.dof:
+        raise InvalidInput(
+            f"every row of positions must have dof = {program.dof} entries "
+            f"(program {program.id!r})",
+            loc=("positions",),
+        )
+    fit = fit_recording(times, positions, body.tolerance)
+    trajectory = PiecewisePolynomial(fit.breakpoints, fit.coefficients)
+    limits = {
+        d: np.asarray(program.limits[name], dtype=float)
+        for d, name in ((1, "velocity"), (2, "acceleration"), (3, "jerk"))
+        if program.limits is not None and program.limits.get(name) is not None
+    }
+    motion = MotionResult(
+        trajectory,
+        Promises(continuity_order=2, limits=limits),
+        formulation=f"{fit.method} through {times.size} readings, shared knots, C2",
+        solver="scipy.interpolate",
+        iterations=fit.rounds,
+    )
+    gaps = deviations(fit.breakpoints, fit.coefficients, times, positions)
+    worst = gaps.argmax(axis=0)
+    checks = [
+        CheckResult(
+            kind="feasibility",
+            quantity="deviation from the readings",
+            expected=body.tolerance,
+            actual=float(gaps[worst[j], j]),
+            residual=max(0.0, float(gaps[worst[j], j]) - body.tolerance),
+            ok=bool(gaps[worst[j], j] <= body.tolerance),
+            joint=j,
+            t=float(times[worst[j]]),
+            note=f"largest |q(t_i) - reading_i| over the {times.size} reading times",
+        )
+        for j in range(program.dof)
+    ]
+    certified = certify_motion(motion, strict=True, extra_checks=checks)
+    fields = body_fields(certified, "recording", body.sample_rate, max_samples)
+    return RecordingResponse(
+        **fields,
+        readings=int(times.size),
+        max_deviation=[float(gaps[:, j].max()) for j in range(program.dof)],
+    )
