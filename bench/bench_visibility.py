@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-from solvers.paths.visibility import build_visibility_graph
+from solvers.paths.methods.visibility import build_visibility_graph
 
 SIZES = (20, 100, 500)
 SIDES = 5

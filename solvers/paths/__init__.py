@@ -5,16 +5,21 @@
   interface every method builds on).
 * :mod:`solvers.paths.collision`: exact shapely distances and the one python-fcl wrapper.
 * :mod:`solvers.paths.verify`: the certificate of a path.
-* :mod:`solvers.paths.problem`: :class:`PathProblem`, :class:`PlannedPath`,
-  :class:`Budget` and :func:`register_method` (how a method module plugs in).
+* :mod:`solvers.paths.problem`: :class:`PathProblem`, :class:`PlannedPath`.
+* :mod:`solvers.paths.registry`: :data:`PATH_METHODS`, the method registry, and
+  :func:`check_fields` (a request field its method does not read is refused).
+* :mod:`solvers.paths.methods`: one module per method (grid, quadtree,
+  visibility, triangulation, topological, potential_field).
 * :mod:`solvers.paths.planner`: :func:`plan_path`, the dispatcher.
+
+:class:`Budget` is :class:`solvers.budget.Budget`, the one time budget type.
 """
 
+from solvers.budget import Budget
 from solvers.paths._astar import warm_up
 from solvers.paths.cspace import ConfigurationSpace, ThetaSlice, grow_obstacle, minkowski_segment
 from solvers.paths.planner import PathResult, plan_path
 from solvers.paths.problem import (
-    Budget,
     PathLimits,
     PathProblem,
     PlannedPath,
@@ -22,6 +27,7 @@ from solvers.paths.problem import (
     method_names,
     register_method,
 )
+from solvers.paths.registry import PATH_METHODS, PathMethod, check_fields
 from solvers.paths.verify import PathCertificate, path_length, verify_path
 from solvers.paths.world import (
     Obstacle,
@@ -35,12 +41,14 @@ from solvers.paths.world import (
 )
 
 __all__ = [
+    "PATH_METHODS",
     "Budget",
     "ConfigurationSpace",
     "Obstacle",
     "OccupancyGrid",
     "PathCertificate",
     "PathLimits",
+    "PathMethod",
     "PathProblem",
     "PathResult",
     "PlannedPath",
@@ -48,6 +56,7 @@ __all__ = [
     "ThetaSlice",
     "World",
     "box_obstacle",
+    "check_fields",
     "circle_obstacle",
     "get_method",
     "grow_obstacle",

@@ -27,7 +27,8 @@ from solvers.errors import (
 )
 from solvers.paths._astar import warm_up
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, get_method
+from solvers.paths.problem import PathProblem, PlannedPath, path_budget
+from solvers.paths.registry import NUMBA_KERNELS, PATH_METHODS
 from solvers.paths.verify import PathCertificate, verify_path
 
 __all__ = ["PathResult", "plan_path"]
@@ -114,12 +115,13 @@ def _check_problem(problem: PathProblem) -> None:
 
 def plan_path(problem: PathProblem) -> PathResult:
     """Plan, verify and return a path (see the module docstring)."""
-    if problem.method == "grid":
+    info = PATH_METHODS.info(problem.method)
+    if info.has(NUMBA_KERNELS):
         warm_up()  # a cold numba compile is not the request's time
-    budget = Budget(problem.limits.time_budget)
+    budget = path_budget(problem.limits)
     t0 = time.perf_counter()
     _check_problem(problem)
-    method = get_method(problem.method)
+    method = info.plan
     _check_endpoint(problem, "start")
     _check_endpoint(problem, "goal")
     cspace = ConfigurationSpace(

@@ -1,39 +1,29 @@
-"""Plain inputs and outputs of a path method, its time budget and the method registry.
+"""Plain inputs and outputs of a path method: :class:`PathProblem`, :class:`PlannedPath`.
 
-A path method is a function ``plan(problem, cspace, budget) -> PlannedPath``
-registered under its request name::
-
-    from solvers.paths.problem import PlannedPath, register_method
-
-    @register_method("visibility")
-    def plan_visibility(problem, cspace, budget) -> PlannedPath:
-        ...
-
-The module of a built-in method (``solvers.paths.<name>``) is imported on first
-use by :func:`get_method`, so registering is all a method module has to do.
-The dispatcher (:func:`solvers.paths.planner.plan_path`) has already checked
-that the start and the goal lie in the bounds and are collision-free; the
-method returns a path whose first row is ``problem.start`` and last row
-``problem.goal`` exactly, and the dispatcher verifies it.
+A path method is one module of :mod:`solvers.paths.methods` that registers a
+function ``plan(problem, cspace, budget) -> PlannedPath`` in
+:data:`solvers.paths.registry.PATH_METHODS` (see that module). The dispatcher
+(:func:`solvers.paths.planner.plan_path`) has already checked that the start
+and the goal lie in the bounds and are collision-free; the method returns a
+path whose first row is ``problem.start`` and last row ``problem.goal``
+exactly, and the dispatcher verifies it. The time budget is the shared
+:class:`solvers.budget.Budget`.
 """
 
 from __future__ import annotations
 
-import importlib
-import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from importlib.util import find_spec
 
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.errors import InvalidInput, SolverTimeout, TooLarge
-from solvers.paths.cspace import ConfigurationSpace
+from solvers.budget import Budget
+from solvers.errors import TooLarge
+from solvers.paths.registry import PATH_METHODS, PathMethod
 from solvers.paths.world import Robot, World
 
 __all__ = [
-    "METHOD_MODULES",
     "Budget",
     "PathLimits",
     "PathMethod",
@@ -42,6 +32,7 @@ __all__ = [
     "empty_motion",
     "get_method",
     "method_names",
+    "path_budget",
     "register_method",
 ]
 
@@ -125,43 +116,9 @@ class PlannedPath:
     debug: dict[str, object] | None = None
 
 
-class Budget:
-    """Wall-clock budget of one request [s]; :meth:`check` raises when it is spent."""
-
-    def __init__(self, seconds: float) -> None:
-        self.seconds = float(seconds)
-        self.started = time.perf_counter()
-        self.deadline = self.started + self.seconds
-
-    @property
-    def remaining(self) -> float:
-        """Seconds left (negative once spent)."""
-        return self.deadline - time.perf_counter()
-
-    def check(self, phase: str) -> None:
-        """Raise :class:`SolverTimeout` if the budget is spent, naming ``phase``."""
-        if time.perf_counter() > self.deadline:
-            raise SolverTimeout(
-                f"{phase} exceeded the time budget of {self.seconds:g} s per request "
-                "(time_budget); use a coarser resolution or a smaller map",
-                loc=("time_budget",),
-                extras={"limit": self.seconds},
-            )
-
-
-PathMethod = Callable[[PathProblem, ConfigurationSpace, Budget], PlannedPath]
-
-#: Request name -> module that registers the method on import.
-METHOD_MODULES: dict[str, str] = {
-    "grid": "solvers.paths.grid",
-    "quadtree": "solvers.paths.quadtree",
-    "visibility": "solvers.paths.visibility",
-    "triangulation": "solvers.paths.triangulation",
-    "topological": "solvers.paths.topological",
-    "potential_field": "solvers.paths.potential_field",
-}
-
-_REGISTRY: dict[str, PathMethod] = {}
+def path_budget(limits: PathLimits) -> Budget:
+    """The :class:`Budget` of one path request (its message says what to change)."""
+    return Budget(limits.time_budget, hint="use a coarser resolution or a smaller map")
 
 
 def empty_motion(problem: PathProblem) -> PlannedPath | None:
@@ -177,35 +134,26 @@ def empty_motion(problem: PathProblem) -> PlannedPath | None:
     )
 
 
-def register_method(name: str) -> Callable[[PathMethod], PathMethod]:
-    """Register ``fn`` as the planner of method ``name`` (decorator)."""
+def register_method(
+    name: str,
+    *,
+    fields: frozenset[str] | set[str] = frozenset(),
+    flags: frozenset[str] | set[str] = frozenset(),
+    summary: str = "",
+) -> Callable[[PathMethod], PathMethod]:
+    """Register ``fn`` as method ``name`` in :data:`PATH_METHODS` (decorator).
 
-    def decorate(fn: PathMethod) -> PathMethod:
-        _REGISTRY[name] = fn
-        return fn
-
-    return decorate
+    Kept for plug-ins outside :mod:`solvers.paths.methods` (the built-in
+    methods call ``PATH_METHODS.register`` themselves).
+    """
+    return PATH_METHODS.register(name, fields=fields, flags=flags, summary=summary)
 
 
 def method_names() -> list[str]:
     """Every method name a request may use."""
-    return sorted(set(METHOD_MODULES) | set(_REGISTRY))
+    return list(PATH_METHODS.names())
 
 
 def get_method(name: str) -> PathMethod:
-    """Return the planner registered as ``name`` (importing its module on first use)."""
-    if name not in _REGISTRY and name in METHOD_MODULES:
-        try:
-            importlib.import_module(METHOD_MODULES[name])
-        except ModuleNotFoundError as exc:
-            if exc.name != METHOD_MODULES[name]:
-                raise
-    if name not in _REGISTRY:
-        present = sorted(
-            set(_REGISTRY) | {m for m, module in METHOD_MODULES.items() if find_spec(module)}
-        )
-        raise InvalidInput(
-            f"method = {name!r} is not available in this build; available: {present}",
-            loc=("method",),
-        )
-    return _REGISTRY[name]
+    """The plan function registered as ``name`` (:class:`InvalidInput` if unknown)."""
+    return PATH_METHODS.info(name).plan

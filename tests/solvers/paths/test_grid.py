@@ -372,7 +372,7 @@ def test_the_time_budget_stops_growing_obstacles() -> None:
 
 @given(st.integers(0, 2**31 - 1), st.floats(0.05, 2.5))
 def test_occupancy_dilation_is_the_exact_cell_rule(seed: int, reach: float) -> None:
-    from solvers.paths.grid import _dilate_occupancy
+    from solvers.paths.methods.grid import _dilate_occupancy
 
     blocked = np.random.default_rng(seed).random((7, 8)) < 0.15
     dilated = _dilate_occupancy(blocked, reach)

@@ -16,7 +16,7 @@ from solvers.paths import (
     box_obstacle,
     plan_path,
 )
-from solvers.paths.potential_field import FieldSettings, PotentialField
+from solvers.paths.methods.potential_field import FieldSettings, PotentialField
 from tests.solvers.paths._independent import ROOM, assert_path_clear, make_problem
 
 # a U opening to the left, the goal behind its bottom

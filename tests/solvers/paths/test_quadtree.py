@@ -20,7 +20,7 @@ from solvers.paths import (
     circle_obstacle,
     plan_path,
 )
-from solvers.paths.quadtree import build_quadtree
+from solvers.paths.methods.quadtree import build_quadtree
 from solvers.paths.raster import FREE, FULL
 from tests.solvers.paths.worlds import polyline_gap, room
 

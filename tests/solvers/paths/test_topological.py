@@ -17,10 +17,10 @@ from solvers.paths import (
     Robot,
     box_obstacle,
     plan_path,
-    topological,
 )
-from solvers.paths.topological import classify_headings, convex_regions
-from solvers.paths.triangulation import triangulate_free
+from solvers.paths.methods import topological
+from solvers.paths.methods.topological import classify_headings, convex_regions
+from solvers.paths.methods.triangulation import triangulate_free
 from tests.solvers.paths._independent import ROOM, assert_path_clear, make_problem
 
 # a wall at x = 5 with a slot 1.2 m wide: a 2 m rod passes it only turned

@@ -18,13 +18,13 @@ from solvers.paths import (
     box_obstacle,
     plan_path,
 )
-from solvers.paths.triangulation import (
+from solvers.paths.methods.triangulation import (
     _oriented_portals,
     funnel,
     midpoint_channel,
     triangulate_free,
 )
-from solvers.paths.visibility import build_visibility_graph
+from solvers.paths.methods.visibility import build_visibility_graph
 from tests.solvers.paths._independent import (
     ROOM,
     assert_path_clear,

@@ -21,7 +21,7 @@ from solvers.paths import (
     plan_path,
     polygon_obstacle,
 )
-from solvers.paths.visibility import build_visibility_graph
+from solvers.paths.methods.visibility import build_visibility_graph
 from tests.solvers.paths._independent import (
     assert_path_clear,
     brute_force_length,

@@ -54,7 +54,8 @@ from solvers.errors import InvalidInput, NoPath
 from solvers.paths._freespace import component_of, no_path_between
 from solvers.paths.collision import FclScene
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath
+from solvers.paths.registry import PATH_METHODS, TURNING_ROBOTS
 from solvers.paths.verify import segment_clearances, sweep_tolerance, world_scale
 from solvers.paths.world import Robot, World
 
@@ -419,7 +420,12 @@ def _separated(problem: PathProblem, cspace: ConfigurationSpace) -> None:
         raise no_path_between(free, start, goal, problem, "potential_field, checked before descent")
 
 
-@register_method("potential_field")
+@PATH_METHODS.register(
+    "potential_field",
+    fields={f"options.{name}" for name in (*_FLOAT_OPTIONS, *_INT_OPTIONS, *_BOOL_OPTIONS)},
+    flags={TURNING_ROBOTS},
+    summary="gradient descent on attractive plus repulsive potentials, wall-following escapes",
+)
 def plan_potential_field(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
 ) -> PlannedPath:

@@ -58,9 +58,10 @@ from solvers.paths._boundary import polygons_of
 from solvers.paths._freespace import drop_repeats, no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar, bfs
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
-from solvers.paths.triangulation import Triangulation, triangulate_free
-from solvers.paths.visibility import VisibilityGraph, build_visibility_graph
+from solvers.paths.methods.triangulation import Triangulation, triangulate_free
+from solvers.paths.methods.visibility import VisibilityGraph, build_visibility_graph
+from solvers.paths.problem import Budget, PathProblem, PlannedPath
+from solvers.paths.registry import PATH_METHODS, TURNING_ROBOTS
 
 __all__ = [
     "BFS_LIMIT",
@@ -468,7 +469,12 @@ def _turning(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -
     )
 
 
-@register_method("topological")
+@PATH_METHODS.register(
+    "topological",
+    fields={"theta_slices"},
+    flags={TURNING_ROBOTS},
+    summary="regions of the free space, their connectivity network, then a path in each",
+)
 def plan_topological(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
 ) -> PlannedPath:

@@ -42,7 +42,8 @@ from solvers.paths._boundary import Boundary
 from solvers.paths._freespace import no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath
+from solvers.paths.registry import PATH_METHODS, TURNING_AS_DISC
 
 __all__ = [
     "MAX_NODES",
@@ -213,7 +214,11 @@ def build_visibility_graph(
     )
 
 
-@register_method("visibility")
+@PATH_METHODS.register(
+    "visibility",
+    flags={TURNING_AS_DISC},
+    summary="shortest path through the grown obstacles' vertices (visibility graph)",
+)
 def plan_visibility(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
 ) -> PlannedPath:

@@ -37,8 +37,15 @@ from scipy import ndimage
 from solvers.errors import NoPath
 from solvers.paths._astar import Lattice
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
 from solvers.paths.raster import Parts, rasterize
+from solvers.paths.registry import (
+    GRID_OPTIONS,
+    NUMBA_KERNELS,
+    PATH_METHODS,
+    TURNING_ROBOTS,
+    USES_RESOLUTION,
+)
 from solvers.paths.verify import segment_clearances, sweep_tolerance
 
 __all__ = ["GridLattice", "build_lattice", "plan_grid"]
@@ -236,7 +243,12 @@ def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
     return nodes[keep]
 
 
-@register_method("grid")
+@PATH_METHODS.register(
+    "grid",
+    fields={"resolution", "connectivity", "corner_cutting", "theta_slices"},
+    flags={TURNING_ROBOTS, USES_RESOLUTION, GRID_OPTIONS, NUMBA_KERNELS},
+    summary="A* / jump point search on an occupancy lattice, octile costs",
+)
 def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan on the occupancy lattice (see the module docstring)."""
     if (empty := empty_motion(problem)) is not None:

@@ -32,8 +32,9 @@ from scipy.sparse.csgraph import dijkstra
 
 from solvers.errors import InvalidInput, NoPath
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
 from solvers.paths.raster import FREE, FULL, Parts, quadtree_leaves
+from solvers.paths.registry import PATH_METHODS, USES_RESOLUTION
 from solvers.paths.verify import segment_clearances
 
 __all__ = ["QuadtreeGraph", "build_quadtree", "plan_quadtree"]
@@ -199,7 +200,12 @@ def _joins(
     return joins
 
 
-@register_method("quadtree")
+@PATH_METHODS.register(
+    "quadtree",
+    fields={"resolution"},
+    flags={USES_RESOLUTION},
+    summary="free / mixed / obstacle cells refined down to the resolution, Dijkstra on free leaves",
+)
 def plan_quadtree(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan over the quadtree's free cells (see the module docstring)."""
     if (empty := empty_motion(problem)) is not None:

@@ -38,7 +38,8 @@ from solvers.paths._boundary import polygons_of
 from solvers.paths._freespace import join_pieces, no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar
 from solvers.paths.cspace import ConfigurationSpace
-from solvers.paths.problem import Budget, PathProblem, PlannedPath, register_method
+from solvers.paths.problem import Budget, PathProblem, PlannedPath
+from solvers.paths.registry import PATH_METHODS, TURNING_AS_DISC
 
 __all__ = [
     "Channel",
@@ -292,7 +293,12 @@ def _shorten_option(problem: PathProblem) -> bool:
     return value
 
 
-@register_method("triangulation")
+@PATH_METHODS.register(
+    "triangulation",
+    fields={"options.shorten"},
+    flags={TURNING_AS_DISC},
+    summary="constrained Delaunay triangulation of the free space, through shared edge midpoints",
+)
 def plan_triangulation(
     problem: PathProblem, cspace: ConfigurationSpace, budget: Budget
 ) -> PlannedPath:
