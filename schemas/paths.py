@@ -8,7 +8,7 @@ list capped, so the caps show in the OpenAPI schema.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import Field, model_validator
 
@@ -22,6 +22,7 @@ from schemas._base import (
 )
 
 __all__ = [
+    "FIELD_METHODS",
     "MAX_GRID_SIDE",
     "MAX_OBSTACLES",
     "MAX_POLYGON_VERTICES",
@@ -42,17 +43,27 @@ MAX_POLYGON_VERTICES = 5000
 #: Most rows, and most characters per row, of an occupancy grid.
 MAX_GRID_SIDE = 4096
 
-PATH_METHODS = (
-    "grid",
-    "quadtree",
-    "visibility",
-    "triangulation",
-    "topological",
-    "potential_field",
-)
+#: The path methods; ``tests/schemas/test_paths_registry.py`` ties this to
+#: ``solvers.paths.PATH_METHODS`` (schemas never import solvers).
 PathMethodName = Literal[
     "grid", "quadtree", "visibility", "triangulation", "topological", "potential_field"
 ]
+PATH_METHODS: tuple[str, ...] = get_args(PathMethodName)
+
+#: Which methods read each method-specific field (a test ties it to the registry); a
+#: request that sets one for another method is refused (422 naming field and method).
+FIELD_METHODS: dict[str, tuple[str, ...]] = {
+    "resolution": ("grid", "quadtree"),
+    "connectivity": ("grid",),
+    "corner_cutting": ("grid",),
+    "theta_slices": ("grid", "topological"),
+    "options": ("triangulation", "potential_field"),
+}
+
+
+def _read_by(field: str) -> str:
+    return f" Read by: {', '.join(FIELD_METHODS[field])}; refused for the other methods."
+
 
 Point2 = Annotated[list[Coordinate], Field(min_length=2, max_length=2)]
 """``[x, y]`` [m]."""
@@ -149,7 +160,10 @@ class RobotSpec(StrictModel):
 class PathRequest(StrictModel):
     """``POST /v1/paths``: a collision-free path in the plane."""
 
-    method: PathMethodName
+    method: PathMethodName = Field(
+        description="the path method; the fields marked 'Read by' apply only to the methods "
+        "named there (the operation's description lists each method's fields)"
+    )
     bounds: list[Coordinate] | None = Field(
         default=None,
         min_length=4,
@@ -162,13 +176,22 @@ class PathRequest(StrictModel):
     start: Configuration
     goal: Configuration
     resolution: Size | None = Field(
-        default=None, description="grid cell size [m] (grid, quadtree; default: map-dependent)"
+        default=None,
+        description="grid cell size [m] (default: map-dependent)." + _read_by("resolution"),
     )
     clearance: Length = Field(default=0.0, description="required gap to every obstacle [m]")
-    connectivity: Literal[4, 8] = 8
-    corner_cutting: bool = False
+    connectivity: Literal[4, 8] = Field(
+        default=8, description="moves per cell: 4 or 8 (diagonals)." + _read_by("connectivity")
+    )
+    corner_cutting: bool = Field(
+        default=False,
+        description="diagonal moves past a blocked side cell." + _read_by("corner_cutting"),
+    )
     theta_slices: int = Field(
-        default=32, ge=4, le=360, description="heading slices of a turning robot"
+        default=32,
+        ge=4,
+        le=360,
+        description="heading slices of a turning robot." + _read_by("theta_slices"),
     )
     time_budget: float | None = Field(
         default=None, gt=0.0, le=600.0, description="wall-clock budget [s] (capped by the server)"
@@ -179,7 +202,8 @@ class PathRequest(StrictModel):
         description="method-specific settings by name (see each method's documentation): "
         "triangulation: shorten (bool, pull the midpoint path taut by the funnel algorithm); "
         "potential_field: influence, attraction, max_step [m or 1], max_iterations, "
-        "escape_tries, patience (int), simplify (bool)",
+        "escape_tries, patience (int), simplify (bool). A setting another method does not "
+        "read is refused." + _read_by("options"),
     )
     debug: bool = False
     strict: bool = True

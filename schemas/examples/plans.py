@@ -31,6 +31,18 @@ PLAN_EXAMPLES: dict[str, dict[str, Any]] = {
         "summary": "visibility graph (shortest), then timed onto the limits",
         "value": _plan("visibility_room"),
     },
+    "quadtree_disc_robot": {
+        "summary": "quadtree cells, then smoothed and timed",
+        "value": _plan("quadtree_room"),
+    },
+    "topological_disc_robot": {
+        "summary": "topological regions and a path in each, then smoothed and timed",
+        "value": _plan("topological_room", debug=False),
+    },
+    "potential_field_disc_robot": {
+        "summary": "potential-field descent, then smoothed and timed",
+        "value": _plan("potential_field_open"),
+    },
     "triangulation_no_smoothing": {
         "summary": "triangulation midpoints, timed as searched (smooth = false)",
         "value": _plan("triangulation_room", smooth=False),

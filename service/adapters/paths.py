@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from schemas._base import Diagnostics
@@ -16,13 +18,22 @@ from solvers.paths import (
     Robot,
     World,
     box_obstacle,
+    check_fields,
     circle_obstacle,
     occupancy_from_rows,
     plan_path,
     polygon_obstacle,
 )
+from solvers.paths.registry import describe_method, describe_methods
 
-__all__ = ["plan_request", "to_problem", "to_response"]
+__all__ = [
+    "check_request_fields",
+    "documented_examples",
+    "methods_description",
+    "plan_request",
+    "to_problem",
+    "to_response",
+]
 
 
 def _obstacles(request: PathRequest) -> list[Obstacle]:
@@ -37,8 +48,15 @@ def _obstacles(request: PathRequest) -> list[Obstacle]:
     return out
 
 
+def check_request_fields(request: PathRequest) -> None:
+    """Refuse a field the request's method does not read (explicitly set, not null)."""
+    given = {name for name in request.model_fields_set if getattr(request, name) is not None}
+    check_fields(request.method, given, request.options)
+
+
 def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
-    """Translate the request into plain inputs (obstacles checked, occupancy parsed)."""
+    """Translate the request into plain inputs (fields checked, occupancy parsed)."""
+    check_request_fields(request)
     budget = settings.solve_timeout
     if request.time_budget is not None:
         budget = min(budget, request.time_budget)
@@ -106,3 +124,18 @@ def to_response(result: PathResult) -> PathResponse:
 def plan_request(request: PathRequest, settings: Settings) -> PathResponse:
     """Run one path request end to end (in a worker thread)."""
     return to_response(plan_path(to_problem(request, settings)))
+
+
+def methods_description(intro: str) -> str:
+    """``intro``, then every method with the fields it reads (OpenAPI, from the registry)."""
+    return f"{intro}\n\n{describe_methods()}"
+
+
+def documented_examples(examples: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """The named examples, each description ending with its method's fields (from the registry)."""
+    out: dict[str, dict[str, Any]] = {}
+    for name, example in examples.items():
+        own = example.get("description", "")
+        note = describe_method(example["value"]["method"])
+        out[name] = {**example, "description": f"{own} {note}".strip()}
+    return out

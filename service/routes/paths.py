@@ -9,7 +9,7 @@ from fastapi import APIRouter, Body, Request
 from schemas._base import Problem
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PathRequest, PathResponse
-from service.adapters.paths import plan_request
+from service.adapters.paths import documented_examples, methods_description, plan_request
 
 __all__ = ["router"]
 
@@ -28,11 +28,14 @@ PROBLEM_RESPONSES: dict[int | str, dict[str, object]] = {
 @router.post(
     "/paths",
     summary="Plan a collision-free path in the plane",
+    description=methods_description(
+        "Plan with the requested method; the path is checked again with the robot's real shape."
+    ),
     responses=PROBLEM_RESPONSES,
 )
 async def create_path(
     request: Request,
-    body: Annotated[PathRequest, Body(openapi_examples=PATH_EXAMPLES)],
+    body: Annotated[PathRequest, Body(openapi_examples=documented_examples(PATH_EXAMPLES))],
 ) -> PathResponse:
     """Plan with the requested method; the path is checked again with the robot's real shape."""
     settings = request.app.state.settings

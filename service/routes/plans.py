@@ -8,6 +8,7 @@ from fastapi import APIRouter, Body, Request
 
 from schemas.examples.plans import PLAN_EXAMPLES
 from schemas.plans import PlanRequest, PlanResponse
+from service.adapters.paths import documented_examples, methods_description
 from service.adapters.plans import plan_request
 from service.routes.paths import PROBLEM_RESPONSES
 
@@ -16,10 +17,17 @@ __all__ = ["router"]
 router = APIRouter(prefix="/v1", tags=["plans"])
 
 
-@router.post("/plans", summary="Plan a path, smooth it and time it", responses=PROBLEM_RESPONSES)
+@router.post(
+    "/plans",
+    summary="Plan a path, smooth it and time it",
+    description=methods_description(
+        "Search, smooth (QP), time onto the limits; the certificate covers the continuous motion."
+    ),
+    responses=PROBLEM_RESPONSES,
+)
 async def create_plan(
     request: Request,
-    body: Annotated[PlanRequest, Body(openapi_examples=PLAN_EXAMPLES)],
+    body: Annotated[PlanRequest, Body(openapi_examples=documented_examples(PLAN_EXAMPLES))],
 ) -> PlanResponse:
     """Search, smooth (QP), time onto the limits; the certificate covers the continuous motion."""
     settings = request.app.state.settings

@@ -44,6 +44,8 @@ __all__ = [
     "USES_RESOLUTION",
     "PathMethod",
     "check_fields",
+    "describe_method",
+    "describe_methods",
     "fields_text",
     "option_names",
 ]
@@ -108,3 +110,33 @@ def check_fields(method: str, given: Iterable[str], options: Iterable[str] = ())
             loc=("options", option),
             extras={"method": method, "field": f"options.{option}"},
         )
+
+
+def _turning_text(info: MethodInfo[PathMethod]) -> str:
+    if info.has(TURNING_ROBOTS):
+        return "plans a turning rod or rectangle in (x, y, theta)"
+    if info.has(TURNING_AS_DISC):
+        return "plans a turning rod or rectangle as its enclosing disc"
+    return "translating robots only"
+
+
+def describe_method(name: str) -> str:
+    """One paragraph on method ``name``: what it does, the fields it reads, its robots."""
+    info = PATH_METHODS.info(name)
+    return (
+        f"`{name}`: {info.summary}. Method-specific fields: {fields_text(info)}; "
+        f"{_turning_text(info)}."
+    )
+
+
+def describe_methods() -> str:
+    """Markdown list of every method (for the OpenAPI document), from the registry."""
+    lines = [
+        "Fields that only some methods read: "
+        + ", ".join(f"`{f}`" for f in METHOD_FIELDS)
+        + ". Setting one (or an `options` entry) that the chosen method does not read is "
+        "a 422 `validation` problem naming the field and the method.",
+        "",
+    ]
+    lines += [f"- {describe_method(info.name)}" for info in PATH_METHODS]
+    return "\n".join(lines)
