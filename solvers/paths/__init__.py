@@ -18,7 +18,7 @@
 from solvers.budget import Budget
 from solvers.paths._astar import warm_up
 from solvers.paths.cspace import ConfigurationSpace, ThetaSlice, grow_obstacle, minkowski_segment
-from solvers.paths.planner import PathResult, plan_path
+from solvers.paths.planner import PathResult, plan_path, start_budget
 from solvers.paths.problem import (
     PathLimits,
     PathProblem,
@@ -67,6 +67,7 @@ __all__ = [
     "plan_path",
     "polygon_obstacle",
     "register_method",
+    "start_budget",
     "verify_path",
     "warm_up",
 ]

@@ -22,7 +22,7 @@ every cell and cardinal direction, the distance to the next straight jump
 point or to the wall, computed once per lattice in one backward sweep per
 direction; a jump then only checks whether a target lies on the line first.
 Heap, key, work arrays and multi-source/target conventions are those of
-:mod:`solvers.paths._astar` (one key ``g + h (1 + 2^-30)``, generation
+:mod:`solvers.paths._search_kernel` (one key ``g + h (1 + 2^-30)``, generation
 stamps instead of cleared arrays, a virtual goal reached from each target at
 its exit cost).
 """
@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from solvers._numba import numba
-from solvers.paths._astar import SQRT2, _exit, _finish, _next_open, _octile, _relax, _seed
+from solvers.paths._search_kernel import SQRT2, _exit, _finish, _next_open, _octile, _relax, _seed
 
 __all__ = ["jps_search", "straight_tables"]
 
@@ -231,7 +231,7 @@ def jps_search(
     """Jump point search on a padded grid (cells ``(i, j)`` with a blocked border).
 
     Nodes are ``i * cols + j`` in padded coordinates; the work arrays follow
-    :class:`solvers.paths._astar.Workspace`. Returns the jump points from a
+    :class:`solvers.paths._search_kernel.Workspace`. Returns the jump points from a
     source to a target, the number of expanded nodes and the cost.
     """
     rows, cols = free.shape

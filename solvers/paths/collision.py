@@ -32,7 +32,7 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from solvers.errors import SolverFailed
-from solvers.paths.world import Obstacle
+from solvers.paths.obstacles import Obstacle
 
 __all__ = ["FclScene", "PlanarDistances"]
 

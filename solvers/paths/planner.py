@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.errors import (
     GoalInCollision,
     InvalidInput,
@@ -31,7 +32,7 @@ from solvers.paths.problem import PathProblem, PlannedPath, path_budget
 from solvers.paths.registry import NUMBA_KERNELS, PATH_METHODS
 from solvers.paths.verify import PathCertificate, verify_path
 
-__all__ = ["PathResult", "plan_path"]
+__all__ = ["PathResult", "plan_path", "start_budget"]
 
 
 @dataclass(frozen=True)
@@ -113,15 +114,24 @@ def _check_problem(problem: PathProblem) -> None:
         )
 
 
-def plan_path(problem: PathProblem) -> PathResult:
-    """Plan, verify and return a path (see the module docstring)."""
-    info = PATH_METHODS.info(problem.method)
-    if info.has(NUMBA_KERNELS):
+def start_budget(problem: PathProblem) -> Budget:
+    """Start the request's :class:`Budget` (after compiling the method's kernels, if cold)."""
+    if PATH_METHODS.info(problem.method).has(NUMBA_KERNELS):
         warm_up()  # a cold numba compile is not the request's time
-    budget = path_budget(problem.limits)
+    return path_budget(problem.limits)
+
+
+def plan_path(problem: PathProblem, budget: Budget | None = None) -> PathResult:
+    """Plan, verify and return a path (see the module docstring).
+
+    ``budget``: the request's budget when the caller started it (``/v1/plans``);
+    by default one starts here.
+    """
+    if budget is None:
+        budget = start_budget(problem)
     t0 = time.perf_counter()
     _check_problem(problem)
-    method = info.plan
+    method = PATH_METHODS.info(problem.method).plan
     _check_endpoint(problem, "start")
     _check_endpoint(problem, "goal")
     cspace = ConfigurationSpace(

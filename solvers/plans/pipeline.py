@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from solvers.certificate import Certificate, CheckResult, certify, combine
 from solvers.errors import InvalidInput, VerificationFailed
-from solvers.paths import PathProblem, PathResult, path_length, plan_path
+from solvers.paths import PathProblem, PathResult, path_length, plan_path, start_budget
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import smooth_polyline
 from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
@@ -105,7 +105,12 @@ def plan_motion(
     smooth: bool = True,
     strict: bool = True,
 ) -> PlanResult:
-    """Plan, smooth, time and certify one motion in the plane."""
+    """Plan, smooth, time and certify one motion in the plane.
+
+    One :class:`solvers.budget.Budget` (``problem.limits.time_budget``) covers
+    the search, the smoothing and the timing; the stop-and-go fallback is not
+    charged (it is closed-form).
+    """
     started = time.perf_counter()
     dims = problem.start.size
     for name, values in (("velocity", max_velocity), ("acceleration", max_acceleration)):
@@ -115,7 +120,8 @@ def plan_motion(
                 f"({'x, y, theta' if dims == 3 else 'x, y'})",
                 loc=("limits", name),
             )
-    found = plan_path(problem)
+    budget = start_budget(problem)
+    found = plan_path(problem, budget)
     timings = {"path": time.perf_counter() - started}
     world, robot, required = problem.world, problem.robot, problem.clearance
     weights = np.ones(dims)
@@ -143,6 +149,7 @@ def plan_motion(
     if smooth and dims == 2 and path.shape[0] > 2:
         spacing = max(path_length(path) / 200.0, scale / 500.0)
         for fraction in _MARGINS:
+            budget.check("smoothing the path")
 
             def free_radius(points: FloatArray, keep: float = 1.0 - fraction) -> FloatArray:
                 spare = pieces(points) - required
@@ -161,6 +168,7 @@ def plan_motion(
     chosen: tuple[FloatArray, MotionResult, CheckResult, float, str] | None = None
     for points, label in candidates:
         for timing, timed in (("time-optimal", _time_optimal), ("spline", time_polyline)):
+            budget.check("timing the path")
             motion = timed(points, max_velocity, max_acceleration)
             check, bound = attempt(points, motion)
             if check.ok:

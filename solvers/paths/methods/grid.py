@@ -243,40 +243,46 @@ def _merge_straight_runs(nodes: NDArray[np.int64]) -> NDArray[np.int64]:
     return nodes[keep]
 
 
-@PATH_METHODS.register(
-    "grid",
-    fields={"resolution", "connectivity", "corner_cutting", "theta_slices"},
-    flags={TURNING_ROBOTS, USES_RESOLUTION, GRID_OPTIONS, NUMBA_KERNELS},
-    summary="A* / jump point search on an occupancy lattice, octile costs",
-)
-def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
-    """Plan on the occupancy lattice (see the module docstring)."""
-    if (empty := empty_motion(problem)) is not None:
-        return empty
-    t0 = time.perf_counter()
-    lattice = build_lattice(problem, cspace, budget)
-    t1 = time.perf_counter()
-    starts = _joints(problem, lattice, problem.start, "start")
-    goals = _joints(problem, lattice, problem.goal, "goal")
-    budget.check("connecting the start and goal")
-    slices, rows, cols = lattice.shape
+Joints = list[Joint]
+
+
+def _lift(
+    problem: PathProblem, lattice: GridLattice, starts: Joints, goals: Joints
+) -> tuple[NDArray[np.bool_], Joints, Joints]:
+    """Free nodes to search, and the joints on them (a turning robot's slices unwrapped)."""
+    cspace = lattice.cspace
     free = ~lattice.blocked
-    if cspace.turning:
-        # unwrapped slice of each joint's heading (joint pieces end at a slice centre)
-        lifted_start = round(float(starts[0][2][-1][2]) / cspace.slice_width)
-        lifted_goal = round(float(goals[0][2][-1][2]) / cspace.slice_width)
-        low = min(lifted_start, lifted_goal) - slices
-        high = max(lifted_start, lifted_goal) + slices
-        problem.limits.check_cells(
-            rows * cols * (high - low + 2),
-            f"grid at resolution {lattice.resolution:g} m ({rows} x {cols} cells x "
-            f"{high - low + 1} unwrapped heading slices from the start's to the goal's, "
-            "one turn either side)",
-            ("resolution",),
-        )
-        free = lift_slices(free, low, high)
-        starts = [((lifted_start - low, i, j), c, p) for (_, i, j), c, p in starts]
-        goals = [((lifted_goal - low, i, j), c, p) for (_, i, j), c, p in goals]
+    if not cspace.turning:
+        return free, starts, goals
+    slices, rows, cols = lattice.shape
+    # unwrapped slice of each joint's heading (joint pieces end at a slice centre)
+    lifted_start = round(float(starts[0][2][-1][2]) / cspace.slice_width)
+    lifted_goal = round(float(goals[0][2][-1][2]) / cspace.slice_width)
+    low = min(lifted_start, lifted_goal) - slices
+    high = max(lifted_start, lifted_goal) + slices
+    problem.limits.check_cells(
+        rows * cols * (high - low + 2),
+        f"grid at resolution {lattice.resolution:g} m ({rows} x {cols} cells x "
+        f"{high - low + 1} unwrapped heading slices from the start's to the goal's, "
+        "one turn either side)",
+        ("resolution",),
+    )
+    lifted_starts = [((lifted_start - low, i, j), c, p) for (_, i, j), c, p in starts]
+    lifted_goals = [((lifted_goal - low, i, j), c, p) for (_, i, j), c, p in goals]
+    return lift_slices(free, low, high), lifted_starts, lifted_goals
+
+
+def _search(
+    problem: PathProblem,
+    lattice: GridLattice,
+    free: NDArray[np.bool_],
+    starts: Joints,
+    goals: Joints,
+) -> tuple[NDArray[np.int64], int, float, bool]:
+    """Lattice nodes from a start joint to a goal joint, expanded count, cost, whether JPS ran.
+
+    Raises :class:`NoPath` when the start's free region does not reach the goal.
+    """
     search = Lattice(
         free,
         diagonal=problem.connectivity == 8,
@@ -285,10 +291,10 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     nodes, expanded, cost = search.search(
         [(node, c) for node, c, _ in starts],
         [(node, c) for node, c, _ in goals],
-        turn_cost=_turn_cost(problem, cspace),
+        turn_cost=_turn_cost(problem, lattice.cspace),
     )
-    t2 = time.perf_counter()
     if len(nodes) == 0:
+        _, rows, cols = lattice.shape
         raise NoPath(
             f"no path on the {rows} x {cols} grid at resolution {lattice.resolution:g} m "
             f"({connectivity_text(problem)}): the start's free region does not reach the goal "
@@ -296,6 +302,18 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
             loc=("goal",),
             extras={"expanded": expanded},
         )
+    return nodes, expanded, cost, search.jump_points
+
+
+def _trace(
+    problem: PathProblem,
+    lattice: GridLattice,
+    nodes: NDArray[np.int64],
+    starts: Joints,
+    goals: Joints,
+) -> NDArray[np.float64]:
+    """The request's path: start joint, merged lattice runs, goal joint; ends exact."""
+    cspace = lattice.cspace
     r = lattice.resolution
     start_pieces = next(p for node, _, p in starts if node == tuple(nodes[0]))
     goal_pieces = next(p for node, _, p in goals if node == tuple(nodes[-1]))
@@ -314,37 +332,69 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
         body = np.column_stack([xs, ys])
         tail = [problem.goal]
     rows_out = [*start_pieces[:-1], *body, *tail]
-    path = np.array(rows_out, dtype=float)
-    path = _dedupe(path)
+    path = _dedupe(np.array(rows_out, dtype=float))
     if len(path) == 1:  # start == goal: one piece of length 0
         path = np.vstack([path, path])
     path[0] = problem.start
     path[-1] = problem.goal
+    return path
+
+
+def _report(
+    problem: PathProblem, lattice: GridLattice, cost: float, expanded: int
+) -> tuple[list[str], dict[str, object] | None]:
+    """The notes of the answer, and the cells for drawing when the request asked for them."""
+    slices, rows, cols = lattice.shape
+    r = lattice.resolution
     notes = [
         f"{rows} x {cols} cells of {r:g} m" + (f" x {slices} heading slices" if slices > 1 else ""),
         f"lattice cost {cost * r:.12g} m (joining pieces included)",
     ]
-    if cspace.turning:
+    if lattice.cspace.turning:
         notes.append(f"sweep tolerance {sweep_tolerance(problem.world):.3g} m kept as margin")
-    debug = None
-    if problem.debug:
-        debug = {
-            "cells": {
-                "origin": list(lattice.origin),
-                "resolution": r,
-                "rows": rows,
-                "cols": cols,
-                "blocked": ["".join("@" if b else "." for b in row) for row in lattice.blocked[0]]
-                if rows * cols <= 250_000
-                else [],
-            },
-            "expanded": expanded,
-        }
+    if not problem.debug:
+        return notes, None
+    debug: dict[str, object] = {
+        "cells": {
+            "origin": list(lattice.origin),
+            "resolution": r,
+            "rows": rows,
+            "cols": cols,
+            "blocked": ["".join("@" if b else "." for b in row) for row in lattice.blocked[0]]
+            if rows * cols <= 250_000
+            else [],
+        },
+        "expanded": expanded,
+    }
+    return notes, debug
+
+
+@PATH_METHODS.register(
+    "grid",
+    fields={"resolution", "connectivity", "corner_cutting", "theta_slices"},
+    flags={TURNING_ROBOTS, USES_RESOLUTION, GRID_OPTIONS, NUMBA_KERNELS},
+    summary="A* / jump point search on an occupancy lattice, octile costs",
+)
+def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
+    """Plan on the occupancy lattice (see the module docstring): one step per function."""
+    if (empty := empty_motion(problem)) is not None:
+        return empty
+    t0 = time.perf_counter()
+    lattice = build_lattice(problem, cspace, budget)
+    t1 = time.perf_counter()
+    starts = _joints(problem, lattice, problem.start, "start")
+    goals = _joints(problem, lattice, problem.goal, "goal")
+    budget.check("connecting the start and goal")
+    free, starts, goals = _lift(problem, lattice, starts, goals)
+    nodes, expanded, cost, jump_points = _search(problem, lattice, free, starts, goals)
+    t2 = time.perf_counter()
+    path = _trace(problem, lattice, nodes, starts, goals)
+    notes, debug = _report(problem, lattice, cost, expanded)
     return PlannedPath(
         path=path,
         formulation=f"shortest path on a {problem.connectivity}-connected grid, octile costs, "
         + ("corner cutting allowed" if problem.corner_cutting else "no corner cutting"),
-        solver="waypath jump point search (numba)" if search.jump_points else "waypath A* (numba)",
+        solver="waypath jump point search (numba)" if jump_points else "waypath A* (numba)",
         iterations=expanded,
         notes=notes,
         timings={"rasterize": t1 - t0, "search": t2 - t1},
