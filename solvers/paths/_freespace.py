@@ -41,6 +41,7 @@ __all__ = [
     "attach",
     "component_of",
     "drop_repeats",
+    "growth_text",
     "join_pieces",
     "no_path_between",
     "planar_robot",
@@ -58,6 +59,25 @@ def planar_robot(problem: PathProblem, cspace: ConfigurationSpace) -> Robot:
     if cspace.turning:
         return Robot("circle", radius=problem.robot.reach + sweep_tolerance(problem.world))
     return problem.robot
+
+
+def growth_text(problem: PathProblem) -> str:
+    """How far the C-obstacles of a polygonal method are grown, in words and metres."""
+    robot, clearance = problem.robot, problem.clearance
+    if robot.turns and robot.elongated:
+        radius = robot.reach + sweep_tolerance(problem.world)
+        return (
+            f"the turning {robot.shape}'s enclosing disc radius {radius:g} m plus clearance "
+            f"{clearance:g} m = {radius + clearance:g} m"
+        )
+    if robot.shape == "circle":
+        return (
+            f"the robot's radius {robot.radius:g} m plus clearance {clearance:g} m "
+            f"= {robot.radius + clearance:g} m"
+        )
+    if robot.shape == "point":
+        return f"clearance = {clearance:g} m (a point robot)"
+    return f"the {robot.shape}'s shape (Minkowski sum) plus clearance = {clearance:g} m"
 
 
 def planar_space(problem: PathProblem, cspace: ConfigurationSpace) -> ConfigurationSpace:
@@ -92,8 +112,8 @@ def attach(
     point = np.asarray(problem.start if which == "start" else problem.goal, dtype=float)[:2]
     if free.is_empty:
         raise NoPath(
-            "the free space is empty: the obstacles grown by the robot's size plus "
-            f"clearance = {problem.clearance:g} m cover the whole bounds",
+            f"the free space is empty: the obstacles grown by {growth_text(problem)} "
+            "cover the whole bounds",
             loc=(which,),
         )
     if free.covers(Point(point[0], point[1])):
@@ -167,8 +187,8 @@ def no_path_between(
         else "the goal is not reachable from the start"
     )
     return NoPath(
-        f"no collision-free path ({what}): {where}; the obstacles are grown by the robot's "
-        f"size plus clearance = {problem.clearance:g} m",
+        f"no collision-free path ({what}): {where}; the obstacles are grown by "
+        f"{growth_text(problem)}",
         loc=("goal",),
         extras={"free_space_parts": parts},
     )

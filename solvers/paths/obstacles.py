@@ -23,7 +23,8 @@ from numpy.typing import NDArray
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from solvers.errors import InvalidInput, SolverFailed
+from solvers.errors import InvalidInput
+from solvers.paths.growth import ARC_SEGMENTS, safe_buffer
 
 __all__ = [
     "ARC_SEGMENTS",
@@ -39,8 +40,6 @@ __all__ = [
     "safe_buffer",
 ]
 
-#: Segments per quarter circle when a circle or a rounded corner becomes a polygon.
-ARC_SEGMENTS = 8
 #: Moving AI characters of passable cells; every other character is blocked.
 FREE_CHARACTERS = frozenset(".GS")
 
@@ -58,27 +57,6 @@ def _inflate(distance: float) -> float:
     chord at least ``d`` away from the centre.
     """
     return distance / math.cos(math.pi / (4 * ARC_SEGMENTS))
-
-
-def safe_buffer(geometry: BaseGeometry, distance: float) -> BaseGeometry:
-    """Polygonal buffer that contains the exact Minkowski sum with a disc of ``distance``.
-
-    A distance below ``1e-9`` of the geometry's size is raised to that (GEOS
-    returns an *empty* buffer for, say, 1e-177 on a 30 m box; a larger
-    obstacle is the safe side).
-    """
-    if distance <= 0.0:
-        return geometry
-    x0, y0, x1, y1 = geometry.bounds
-    floor = 1e-9 * max(1.0, abs(x0), abs(y0), abs(x1), abs(y1))
-    grown = geometry.buffer(_inflate(max(distance, floor)), quad_segs=ARC_SEGMENTS)
-    if grown.is_empty or grown.area < geometry.area:
-        raise SolverFailed(
-            f"growing an obstacle by {distance:g} m failed (GEOS buffer returned "
-            f"{'an empty geometry' if grown.is_empty else 'a smaller one'})",
-            loc=("clearance",),
-        )
-    return grown
 
 
 def circumscribed_disc(center: Sequence[float], radius: float) -> Polygon:
