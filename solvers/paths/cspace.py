@@ -69,7 +69,14 @@ from solvers.paths.world import (
     safe_buffer,
 )
 
-__all__ = ["ConfigurationSpace", "ThetaSlice", "grow_obstacle", "minkowski_segment"]
+__all__ = [
+    "ConfigurationSpace",
+    "ThetaSlice",
+    "grow_obstacle",
+    "grown_base",
+    "minkowski_segment",
+    "sweep_base",
+]
 
 
 def minkowski_segment(geometry: BaseGeometry, half: tuple[float, float]) -> BaseGeometry:
@@ -96,21 +103,19 @@ def minkowski_segment(geometry: BaseGeometry, half: tuple[float, float]) -> Base
     return shapely.union_all(parts)
 
 
-def grow_obstacle(
-    obstacle: Obstacle, robot: Robot, clearance: float, heading: float, extra: float = 0.0
+def grown_base(
+    obstacle: Obstacle, robot: Robot, clearance: float, extra: float = 0.0
 ) -> BaseGeometry:
-    """C-obstacle of ``obstacle`` for ``robot`` at ``heading`` [rad].
-
-    The obstacle is grown by a disc of ``clearance + extra`` (plus the radius of
-    a circular robot), then summed with the rod (and for a rectangle also with
-    its width segment). The result contains the exact C-obstacle.
-    """
+    """``obstacle`` grown by the disc of ``clearance + extra`` (plus a circle robot's radius)."""
     disc = clearance + extra + (robot.radius if robot.shape == "circle" else 0.0)
     if obstacle.kind == "circle":
         assert obstacle.center is not None and obstacle.radius is not None
-        base: BaseGeometry = circumscribed_disc(obstacle.center, obstacle.radius + disc)
-    else:
-        base = safe_buffer(obstacle.region, disc)
+        return circumscribed_disc(obstacle.center, obstacle.radius + disc)
+    return safe_buffer(obstacle.region, disc)
+
+
+def sweep_base(base: BaseGeometry, robot: Robot, heading: float) -> BaseGeometry:
+    """A grown base summed with the rod (and a rectangle's width segment) at ``heading``."""
     if not robot.elongated:
         return base
     c, s = math.cos(heading), math.sin(heading)
@@ -120,6 +125,19 @@ def grow_obstacle(
         hw = robot.width / 2
         grown = minkowski_segment(grown, (-s * hw, c * hw))
     return grown
+
+
+def grow_obstacle(
+    obstacle: Obstacle, robot: Robot, clearance: float, heading: float, extra: float = 0.0
+) -> BaseGeometry:
+    """C-obstacle of ``obstacle`` for ``robot`` at ``heading`` [rad].
+
+    The obstacle is grown by a disc of ``clearance + extra`` (plus the radius of
+    a circular robot, :func:`grown_base`), then summed with the rod (and for a
+    rectangle also with its width segment, :func:`sweep_base`). The result
+    contains the exact C-obstacle.
+    """
+    return sweep_base(grown_base(obstacle, robot, clearance, extra), robot, heading)
 
 
 def _no_check(phase: str) -> None:
@@ -168,6 +186,7 @@ class ConfigurationSpace:
         self.theta_slices = int(theta_slices) if robot.turns else 1
         self.bounds: Bounds = world.bounds
         self.turning = bool(robot.turns and robot.elongated)
+        self._base_cache: dict[float, list[BaseGeometry]] = {}
 
     @property
     def slice_width(self) -> float:
@@ -182,13 +201,24 @@ class ConfigurationSpace:
         """Centre heading [rad] of slice ``index``, in ``[0, 2 pi)``."""
         return (index % self.theta_slices) * self.slice_width
 
+    def _bases(self, extra: float) -> list[BaseGeometry]:
+        """Every obstacle grown by the disc (the same for every heading: computed once)."""
+        if extra not in self._base_cache:
+            out = []
+            for count, obstacle in enumerate(self.world.all_obstacles):
+                if count % 64 == 63:
+                    self.check("growing the obstacles into C-space")
+                out.append(grown_base(obstacle, self.robot, self.clearance, extra))
+            self._base_cache[extra] = out
+        return self._base_cache[extra]
+
     def _grown(self, heading: float, extra: float) -> list[BaseGeometry]:
         """Every obstacle grown for one heading; calls ``check`` every 64 obstacles."""
         out = []
-        for count, obstacle in enumerate(self.world.all_obstacles):
+        for count, base in enumerate(self._bases(extra)):
             if count % 64 == 63:
                 self.check("growing the obstacles into C-space")
-            out.append(grow_obstacle(obstacle, self.robot, self.clearance, heading, extra))
+            out.append(sweep_base(base, self.robot, heading))
         return out
 
     @cached_property
