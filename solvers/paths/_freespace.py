@@ -6,11 +6,12 @@
   heading, so the heading may change anywhere along the path. The disc is
   grown by the certificate's sweep tolerance, the margin by which its sampled
   bound of a turning piece may undershoot.
-* :func:`attach`: C-obstacles are conservative polygons (arcs circumscribed,
-  :func:`solvers.paths.world.safe_buffer`), slightly larger than the exact
-  grown obstacles. A start or goal that keeps the clearance exactly may lie in
-  that thin margin; it joins the polygonal free region by a short straight
-  piece to the nearest free point, proven with exact distances
+* :func:`attach`: C-obstacles are conservative polygons (straight edges
+  exact, arcs circumscribed, :func:`solvers.paths.growth.safe_buffer`),
+  slightly larger than the exact grown obstacles at corners and circles. A
+  start or goal that keeps the clearance exactly may lie in that thin margin;
+  it joins the polygonal free region by a short straight piece to the nearest
+  free point, proven with exact distances
   (:func:`solvers.paths.verify.segment_clearances`) or rejected as
   :class:`NoPath`.
 * :func:`with_heading`: a planar path becomes ``(x, y, theta)`` rows for a

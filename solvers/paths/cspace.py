@@ -31,8 +31,9 @@ passes the request's ``Budget.check``, which raises ``SolverTimeout``.)
   ``n``. ``cspace.slice_of(theta)`` gives the index; ``is_free(x, y, theta)``
   checks the slice of ``theta``.
 
-Conservative by construction: circles and rounded corners become polygons
-outside the true curve (:func:`solvers.paths.world.safe_buffer`), so a point
+Conservative by construction: straight edges grow by exactly the disc's
+radius, circles and rounded corners become polygons outside the true curve
+(:func:`solvers.paths.growth.safe_buffer`), so a point
 outside the C-obstacles is a configuration where the real robot keeps at least
 ``clearance`` from every obstacle. The certificate
 (:func:`solvers.paths.collision.verify_path`) checks this again with exact
