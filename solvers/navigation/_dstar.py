@@ -5,7 +5,7 @@ Nodes are ``i * cols + j``. The search runs from the goal towards the robot:
 ``key(s) = [min(g, rhs) + h(start, s) + km, min(g, rhs)]`` with the octile
 heuristic. Moves are the 8 planar neighbours (cost 1 or sqrt 2) between free
 cells; without corner cutting a diagonal needs both side cells free (the rule
-of ``/v1/paths`` ``grid``, :func:`solvers.paths._astar.move_mask`). Moves are
+of ``/v1/paths`` ``grid``, :func:`solvers.paths.move_mask`). Moves are
 symmetric, so successors and predecessors are the same cells.
 
 The open list is an indexed binary heap (``pos[s]`` is ``s``'s place, -1 when

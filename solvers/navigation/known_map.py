@@ -4,7 +4,7 @@ Cell ``(i, j)`` has centre ``origin + ((j + 1/2) r, (i + 1/2) r)`` as in
 ``/v1/paths`` occupancy grids. The planning lattice follows the freespace
 assumption: a cell is free unless a *known* blocked cell (or the map's edge)
 comes closer than the robot's radius, the grid method's exact dilation
-(:func:`solvers.paths.grid._dilate_occupancy`, reused). Octile lengths of
+(:func:`solvers.paths.methods.grid.dilate_occupancy`, reused). Octile lengths of
 lattice paths are counted as ``straight + sqrt 2 diagonal`` moves, so two
 lengths compare exactly as integer pairs.
 """
@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.errors import InvalidInput, TooLarge
-from solvers.paths.grid import _dilate_occupancy
+from solvers.paths.methods.grid import dilate_occupancy
 from solvers.paths.world import occupancy_from_rows
 
 __all__ = [
@@ -36,7 +36,7 @@ UNKNOWN, FREE, BLOCKED = 0, 1, 2
 
 def dilate(blocked: NDArray[np.bool_], reach_cells: float) -> NDArray[np.bool_]:
     """Lattice cells a robot of radius ``reach_cells`` [cells] cannot occupy."""
-    return _dilate_occupancy(blocked, reach_cells)
+    return dilate_occupancy(blocked, reach_cells)
 
 
 def grid_states(

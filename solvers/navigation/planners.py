@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.navigation.dstar_lite import DStarLite, Plan
-from solvers.paths._astar import Lattice, move_mask
+from solvers.paths import Lattice, move_mask
 
 __all__ = ["AStarPlanner", "DStarPlanner", "astar_plan"]
 
