@@ -12,6 +12,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from service.body_limit import BodyLimitMiddleware
+from service.docs import install_docs
 from service.errors import install_error_handlers
 from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
@@ -56,6 +57,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version="0.1.0",
         description=DESCRIPTION,
         lifespan=lifespan,
+        docs_url=None,  # service/docs.py serves /docs and /redoc from local assets
+        redoc_url=None,
     )
     app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
@@ -72,6 +75,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)
+    install_docs(app)
     return app
 
 
