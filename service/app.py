@@ -22,10 +22,12 @@ from service.routes import (
     health,
     metrics,
     paths,
+    pictures,
     plans,
     programs,
     stored_trajectories,
     trajectories,
+    viewer,
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
@@ -75,6 +77,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)
+    app.include_router(pictures.router)
+    app.include_router(viewer.router)
     install_docs(app)
     return app
 

@@ -20,7 +20,7 @@ from fastapi.openapi.utils import get_openapi
 from pydantic import BaseModel
 
 from schemas._base import Problem
-from schemas.setpoints import SetpointEvent, StreamEnd
+from schemas.setpoints import JointTrajectory, SetpointEvent, StreamEnd
 from service.errors import PROBLEM_MEDIA_TYPE
 
 __all__ = ["RESPONSE_EXAMPLES", "install_openapi", "postprocess"]
@@ -76,6 +76,20 @@ def _sse(op: dict[str, Any]) -> None:
     media["example"] = _SSE_EXAMPLE
 
 
+def _table(path: str, op: dict[str, Any]) -> None:
+    """``/table``: JSON is a ``SetpointTable`` or a ROS ``JointTrajectory``; CSV is text."""
+    content = op.get("responses", {}).get("200", {}).get("content", {})
+    if not path.endswith("/table") or "text/csv" not in content:
+        return
+    content["application/json"]["schema"] = {
+        "oneOf": [
+            {"$ref": "#/components/schemas/SetpointTable"},
+            {"$ref": "#/components/schemas/JointTrajectory"},
+        ]
+    }
+    content["text/csv"]["schema"] = {"type": "string", "description": "`format=csv`"}
+
+
 def _stored_examples() -> dict[str, Any]:
     if not RESPONSE_EXAMPLES.exists():
         return {}
@@ -98,7 +112,7 @@ def _answer_examples(path: str, op: dict[str, Any], stored: dict[str, Any]) -> N
 
 def postprocess(spec: dict[str, Any]) -> dict[str, Any]:
     """Rewrite ``spec`` in place (problems, SSE events, answer examples) and return it."""
-    _add_schemas(spec, Problem, SetpointEvent, StreamEnd)
+    _add_schemas(spec, Problem, SetpointEvent, StreamEnd, JointTrajectory)
     stored = _stored_examples()
     for path, ops in spec.get("paths", {}).items():
         for verb in _VERBS:
@@ -107,6 +121,7 @@ def postprocess(spec: dict[str, Any]) -> dict[str, Any]:
                 continue
             _errors(op)
             _sse(op)
+            _table(path, op)
             if verb == "post":
                 _answer_examples(path, op, stored)
     return spec

@@ -47,7 +47,7 @@ def collect(client: httpx.Client) -> dict[str, dict[str, Any]]:
         if len(answers.get(path, {})) >= MAX_PER_ENDPOINT:
             continue
         response = client.post(path, json=body)
-        if response.status_code not in (200, 201):
+        if response.status_code not in (200, 201) or "json" not in response.headers["content-type"]:
             continue
         if len(json.dumps(response.json(), separators=(",", ":"))) <= MAX_EXAMPLE_BYTES:
             answers.setdefault(path, {})[name] = response.json()

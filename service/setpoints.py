@@ -7,15 +7,27 @@ capped at ``settings.max_samples``; the table is JSON or CSV, one row a setpoint
 from __future__ import annotations
 
 import io
+import json
 
 import numpy as np
+from fastapi.responses import JSONResponse
 
-from service.storage import StoredMotion
+from schemas.setpoints import Duration, JointTrajectory, JointTrajectoryPoint
+from service.storage import Storage, StoredMotion
 from solvers.errors import TooLarge
 from solvers.trajectory import PiecewisePolynomial
 from solvers.trajectory.sampling import Samples, sample, sample_times
 
-__all__ = ["csv_header", "csv_table", "motion_of", "setpoint_times", "setpoints"]
+__all__ = [
+    "csv_header",
+    "csv_table",
+    "joint_trajectory",
+    "joint_trajectory_response",
+    "motion_of",
+    "setpoint_times",
+    "setpoints",
+    "time_from_start",
+]
 
 
 def motion_of(stored: StoredMotion) -> PiecewisePolynomial:
@@ -70,3 +82,36 @@ def csv_table(samples: Samples) -> str:
     for row in rows.tolist():
         out.write(",".join(map(repr, row)) + "\n")
     return out.getvalue()
+
+
+def time_from_start(seconds: float) -> Duration:
+    """``builtin_interfaces/Duration`` of ``seconds`` >= 0, nanoseconds rounded to nearest."""
+    total = round(seconds * 1e9)
+    return Duration(sec=total // 1_000_000_000, nanosec=total % 1_000_000_000)
+
+
+def joint_trajectory(samples: Samples, joint_names: list[str] | None = None) -> JointTrajectory:
+    """The setpoints as ROS 2 ``trajectory_msgs/JointTrajectory``, times from the first one."""
+    dof = samples.position.shape[1]
+    names = joint_names if joint_names and len(joint_names) == dof else None
+    start = float(samples.t[0])
+    points = [
+        JointTrajectoryPoint(
+            positions=samples.position[k].tolist(),
+            velocities=samples.velocity[k].tolist(),
+            accelerations=samples.acceleration[k].tolist(),
+            time_from_start=time_from_start(float(samples.t[k]) - start),
+        )
+        for k in range(samples.t.size)
+    ]
+    return JointTrajectory(joint_names=names or [f"joint_{j}" for j in range(dof)], points=points)
+
+
+def joint_trajectory_response(
+    storage: Storage, trajectory_id: str, samples: Samples
+) -> JSONResponse:
+    """``format=joint_trajectory``: joint names from the stored answer when it has them."""
+    body = json.loads(storage.trajectory_body(trajectory_id) or "{}")
+    names = body.get("joint_names")
+    message = joint_trajectory(samples, names if isinstance(names, list) else None)
+    return JSONResponse(message.model_dump(mode="json"))

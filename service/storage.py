@@ -30,6 +30,7 @@ __all__ = [
     "ProgramRecord",
     "Storage",
     "StoredMotion",
+    "TrajectoryRecord",
     "sqlite_path",
 ]
 
@@ -79,6 +80,17 @@ class StoredMotion:
     dof: int
     breakpoints: list[float]
     coefficients: list[list[list[float]]]
+
+
+@dataclass(frozen=True)
+class TrajectoryRecord:
+    """One line of the list of stored trajectories."""
+
+    id: str
+    created_at: float
+    dof: int
+    method: str
+    duration: float
 
 
 @dataclass(frozen=True)
@@ -179,6 +191,21 @@ class Storage:
         if row is None:
             return None
         return StoredMotion(trajectory_id, int(row[0]), json.loads(row[1]), json.loads(row[2]))
+
+    def trajectories(self, limit: int, offset: int) -> tuple[int, list[TrajectoryRecord]]:
+        """The total count and one page of stored trajectories (newest first, bodies omitted)."""
+        with self._locked() as conn:
+            total = int(conn.execute("SELECT COUNT(*) FROM trajectories").fetchone()[0])
+            rows = conn.execute(
+                "SELECT id, created_at, dof, json_extract(body, '$.method'), "
+                "json_extract(body, '$.duration') FROM trajectories "
+                "ORDER BY created_at DESC, id LIMIT ? OFFSET ?",
+                (limit, offset),
+            ).fetchall()
+        return total, [
+            TrajectoryRecord(str(r[0]), float(r[1]), int(r[2]), str(r[3]), float(r[4]))
+            for r in rows
+        ]
 
     # -- programs -----------------------------------------------------------
 

@@ -10,6 +10,7 @@ from schemas.examples.plans import PLAN_EXAMPLES
 from schemas.plans import PlanRequest, PlanResponse
 from service.adapters.plans import plan_request
 from service.routes.paths import PROBLEM_RESPONSES
+from service.stored import StoreQuery, keep_if_asked
 
 __all__ = ["router"]
 
@@ -20,7 +21,16 @@ router = APIRouter(prefix="/v1", tags=["plans"])
 async def create_plan(
     request: Request,
     body: Annotated[PlanRequest, Body(openapi_examples=PLAN_EXAMPLES)],
+    store: StoreQuery = False,
 ) -> PlanResponse:
-    """Search, smooth (QP), time onto the limits; the certificate covers the continuous motion."""
+    """Search, smooth (QP), time onto the limits; the certificate covers the continuous motion.
+
+    With `?store=true` the timed `trajectory` is stored: its `id` (in `trajectory.id`) serves
+    `GET /v1/trajectories/{id}` and its table, stream and plot.
+    """
     settings = request.app.state.settings
-    return await request.app.state.pool.run(plan_request, body, settings)
+    answer: PlanResponse = await request.app.state.pool.run(plan_request, body, settings)
+    if not store:
+        return answer
+    trajectory = await keep_if_asked(request, answer.trajectory, store)
+    return answer.model_copy(update={"trajectory": trajectory})

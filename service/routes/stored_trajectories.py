@@ -11,7 +11,13 @@ from schemas._base import Problem
 from schemas.setpoints import MAX_SETPOINT_RATE, SetpointTable
 from schemas.trajectories import TrajectoryBody
 from service.errors import NotFound
-from service.setpoints import csv_table, motion_of, setpoint_times, setpoints
+from service.setpoints import (
+    csv_table,
+    joint_trajectory_response,
+    motion_of,
+    setpoint_times,
+    setpoints,
+)
 from service.storage import StoredMotion
 from service.stored import StorageDep
 from service.streaming import setpoint_events
@@ -69,13 +75,15 @@ def get_table(
     trajectory_id: TrajectoryId,
     storage: StorageDep,
     rate: Rate,
-    format: Literal["json", "csv"] = "json",
+    format: Literal["json", "csv", "joint_trajectory"] = "json",
 ) -> Response | SetpointTable:
     """Position, velocity and acceleration per joint at `t_0 + k / rate`, `t_M` last."""
     stored = _motion(storage, trajectory_id)
     samples = setpoints(stored, rate, request.app.state.settings.max_samples)
     if format == "csv":
         return PlainTextResponse(csv_table(samples), media_type="text/csv")
+    if format == "joint_trajectory":  # ROS 2 trajectory_msgs/JointTrajectory
+        return joint_trajectory_response(storage, trajectory_id, samples)
     return SetpointTable(
         id=trajectory_id,
         rate=rate,

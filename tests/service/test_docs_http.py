@@ -16,7 +16,14 @@ from service.openapi_examples import request_examples
 pytestmark = pytest.mark.http
 
 _URL = re.compile(r"""(?:src|href)\s*=\s*["']([^"']+)["']""")
-_CDN_HOSTS = ("cdn.jsdelivr", "unpkg.com", "fonts.googleapis", "fonts.gstatic", "cdnjs")
+_CDN_HOSTS = (
+    "cdn.jsdelivr",
+    "unpkg.com",
+    "fonts.googleapis",
+    "fonts.gstatic",
+    "cdnjs",
+    "cdn.redoc",
+)
 
 
 @pytest.mark.parametrize("page", ["/docs", "/redoc"])

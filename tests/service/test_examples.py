@@ -32,6 +32,8 @@ def test_every_example_succeeds_with_a_true_certificate(http: httpx.Client) -> N
         if not r.is_success:  # 200, or 201 for a created resource
             failures.append((path, name, r.status_code, r.text[:300]))
             continue
+        if not r.headers["content-type"].startswith("application/json"):
+            continue  # a picture (POST /v1/plots)
         body = r.json()
         if "verification" in body and body["verification"]["ok"] is not True:
             failures.append((path, name, "certificate not ok"))
