@@ -69,10 +69,8 @@ def _send_example(page: Page, name: str) -> None:
     page.select_option("#example", label=label)
     page.click("#send")
     page.wait_for_selector("body[data-state=shown]", timeout=60_000)
-    page.wait_for_function(
-        "() => [...document.querySelectorAll('#plots img')].every(i => i.complete && i.naturalWidth > 0)",
-        timeout=60_000,
-    )
+    loaded = "[...document.querySelectorAll('#plots img')].every(i => i.naturalWidth > 0)"
+    page.wait_for_function(f"() => {loaded}", timeout=60_000)
 
 
 def _canvas_drawn(page: Page) -> bool:
