@@ -14,13 +14,24 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	@touch $(STAMP)
 
+# serving needs only the runtime dependencies (no pytest, ruff, mypy, ruckig, toppra);
+# after `make test` (the dev extras are a superset) there is nothing left to install.
+SERVE_STAMP := $(VENV)/.serve-installed
+$(SERVE_STAMP): pyproject.toml
+	@echo "step 1/3: installing what serving needs into $(VENV) (runtime dependencies only)"
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	@if [ -f $(STAMP) ] && [ $(STAMP) -nt pyproject.toml ]; then echo "  already installed by make test"; \
+	else $(BIN)/python -m pip install --quiet --upgrade pip && \
+	     $(BIN)/python -m pip install --quiet --progress-bar off -e . ; fi
+	@touch $@
+
 $(VENV)/.bench-installed: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[dev,bench]"
 	@touch $@
 
-serve: $(STAMP)
-	$(BIN)/python -m solvers.kernels  # compile the numba kernels (about 20 s once, then cached)
-	$(BIN)/python -m uvicorn service.app:app --host $(HOST) --port $(PORT)
+serve: $(SERVE_STAMP)
+	@echo "step 2/3: compiling the numba kernels (numba caches them: seconds on the next start)"
+	@$(BIN)/python -m service.cli serve --host $(HOST) --port $(PORT) --step-prefix "step 3/3: "
 
 lint: $(STAMP)
 	$(BIN)/ruff check service solvers schemas tests bench

@@ -13,13 +13,19 @@ import threading
 from solvers.paths import warm_up as warm_up_paths
 from solvers.trajectory._profile_kernel import warm_up as warm_up_profiles
 
-__all__ = ["start_warm_up", "warm_up"]
+__all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up"]
+
+#: The compile steps in order, named (``waypath serve`` prints a progress line per step).
+WARM_UP_STEPS = (
+    ("time-optimal profiles", warm_up_profiles),
+    ("grid searches (A*, JPS)", warm_up_paths),
+)
 
 
 def warm_up() -> None:
     """Every compiled kernel: the time-optimal profiles first, then the grid searches."""
-    warm_up_profiles()
-    warm_up_paths()
+    for _name, step in WARM_UP_STEPS:
+        step()
 
 
 def start_warm_up() -> threading.Thread:

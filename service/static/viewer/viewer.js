@@ -177,7 +177,7 @@ async function openTrajectory(id) {
 async function openProgram(id) {
   const program = await (await fetch(`/v1/programs/${id}`)).json();
   $("endpoint").value = `/v1/programs/${id}/replay`;
-  $("body").value = JSON.stringify({ method: "cubic" }, null, 1);
+  $("body").value = JSON.stringify({ method: "cubic", speed: program.speed ?? 1.0 }, null, 1);
   $("answer").textContent = JSON.stringify(program, null, 1);
   setStatus(`program ${program.name}: ${(program.points || []).length} points; Send replays it`);
 }
