@@ -20,6 +20,7 @@ from schemas._base import (
     StrictModel,
     Verification,
 )
+from schemas.ros import OccupancyGrid
 
 __all__ = [
     "MAX_GRID_SIDE",
@@ -157,7 +158,7 @@ class PathRequest(StrictModel):
         description="[xmin, ymin, xmax, ymax] [m]; defaults to the occupancy grid's extent",
     )
     obstacles: list[ObstacleSpec] = Field(default_factory=list, max_length=MAX_OBSTACLES)
-    occupancy: Occupancy | None = None
+    occupancy: Occupancy | OccupancyGrid | None = None  # OccupancyGrid: schemas/ros.py
     robot: RobotSpec = Field(default_factory=RobotSpec)
     start: Configuration
     goal: Configuration

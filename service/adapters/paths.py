@@ -7,6 +7,7 @@ import numpy as np
 from schemas._base import Diagnostics
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.motion import verification_model
+from service.adapters.ros import as_occupancy
 from service.settings import Settings
 from solvers.paths import (
     Obstacle,
@@ -45,7 +46,7 @@ def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
     limits = PathLimits(time_budget=budget)
     occupancy = None
     if request.occupancy is not None:
-        spec = request.occupancy
+        spec = as_occupancy(request.occupancy)  # a ROS OccupancyGrid too
         occupancy = occupancy_from_rows(spec.rows, spec.resolution, spec.origin, limits.max_cells)
     if request.bounds is not None:
         x0, y0, x1, y1 = request.bounds

@@ -17,6 +17,7 @@ from schemas.robots import RobotSpec
 from schemas.trajectories import TrajectoryBody
 from service import plots
 from service.adapters.robots import robot_from_spec
+from service.adapters.ros import as_occupancy
 from service.errors import NotFound
 from service.stored import StorageDep
 from solvers.errors import InvalidInput
@@ -89,10 +90,12 @@ def _draw(answer: dict[str, Any], view: PlotView, image_format: plots.ImageForma
         if request is None
         else _parse(PlanRequest if plan else PathRequest, request, "request")
     )
-    figure = plots.path_figure(
-        parsed.model_dump(mode="json"),
-        None if world is None else world.model_dump(mode="json", exclude_none=True),
-    )
+    drawn: dict[str, Any] | None = None
+    if world is not None:
+        drawn = world.model_dump(mode="json", exclude_none=True)
+        if world.occupancy is not None:  # a ROS grid is drawn as rows
+            drawn["occupancy"] = as_occupancy(world.occupancy).model_dump(mode="json")
+    figure = plots.path_figure(parsed.model_dump(mode="json"), drawn)
     return plots.render(figure, image_format)
 
 

@@ -107,11 +107,8 @@ def test_cli_plan_check_and_files(live_server: str, tmp_path: Path) -> None:
     request.write_text(json.dumps(REQUEST))
     answer, csv, svg = tmp_path / "answer.json", tmp_path / "t.csv", tmp_path / "t.svg"
     runner = CliRunner()
-    result = runner.invoke(
-        app,
-        ["plan", str(request), "--url", live_server, "--out", str(answer), "--csv", str(csv)]
-        + ["--svg", str(svg)],
-    )
+    files = ["--out", str(answer), "--csv", str(csv), "--svg", str(svg)]
+    result = runner.invoke(app, ["plan", str(request), "--url", live_server, *files])
     assert result.exit_code == 0, result.output
     assert csv.read_text().startswith("t,q0") and svg.read_text().startswith("<?xml")
     assert runner.invoke(app, ["check", str(answer)]).exit_code == 0
@@ -142,10 +139,8 @@ def test_endpoint_guess() -> None:
 
 @pytest.mark.skipif(not MOVINGAI.exists(), reason="shared/data/movingai is not beside the repo")
 def test_cli_scenarios_agree_with_moving_ai(live_server: str) -> None:
-    result = CliRunner().invoke(
-        app,
-        ["scenarios", str(MOVINGAI / "8room_000.map"), str(MOVINGAI / "8room_000.map.scen")]
-        + ["--url", live_server, "--limit", "6", "--every", "300"],
-    )
+    files = [str(MOVINGAI / "8room_000.map"), str(MOVINGAI / "8room_000.map.scen")]
+    options = ["--url", live_server, "--limit", "6", "--every", "300"]
+    result = CliRunner().invoke(app, ["scenarios", *files, *options])
     assert result.exit_code == 0, result.output
     assert "6/6 agree" in result.output and "median" in result.output
