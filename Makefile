@@ -30,7 +30,7 @@ $(VENV)/.bench-installed: $(STAMP)
 	@touch $@
 
 serve: $(SERVE_STAMP)
-	@echo "step 2/3: compiling the numba kernels (numba caches them: seconds on the next start)"
+	@echo "step 2/3: compiling the numba kernels (about 100 s the first time; then loaded from numba's cache in about 1 s)"
 	@$(BIN)/python -m service.cli serve --host $(HOST) --port $(PORT) --step-prefix "step 3/3: "
 
 lint: $(STAMP)

@@ -79,10 +79,10 @@ def serve(
 
     if compile_kernels:
         for index, (name, step) in enumerate(WARM_UP_STEPS, start=1):
-            typer.echo(f"  [{index}/{len(WARM_UP_STEPS)}] compiling {name} ...", nl=False)
+            typer.echo(f"  [{index}/{len(WARM_UP_STEPS)}] {name} ...", nl=False)
             started = time.perf_counter()
             step()
-            typer.echo(f" {time.perf_counter() - started:.1f} s (cached for the next start)")
+            typer.echo(f" {time.perf_counter() - started:.1f} s")
     typer.echo(f"{step_prefix}listening on http://{host}:{port} (viewer: /viewer, docs: /docs)")
     uvicorn.run("service.app:app", host=host, port=port, log_level="info")
 

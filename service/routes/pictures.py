@@ -27,7 +27,8 @@ __all__ = ["router"]
 router = APIRouter(tags=["pictures"])
 
 MEDIA_TYPES = {"svg": "image/svg+xml", "png": "image/png"}
-_IMAGE_CONTENT: dict[str, Any] = {"content": {media: {} for media in MEDIA_TYPES.values()}}
+_BINARY = {"schema": {"type": "string", "format": "binary"}}
+_IMAGE_CONTENT: dict[str, Any] = {"content": {media: _BINARY for media in MEDIA_TYPES.values()}}
 _ROBOT: TypeAdapter[Any] = TypeAdapter(RobotSpec)
 TrajectoryId = Annotated[str, Path(description="the `id` of a stored answer", max_length=64)]
 
