@@ -19,6 +19,7 @@ from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 from pydantic import BaseModel
 
+from schemas import examples
 from schemas._base import Problem
 from schemas.setpoints import JointTrajectory, SetpointEvent, StreamEnd
 from service.errors import PROBLEM_MEDIA_TYPE
@@ -27,7 +28,7 @@ __all__ = ["RESPONSE_EXAMPLES", "install_openapi", "postprocess"]
 
 _PROBLEM_REF = {"$ref": "#/components/schemas/Problem"}
 _VERBS = ("get", "put", "post", "delete", "patch")
-RESPONSE_EXAMPLES = Path(__file__).resolve().parent.parent / "schemas/examples/responses.json"
+RESPONSE_EXAMPLES = Path(examples.__file__).resolve().parent / "responses.json"
 _SSE_EXAMPLE = (
     'id: 0\ndata: {"t": 0.0, "position": [0.0], "velocity": [0.0], "acceleration": [0.0]}\n\n'
     'event: end\ndata: {"setpoints": 1}\n\n'
