@@ -31,7 +31,9 @@ $(VENV)/.bench-installed: $(STAMP)
 
 serve: $(SERVE_STAMP)
 	@echo "step 2/3: compiling the numba kernels (about 100 s the first time; then loaded from numba's cache in about 1 s)"
-	@$(BIN)/python -m service.cli serve --host $(HOST) --port $(PORT) --step-prefix "step 3/3: "
+	@$(BIN)/python -m solvers.kernels
+	@echo "step 3/3: listening on http://$(HOST):$(PORT) (viewer: /viewer, docs: /docs)"
+	$(BIN)/python -m uvicorn service.app:app --host $(HOST) --port $(PORT)
 
 lint: $(STAMP)
 	$(BIN)/ruff check service solvers schemas tests bench

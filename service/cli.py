@@ -63,27 +63,29 @@ def endpoint_for(request: dict[str, Any]) -> str:
     raise _fail("cannot tell the endpoint from the request; give --endpoint", EXIT_USAGE)
 
 
+@app.command("compile")
+def compile_kernels() -> None:
+    """Compile the numba kernels (or load them from numba's cache), a line per kernel."""
+    from solvers.kernels import warm_up_with_progress
+
+    warm_up_with_progress(lambda text: typer.echo(text, nl=False))
+
+
 @app.command()
 def serve(
     host: Annotated[str, typer.Option(help="address to listen on")] = "127.0.0.1",
     port: Annotated[int, typer.Option(help="port")] = 8000,
-    compile_kernels: Annotated[
+    compile_first: Annotated[
         bool, typer.Option("--compile/--no-compile", help="compile the numba kernels first")
     ] = True,
-    step_prefix: Annotated[str, typer.Option(help="put before the 'listening' line")] = "",
 ) -> None:
     """Compile the kernels (a line per step), then serve the API, /docs and /viewer."""
     import uvicorn
 
-    from solvers.kernels import WARM_UP_STEPS
-
-    if compile_kernels:
-        for index, (name, step) in enumerate(WARM_UP_STEPS, start=1):
-            typer.echo(f"  [{index}/{len(WARM_UP_STEPS)}] {name} ...", nl=False)
-            started = time.perf_counter()
-            step()
-            typer.echo(f" {time.perf_counter() - started:.1f} s")
-    typer.echo(f"{step_prefix}listening on http://{host}:{port} (viewer: /viewer, docs: /docs)")
+    if compile_first:
+        typer.echo("compiling the numba kernels")
+        compile_kernels()
+    typer.echo(f"listening on http://{host}:{port} (viewer: /viewer, docs: /docs)")
     uvicorn.run("service.app:app", host=host, port=port, log_level="info")
 
 

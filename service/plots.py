@@ -2,7 +2,7 @@
 
 - :func:`trajectory_figure`: position, velocity, acceleration and jerk against
   time per coordinate, the certificate's limits as shaded bands beyond them,
-  breakpoints as dotted lines, each limit check's worst point annotated.
+  breakpoints as dotted lines (up to 200), each limit check's worst point annotated.
 - :func:`path_figure`: the world (obstacles or occupancy), the grown C-space
   obstacles of a disc robot, the method's decomposition (``debug``), the path,
   the smoothed path of a plan, the clearance, a turning robot's outline.
@@ -39,6 +39,8 @@ ImageFormat = Literal["svg", "png"]
 QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 #: time samples per plotted curve (plus every breakpoint)
 CURVE_SAMPLES = 400
+#: breakpoints drawn as dotted lines (more would hide the curves)
+MAX_BREAKPOINT_LINES = 200
 #: robot outlines drawn along a turning robot's path
 OUTLINES = 12
 _RC: dict[str, Any] = {"svg.fonttype": "none", "svg.hashsalt": "waypath", "font.size": 8}
@@ -106,8 +108,9 @@ def trajectory_figure(
         values = motion.evaluate(times, derivative=order)
         for j in range(motion.dof):
             ax.plot(times, values[:, j], color=colors[j], lw=1.2, label=labels[j])
-        for t in motion.breakpoints:
-            ax.axvline(t, color="0.6", lw=0.5, ls=":")
+        if motion.breakpoints.size <= MAX_BREAKPOINT_LINES:
+            for t in motion.breakpoints:
+                ax.axvline(t, color="0.6", lw=0.5, ls=":")
         _draw_limits(ax, quantity, checks, colors)
         ax.set_ylabel(quantity)
         ax.grid(alpha=0.3)

@@ -8,12 +8,15 @@ that comes first compiles what it needs itself (numba serializes the two).
 
 from __future__ import annotations
 
+import sys
 import threading
+import time
+from collections.abc import Callable
 
 from solvers.paths import warm_up as warm_up_paths
 from solvers.trajectory._profile_kernel import warm_up as warm_up_profiles
 
-__all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up"]
+__all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
 
 #: The compile steps in order, named (``waypath serve`` prints a progress line per step).
 WARM_UP_STEPS = (
@@ -28,6 +31,20 @@ def warm_up() -> None:
         step()
 
 
+def warm_up_with_progress(write: Callable[[str], object]) -> None:
+    """:func:`warm_up`, writing ``  [i/n] name ... 12.3 s`` for every step as it runs."""
+    for index, (name, step) in enumerate(WARM_UP_STEPS, start=1):
+        write(f"  [{index}/{len(WARM_UP_STEPS)}] {name} ...")
+        started = time.perf_counter()
+        step()
+        write(f" {time.perf_counter() - started:.1f} s\n")
+
+
+def _write(text: str) -> None:
+    sys.stdout.write(text)
+    sys.stdout.flush()
+
+
 def start_warm_up() -> threading.Thread:
     """:func:`warm_up` in a daemon thread (returned, already started)."""
     thread = threading.Thread(target=warm_up, name="waypath-numba-warm-up", daemon=True)
@@ -36,4 +53,4 @@ def start_warm_up() -> threading.Thread:
 
 
 if __name__ == "__main__":  # `python -m solvers.kernels`: fill numba's cache before serving
-    warm_up()
+    warm_up_with_progress(_write)
