@@ -89,7 +89,9 @@ def test_to_ppoly_agrees_with_the_service_polynomial(live_server: str) -> None:
 def test_async_client(live_server: str) -> None:
     async def run() -> tuple[PlanResponse, int]:
         async with AsyncClient(live_server) as client:
-            plan = await client.plan(next(iter(PLAN_EXAMPLES.values()))["value"], store=True)
+            plan = await client.plan(
+                PLAN_EXAMPLES["triangulation_no_smoothing"]["value"], store=True
+            )
             assert plan.trajectory.id is not None
             count = 0
             async for _event in client.stream(plan.trajectory.id, 2.0, realtime=False):

@@ -81,7 +81,7 @@ def test_post_plot_of_a_path_answer_draws_its_world(http: httpx.Client) -> None:
 
 
 def test_post_plot_of_a_plan_as_path_and_as_trajectory(http: httpx.Client) -> None:
-    request = next(iter(PLAN_EXAMPLES.values()))["value"]
+    request = PLAN_EXAMPLES["triangulation_no_smoothing"]["value"]
     answer = http.post("/v1/plans", json=request).json()
     path = http.post("/v1/plots", json=dict(answer, request=request))
     assert path.status_code == 200 and "smoothed" in path.text
@@ -170,7 +170,7 @@ def test_csv_table_operation_and_list(http: httpx.Client) -> None:
 
 
 def test_plans_store_their_trajectory(http: httpx.Client) -> None:
-    request = next(iter(PLAN_EXAMPLES.values()))["value"]
+    request = PLAN_EXAMPLES["triangulation_no_smoothing"]["value"]
     answer = http.post("/v1/plans", params={"store": "true"}, json=request)
     assert answer.status_code == 200, answer.text
     trajectory = answer.json()["trajectory"]

@@ -108,7 +108,7 @@ def test_viewer_plan_path_problem_and_stored_list(browser_page: Any, live_server
     page.goto(f"{live_server}/viewer")
     page.wait_for_function("() => document.querySelectorAll('#example option').length > 5")
     page.check("#store")
-    _send_example(page, "/v1/plans — grid_turning_rod")
+    _send_example(page, "/v1/plans — triangulation_no_smoothing")
     assert page.locator("#plots img").count() == 2  # path and trajectory
     page.click("#play")
     page.wait_for_timeout(400)
