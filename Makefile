@@ -14,12 +14,25 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	@touch $(STAMP)
 
+# serving needs only the runtime dependencies (no pytest, ruff, mypy, ruckig, toppra);
+# after `make test` (the dev extras are a superset) there is nothing left to install.
+SERVE_STAMP := $(VENV)/.serve-installed
+$(SERVE_STAMP): pyproject.toml
+	@echo "step 1/3: installing what serving needs into $(VENV) (runtime dependencies only)"
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	@if [ -f $(STAMP) ] && [ $(STAMP) -nt pyproject.toml ]; then echo "  already installed by make test"; \
+	else $(BIN)/python -m pip install --quiet --upgrade pip && \
+	     $(BIN)/python -m pip install --quiet --progress-bar off -e . ; fi
+	@touch $@
+
 $(VENV)/.bench-installed: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[dev,bench]"
 	@touch $@
 
-serve: $(STAMP)
-	$(BIN)/python -m solvers.kernels  # compile the numba kernels (about 20 s once, then cached)
+serve: $(SERVE_STAMP)
+	@echo "step 2/3: compiling the numba kernels (about 100 s the first time; then loaded from numba's cache in about 1 s)"
+	@$(BIN)/python -m solvers.kernels
+	@echo "step 3/3: listening on http://$(HOST):$(PORT) (viewer: /viewer, docs: /docs)"
 	$(BIN)/python -m uvicorn service.app:app --host $(HOST) --port $(PORT)
 
 lint: $(STAMP)

@@ -12,6 +12,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from service.body_limit import BodyLimitMiddleware
+from service.docs import install_docs
 from service.errors import install_error_handlers
 from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
@@ -23,12 +24,14 @@ from service.routes import (
     metrics,
     navigation,
     paths,
+    pictures,
     plans,
     programs,
     robots,
     scenes,
     stored_trajectories,
     trajectories,
+    viewer,
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
@@ -60,6 +63,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version="0.1.0",
         description=DESCRIPTION,
         lifespan=lifespan,
+        docs_url=None,  # service/docs.py serves /docs and /redoc from local assets
+        redoc_url=None,
     )
     app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
@@ -80,6 +85,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(scenes.router)
     app.include_router(robots.router)
     app.include_router(navigation.router)
+    app.include_router(pictures.router)
+    app.include_router(viewer.router)
+    install_docs(app)
     return app
 
 

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from solvers.navigation import _dstar
 
-__all__ = ["DStarLite", "Plan"]
+__all__ = ["DStarLite", "Plan", "warm_up"]
 
 
 class Plan:
@@ -165,3 +165,16 @@ class DStarLite:
         )  # fmt: skip
         cost = float(self.rhs[self.start]) if len(cells) else math.inf
         return Plan(np.asarray(cells, dtype=np.int64), cost, expanded)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) D* Lite and the ray sensor on a 3 x 3 lattice."""
+    from solvers.navigation.sensor import sense
+
+    free = np.ones((3, 3), dtype=np.bool_)
+    search = DStarLite(free, 0, 8)
+    search.plan()
+    free[1, 1] = False
+    search.update(np.array([4], dtype=np.int64), start=1)
+    search.path(0)
+    sense(~free, (0, 0), 2.0, "rays")
