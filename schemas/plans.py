@@ -54,3 +54,8 @@ class PlanResponse(ResponseModel):
     )
     verification: Verification
     diagnostics: Diagnostics
+    id: str | None = Field(
+        default=None,
+        description="set when stored (`?store=true`): the stored trajectory's id, "
+        "the same as `trajectory.id`",
+    )

@@ -33,7 +33,7 @@ async def create_plan(
 ) -> PlanResponse:
     """Search, smooth (QP), time onto the limits; the certificate covers the continuous motion.
 
-    With `?store=true` the timed `trajectory` is stored: its `id` (in `trajectory.id`) serves
+    With `?store=true` the timed `trajectory` is stored: its `id` (also `trajectory.id`) serves
     `GET /v1/trajectories/{id}` and its table, stream and plot.
     """
     settings = request.app.state.settings
@@ -41,4 +41,4 @@ async def create_plan(
     if not store:
         return answer
     trajectory = await keep_if_asked(request, answer.trajectory, store)
-    return answer.model_copy(update={"trajectory": trajectory})
+    return answer.model_copy(update={"trajectory": trajectory, "id": trajectory.id})

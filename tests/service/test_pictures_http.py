@@ -174,8 +174,8 @@ def test_plans_store_their_trajectory(http: httpx.Client) -> None:
     answer = http.post("/v1/plans", params={"store": "true"}, json=request)
     assert answer.status_code == 200, answer.text
     trajectory = answer.json()["trajectory"]
-    assert trajectory["id"]
+    assert trajectory["id"] and answer.json()["id"] == trajectory["id"]
     again = http.get(f"/v1/trajectories/{trajectory['id']}").json()
     assert again["coefficients"] == trajectory["coefficients"]
     plain = http.post("/v1/plans", json=request).json()
-    assert plain["trajectory"]["id"] is None
+    assert plain["trajectory"]["id"] is None and plain["id"] is None
