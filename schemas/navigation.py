@@ -16,6 +16,7 @@ from pydantic import Field, model_validator
 
 from schemas._base import Diagnostics, ResponseModel, StrictModel, Verification
 from schemas.paths import MAX_GRID_SIDE, Length, Point2, Size
+from schemas.ros import OccupancyGrid
 
 __all__ = [
     "MAX_OBSERVED_CELLS",
@@ -92,7 +93,10 @@ class SensorSpec(StrictModel):
 class NavigationCreate(StrictModel):
     """``POST /v1/navigation``: open a session on a partly or wholly unknown grid."""
 
-    occupancy: NavigationGrid
+    occupancy: NavigationGrid | OccupancyGrid = Field(
+        description="the map as known at the start (`?` unknown), or a ROS "
+        "`nav_msgs/OccupancyGrid` (-1 unknown)"
+    )
     robot: NavigationRobot = Field(default_factory=NavigationRobot)
     start: Point2
     goal: Point2
@@ -148,7 +152,9 @@ class NavigationSession(ResponseModel):
 class SimulationRequest(StrictModel):
     """``POST /v1/navigation/simulate``: the whole sense-plan-move loop on a hidden map."""
 
-    truth: NavigationGrid = Field(description="the true map, which the planner does not see")
+    truth: NavigationGrid | OccupancyGrid = Field(
+        description="the true map, which the planner does not see (rows or a ROS OccupancyGrid)"
+    )
     robot: NavigationRobot = Field(default_factory=NavigationRobot)
     start: Point2
     goal: Point2

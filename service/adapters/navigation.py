@@ -30,12 +30,14 @@ from schemas.navigation import (
     SimulationRequest,
     SimulationResponse,
 )
+from schemas.ros import OccupancyGrid
 from service.adapters.motion import verification_model
+from service.adapters.ros import as_occupancy
 from service.errors import NotFound
 from service.settings import Settings
 from service.storage import Storage
-from solvers.certificate import Certificate
-from solvers.errors import InvalidInput, NoPath, TooLarge, VerificationFailed
+from solvers.certificate import Certificate, refuse_unless_ok
+from solvers.errors import InvalidInput, NoPath, TooLarge
 from solvers.navigation import UNKNOWN, KnownMap, Plan
 from solvers.navigation.known_map import BLOCKED, grid_states
 from solvers.navigation.session import NavigationSession as Session
@@ -55,11 +57,23 @@ def _session_lock(session_id: str) -> Iterator[None]:
         yield
 
 
-def _known(grid: NavigationGrid, robot: NavigationRobot, max_cells: int, field: str) -> KnownMap:
+def _known(
+    spec: NavigationGrid | OccupancyGrid, robot: NavigationRobot, max_cells: int, field: str
+) -> KnownMap:
+    grid = _as_navigation_grid(spec, field)
     state = grid_states(grid.rows, grid.cols, grid.unknown, max_cells, (field, "rows"))
     reach = robot.radius / grid.resolution if robot.shape != "point" else 0.0
     origin = (float(grid.origin[0]), float(grid.origin[1]))
     return KnownMap(state, float(grid.resolution), origin, reach)
+
+
+def _as_navigation_grid(spec: NavigationGrid | OccupancyGrid, field: str) -> NavigationGrid:
+    """A ROS grid in rows (``-1`` stays unknown: ``?``); a rows grid as it is."""
+    if isinstance(spec, NavigationGrid):
+        return spec
+    rows = as_occupancy(spec, field=field).rows
+    origin = spec.info.origin.position
+    return NavigationGrid(rows=rows, resolution=spec.info.resolution, origin=[origin.x, origin.y])
 
 
 def _cells(known: KnownMap, points: list[list[float]], field: str) -> NDArray[np.int64]:
@@ -75,13 +89,7 @@ def _path_points(known: KnownMap, plan: Plan) -> list[list[float]]:
 
 
 def _strict(certificate: Certificate) -> None:
-    if not certificate.ok:
-        first = certificate.failures()[0]
-        raise VerificationFailed(
-            f"the navigation answer failed its check: {first.quantity}: expected "
-            f"{first.expected:.9g}, got {first.actual:.9g}",
-            extras={"failed_checks": len(certificate.failures())},
-        )
+    refuse_unless_ok(certificate, what="the navigation answer")
 
 
 def _robot(session: Session) -> list[int]:

@@ -21,38 +21,38 @@ __all__ = ["as_occupancy", "rows_of"]
 _YAW_TOLERANCE = 1e-9
 
 
-def rows_of(grid: OccupancyGrid) -> list[str]:
+def rows_of(grid: OccupancyGrid, field: str = "occupancy") -> list[str]:
     """The grid's rows in Moving AI characters (``?`` for unknown)."""
     width, height = grid.info.width, grid.info.height
     if len(grid.data) != width * height:
         raise InvalidInput(
-            f"occupancy.data has {len(grid.data)} values; info.width x info.height = "
+            f"{field}.data has {len(grid.data)} values; info.width x info.height = "
             f"{width} x {height} = {width * height}",
-            loc=("occupancy", "data"),
+            loc=(field, "data"),
         )
     cells = np.asarray(grid.data, dtype=np.int16).reshape(height, width)
     chars = np.where(cells < 0, "?", np.where(cells >= grid.threshold, "@", "."))
     return ["".join(row) for row in chars.tolist()]
 
 
-def _check_axis_aligned(grid: OccupancyGrid) -> None:
+def _check_axis_aligned(grid: OccupancyGrid, field: str) -> None:
     q = grid.info.origin.orientation
     yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
     tilted = abs(q.x) > _YAW_TOLERANCE or abs(q.y) > _YAW_TOLERANCE
     if tilted or abs(yaw) > _YAW_TOLERANCE:
         raise InvalidInput(
-            f"occupancy.info.origin.orientation turns the grid by {yaw:.6g} rad; only grids "
+            f"{field}.info.origin.orientation turns the grid by {yaw:.6g} rad; only grids "
             "aligned with the axes (identity orientation) are accepted",
-            loc=("occupancy", "info", "origin", "orientation"),
+            loc=(field, "info", "origin", "orientation"),
         )
 
 
-def as_occupancy(spec: Occupancy | OccupancyGrid) -> Occupancy:
-    """The rows form of either form of ``occupancy``."""
+def as_occupancy(spec: Occupancy | OccupancyGrid, field: str = "occupancy") -> Occupancy:
+    """The rows form of either form of ``occupancy`` (``field`` names it in errors)."""
     if isinstance(spec, Occupancy):
         return spec
-    _check_axis_aligned(spec)
+    _check_axis_aligned(spec, field)
     origin = spec.info.origin.position
     return Occupancy.model_construct(
-        rows=rows_of(spec), resolution=spec.info.resolution, origin=[origin.x, origin.y]
+        rows=rows_of(spec, field), resolution=spec.info.resolution, origin=[origin.x, origin.y]
     )

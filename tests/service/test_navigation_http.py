@@ -221,3 +221,43 @@ def test_session_discovers_a_movingai_map(http: httpx.Client) -> None:
         x, y = answer["path"][1]
     assert answer["position"] == goal
     http.delete(f"/v1/navigation/{sid}")
+
+
+def test_ros_occupancy_grid_opens_a_session_with_unknown_cells(http: httpx.Client) -> None:
+    # a 4 x 3 ROS grid: -1 unknown, 100 blocked; row 1 is blocked but for its unknown end
+    data = [0, 0, 0, 100, 100, -1, 0, 0, 0, -1, -1, -1]
+    body = {
+        "occupancy": {
+            "info": {
+                "width": 3,
+                "height": 4,
+                "resolution": 0.5,
+                "origin": {"position": {"x": 1.0, "y": 2.0}},
+            },
+            "data": data,
+        },
+        "start": [1.25, 2.25],
+        "goal": [1.25, 3.25],
+        "sensor": {"range": 1.0, "model": "disc"},
+    }
+    r = http.post("/v1/navigation", json=body)
+    assert r.status_code == 201, r.text
+    answer = r.json()
+    # around the blocked cells through the unknown one (planned as free), as A* finds it
+    rows = ["...", "@@.", "...", "..."]
+    assert answer["length"] == pytest.approx(
+        _grid_length(http, rows, [0.5, 0.5], [0.5, 2.5]) * 0.5, abs=1e-12
+    )
+    session = http.get(f"/v1/navigation/{answer['id']}").json()
+    assert session["known"][1][2] in "?."
+    bad = http.post(
+        "/v1/navigation/simulate",
+        json={
+            "truth": {**body["occupancy"], "data": data[:-1]},
+            "start": body["start"],
+            "goal": body["goal"],
+            "sensor": body["sensor"],
+        },
+    )
+    assert bad.status_code == 422, bad.text
+    assert bad.json()["errors"][0]["loc"][:3] == ["body", "truth", "data"]
