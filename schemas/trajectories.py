@@ -91,10 +91,12 @@ class TrajectoryRequest(StrictModel):
         | None
     ) = Field(default=None, description="blend acceleration magnitudes per joint, or N x dof")
     limits: JointLimits | None = None
-    sync: Literal["time", "none"] = Field(
+    sync: Literal["time", "phase", "none"] = Field(
         default="time",
-        description="time_optimal: time = every joint arrives together; none = each at its own "
-        "minimum time, then holds (continues at its goal velocity)",
+        description="time_optimal: time = every joint arrives together; phase = together and "
+        "on one straight line in joint space (when the boundary states are parallel to the "
+        "displacement, else time, said in diagnostics); none = each at its own minimum time, "
+        "then continues at its goal velocity and acceleration",
     )
     objective: Literal["jerk", "snap", "min_jerk", "min_snap"] = Field(
         default="jerk",

@@ -1,4 +1,4 @@
-"""Time-optimal 1-D profiles between two states (zero boundary accelerations).
+"""Time-optimal 1-D profiles between two states (here at zero boundary accelerations).
 
 Every profile is ``ramp(v0 -> vc)``, a cruise at ``vc`` for ``tc >= 0``, and
 ``ramp(vc -> vf)``. A ramp is the fastest change of velocity from rest
@@ -68,15 +68,19 @@ class Profile:
         p, v = self.start_position, self.start_velocity
         for h, a, j in self.phases:  # the end state, to integrate back from
             p, v = p + h * (v + h * (a / 2.0 + h * j / 6.0)), v + h * (a + h * j / 2.0)
-        breaks, coefficients = kernel.stack_phases(
+        zero = np.zeros(1)
+        breaks, coefficients = kernel.stack_states(
             np.array([self.start_position]),
             np.array([p]),
             np.array([self.start_velocity]),
             np.array([v]),
+            zero,
+            zero,
             table,
             np.array([len(self.phases)], dtype=np.int64),
             np.array([self.duration]),
             start_time,
+            any(phase[2] != 0.0 for phase in self.phases),
         )
         return breaks, coefficients[:, 0, :]
 

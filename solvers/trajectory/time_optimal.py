@@ -1,12 +1,17 @@
 """``method = "time_optimal"``: the fastest motion the joint limits allow.
 
 Between two states (two waypoints) every joint gets a time-optimal 1-D profile
-(:mod:`solvers.trajectory._profiles`): trapezoid/triangle under velocity and
-acceleration limits, the seven-phase double-S when ``limits.jerk`` is given.
-``sync = "time"``: every joint arrives at the slowest joint's minimum time, the
-others re-solved for that duration; ``sync = "none"``: each joint arrives at its
-own minimum time and then continues at its goal velocity (a constant hold for a
-goal at rest), so that all coordinates share ``[t_0, t_M]``.
+(:mod:`solvers.trajectory._profile_kernel`) from any start position, velocity
+and acceleration to any goal state: trapezoid/triangle under velocity and
+acceleration limits, up to seven jerk phases when ``limits.jerk`` is given; a
+start outside the velocity or acceleration limits is braked back within them
+first (as Ruckig does). ``sync = "time"``: every joint arrives at the slowest
+joint's minimum time, the others re-solved for that duration; ``sync =
+"phase"``: when every boundary vector is parallel to the displacement, one
+profile along the straight line in joint space (:mod:`._phase`), else time
+sync (said in the notes); ``sync = "none"``: each joint arrives at its own
+minimum time and then continues at its goal velocity and acceleration, so that
+all coordinates share ``[t_0, t_M]``.
 
 Through three or more waypoints: :mod:`solvers.trajectory._path_timing`.
 """
@@ -24,12 +29,14 @@ from solvers.certificate import BoundaryCondition, Promises
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory import _profile_kernel as kernel
 from solvers.trajectory._path_timing import time_optimal_path
+from solvers.trajectory._phase import line_move
 from solvers.trajectory._ppoly import PiecewisePolynomial
+from solvers.trajectory._profile_ramps import brake, peak_speed
 from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.planner import TrajectorySpec, register_method
 
-__all__ = ["JointLimits", "time_optimal_two_state"]
+__all__ = ["JointLimits", "State", "time_optimal_two_state"]
 
 FloatArray = NDArray[np.float64]
 
@@ -63,54 +70,67 @@ def _end_values(spec: TrajectorySpec, name: str, values: FloatArray | None) -> F
     return out
 
 
+def _refuse_nonzero(name: str, values: FloatArray, why: str) -> None:
+    if np.any(values != 0.0):
+        i, j = np.argwhere(values != 0.0)[0]
+        raise InvalidInput(
+            f"{name}[{i}][{j}] = {values[i, j]:g}: {why}", loc=(name, int(i), int(j))
+        )
+
+
 @register_method("time_optimal")
 def _time_optimal(spec: TrajectorySpec) -> MotionResult:
     limits = _joint_limits(spec)
     velocities = _end_values(spec, "velocities", spec.velocities)
     accelerations = _end_values(spec, "accelerations", spec.accelerations)
-    if np.any(accelerations != 0.0):
-        i, j = np.argwhere(accelerations != 0.0)[0]
-        raise InvalidInput(
-            f"accelerations[{i}][{j}] = {accelerations[i, j]:g}: time_optimal starts and ends "
-            "at zero acceleration",
-            loc=("accelerations", int(i), int(j)),
-        )
     given = None
     if spec.times is not None or spec.durations is not None:
         times = spec.absolute_times()
         given = (float(times[0]), float(times[-1] - times[0]))
     if spec.waypoints.shape[0] > 2:
-        if np.any(velocities != 0.0):
-            i, j = np.argwhere(velocities != 0.0)[0]
-            raise InvalidInput(
-                f"velocities[{i}][{j}] = {velocities[i, j]:g}: time_optimal through waypoints "
-                "starts and ends at rest",
-                loc=("velocities", int(i), int(j)),
-            )
+        _refuse_nonzero(
+            "velocities", velocities, "time_optimal through waypoints starts and ends at rest"
+        )
+        _refuse_nonzero(
+            "accelerations", accelerations, "time_optimal through waypoints starts and ends at rest"
+        )
         result = time_optimal_path(spec.waypoints, limits.per_joint(), given=given)
-        if given is not None and spec.waypoints.shape[0] > 2:
+        if given is not None:
             result.notes.append(
                 "times/durations: only the total duration is used; the via times follow from "
                 "the path timing"
             )
         return result
+    if not limits.jerk_limited:
+        _refuse_nonzero(
+            "accelerations",
+            accelerations,
+            "without limits.jerk the acceleration "
+            "steps freely, so an end acceleration cannot be met; give limits.jerk",
+        )
     ends = np.ascontiguousarray(spec.waypoints, dtype=float)
     return time_optimal_two_state(
-        ends[0], ends[1], velocities[0], velocities[1], limits, spec.sync, given
+        State(ends[0], velocities[0], accelerations[0]),
+        State(ends[1], velocities[1], accelerations[1]),
+        limits,
+        spec.sync,
+        given,
     )
 
 
-def _check_velocity(name: str, row: int, values: FloatArray, vmax: FloatArray) -> None:
-    over = np.abs(values) > vmax
-    if over.any():
-        j = int(np.argmax(over))
-        what = "goal" if row else "start"
-        raise Infeasible(
-            f"joint {j}: the {what} velocity {name}[{row}][{j}] = {values[j]:g} cannot be "
-            f"reached within limits.velocity[{j}] = {vmax[j]:g}",
-            loc=(name, row, j),
-            extras={"joint": j, "velocity": float(values[j]), "limit": float(vmax[j])},
-        )
+@dataclass(frozen=True)
+class State:
+    """Per-joint position, velocity and acceleration (dof,) at one end of a motion."""
+
+    position: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+
+    @staticmethod
+    def at_rest(position: FloatArray, velocity: FloatArray | None = None) -> State:
+        """``position`` (and ``velocity``) at zero acceleration."""
+        zero = np.zeros_like(position)
+        return State(position, zero if velocity is None else velocity, zero)
 
 
 @dataclass(frozen=True)
@@ -123,7 +143,7 @@ class JointLimits:
 
     @property
     def jerk_limited(self) -> bool:
-        """Whether the profiles are double-S (a finite jerk limit on the first joint)."""
+        """Whether the profiles are jerk-limited (a finite jerk limit on the first joint)."""
         return bool(np.isfinite(self.jerk[0]))
 
     def per_joint(self) -> list[Limits1D]:
@@ -134,33 +154,82 @@ class JointLimits:
         ]
 
 
+def _check_goal(goal: State, limits: JointLimits) -> None:
+    """A goal state outside the limits (or one only reachable through them) is infeasible."""
+    vmax, amax, jmax = limits.velocity, limits.acceleration, limits.jerk
+    coming = goal.velocity - goal.acceleration * np.abs(goal.acceleration) / (2.0 * jmax)
+    for name, values, bound, what in (
+        ("velocities", goal.velocity, vmax, "limits.velocity"),
+        ("accelerations", goal.acceleration, amax, "limits.acceleration"),
+        (
+            "accelerations",
+            coming,
+            vmax,
+            "limits.velocity (the velocity before the last jerk arc, v - a|a| / (2 jerk))",
+        ),
+    ):
+        over = np.abs(values) > bound * (1.0 + 1e-12)
+        if over.any():
+            j = int(np.argmax(over))
+            raise Infeasible(
+                f"joint {j}: the goal {name}[1][{j}] cannot be reached within {what}[{j}] = "
+                f"{bound[j]:g} (value {values[j]:g})",
+                loc=(name, 1, j),
+                extras={"joint": j, "value": float(values[j]), "limit": float(bound[j])},
+            )
+
+
 def time_optimal_two_state(
-    start: FloatArray,
-    goal: FloatArray,
-    start_velocity: FloatArray,
-    goal_velocity: FloatArray,
+    start: State,
+    goal: State,
     limits: JointLimits,
     sync: str = "time",
     given: tuple[float, float] | None = None,
 ) -> MotionResult:
-    """Per-joint time-optimal profiles ``(start, v0) -> (goal, vf)``, synchronized by ``sync``.
+    """Per-joint time-optimal profiles ``start -> goal``, synchronized by ``sync``.
 
     ``given = (t_0, duration)`` [s] asks for exactly that duration (all joints
     arrive together); it is refused when shorter than the slowest joint's minimum.
     """
     clock = time.perf_counter()
-    if sync not in ("time", "none"):
+    if sync not in ("time", "phase", "none"):
         raise InvalidInput(f"sync = {sync!r} is not supported", loc=("sync",))
-    _check_velocity("velocities", 0, start_velocity, limits.velocity)
-    _check_velocity("velocities", 1, goal_velocity, limits.velocity)
-    move = _Move(limits, start, goal, start_velocity, goal_velocity)
+    _check_goal(goal, limits)
+    notes: list[str] = []
+    if sync == "phase":
+        t0 = 0.0 if given is None else given[0]
+        line = line_move(start, goal, limits, given, t0)
+        if isinstance(line, str):
+            notes.append(f"sync = phase: {line}; fell back to sync = time")
+            sync = "time"
+        else:
+            breaks, coefficients, duration = line
+            return _result(
+                start,
+                goal,
+                limits,
+                sync,
+                breaks,
+                coefficients,
+                np.full(start.position.size, duration),
+                t0,
+                clock,
+                notes,
+                None,
+            )
+    move = _Move(limits, start, goal)
     if given is not None:
         mode, total = kernel.GIVEN, given[1]
     else:
         mode, total = (kernel.NONE if sync == "none" else kernel.SLOWEST), 0.0
     t0 = 0.0 if given is None else given[0]
     status, joint, minimum, breaks, coefficients = move.plan(mode, total, t0)
-    notes: list[str] = []
+    if status == kernel.NO_PROFILE:
+        raise Infeasible(
+            f"joint {joint}: no time-optimal profile reaches the goal state within the limits",
+            loc=("waypoints", 1, joint),
+            extras={"joint": joint},
+        )
     if status == kernel.TOO_SHORT:
         raise Infeasible(
             f"duration {total:.6g} s is too short: joint {joint} needs at least "
@@ -181,14 +250,11 @@ def time_optimal_two_state(
         if later is not None:
             notes.append(
                 f"joint {joint} cannot arrive exactly at the slowest joint's minimum "
-                f"{total:.9g} s (a blocked duration of this profile family); all joints "
-                f"arrive at {later[0]:.9g} s instead"
+                f"{total:.9g} s (a blocked duration: no profile of the families solved takes "
+                f"exactly it); all joints arrive at {later[0]:.9g} s instead"
             )
             total, (status, joint, _, phases, counts) = later
-            arrive = np.full(start.size, total)
-            breaks, coefficients = kernel.stack_phases(
-                start, goal, start_velocity, goal_velocity, phases, counts, arrive, t0
-            )
+            breaks, coefficients = move.stack(phases, counts, np.full(minimum.size, total), t0)
     if status == kernel.BLOCKED:
         extras: dict[str, object] = {
             "joint": joint,
@@ -202,27 +268,68 @@ def time_optimal_two_state(
             hint = f"the next duration every joint can meet is {later[0]:.9g} s"
         raise Infeasible(
             f"joint {joint} cannot arrive exactly at t = {total:.9g} s with its limits and "
-            f"boundary velocities (its own minimum is {minimum[joint]:.9g} s); {hint}",
+            f"boundary states (its own minimum is {minimum[joint]:.9g} s); {hint}",
             loc=("times",) if given is not None else ("sync",),
             extras=extras,
         )
-    arrival = minimum if mode == kernel.NONE else np.full(start.size, total)
-    promises = _promises(start, goal, start_velocity, goal_velocity, arrival, t0, limits)
-    shape = "seven-phase double-S (jerk-limited)" if limits.jerk_limited else "trapezoid/triangle"
+    arrival = minimum if mode == kernel.NONE else np.full(start.position.size, total)
+    if mode == kernel.NONE:
+        _check_tail(goal, arrival, limits)
+    return _result(
+        start, goal, limits, sync, breaks, coefficients, arrival, t0, clock, notes, minimum
+    )
+
+
+def _check_tail(goal: State, arrival: FloatArray, limits: JointLimits) -> None:
+    """With sync = none an early joint continues at its goal acceleration; refuse if that breaks."""
+    tail = arrival.max() - arrival
+    reached = np.abs(goal.velocity + goal.acceleration * tail)
+    over = reached > limits.velocity * (1.0 + 1e-12)
+    if over.any():
+        j = int(np.argmax(over))
+        raise Infeasible(
+            f"sync = none: joint {j} arrives {tail[j]:.6g} s early and, continuing at its goal "
+            f"acceleration {goal.acceleration[j]:g}, would reach |velocity| {reached[j]:.6g} > "
+            f"limits.velocity[{j}] = {limits.velocity[j]:g}; use sync = 'time'",
+            loc=("sync",),
+            extras={"joint": j},
+        )
+
+
+def _result(
+    start: State,
+    goal: State,
+    limits: JointLimits,
+    sync: str,
+    breaks: FloatArray,
+    coefficients: FloatArray,
+    arrival: FloatArray,
+    t0: float,
+    clock: float,
+    notes: list[str],
+    minimum: FloatArray | None,
+) -> MotionResult:
+    promises, braked = _promises(start, goal, arrival, t0, limits)
+    shape = (
+        "up to seven jerk phases (jerk-limited)" if limits.jerk_limited else ("trapezoid/triangle")
+    )
+    notes = notes + [
+        f"joint {j}: starts outside its velocity/acceleration limits; braked back within them "
+        f"first (its limits promise is max(limit, the brake's own peak))"
+        for j in braked
+    ]
+    if minimum is not None:
+        notes = [f"joint {j}: minimum duration {m:.9g} s" for j, m in enumerate(minimum)] + notes
+    if sync == "none":
+        notes.append("sync = none: a joint that arrives early continues at its goal velocity")
     return MotionResult(
         trajectory=PiecewisePolynomial(breaks, coefficients),
         promises=promises,
         formulation=f"time-optimal 1-D profiles per joint, {shape}, sync = {sync}",
-        solver="closed form (compiled per-joint profiles, cruise speed by Brent's method)",
+        solver="closed form (compiled per-joint profiles, family parameter by Brent's method)",
         timings={"solve": time.perf_counter() - clock},
-        notes=[f"joint {j}: minimum duration {m:.9g} s" for j, m in enumerate(minimum)]
-        + notes
-        + (
-            ["sync = none: a joint that arrives early continues at its goal velocity"]
-            if mode == kernel.NONE
-            else []
-        ),
-        extras={"minimum_durations": minimum.tolist()},
+        notes=notes,
+        extras={} if minimum is None else {"minimum_durations": minimum.tolist()},
     )
 
 
@@ -235,33 +342,33 @@ class _Move:
     """One two-state request: per-joint limits and states."""
 
     limits: JointLimits
-    start: FloatArray
-    goal: FloatArray
-    start_velocity: FloatArray
-    goal_velocity: FloatArray
+    start: State
+    goal: State
 
-    def _arrays(
+    def _states(
         self,
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Start, goal, their velocities, and the velocity, acceleration, jerk limits."""
-        lim = self.limits
-        return (
-            self.start,
-            self.goal,
-            self.start_velocity,
-            self.goal_velocity,
-            lim.velocity,
-            lim.acceleration,
-            lim.jerk,
-        )
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        s, g = self.start, self.goal
+        return s.position, g.position, s.velocity, g.velocity, s.acceleration, g.acceleration
+
+    def _limit_arrays(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        return self.limits.velocity, self.limits.acceleration, self.limits.jerk
 
     def solve(self, mode: int, duration: float) -> Solved:
         """The kernel's ``(status, joint, minimum, phases, counts)`` for ``mode``."""
-        return kernel.solve_two_state(*self._arrays(), mode, duration)
+        return kernel.solve_states(*self._states(), *self._limit_arrays(), mode, duration)
 
     def plan(self, mode: int, duration: float, t0: float) -> Planned:
         """The kernel's ``(status, joint, minimum, breakpoints, coefficients)`` for ``mode``."""
-        return kernel.plan_two_state(*self._arrays(), mode, duration, t0)
+        return kernel.plan_states(*self._states(), *self._limit_arrays(), mode, duration, t0)
+
+    def stack(
+        self, phases: FloatArray, counts: NDArray[np.int64], arrival: FloatArray, t0: float
+    ) -> tuple[FloatArray, FloatArray]:
+        """The joints' phases as one piecewise cubic."""
+        return kernel.stack_states(
+            *self._states(), phases, counts, arrival, t0, self.limits.jerk_limited
+        )
 
     def next_common_duration(self, total: float) -> tuple[float, Solved] | None:
         """The earliest duration after ``total`` (to 1e-9 relative) that every joint can meet.
@@ -288,33 +395,53 @@ class _Move:
         return trial, found
 
 
+def braked_bounds(start: State, limits: JointLimits) -> tuple[FloatArray, FloatArray, list[int]]:
+    """Velocity and acceleration bounds to promise, and the joints that start outside the limits.
+
+    A joint whose start is outside its limits (or heads out of them) is braked
+    first; over the brake its velocity may still exceed the limit: its bound is
+    the largest of the limit, the start and the brake's own peak.
+    """
+    vbound, abound = limits.velocity.copy(), limits.acceleration.copy()
+    braked: list[int] = []
+    table = np.zeros((kernel.MAX_PHASES, 3))
+    for j in range(start.position.size):
+        v0, a0 = float(start.velocity[j]), float(start.acceleration[j])
+        vmax, amax, jmax = float(vbound[j]), float(abound[j]), float(limits.jerk[j])
+        count = brake(table, v0, a0, vmax, amax, jmax)
+        if count == 0:
+            continue
+        braked.append(j)
+        peak = max(abs(v0), peak_speed(table, 0, count, v0))
+        vbound[j] = max(vmax, peak * (1.0 + 1e-12))
+        abound[j] = max(amax, abs(a0))
+    return vbound, abound, braked
+
+
 def _promises(
-    start: FloatArray,
-    goal: FloatArray,
-    start_velocity: FloatArray,
-    goal_velocity: FloatArray,
-    arrival: FloatArray,
-    t0: float,
-    limits: JointLimits,
-) -> Promises:
+    start: State, goal: State, arrival: FloatArray, t0: float, limits: JointLimits
+) -> tuple[Promises, list[int]]:
     """Boundary states from the request at each joint's arrival time, and the limits.
 
-    Zero end accelerations are promised only for jerk-limited profiles.
+    End accelerations are promised only for jerk-limited profiles.
     """
     jerk_limited = limits.jerk_limited
     bc = BoundaryCondition
-    p0, pf = start.tolist(), goal.tolist()
-    v0, vf = start_velocity.tolist(), goal_velocity.tolist()
     ends = (t0 + arrival).tolist()
     boundary: list[BoundaryCondition] = []
+    count = 3 if jerk_limited else 2  # without a jerk limit the acceleration steps at the ends
     for j, t in enumerate(ends):
-        boundary += (bc(t0, j, 0, p0[j]), bc(t0, j, 1, v0[j]))
-        if jerk_limited:  # without a jerk limit the acceleration steps at the ends
-            boundary.append(bc(t0, j, 2, 0.0))
-        boundary += (bc(t, j, 0, pf[j]), bc(t, j, 1, vf[j]))
-        if jerk_limited:
-            boundary.append(bc(t, j, 2, 0.0))
-    bounds = {1: limits.velocity, 2: limits.acceleration}
+        for d, (s, g) in enumerate(
+            (
+                (start.position, goal.position),
+                (start.velocity, goal.velocity),
+                (start.acceleration, goal.acceleration),
+            )[:count]
+        ):
+            boundary += (bc(t0, j, d, float(s[j])), bc(t, j, d, float(g[j])))
+    vbound, abound, braked = braked_bounds(start, limits)
+    bounds = {1: vbound, 2: abound}
     if jerk_limited:
         bounds[3] = limits.jerk
-    return Promises(boundary=boundary, continuity_order=2 if jerk_limited else 1, limits=bounds)
+    promises = Promises(boundary=boundary, continuity_order=2 if jerk_limited else 1, limits=bounds)
+    return promises, braked

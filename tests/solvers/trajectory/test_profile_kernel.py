@@ -19,7 +19,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
+from solvers.trajectory import _profile_families as families
 from solvers.trajectory import _profile_kernel as kernel
+from solvers.trajectory import _profile_roots as roots
 from solvers.trajectory._result import certify_motion
 from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
 
@@ -49,7 +51,8 @@ limit = st.floats(0.2, 5.0)
 )
 def test_brent_port_finds_the_root_scipy_finds(v, a, j, v0, vf, distance) -> None:
     v0, vf = v0 * v, vf * v
-    speeds = kernel._sample_speeds(v0, vf, 8, v, a, j)
+    par = families.params(v0, 0.0, vf, 0.0, v, a, j, distance, 0.0, 1.0)
+    speeds = roots.speed_grid(par, 8)
 
     def f(vc: float) -> float:
         return _ramp_distance(v0, vc, a, j) + _ramp_distance(vc, vf, a, j) - distance
@@ -57,9 +60,7 @@ def test_brent_port_finds_the_root_scipy_finds(v, a, j, v0, vf, distance) -> Non
     values = np.array([f(x) for x in speeds])
     for k in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
         lo, hi = float(speeds[k]), float(speeds[k + 1])
-        ours = kernel._brentq(
-            kernel._DISTANCE, lo, hi, values[k], values[k + 1], v0, vf, a, j, distance, 0.0
-        )
+        ours = roots.brentq(families.CRUISE, lo, hi, values[k], values[k + 1], par)
         theirs = brentq(f, lo, hi, xtol=1e-15, rtol=1e-15)
         assert ours == pytest.approx(theirs, rel=1e-12, abs=1e-13)
         assert abs(f(ours)) <= 1e-9 * max(1.0, abs(distance))

@@ -1,0 +1,111 @@
+"""One-parameter families of time-optimal 1-D profiles (numba), and their residuals.
+
+Without a velocity plateau a time-optimal jerk-limited profile has at most
+three full-jerk arcs (``+j, -j, +j`` or the mirror), with holds at the
+acceleration limit. Each such profile is a member of one of these families,
+each fixed by one scalar ``x`` once the end states are given:
+
+- ``CRUISE`` (``x = vc``): ramp ``(v0, a0) -> (vc, 0)``, a cruise at ``vc``, ramp
+  ``(vc, 0) -> (vf, af)``: every profile whose acceleration crosses zero in its
+  middle arc (and every profile with a plateau, ``vc = +-vmax``);
+- ``END_ARC`` (``x`` = the last extreme acceleration): ramp ``(v0, a0) -> (v1, x)``
+  through a peak (``sign`` +1) or a trough (-1), then the single arc ``x -> af``;
+- ``START_ARC`` (``x`` = the first extreme acceleration): the single arc
+  ``a0 -> x``, then ramp ``(v1, x) -> (vf, af)`` through a trough (``sign`` +1)
+  or a peak (-1).
+
+The residuals whose roots are wanted: the distance the profile covers minus
+the distance asked for (no cruise), and for ``EXCESS`` (the ``CRUISE`` family
+with the cruise set by the distance) the total time minus a given duration.
+
+``params``: ``v0, a0, vf, af, vmax, amax, jmax, distance, duration, sign``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers._numba import numba
+from solvers.trajectory._profile_ramps import MAX_PHASES, arc, integrate, push, ramp
+
+__all__ = ["CRUISE", "END_ARC", "EXCESS", "START_ARC", "build", "params", "residual"]
+
+FloatArray = NDArray[np.float64]
+
+CRUISE, EXCESS, END_ARC, START_ARC = 0, 1, 2, 3
+
+_jit = numba.njit(cache=True, error_model="numpy")
+
+
+@_jit
+def params(
+    v0: float,
+    a0: float,
+    vf: float,
+    af: float,
+    vmax: float,
+    amax: float,
+    j: float,
+    distance: float,
+    duration: float,
+    sign: float,
+) -> FloatArray:
+    """The parameter vector of :func:`build` and :func:`residual`."""
+    out = np.empty(10)
+    out[0], out[1], out[2], out[3], out[4] = v0, a0, vf, af, vmax
+    out[5], out[6], out[7], out[8], out[9] = amax, j, distance, duration, sign
+    return out
+
+
+@_jit
+def build(out: FloatArray, kind: int, x: float, cruise: float, par: FloatArray) -> int:
+    """Family ``kind``'s member at ``x`` into ``out`` (``cruise`` [s] for ``CRUISE``); -1: none."""
+    v0, a0, vf, af, amax, j, sign = par[0], par[1], par[2], par[3], par[5], par[6], par[9]
+    if kind <= EXCESS:  # CRUISE or EXCESS
+        n = ramp(out, 0, v0, a0, x, 0.0, amax, j, 0)
+        if n < 0:
+            return -1
+        n = push(out, n, cruise, 0.0, 0.0)
+        return ramp(out, n, x, 0.0, vf, af, amax, j, 0)
+    if kind == END_ARC:
+        if sign * (af - x) < 0.0:
+            return -1
+        v1 = vf - abs(af - x) * (x + af) / (2.0 * j)
+        n = ramp(out, 0, v0, a0, v1, x, amax, j, int(sign))
+        return -1 if n < 0 else arc(out, n, x, af, j)
+    if sign * (x - a0) < 0.0:
+        return -1
+    v1 = v0 + abs(x - a0) * (a0 + x) / (2.0 * j)
+    n = arc(out, 0, a0, x, j)
+    return ramp(out, n, v1, x, vf, af, amax, j, -int(sign))
+
+
+@_jit
+def cruise_time(x: float, par: FloatArray) -> float:
+    """The cruise [s] at ``vc = x`` that completes the distance (NaN when negative or none)."""
+    scratch = np.empty((MAX_PHASES, 3))
+    n = build(scratch, CRUISE, x, 0.0, par)
+    if n < 0 or x == 0.0:
+        return math.nan
+    covered, _, _ = integrate(scratch, 0, n, 0.0, par[0], par[1])
+    cruise = (par[7] - covered) / x
+    return cruise if cruise >= -1e-12 * max(1.0, par[8]) else math.nan
+
+
+@_jit
+def residual(kind: int, x: float, par: FloatArray) -> float:
+    """The function whose roots in ``x`` are wanted (NaN = outside its domain)."""
+    scratch = np.empty((MAX_PHASES, 3))
+    n = build(scratch, kind, x, 0.0, par)
+    if n < 0:
+        return math.nan
+    if kind == EXCESS:
+        cruise = cruise_time(x, par)
+        if math.isnan(cruise):
+            return math.nan
+        return scratch[:n, 0].sum() + cruise - par[8]
+    covered, _, _ = integrate(scratch, 0, n, 0.0, par[0], par[1])
+    return covered - par[7]

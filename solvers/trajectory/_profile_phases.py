@@ -1,0 +1,304 @@
+"""Minimum-time and fixed-time phases of one joint between any two states (numba).
+
+:func:`minimum_time_from`: the brake (when the start is outside the limits),
+then the fastest member of the families of
+:mod:`solvers.trajectory._profile_families` that stays within the velocity
+limit (plateaus at ``+-vmax`` first, then every root of every family's
+distance residual). :func:`fixed_time_from`: the same start, then the
+``CRUISE`` member whose cruise speed makes the total exactly the duration
+asked for (the ramps stay as fast as the limits allow, the cruise is slower
+and longer). Rest to rest has closed forms.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from solvers._numba import numba
+from solvers.trajectory._profile_families import (
+    CRUISE,
+    END_ARC,
+    EXCESS,
+    START_ARC,
+    build,
+    cruise_time,
+    params,
+    residual,
+)
+from solvers.trajectory._profile_ramps import MAX_PHASES, brake, integrate, peak_speed, push
+from solvers.trajectory._profile_roots import acceleration_grid, brentq, roots, speed_grid
+
+__all__ = ["GENTLE", "fixed_time_from", "minimum_time_from"]
+
+FloatArray = NDArray[np.float64]
+
+_jit = numba.njit(cache=True, error_model="numpy")
+
+
+@_jit
+def _ramp_time(dv: float, a: float, j: float) -> float:
+    """Time of the rest-to-rest-acceleration ramp changing the velocity by ``dv``."""
+    dv = abs(dv)
+    if math.isinf(j):
+        return dv / a
+    if dv >= a * a / j:
+        return dv / a + a / j
+    return 2.0 * math.sqrt(dv / j)
+
+
+@_jit
+def _rest_to_rest_peak(distance: float, a: float, j: float) -> float:
+    """Peak speed of the no-cruise rest-to-rest profile over ``|distance|``."""
+    d = abs(distance)
+    if math.isinf(j):
+        return math.sqrt(d * a)
+    if d >= 2.0 * a**3 / j**2:
+        return 0.5 * a * (-a / j + math.sqrt((a / j) ** 2 + 4.0 * d / a))
+    return (d * d * j / 4.0) ** (1.0 / 3.0)
+
+
+@_jit
+def _rest_to_rest_cruise(distance: float, duration: float, a: float, j: float) -> float:
+    """Cruise speed of the rest-to-rest profile of exactly ``duration`` (closed forms), or NaN.
+
+    ``duration = ramp_time(vc) + distance / vc``; the smaller root keeps the
+    cruise non-negative. NaN when the closed forms do not apply (the caller
+    then brackets the root numerically).
+    """
+    # the smaller root of x^2 - b x + c = 0 as 2 c / (b + sqrt(b^2 - 4 c)): no cancellation
+    # when the duration is long (b^2 >> 4 c), where (b - sqrt(...)) / 2 loses every digit
+    if math.isinf(j):
+        disc = (a * duration) ** 2 - 4.0 * a * distance
+        return math.nan if disc < 0.0 else 2.0 * a * distance / (a * duration + math.sqrt(disc))
+    lead = duration - a / j  # vc^2 / a - lead vc + distance = 0 when vc >= a^2 / j
+    disc = lead * lead - 4.0 * distance / a
+    if disc >= 0.0 and lead > 0.0:
+        vc = 2.0 * distance / (lead + math.sqrt(disc))
+        if vc >= a * a / j:
+            return vc
+    # vc < a^2 / j: g(x) = 2 x^3 / sqrt(j) - duration x^2 + distance = 0 with x = sqrt(vc);
+    # g(x) = x^2 (T(vc) - duration) is concave and decreasing left of the fastest
+    # peak, so Newton steps from x0 (where g <= 0) decrease monotonically to the root
+    root_j = math.sqrt(j)
+    x = min(math.sqrt(_rest_to_rest_peak(distance, a, j)), a / root_j)
+    for _ in range(60):
+        g = 2.0 * x**3 / root_j - duration * x * x + distance
+        slope = 6.0 * x * x / root_j - 2.0 * duration * x
+        if slope >= 0.0 or x <= 0.0:
+            return math.nan
+        step = g / slope
+        x -= step
+        if abs(step) <= 1e-13 * x:
+            break
+    residual_ = 2.0 * x**3 / root_j - duration * x * x + distance
+    return x * x if abs(residual_) <= 1e-12 * (distance + duration * x * x) else math.nan
+
+
+@_jit
+def _solved(out: FloatArray, vc: float, duration: float, par: FloatArray) -> int:
+    """The ``CRUISE`` member through ``vc`` with the cruise that makes the total ``duration``."""
+    n = build(out, CRUISE, vc, 0.0, par)
+    ramps = out[:n, 0].sum()
+    return build(out, CRUISE, vc, max(0.0, duration - ramps), par)
+
+
+#: a re-solved rest-to-rest joint whose ramps would take under half this fraction of
+#: the duration ramps over this fraction instead (see :func:`_gentle`)
+GENTLE = 1e-9
+
+
+@_jit
+def _gentle(out: FloatArray, distance: float, duration: float, j: float) -> int:
+    """Rest to rest in exactly ``duration`` with ramps of ``GENTLE duration`` (within the limits).
+
+    A long duration and a short distance make the steepest ramps shorter than
+    the time grid can hold at ``t ~ duration`` (a 1e-13 s ramp at t = 500 s is a
+    few ulps): the distance they carry would be lost. Any gentler ramp is
+    within the limits: with the steepest ramp time ``tr_0 < GENTLE duration / 2``
+    at cruise speed ``vc_0``, the ramp time ``tr = GENTLE duration`` needs the
+    acceleration ``vc / tr`` (or, with a jerk limit, a triangle of peak
+    ``2 vc / tr`` and jerk ``4 vc / tr^2``) with ``vc = distance / (duration - tr)``
+    barely above ``vc_0``, well below the limits that ``tr_0`` needed.
+    """
+    ramp = GENTLE * duration
+    vc = distance / (duration - ramp)
+    if math.isinf(j):
+        n = push(out, 0, ramp, vc / ramp, 0.0)
+        n = push(out, n, duration - 2.0 * ramp, 0.0, 0.0)
+        return push(out, n, ramp, -vc / ramp, 0.0)
+    half = 0.5 * ramp
+    n = push(out, 0, half, 0.0, 4.0 * vc / ramp**2)
+    n = push(out, n, half, 2.0 * vc / ramp, -4.0 * vc / ramp**2)
+    n = push(out, n, duration - 2.0 * ramp, 0.0, 0.0)
+    n = push(out, n, half, 0.0, -4.0 * vc / ramp**2)
+    return push(out, n, half, -2.0 * vc / ramp, 4.0 * vc / ramp**2)
+
+
+@_jit
+def _rest_to_rest_fastest(out: FloatArray, distance: float, par: FloatArray) -> int:
+    vmax, a, j = par[4], par[5], par[6]
+    peak = math.copysign(min(_rest_to_rest_peak(distance, a, j), vmax), distance)
+    if peak == 0.0:  # no distance (or one that underflows): no motion
+        return 0
+    n = build(out, CRUISE, peak, 0.0, par)
+    covered, _, _ = integrate(out, 0, n, 0.0, 0.0, 0.0)
+    return build(out, CRUISE, peak, max(0.0, (distance - covered) / peak), par)
+
+
+@_jit
+def _keep(
+    best: FloatArray, best_n: int, best_time: float, trial: FloatArray, n: int, par: FloatArray
+) -> tuple[int, float]:
+    """``trial`` replaces ``best`` when it is valid, within the velocity limit and faster."""
+    if n < 0:
+        return best_n, best_time
+    covered, _, _ = integrate(trial, 0, n, 0.0, par[0], par[1])
+    if abs(covered - par[7]) > 1e-12 * max(1.0, abs(par[7])):
+        return best_n, best_time
+    if peak_speed(trial, 0, n, par[0]) > par[4] * (1.0 + 1e-12):
+        return best_n, best_time
+    total = trial[:n, 0].sum()
+    if total < best_time:
+        best[:n] = trial[:n]
+        return n, total
+    return best_n, best_time
+
+
+@_jit
+def _fastest(out: FloatArray, par: FloatArray) -> int:
+    """The fastest member of every family (``par`` from :func:`params`); -1 when none."""
+    v0, a0, vf, af, vmax, j, distance = par[0], par[1], par[2], par[3], par[4], par[6], par[7]
+    if v0 == 0.0 and vf == 0.0 and a0 == 0.0 and af == 0.0:
+        return _rest_to_rest_fastest(out, distance, par)
+    best = np.zeros((MAX_PHASES, 3))
+    trial = np.zeros((MAX_PHASES, 3))
+    best_n, best_time = -1, math.inf
+    for vc in (vmax, -vmax):
+        cruise = cruise_time(vc, par)
+        if not math.isnan(cruise):
+            n = build(trial, CRUISE, vc, max(cruise, 0.0), par)
+            best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
+    for vc in roots(CRUISE, speed_grid(par, 8), par):
+        n = build(trial, CRUISE, vc, 0.0, par)
+        best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
+    if not math.isinf(j):
+        grid = acceleration_grid(par, 16)
+        for kind in (END_ARC, START_ARC):
+            for sign in (1.0, -1.0):
+                par[9] = sign
+                for x in roots(kind, grid, par):
+                    n = build(trial, kind, x, 0.0, par)
+                    best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
+    if best_n > 0:
+        out[:best_n] = best[:best_n]
+    return best_n
+
+
+@_jit
+def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
+    """A ``CRUISE`` member of exactly ``duration`` into ``out``; -1 when none exists."""
+    v0, a0, vf, af, vmax = par[0], par[1], par[2], par[3], par[4]
+    a, j, distance = par[5], par[6], par[7]
+    if v0 == 0.0 and vf == 0.0 and a0 == 0.0 and af == 0.0:
+        if distance == 0.0:
+            return push(out, 0, duration, 0.0, 0.0)
+        peak = math.copysign(min(_rest_to_rest_peak(distance, a, j), vmax), distance)
+        at_peak = residual(EXCESS, peak, par)
+        if at_peak > 1e-12 * duration:
+            return -1
+        if at_peak >= 0.0:  # the minimum time itself (to rounding)
+            return _solved(out, peak, duration, par)
+        vc = _rest_to_rest_cruise(abs(distance), duration, a, j)
+        if math.isnan(vc):
+            tiny = peak * 1e-12
+            at_tiny = residual(EXCESS, tiny, par)
+            if not at_tiny > 0.0:
+                return -1
+            vc = brentq(EXCESS, tiny, peak, at_tiny, at_peak, par)
+        gentle = distance / (duration - GENTLE * duration)
+        if _ramp_time(vc, a, j) < 0.5 * GENTLE * duration and abs(gentle) < vmax:
+            return _gentle(out, distance, duration, j)
+        return _solved(out, math.copysign(abs(vc), distance), duration, par)
+    fine = speed_grid(par, 64)
+    speeds = np.empty(2 * (fine.size + 40))
+    speeds[: fine.size] = fine
+    speeds[fine.size : fine.size + 40] = 10.0 ** np.linspace(-9.0, 0.0, 40) * vmax
+    half = fine.size + 40
+    speeds[half:] = -speeds[:half]
+    speeds = np.unique(speeds)
+    speeds = speeds[speeds != 0.0]
+    found = roots(EXCESS, speeds, par)
+    order = np.argsort(np.abs(found))
+    for k in order:
+        n = _solved(out, found[k], duration, par)
+        if n >= 0 and peak_speed(out, 0, n, v0) <= vmax * (1.0 + 1e-12):
+            return n
+    return -1
+
+
+@_jit
+def _after_brake(
+    out: FloatArray, start: float, v0: float, a0: float, vmax: float, amax: float, j: float
+) -> tuple[int, float, float, float]:
+    """The brake phases into ``out`` and the state ``(p, v, a)`` they reach.
+
+    The acceleration is within its limit then; the velocity is, or is on its
+    way back within it (Ruckig's brake may stop at a velocity still above the
+    limit, from which full braking would just reach the opposite limit).
+    """
+    n = brake(out, v0, a0, vmax, amax, j)
+    p, v, a = integrate(out, 0, n, start, v0, a0)
+    if math.isinf(j):
+        return n, p, min(max(v, -vmax), vmax), 0.0
+    return n, p, v, min(max(a, -amax), amax)
+
+
+@_jit
+def minimum_time_from(
+    out: FloatArray,
+    start: float,
+    goal: float,
+    v0: float,
+    a0: float,
+    vf: float,
+    af: float,
+    vmax: float,
+    amax: float,
+    j: float,
+) -> int:
+    """Fastest motion ``(start, v0, a0) -> (goal, vf, af)`` into ``out``; the phase count or -1.
+
+    A start outside the limits is braked back within them first. The goal
+    state must be within them (the caller checks).
+    """
+    n, p, v, a = _after_brake(out, start, v0, a0, vmax, amax, j)
+    par = params(v, a, vf, 0.0 if math.isinf(j) else af, vmax, amax, j, goal - p, 0.0, 1.0)
+    m = _fastest(out[n:], par)
+    return -1 if m < 0 else n + m
+
+
+@_jit
+def fixed_time_from(
+    out: FloatArray,
+    start: float,
+    goal: float,
+    duration: float,
+    v0: float,
+    a0: float,
+    vf: float,
+    af: float,
+    vmax: float,
+    amax: float,
+    j: float,
+) -> int:
+    """A motion of exactly ``duration`` [s] (brake included) into ``out``; -1 when none exists."""
+    n, p, v, a = _after_brake(out, start, v0, a0, vmax, amax, j)
+    rest = duration - out[:n, 0].sum()
+    if rest < 0.0:
+        return -1
+    par = params(v, a, vf, 0.0 if math.isinf(j) else af, vmax, amax, j, goal - p, rest, 1.0)
+    m = _fixed(out[n:], rest, par)
+    return -1 if m < 0 else n + m

@@ -1,0 +1,257 @@
+"""time_optimal from any state to any state, with Ruckig as the oracle.
+
+Random start states (velocity and acceleration up to 1.5 times the limits, so
+many start outside them and are braked first) and goal states within the
+limits, one to three joints, jerk-limited. On every case Ruckig solves:
+
+- sync = none: every joint's minimum duration equals Ruckig's
+  ``independent_min_durations`` to 1e-6 relative;
+- sync = time: the duration equals Ruckig's, except where our fixed-time
+  families have no profile of the slowest joint's duration (a "blocked
+  duration" note; then ours is later and the case is counted, see
+  docs/limits.md); ours is never shorter unless certified;
+- the certificate holds (limits exact from the polynomial, boundary states,
+  continuity up to the acceleration) and the final state matches to 1e-9.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solvers.errors import Infeasible, InvalidInput
+from solvers.trajectory._result import certify_motion
+from solvers.trajectory.planner import TrajectorySpec, plan_trajectory
+
+rk = pytest.importorskip("ruckig")
+
+SYNC = {"none": rk.Synchronization.No, "time": rk.Synchronization.Time}
+
+
+def _ruckig(case: dict, sync: str):
+    dof = len(case["p0"])
+    inp = rk.InputParameter(dof)
+    inp.current_position, inp.target_position = case["p0"], case["pf"]
+    inp.current_velocity, inp.target_velocity = case["v0"], case["vf"]
+    inp.current_acceleration, inp.target_acceleration = case["a0"], case["af"]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = case["v"], case["a"], case["j"]
+    inp.synchronization = SYNC.get(sync, rk.Synchronization.Phase)
+    trajectory = rk.Trajectory(dof)
+    try:
+        result = rk.Ruckig(dof).calculate(inp, trajectory)
+    except (RuntimeError, rk.RuckigError):
+        return None
+    return trajectory if result in (rk.Result.Working, rk.Result.Finished) else None
+
+
+def _spec(case: dict, sync: str) -> TrajectorySpec:
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.array([case["p0"], case["pf"]]),
+        velocities=np.array([case["v0"], case["vf"]]),
+        accelerations=np.array([case["a0"], case["af"]]),
+        max_velocity=np.array(case["v"]),
+        max_acceleration=np.array(case["a"]),
+        max_jerk=np.array(case["j"]),
+        sync=sync,
+    )
+
+
+def _check_answer(case: dict, spec: TrajectorySpec, theirs=None):
+    """Plan, certify, check the final state; None for the two documented refusals.
+
+    No motion at all (start equals goal: Ruckig's duration is 0 too), and
+    sync = none where an early joint, continuing at its goal acceleration,
+    would leave the velocity limit before the last joint arrives.
+    """
+    try:
+        result = plan_trajectory(spec)
+    except InvalidInput as error:
+        assert "no motion" in str(error)
+        assert theirs is None or theirs.duration < 1e-6
+        return None
+    except Infeasible as error:
+        if spec.sync != "none" or error.loc != ("sync",):
+            raise
+        return None
+    certified = certify_motion(result, strict=False)
+    assert certified.certificate.ok, certified.certificate.failures()[:3]
+    traj = result.trajectory
+    end = [traj.end_time]
+    for d, name in enumerate(("pf", "vf", "af")):
+        reached = traj.evaluate(end, d)[0]
+        if spec.sync == "none":  # early joints continue: check each at its own arrival
+            arrival = np.asarray(result.extras["minimum_durations"]) + traj.start_time
+            reached = np.array([traj.evaluate([t], d)[0][q] for q, t in enumerate(arrival)])
+        scale = np.maximum(1.0, np.abs(case[name]))
+        assert np.all(np.abs(reached - case[name]) <= 1e-9 * scale), (name, reached, case[name])
+    return result
+
+
+# below 1e-3 of the limits a value is 0: the certificate's absolute tolerance (1e-9) cannot
+# tell a 1e-10 velocity from none, so it could not arbitrate such a case
+unit = st.floats(-1.0, 1.0).map(lambda x: x if abs(x) >= 1e-3 else 0.0)
+
+
+@st.composite
+def cases(draw, dof: int | None = None, outside: float = 1.5) -> dict:
+    n = dof if dof is not None else draw(st.integers(1, 3))
+
+    def vec(strategy):
+        return [draw(strategy) for _ in range(n)]
+
+    v, a, j = vec(st.floats(0.3, 3.0)), vec(st.floats(0.3, 3.0)), vec(st.floats(0.3, 6.0))
+    zero_or = st.one_of(st.just(0.0), unit)
+    return {
+        "p0": [3.0 * x for x in vec(unit)],
+        "pf": [3.0 * x for x in vec(unit)],
+        "v0": [outside * x * lim for x, lim in zip(vec(unit), v, strict=True)],
+        "a0": [outside * x * lim for x, lim in zip(vec(zero_or), a, strict=True)],
+        "vf": [x * lim for x, lim in zip(vec(unit), v, strict=True)],
+        "af": [0.5 * x * lim for x, lim in zip(vec(zero_or), a, strict=True)],
+        "v": v,
+        "a": a,
+        "j": j,
+    }
+
+
+def _reachable(case: dict) -> bool:
+    """Goal velocity not beyond the limit once the goal acceleration's last arc is undone."""
+    return all(
+        abs(vf - af * abs(af) / (2.0 * j)) <= v
+        for vf, af, v, j in zip(case["vf"], case["af"], case["v"], case["j"], strict=True)
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(case=cases())
+def test_any_state_minimum_durations_equal_ruckig(case: dict) -> None:
+    theirs = _ruckig(case, "none")
+    if theirs is None or not _reachable(case):
+        return
+    result = _check_answer(case, _spec(case, "none"), theirs)
+    if result is None:
+        return
+    ours = np.asarray(result.extras["minimum_durations"])
+    expected = np.asarray(theirs.independent_min_durations)
+    assert ours == pytest.approx(expected, rel=1e-6, abs=1e-7)
+
+
+@settings(max_examples=40, deadline=None)
+@given(case=cases())
+def test_any_state_time_sync_equals_ruckig_or_says_blocked(case: dict) -> None:
+    theirs = _ruckig(case, "time")
+    if theirs is None or not _reachable(case):
+        return
+    result = _check_answer(case, _spec(case, "time"), theirs)
+    if result is None:
+        return
+    ours = result.trajectory.duration
+    if any("blocked duration" in note for note in result.notes):
+        assert ours >= theirs.duration * (1.0 - 1e-6)  # later, never a false shorter one
+    else:
+        assert ours == pytest.approx(theirs.duration, rel=1e-6)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    dof=st.integers(2, 3),
+    data=st.data(),
+    s=st.lists(unit, min_size=5, max_size=5),
+)
+def test_phase_sync_moves_on_one_line_in_ruckig_time(dof: int, data, s: list[float]) -> None:
+    case = data.draw(cases(dof=dof, outside=1.0))
+    u = np.array(data.draw(st.lists(unit, min_size=dof, max_size=dof)))
+    if np.linalg.norm(u) < 0.1:
+        return
+    u /= np.linalg.norm(u)
+    p0 = np.array(case["p0"])
+    small = 0.3 * min(min(case["v"]), min(case["a"]))  # keep every joint's states in its limits
+    case.update(
+        pf=(p0 + 3.0 * s[0] * u).tolist(),
+        v0=(small * s[1] * u).tolist(),
+        vf=(small * s[2] * u).tolist(),
+        a0=(small * s[3] * u).tolist(),
+        af=(0.5 * small * s[4] * u).tolist(),
+    )
+    theirs = _ruckig(case, "phase")
+    try:
+        result = _check_answer(case, _spec(case, "phase"), theirs)
+    except Infeasible:
+        assert theirs is None
+        return
+    if result is None:
+        return
+    assert not any("fell back" in note for note in result.notes), result.notes
+    traj = result.trajectory
+    t = np.linspace(traj.start_time, traj.end_time, 101)
+    offsets = traj.evaluate(t) - p0
+    along = offsets @ u
+    assert np.allclose(offsets, np.outer(along, u), atol=1e-9)  # on the line
+    if theirs is not None and _on_line(theirs, p0, u):
+        assert traj.duration == pytest.approx(theirs.duration, rel=1e-6)
+    elif theirs is not None:  # Ruckig fell back to time sync (off the line): it can be faster
+        assert traj.duration >= theirs.duration * (1.0 - 1e-6)
+
+
+def _on_line(trajectory, p0: np.ndarray, u: np.ndarray) -> bool:
+    """Whether Ruckig's answer stays on the line (its phase sync falls back silently)."""
+    for t in np.linspace(0.0, trajectory.duration, 51):
+        offset = np.asarray(trajectory.at_time(t)[0]) - p0
+        if np.linalg.norm(offset - (offset @ u) * u) > 1e-6:
+            return False
+    return True
+
+
+def test_phase_sync_falls_back_to_time_when_states_are_not_parallel() -> None:
+    case = {
+        "p0": [0.0, 0.0],
+        "pf": [1.0, 2.0],
+        "v0": [0.5, 0.0],
+        "a0": [0.0, 0.0],
+        "vf": [0.0, 0.0],
+        "af": [0.0, 0.0],
+        "v": [1.0, 1.0],
+        "a": [1.0, 1.0],
+        "j": [2.0, 2.0],
+    }
+    result = _check_answer(case, _spec(case, "phase"))
+    assert any("velocities[0] is not parallel" in note for note in result.notes)
+    theirs = _ruckig(case, "time")
+    assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6)
+
+
+def test_start_outside_the_limits_is_braked_like_ruckig() -> None:
+    case = {
+        "p0": [0.0],
+        "pf": [1.0],
+        "v0": [2.0],  # twice the velocity limit, accelerating further
+        "a0": [1.5],
+        "vf": [0.0],
+        "af": [0.0],
+        "v": [1.0],
+        "a": [1.0],
+        "j": [2.0],
+    }
+    result = _check_answer(case, _spec(case, "time"))
+    assert result.trajectory.duration == pytest.approx(_ruckig(case, "time").duration, rel=1e-6)
+    assert any("braked back within them" in note for note in result.notes)
+
+
+def test_unreachable_goal_acceleration_names_the_field() -> None:
+    case = {
+        "p0": [0.0],
+        "pf": [1.0],
+        "v0": [0.0],
+        "a0": [0.0],
+        "vf": [0.9],
+        "af": [-1.0],  # the velocity before the last arc would be 0.9 + 1 / 2 = 1.4 > 1
+        "v": [1.0],
+        "a": [1.0],
+        "j": [1.0],
+    }
+    with pytest.raises(Infeasible) as raised:
+        plan_trajectory(_spec(case, "time"))
+    assert raised.value.loc == ("accelerations", 1, 0)
