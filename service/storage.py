@@ -180,6 +180,26 @@ class Storage:
             return None
         return StoredMotion(trajectory_id, int(row[0]), json.loads(row[1]), json.loads(row[2]))
 
+    def link_retarget(self, old_id: str, new_id: str, at: float) -> str | None:
+        """Record in ``old_id``'s stored answer that it was retargeted to ``new_id`` at ``at``.
+
+        Adds ``"retargeted_to": {"id", "at"}`` to the stored body (so ``GET`` shows
+        it). Returns None when linked, else the id it was already retargeted to
+        (a trajectory is retargeted once; retarget the newest one). Atomic.
+        """
+        with self._transaction() as conn:
+            row = conn.execute("SELECT body FROM trajectories WHERE id = ?", (old_id,)).fetchone()
+            body = json.loads(row[0])
+            existing = body.get("retargeted_to")
+            if existing is not None:
+                return str(existing["id"])
+            body["retargeted_to"] = {"id": new_id, "at": at}
+            conn.execute(
+                "UPDATE trajectories SET body = ? WHERE id = ?",
+                (json.dumps(body, allow_nan=False, separators=(",", ":")), old_id),
+            )
+        return None
+
     # -- programs -----------------------------------------------------------
 
     def create_program(

@@ -8,19 +8,28 @@ Unpaced, events go out in chunks and the server's flow control holds the
 generator back while the client is slow. Starlette cancels the generator when
 the client disconnects; a comment line every :data:`KEEPALIVE` seconds keeps
 idle connections open at low rates.
+
+Following a retarget: before every setpoint the stream asks ``follow`` whether
+its trajectory was retargeted; if so it sends ``event: retarget`` (``data:
+{"id", "at", "from_index"}``, no ``id:`` line) and takes the setpoints from
+``from_index`` on from the new trajectory. Event ids are setpoint indices on
+the grid ``t_0 + k / rate`` that old and new trajectory share, so a client that
+reconnects with ``Last-Event-ID: k`` gets ``k + 1`` on, from whichever
+trajectory is current: no gap, no repeat.
 """
 
 from __future__ import annotations
 
 import asyncio
 import json
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from solvers.trajectory import PiecewisePolynomial
 
-__all__ = ["CHUNK", "KEEPALIVE", "setpoint_events"]
+__all__ = ["CHUNK", "KEEPALIVE", "Switch", "setpoint_events"]
 
 #: Setpoints evaluated (and, unpaced, sent) together.
 CHUNK = 256
@@ -48,16 +57,39 @@ async def _wait_until(loop: asyncio.AbstractEventLoop, due: float) -> AsyncItera
             await asyncio.sleep(remaining)
 
 
+@dataclass(frozen=True)
+class Switch:
+    """A retarget the stream follows: the new trajectory and its setpoint times."""
+
+    id: str
+    at: float
+    trajectory: PiecewisePolynomial
+    times: np.ndarray
+
+
+def _retarget_event(switch: Switch, index: int) -> str:
+    data = json.dumps({"id": switch.id, "at": switch.at, "from_index": index})
+    return f"event: retarget\ndata: {data}\n\n"
+
+
 async def setpoint_events(
-    trajectory: PiecewisePolynomial, times: np.ndarray, realtime: bool
+    trajectory: PiecewisePolynomial,
+    times: np.ndarray,
+    realtime: bool,
+    first: int = 0,
+    follow: Callable[[], Switch | None] | None = None,
 ) -> AsyncIterator[str]:
-    """The SSE text of every setpoint at ``times``, then ``event: end``."""
+    """The SSE text of every setpoint at ``times`` from index ``first``, then ``event: end``.
+
+    Paced, setpoint ``k`` leaves ``t_k - t_first`` after the stream starts.
+    """
     loop = asyncio.get_running_loop()
     start = loop.time()
-    t0 = trajectory.start_time
+    origin = float(times[min(first, times.size - 1)])
     pending: list[str] = []
-    for first in range(0, times.size, CHUNK):
-        chunk = times[first : first + CHUNK]
+    k = first
+    while k < times.size:
+        chunk = times[k : k + CHUNK]
         rows = zip(
             chunk.tolist(),
             trajectory.evaluate(chunk, 0).tolist(),
@@ -65,15 +97,22 @@ async def setpoint_events(
             trajectory.evaluate(chunk, 2).tolist(),
             strict=True,
         )
-        for offset, (t, position, velocity, acceleration) in enumerate(rows):
-            if realtime and start + (t - t0) > loop.time():
+        switched = False
+        for t, position, velocity, acceleration in rows:
+            if realtime and start + (t - origin) > loop.time():
                 if pending:
                     yield "".join(pending)
                     pending.clear()
-                async for comment in _wait_until(loop, start + (t - t0)):
+                async for comment in _wait_until(loop, start + (t - origin)):
                     yield comment
-            pending.append(_event(first + offset, t, position, velocity, acceleration))
-        if not realtime:
+            while follow is not None and (switch := follow()) is not None:
+                pending.append(_retarget_event(switch, k))
+                trajectory, times, switched = switch.trajectory, switch.times, True
+            if switched:
+                break
+            pending.append(_event(k, t, position, velocity, acceleration))
+            k += 1
+        if not realtime or switched:
             yield "".join(pending)
             pending.clear()
     pending.append(f"event: end\ndata: {json.dumps({'setpoints': int(times.size)})}\n\n")

@@ -1,20 +1,27 @@
-"""Stored trajectories: ``GET /v1/trajectories/{id}``, its ``/table`` and its ``/stream``."""
+"""Stored trajectories: `GET /v1/trajectories/{id}`, its `/table`, `/stream`, `/retarget`."""
 
 from __future__ import annotations
 
+import json
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Path, Query, Request
+from fastapi import APIRouter, Body, Header, Path, Query, Request
 from fastapi.responses import PlainTextResponse, Response, StreamingResponse
+from starlette.concurrency import run_in_threadpool
 
 from schemas._base import Problem
+from schemas.examples.retarget import RETARGET_EXAMPLES
+from schemas.retarget import RetargetRequest, RetargetResponse
 from schemas.setpoints import MAX_SETPOINT_RATE, SetpointTable
 from schemas.trajectories import TrajectoryBody
+from service.adapters.retarget import limits_for, plan_retarget
 from service.errors import NotFound
+from service.retargets import board_of
 from service.setpoints import csv_table, motion_of, setpoint_times, setpoints
-from service.storage import StoredMotion
+from service.storage import Storage, StoredMotion
 from service.stored import StorageDep
-from service.streaming import setpoint_events
+from service.streaming import Switch, setpoint_events
+from solvers.errors import InvalidInput
 
 __all__ = ["router"]
 
@@ -101,12 +108,91 @@ def stream(
     realtime: Annotated[
         bool, Query(description="pace events in wall-clock time; false: as fast as read")
     ] = True,
+    last_event_id: Annotated[
+        int | None,
+        Header(
+            ge=0,
+            le=10**9,
+            description="resume after this setpoint index (sent by an SSE client on reconnect)",
+        ),
+    ] = None,
 ) -> StreamingResponse:
-    """`data: {"t", "position", "velocity", "acceleration"}` per setpoint, then `event: end`."""
+    """`data: {"t", "position", "velocity", "acceleration"}` per setpoint, then `event: end`.
+
+    Follows retargets: `event: retarget` with `data: {"id", "at", "from_index"}`,
+    then the new trajectory's setpoints. Event ids are setpoint indices on the
+    shared grid `t_0 + k / rate`; `Last-Event-ID: k` resumes at `k + 1`.
+    """
+    max_samples = request.app.state.settings.max_samples
     trajectory = motion_of(_motion(storage, trajectory_id))
-    times = setpoint_times(trajectory, rate, request.app.state.settings.max_samples)
+    times = setpoint_times(trajectory, rate, max_samples)
+    board = board_of(request.app)
+    board.load_chain(storage, trajectory_id)
+    current = [trajectory_id]
+
+    def follow() -> Switch | None:
+        link = board.next(current[0])
+        if link is None:
+            return None
+        new_id, at = link
+        new = motion_of(_motion(storage, new_id))
+        current[0] = new_id
+        return Switch(new_id, at, new, setpoint_times(new, rate, max_samples))
+
+    first = 0 if last_event_id is None else last_event_id + 1
     return StreamingResponse(
-        request.app.state.metrics.track_stream(setpoint_events(trajectory, times, realtime)),
+        request.app.state.metrics.track_stream(
+            setpoint_events(trajectory, times, realtime, first, follow)
+        ),
         media_type="text/event-stream",
         headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"},
     )
+
+
+def _keep_retarget(storage: Storage, old_id: str, answer: RetargetResponse) -> RetargetResponse:
+    new_id = storage.save_trajectory(answer.model_dump(mode="json"))
+    already = storage.link_retarget(old_id, new_id, answer.retargeted_from.at)
+    if already is not None:
+        raise InvalidInput(
+            f"trajectory {old_id} was retargeted to {already} meanwhile; retarget that one",
+            loc=("path", "trajectory_id"),
+            extras={"retargeted_to": already},
+        )
+    return answer.model_copy(update={"id": new_id})
+
+
+@router.post(
+    "/{trajectory_id}/retarget",
+    summary="Retarget a stored (running) motion: same up to `at`, then time-optimal to a new goal",
+    responses=RESPONSES,
+)
+async def retarget_trajectory(
+    request: Request,
+    trajectory_id: TrajectoryId,
+    storage: StorageDep,
+    body: Annotated[RetargetRequest, Body(openapi_examples=RETARGET_EXAMPLES)],
+) -> RetargetResponse:
+    """A new stored trajectory (own `id`): the old one up to `at`, then the fastest motion.
+
+    It starts from the old motion's exact state at `at` (position, velocity,
+    acceleration) and its certificate proves continuity there and the limits
+    over the whole motion. A running `/stream` of the old id follows it.
+    """
+    stored = _motion(storage, trajectory_id)
+    text = storage.trajectory_body(trajectory_id)
+    old_body = json.loads(text) if text is not None else {}
+    if "retargeted_to" in old_body:
+        already = old_body["retargeted_to"]["id"]
+        raise InvalidInput(
+            f"trajectory {trajectory_id} was already retargeted to {already}; retarget that one",
+            loc=("path", "trajectory_id"),
+            extras={"retargeted_to": already},
+        )
+    limits = limits_for(body, old_body, trajectory_id)
+    settings = request.app.state.settings
+    answer = await request.app.state.pool.run(
+        plan_retarget, stored, body, limits, settings.max_samples
+    )
+    kept = await run_in_threadpool(_keep_retarget, storage, trajectory_id, answer)
+    board_of(request.app).record(trajectory_id, str(kept.id), body.at)
+    return kept

@@ -185,11 +185,13 @@ def time_optimal_two_state(
     limits: JointLimits,
     sync: str = "time",
     given: tuple[float, float] | None = None,
+    t0: float = 0.0,
 ) -> MotionResult:
     """Per-joint time-optimal profiles ``start -> goal``, synchronized by ``sync``.
 
-    ``given = (t_0, duration)`` [s] asks for exactly that duration (all joints
-    arrive together); it is refused when shorter than the slowest joint's minimum.
+    The motion starts at ``t0`` [s]; ``given = (t_0, duration)`` [s] asks for
+    exactly that duration from ``t_0`` (all joints arrive together); it is
+    refused when shorter than the slowest joint's minimum.
     """
     clock = time.perf_counter()
     if sync not in ("time", "phase", "none"):
@@ -197,7 +199,7 @@ def time_optimal_two_state(
     _check_goal(goal, limits)
     notes: list[str] = []
     if sync == "phase":
-        t0 = 0.0 if given is None else given[0]
+        t0 = t0 if given is None else given[0]
         line = line_move(start, goal, limits, given, t0)
         if isinstance(line, str):
             notes.append(f"sync = phase: {line}; fell back to sync = time")
@@ -222,7 +224,7 @@ def time_optimal_two_state(
         mode, total = kernel.GIVEN, given[1]
     else:
         mode, total = (kernel.NONE if sync == "none" else kernel.SLOWEST), 0.0
-    t0 = 0.0 if given is None else given[0]
+    t0 = t0 if given is None else given[0]
     status, joint, minimum, breaks, coefficients = move.plan(mode, total, t0)
     if status == kernel.NO_PROFILE:
         raise Infeasible(
