@@ -8,7 +8,11 @@
   ours exactly from the polynomial roots), time per path;
 - robotics-toolbox ``mtraj(trapezoidal)`` for the ruckig moves: the duration it
   needs to respect the same limits (its peak velocity/acceleration scale with
-  1/T and 1/T^2), and its time per call.
+  1/T and 1/T^2), and its time per call;
+- ruckig from any state: random 6-joint moves with start velocities and
+  accelerations up to 1.5 times the limits (so many start outside them and are
+  braked first) and any goal state within them; per-joint minimum durations
+  (sync none), time-sync durations, and time per trajectory.
 
 Medians of several runs; ratios are ours / theirs. Our timings are in-process
 calls with prepared inputs, like ruckig's (its ``InputParameter`` is built once).
@@ -256,10 +260,102 @@ def _toppra_table(quick: bool) -> list[str]:
     return rows
 
 
+def _any_state_moves(count: int, seed: int = 1) -> list[dict[str, np.ndarray]]:
+    rng = np.random.default_rng(seed)
+    moves = []
+    for move in _moves(count, seed):
+        v, a, j = move["v"], move["a"], move["j"]
+        vf = rng.uniform(-1.0, 1.0, 6) * v
+        af = rng.uniform(-0.5, 0.5, 6) * a
+        af = np.where(np.abs(vf - af * np.abs(af) / (2.0 * j)) <= v, af, 0.0)  # reachable goal
+        moves.append(
+            dict(
+                move,
+                v0=rng.uniform(-1.5, 1.5, 6) * v,
+                a0=rng.uniform(-1.5, 1.5, 6) * a,
+                vf=vf,
+                af=af,
+            )
+        )
+    return moves
+
+
+def _any_state_calls(
+    move: dict[str, np.ndarray], mode: str
+) -> tuple[Callable[[], object], Callable[[], object]]:
+    """Ruckig's ``calculate`` and our kernel's fused plan for one any-state move."""
+    import ruckig
+
+    from solvers.trajectory import _profile_kernel as kernel
+
+    inp = ruckig.InputParameter(6)
+    inp.current_position, inp.target_position = list(move["start"]), list(move["goal"])
+    inp.current_velocity, inp.target_velocity = list(move["v0"]), list(move["vf"])
+    inp.current_acceleration, inp.target_acceleration = list(move["a0"]), list(move["af"])
+    inp.max_velocity, inp.max_acceleration = list(move["v"]), list(move["a"])
+    inp.max_jerk = list(move["j"])
+    inp.synchronization = (
+        ruckig.Synchronization.No if mode == "none" else ruckig.Synchronization.Time
+    )
+    otg, trajectory = ruckig.Ruckig(6), ruckig.Trajectory(6)
+
+    def theirs() -> object:
+        result = otg.calculate(inp, trajectory)
+        return None if result not in (ruckig.Result.Working, ruckig.Result.Finished) else trajectory
+
+    args = tuple(move[k] for k in ("start", "goal", "v0", "vf", "a0", "af", "v", "a", "j"))
+    code = kernel.NONE if mode == "none" else kernel.SLOWEST
+    return theirs, lambda: kernel.plan_states(*args, code, 0.0, 0.0)
+
+
+def _any_state_table(quick: bool) -> list[str]:
+    """Our profiles from any state against ruckig's (durations, time per trajectory)."""
+    moves = _any_state_moves(20 if quick else 200)
+    repeats = 5 if quick else 15
+    rows = [
+        "| sync | moves ruckig solves | equal to 1e-6 | max rel. diff (equal ones) | ours later "
+        "(blocked) | ruckig [us] | ours: trajectory [us] | ratio |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for mode in ("none", "time"):
+        solved = equal = later = 0
+        worst = 0.0
+        t_theirs: list[float] = []
+        t_ours: list[float] = []
+        for move in moves:
+            theirs, ours = _any_state_calls(move, mode)
+            trajectory = theirs()
+            if trajectory is None:
+                continue
+            solved += 1
+            status, _, minimum, breaks, _ = ours()  # type: ignore[misc]
+            if mode == "none":
+                expected = np.asarray(trajectory.independent_min_durations)  # type: ignore[attr-defined]
+                diff = float(np.max(np.abs(minimum - expected) / np.maximum(expected, 1e-9)))
+            else:
+                got = breaks[-1] - breaks[0] if status == 0 else math.inf
+                diff = abs(got - trajectory.duration) / trajectory.duration  # type: ignore[attr-defined]
+            if diff <= 1e-6:
+                equal += 1
+                worst = max(worst, diff)
+            else:
+                later += 1
+            t_theirs.append(_median_time(theirs, repeats))
+            t_ours.append(_median_time(ours, repeats))
+        r, o = statistics.median(t_theirs) * 1e6, statistics.median(t_ours) * 1e6
+        rows.append(
+            f"| {mode} | {solved} | {equal} | {worst:.2e} | {later} | {r:.2f} | {o:.1f} | "
+            f"{o / r:.0f}x |"
+        )
+    return rows
+
+
 def main(quick: bool = False) -> str:
     """Markdown tables (see the module docstring)."""
     lines = ["### Two states: ruckig and robotics-toolbox", ""]
     lines += _ruckig_table(quick)
+    lines += ["", "### Any state to any state: ruckig", ""]
+    lines += _any_state_table(quick)
     lines += ["", "### Through waypoints: toppra", ""]
     lines += _toppra_table(quick)
     return "\n".join(lines)

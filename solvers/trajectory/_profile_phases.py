@@ -28,7 +28,7 @@ from solvers.trajectory._profile_families import (
     params,
     residual,
 )
-from solvers.trajectory._profile_ramps import MAX_PHASES, brake, integrate, peak_speed, push
+from solvers.trajectory._profile_ramps import MAX_PHASES, brake, integrate, push, within_speed
 from solvers.trajectory._profile_roots import acceleration_grid, brentq, roots, speed_grid
 
 __all__ = ["GENTLE", "fixed_time_from", "minimum_time_from"]
@@ -158,7 +158,7 @@ def _keep(
     covered, _, _ = integrate(trial, 0, n, 0.0, par[0], par[1])
     if abs(covered - par[7]) > 1e-12 * max(1.0, abs(par[7])):
         return best_n, best_time
-    if peak_speed(trial, 0, n, par[0]) > par[4] * (1.0 + 1e-12):
+    if not within_speed(trial, 0, n, par[0], par[4]):
         return best_n, best_time
     total = trial[:n, 0].sum()
     if total < best_time:
@@ -222,19 +222,18 @@ def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
         if _ramp_time(vc, a, j) < 0.5 * GENTLE * duration and abs(gentle) < vmax:
             return _gentle(out, distance, duration, j)
         return _solved(out, math.copysign(abs(vc), distance), duration, par)
-    fine = speed_grid(par, 64)
-    speeds = np.empty(2 * (fine.size + 40))
+    fine = speed_grid(par, 32)
+    speeds = np.empty(fine.size + 80)
     speeds[: fine.size] = fine
     speeds[fine.size : fine.size + 40] = 10.0 ** np.linspace(-9.0, 0.0, 40) * vmax
-    half = fine.size + 40
-    speeds[half:] = -speeds[:half]
+    speeds[fine.size + 40 :] = -speeds[fine.size : fine.size + 40]  # slow cruises, both signs
     speeds = np.unique(speeds)
     speeds = speeds[speeds != 0.0]
     found = roots(EXCESS, speeds, par)
     order = np.argsort(np.abs(found))
     for k in order:
         n = _solved(out, found[k], duration, par)
-        if n >= 0 and peak_speed(out, 0, n, v0) <= vmax * (1.0 + 1e-12):
+        if n >= 0 and within_speed(out, 0, n, v0, vmax):
             return n
     return -1
 

@@ -28,7 +28,16 @@ from numpy.typing import NDArray
 
 from solvers._numba import numba
 
-__all__ = ["MAX_PHASES", "arc", "brake", "integrate", "peak_speed", "push", "ramp"]
+__all__ = [
+    "MAX_PHASES",
+    "arc",
+    "brake",
+    "integrate",
+    "peak_speed",
+    "push",
+    "ramp",
+    "within_speed",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -147,6 +156,33 @@ def peak_speed(table: FloatArray, first: int, stop: int, v: float) -> float:
         v += h * (acc + h * jerk / 2.0)
         top = max(top, abs(v))
     return top
+
+
+@_jit
+def within_speed(table: FloatArray, first: int, stop: int, v: float, vmax: float) -> bool:
+    """Whether ``|velocity| <= vmax`` over phases ``first..stop-1`` once it first holds.
+
+    Until then (a start the brake left above the limit, on its way back) the
+    speed may not grow beyond the start's. Checked at every phase end and every
+    zero of the acceleration inside a phase (the speed is monotone in between).
+    """
+    bound = vmax * (1.0 + 1e-12)
+    start = abs(v) * (1.0 + 1e-12)
+    inside = abs(v) <= bound
+    for k in range(first, stop):
+        h, acc, jerk = table[k, 0], table[k, 1], table[k, 2]
+        if jerk != 0.0:
+            t = -acc / jerk
+            if 0.0 < t < h:
+                speed = abs(v + t * (acc + t * jerk / 2.0))
+                if speed > (bound if inside else start):
+                    return False
+                inside = inside or speed <= bound
+        v += h * (acc + h * jerk / 2.0)
+        if abs(v) > (bound if inside else start):
+            return False
+        inside = inside or abs(v) <= bound
+    return inside
 
 
 @_jit
