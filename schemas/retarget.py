@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from pydantic import Field
 
-from schemas._base import ResponseModel, SampleRate, StrictModel, Time
+from schemas._base import Coordinate, ResponseModel, SampleRate, StrictModel, Time
+from schemas.cartesian import TrackRequest, TrackResponse
+from schemas.robots import Angle, Quaternion
 from schemas.trajectories import JointLimits, JointVector, TrajectoryBody
 
-__all__ = ["RetargetLink", "RetargetRequest", "RetargetResponse", "TargetState"]
+__all__ = [
+    "RetargetLink",
+    "RetargetRequest",
+    "RetargetResponse",
+    "TargetState",
+    "TrackObservation",
+    "TrackRetargetResponse",
+]
 
 
 class TargetState(StrictModel):
@@ -51,3 +62,32 @@ class RetargetResponse(TrajectoryBody):
 
     retargeted_from: RetargetLink
     limits: JointLimits = Field(description="the limits of the new motion (stored with it)")
+
+
+class TrackObservation(StrictModel):
+    """The part seen again: its measured position and velocity at time ``t``."""
+
+    t: Time = Field(
+        description="when the part was measured [s], on the stored answer's clock; the motion "
+        "changes from then on"
+    )
+    position: Annotated[list[Coordinate], Field(min_length=2, max_length=3)] = Field(
+        description="the part's position at t [m]"
+    )
+    velocity: Annotated[
+        list[Annotated[float, Field(ge=-100.0, le=100.0)]], Field(min_length=2, max_length=3)
+    ] = Field(description="the part's velocity from t on [m/s]")
+    orientation: Angle | Quaternion | None = Field(
+        default=None, description="the part's orientation; omitted: the hand's at t"
+    )
+    track: TrackRequest = Field(
+        description="the request the stored answer answered (a stored answer does not keep its "
+        "request): its robot, limits and tracking options are used again; its start and "
+        "target are superseded by the stored motion and this observation"
+    )
+
+
+class TrackRetargetResponse(TrackResponse):
+    """The retargeted track: a new stored answer (its own ``id``)."""
+
+    retargeted_from: RetargetLink

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["RETARGET_EXAMPLES", "RETARGET_ME"]
+__all__ = ["RETARGET_EXAMPLES", "RETARGET_ME", "TRACK_ME", "TRACK_OBSERVATION_EXAMPLES"]
 
 #: the trajectory the examples retarget (``POST /v1/trajectories?store=true``)
 RETARGET_ME: dict[str, Any] = {
@@ -58,6 +58,29 @@ RETARGET_EXAMPLES: dict[str, dict[str, Any]] = {
             "at": 1.2,
             "target": {"position": [2.0, -1.0]},
             "limits": {"velocity": [0.5, 0.5], "acceleration": [1.0, 1.0], "jerk": [5.0, 5.0]},
+        },
+    },
+}
+
+#: the track request the observation examples re-observe (stored by ``/v1/trajectories/track``)
+TRACK_ME: dict[str, Any] = {
+    "robot": {"preset": "planar_2r"},
+    "start": [0.0, 1.5],
+    "target": {"position": [1.5, -0.8], "velocity": [0.0, 0.1]},
+    "tracking_time": 2.0,
+}
+
+TRACK_OBSERVATION_EXAMPLES: dict[str, dict[str, Any]] = {
+    "part_faster_and_shifted": {
+        "summary": "the part seen at t = 1 s, 5 cm further along x and moving at 0.12 m/s",
+        "description": "First store a track answer: POST /v1/trajectories/track?store=true with "
+        "the planar_2r_conveyor example (the `track` field below), then put its `id` in the "
+        "path. The new approach starts from the stored motion's state at t = 1 s.",
+        "value": {
+            "t": 1.0,
+            "position": [1.55, -0.7],
+            "velocity": [0.0, 0.12],
+            "track": TRACK_ME,
         },
     },
 }

@@ -4,22 +4,33 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from schemas.retarget import RetargetLink, RetargetRequest, RetargetResponse
+from schemas.cartesian import MeetingState, TrackingSummary
+from schemas.retarget import (
+    RetargetLink,
+    RetargetRequest,
+    RetargetResponse,
+    TrackObservation,
+    TrackRetargetResponse,
+)
 from schemas.trajectories import JointLimits
 from service.adapters.motion import body_fields
+from service.adapters.robots import robot_from_spec, target_pose
 from service.setpoints import motion_of
 from service.storage import StoredMotion
+from solvers.cartesian import ConveyorPart, certify_track, default_min_manipulability
+from solvers.cartesian.retrack import retrack
 from solvers.errors import InvalidInput
-from solvers.trajectory._result import certify_motion
+from solvers.trajectory._result import CertifiedMotion, certify_motion
 from solvers.trajectory.retarget import retarget
 from solvers.trajectory.time_optimal import JointLimits as SolverLimits
 from solvers.trajectory.time_optimal import State
 
-__all__ = ["limits_for", "plan_retarget", "retargeted_to"]
+__all__ = ["limits_for", "plan_retarget", "plan_track_observation", "retargeted_to"]
 
 
 def limits_for(request: RetargetRequest, body: dict[str, Any], trajectory_id: str) -> JointLimits:
@@ -97,3 +108,70 @@ def retargeted_to(body_text: str) -> tuple[str, float] | None:
     """The ``retargeted_to`` link of a stored answer, if any."""
     link = json.loads(body_text).get("retargeted_to")
     return None if link is None else (str(link["id"]), float(link["at"]))
+
+
+def plan_track_observation(
+    stored: StoredMotion, observation: TrackObservation, max_samples: int, time_budget: float
+) -> TrackRetargetResponse:
+    """Retarget a stored track answer to a re-observed part (runs in a worker thread)."""
+    track = observation.track
+    robot = robot_from_spec(track.robot, track.limits)
+    if stored.dof != robot.dof:
+        raise InvalidInput(
+            f"track.robot has {robot.dof} joints; the stored answer has {stored.dof}",
+            loc=("track", "robot"),
+        )
+    pose = target_pose(robot, observation.position, observation.orientation, "position")
+    velocity = np.asarray(observation.velocity, dtype=float)
+    if velocity.size != robot.position_dim:
+        raise InvalidInput(
+            f"velocity has {velocity.size} coordinates; {robot.name} needs {robot.position_dim}",
+            loc=("velocity",),
+        )
+    at = observation.t
+    part = ConveyorPart(pose.position - velocity * at, velocity, pose.orientation)
+    threshold = (
+        default_min_manipulability(robot)
+        if track.min_manipulability is None
+        else track.min_manipulability
+    )
+    result, whole = retrack(
+        robot,
+        motion_of(stored),
+        at,
+        part,
+        tracking_time=track.tracking_time,
+        min_manipulability=threshold,
+        max_meeting_time=track.max_meeting_time,
+        knot_interval=track.knot_interval,
+        tracking_tolerance=track.tracking_tolerance,
+        time_budget=time_budget,
+    )
+    certified, report = certify_track(robot, result, strict=track.strict)
+    shown = CertifiedMotion(replace(certified.motion, trajectory=whole), certified.certificate)
+    body = body_fields(shown, "track", track.sample_rate, max_samples)
+    body["diagnostics"].notes.extend(
+        [
+            *result.notes,
+            "the certificate covers the motion from t on (the kept part is the "
+            "stored answer's, certified with it)",
+        ]
+    )
+    meet = result.part.pose(result.meeting_time)
+    return TrackRetargetResponse(
+        **body,
+        meeting_time=result.meeting_time,
+        meeting=MeetingState(
+            position=meet.position.tolist(),
+            velocity=result.part.velocity.tolist(),
+            joints=result.meeting_q.tolist(),
+            joint_velocity=result.meeting_qdot.tolist(),
+        ),
+        tracking=TrackingSummary(
+            max_distance=report.max_sampled,
+            bound=report.bound,
+            t=report.t,
+            knots=int(result.knot_times.size),
+        ),
+        retargeted_from=RetargetLink(id=stored.id, at=at),
+    )

@@ -3,23 +3,28 @@
 from __future__ import annotations
 
 import json
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal, TypeVar
 
 from fastapi import APIRouter, Body, Header, Path, Query, Request
 from fastapi.responses import PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
 
 from schemas._base import Problem
-from schemas.examples.retarget import RETARGET_EXAMPLES
-from schemas.retarget import RetargetRequest, RetargetResponse
+from schemas.examples.retarget import RETARGET_EXAMPLES, TRACK_OBSERVATION_EXAMPLES
+from schemas.retarget import (
+    RetargetRequest,
+    RetargetResponse,
+    TrackObservation,
+    TrackRetargetResponse,
+)
 from schemas.setpoints import MAX_SETPOINT_RATE, SetpointTable
 from schemas.trajectories import TrajectoryBody
-from service.adapters.retarget import limits_for, plan_retarget
+from service.adapters.retarget import limits_for, plan_retarget, plan_track_observation
 from service.errors import NotFound
 from service.retargets import board_of
 from service.setpoints import csv_table, motion_of, setpoint_times, setpoints
 from service.storage import Storage, StoredMotion
-from service.stored import StorageDep
+from service.stored import StorageDep, get_storage
 from service.streaming import Switch, setpoint_events
 from solvers.errors import InvalidInput
 
@@ -149,7 +154,10 @@ def stream(
     )
 
 
-def _keep_retarget(storage: Storage, old_id: str, answer: RetargetResponse) -> RetargetResponse:
+AnswerT = TypeVar("AnswerT", RetargetResponse, TrackRetargetResponse)
+
+
+def _keep_retarget(storage: Storage, old_id: str, answer: AnswerT) -> AnswerT:
     new_id = storage.save_trajectory(answer.model_dump(mode="json"))
     already = storage.link_retarget(old_id, new_id, answer.retargeted_from.at)
     if already is not None:
@@ -159,6 +167,28 @@ def _keep_retarget(storage: Storage, old_id: str, answer: RetargetResponse) -> R
             extras={"retargeted_to": already},
         )
     return answer.model_copy(update={"id": new_id})
+
+
+def _retargetable(storage: Storage, trajectory_id: str) -> tuple[StoredMotion, dict[str, Any]]:
+    """The stored motion and answer; a 404 if there is none, a 422 if already retargeted."""
+    stored = _motion(storage, trajectory_id)
+    text = storage.trajectory_body(trajectory_id)
+    old_body: dict[str, Any] = json.loads(text) if text is not None else {}
+    if "retargeted_to" in old_body:
+        already = old_body["retargeted_to"]["id"]
+        raise InvalidInput(
+            f"trajectory {trajectory_id} was already retargeted to {already}; retarget that one",
+            loc=("path", "trajectory_id"),
+            extras={"retargeted_to": already},
+        )
+    return stored, old_body
+
+
+async def _store_and_link(request: Request, old_id: str, answer: AnswerT) -> AnswerT:
+    storage = get_storage(request)
+    kept = await run_in_threadpool(_keep_retarget, storage, old_id, answer)
+    board_of(request.app).record(old_id, str(kept.id), answer.retargeted_from.at)
+    return kept
 
 
 @router.post(
@@ -178,21 +208,41 @@ async def retarget_trajectory(
     acceleration) and its certificate proves continuity there and the limits
     over the whole motion. A running `/stream` of the old id follows it.
     """
-    stored = _motion(storage, trajectory_id)
-    text = storage.trajectory_body(trajectory_id)
-    old_body = json.loads(text) if text is not None else {}
-    if "retargeted_to" in old_body:
-        already = old_body["retargeted_to"]["id"]
-        raise InvalidInput(
-            f"trajectory {trajectory_id} was already retargeted to {already}; retarget that one",
-            loc=("path", "trajectory_id"),
-            extras={"retargeted_to": already},
-        )
+    stored, old_body = _retargetable(storage, trajectory_id)
     limits = limits_for(body, old_body, trajectory_id)
     settings = request.app.state.settings
     answer = await request.app.state.pool.run(
         plan_retarget, stored, body, limits, settings.max_samples
     )
-    kept = await run_in_threadpool(_keep_retarget, storage, trajectory_id, answer)
-    board_of(request.app).record(trajectory_id, str(kept.id), body.at)
-    return kept
+    return await _store_and_link(request, trajectory_id, answer)
+
+
+@router.post(
+    "/track/{trajectory_id}/observation",
+    summary="The tracked part seen again: retarget a stored track answer to meet it",
+    responses=RESPONSES,
+)
+async def observe_track(
+    request: Request,
+    trajectory_id: TrajectoryId,
+    storage: StorageDep,
+    body: Annotated[TrackObservation, Body(openapi_examples=TRACK_OBSERVATION_EXAMPLES)],
+) -> TrackRetargetResponse:
+    """A new stored answer: the old motion up to `t`, then a new meeting and tracking.
+
+    The approach starts from the stored motion's exact state at `t` and meets
+    the part as re-observed (position and velocity at `t`) in pose and
+    velocity. A running `/stream` of the old id follows it.
+    """
+    stored, old_body = _retargetable(storage, trajectory_id)
+    if old_body.get("method") != "track":
+        raise InvalidInput(
+            f"trajectory {trajectory_id} is a {old_body.get('method')!r} answer, not a track "
+            "answer; use /v1/trajectories/{id}/retarget",
+            loc=("path", "trajectory_id"),
+        )
+    settings = request.app.state.settings
+    answer = await request.app.state.pool.run(
+        plan_track_observation, stored, body, settings.max_samples, settings.solve_timeout
+    )
+    return await _store_and_link(request, trajectory_id, answer)

@@ -30,7 +30,7 @@ from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._result import MotionResult
 from solvers.trajectory.time_optimal import JointLimits, State, time_optimal_two_state
 
-__all__ = ["kept_part", "retarget"]
+__all__ = ["joined", "kept_part", "retarget", "state_at"]
 
 FloatArray = NDArray[np.float64]
 
@@ -45,7 +45,7 @@ def kept_part(old: PiecewisePolynomial, at: float) -> tuple[FloatArray, FloatArr
     return np.append(breaks[:m], at), old.coefficients[:m]
 
 
-def _state_at(old: PiecewisePolynomial, at: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def state_at(old: PiecewisePolynomial, at: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Position, velocity, acceleration at ``at`` on the piece that ends there (left values)."""
     breaks = old.breakpoints
     m = max(int(np.searchsorted(breaks, at, side="left")) - 1, 0)
@@ -80,6 +80,16 @@ def _pad(coefficients: FloatArray, order: int) -> FloatArray:
     return coefficients if extra <= 0 else np.pad(coefficients, ((0, 0), (0, 0), (0, extra)))
 
 
+def joined(old: PiecewisePolynomial, at: float, tail: PiecewisePolynomial) -> PiecewisePolynomial:
+    """The old motion's pieces up to ``at``, then ``tail`` (which starts at ``at``)."""
+    kept_breaks, kept_coefficients = kept_part(old, at)
+    order = max(kept_coefficients.shape[2], tail.coefficients.shape[2])
+    return PiecewisePolynomial(
+        np.concatenate([kept_breaks, tail.breakpoints[1:]]),
+        np.concatenate([_pad(kept_coefficients, order), _pad(tail.coefficients, order)]),
+    )
+
+
 def retarget(
     old: PiecewisePolynomial, at: float, target: State, limits: JointLimits
 ) -> MotionResult:
@@ -96,18 +106,12 @@ def retarget(
             f"target.position has {target.position.size} joints; the trajectory has {old.dof}",
             loc=("target", "position"),
         )
-    position, velocity, acceleration = _state_at(old, at)
+    position, velocity, acceleration = state_at(old, at)
     jerk_limited = limits.jerk_limited
     start = State(position, velocity, acceleration if jerk_limited else np.zeros(old.dof))
     new = time_optimal_two_state(start, target, limits, "time", t0=at)
-    kept_breaks, kept_coefficients = kept_part(old, at)
-    tail = new.trajectory
-    order = max(kept_coefficients.shape[2], tail.coefficients.shape[2])
-    trajectory = PiecewisePolynomial(
-        np.concatenate([kept_breaks, tail.breakpoints[1:]]),
-        np.concatenate([_pad(kept_coefficients, order), _pad(tail.coefficients, order)]),
-    )
-    kept = PiecewisePolynomial(kept_breaks, kept_coefficients)
+    trajectory = joined(old, at, new.trajectory)
+    kept = PiecewisePolynomial(*kept_part(old, at))
     notes = [f"kept the old motion on [{old.start_time:.9g}, {at:.9g}] s unchanged"]
     bounds = dict(new.promises.limits)
     for d, bound in list(bounds.items()):
@@ -121,14 +125,14 @@ def retarget(
             )
     continuity = min(_continuity(old, 2), new.promises.continuity_order)
     bc = BoundaryCondition
-    joined = [
+    at_state = [
         bc(at, j, d, float(value[j]), "the old motion's state at `at` (continuity across it)")
         for d, value in enumerate((position, velocity, acceleration)[: 3 if jerk_limited else 2])
         for j in range(old.dof)
     ]
     ends = [b for b in new.promises.boundary if b.time != at]
     promises = replace(
-        new.promises, boundary=joined + ends, continuity_order=continuity, limits=bounds
+        new.promises, boundary=at_state + ends, continuity_order=continuity, limits=bounds
     )
     return replace(
         new,

@@ -15,7 +15,12 @@ import httpx
 import numpy as np
 import pytest
 
-from schemas.examples.retarget import RETARGET_EXAMPLES, RETARGET_ME
+from schemas.examples.retarget import (
+    RETARGET_EXAMPLES,
+    RETARGET_ME,
+    TRACK_ME,
+    TRACK_OBSERVATION_EXAMPLES,
+)
 from tests.service.test_stored_http import _events, _store
 
 pytestmark = pytest.mark.http
@@ -147,3 +152,35 @@ def test_refusals_name_the_field(http: httpx.Client) -> None:
     assert again.json()["errors"][0]["loc"] == ["path", "trajectory_id"]
     missing = _retarget(http, "0" * 32, {"at": 1.0, "target": {"position": [0, 0]}})
     assert missing.status_code == 404
+
+
+def test_a_track_observation_retargets_the_approach_to_meet_the_part(http: httpx.Client) -> None:
+    r = http.post("/v1/trajectories/track", params={"store": "true"}, json=TRACK_ME)
+    assert r.status_code == 200, r.text
+    old = r.json()
+    example = TRACK_OBSERVATION_EXAMPLES["part_faster_and_shifted"]["value"]
+    answer = http.post(f"/v1/trajectories/track/{old['id']}/observation", json=example)
+    assert answer.status_code == 200, answer.text
+    new = answer.json()
+    assert new["verification"]["ok"] is True
+    assert new["id"] != old["id"] and new["retargeted_from"] == {"id": old["id"], "at": 1.0}
+    kept = int(np.searchsorted(old["breakpoints"], 1.0, side="left"))
+    assert new["coefficients"][:kept] == old["coefficients"][:kept]
+    meet = new["meeting_time"]
+    assert meet > 1.0
+    expected = np.array(example["position"]) + np.array(example["velocity"]) * (meet - 1.0)
+    assert new["meeting"]["position"] == pytest.approx(expected.tolist(), abs=1e-12)
+    assert new["meeting"]["velocity"] == example["velocity"]
+    checks = new["verification"]["checks"]
+    hand = [c for c in checks if c["quantity"] in ("hand_position", "hand_velocity")]
+    assert {c["quantity"] for c in hand} == {"hand_position", "hand_velocity"}
+    assert all(c["ok"] for c in hand)
+    at_one = {c["quantity"] for c in checks if c["kind"] == "boundary" and c["t"] == 1.0}
+    assert {"position", "velocity", "acceleration"} <= at_one  # continuity across t = 1 s
+    refused = http.post(
+        f"/v1/trajectories/track/{old['id']}/observation", json={**example, "t": 1.2}
+    )
+    assert refused.status_code == 422  # already retargeted: observe the newest answer
+    plain = _store(http, RETARGET_ME)
+    wrong = http.post(f"/v1/trajectories/track/{plain['id']}/observation", json=example)
+    assert wrong.status_code == 422
