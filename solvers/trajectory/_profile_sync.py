@@ -76,7 +76,7 @@ def solve_states(
             return NO_MOTION, slowest, minimum, phases, counts
         duration = minimum[slowest]
     for q in range(dof):
-        if minimum[q] == duration:
+        if minimum[q] >= duration * (1.0 - 1e-12):  # its own minimum, to rounding (ties)
             continue
         counts[q] = fixed_time_from(
             phases[q],

@@ -246,7 +246,7 @@ def time_optimal_two_state(
             loc=("waypoints", 1),
         )
     if mode == kernel.SLOWEST:
-        total = float(minimum[joint])
+        total = float(minimum.max())  # the slowest joint (`joint` may be a blocked one)
     if status == kernel.BLOCKED and given is None:  # a blocked duration: the next one that works
         later = move.next_common_duration(total)
         if later is not None:

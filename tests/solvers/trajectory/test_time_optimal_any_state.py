@@ -255,3 +255,24 @@ def test_unreachable_goal_acceleration_names_the_field() -> None:
     with pytest.raises(Infeasible) as raised:
         plan_trajectory(_spec(case, "time"))
     assert raised.value.loc == ("accelerations", 1, 0)
+
+
+def test_a_blocked_joint_that_is_not_the_slowest_moves_everyone_to_a_common_duration() -> None:
+    # joint 0 (own minimum 0.33 s) cannot take joint 1's 3.94 s exactly in our family
+    case = {
+        "p0": [-0.046616599264404535, 0.1402160206224825],
+        "pf": [-0.4378640626069963, 0.7235664505557129],
+        "v0": [-1.1488053585616118, 0.08039681378609208],
+        "a0": [-0.050245912518279374, -1.7245058344192936],
+        "vf": [-1.1896080033126208, -0.14994225133826347],
+        "af": [-0.10937731242211689, -0.14382829383240345],
+        "v": [2.38961957532551, 2.4398036672007026],
+        "a": [1.2294155769898614, 1.7471604900929836],
+        "j": [5.100269144672436, 3.1457839949908353],
+    }
+    result = _check_answer(case, _spec(case, "time"))
+    theirs = _ruckig(case, "time")
+    assert result.trajectory.duration >= theirs.duration * (1.0 - 1e-6)
+    assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6) or any(
+        "blocked duration" in note for note in result.notes
+    )
