@@ -26,6 +26,8 @@ from typing import Any
 import httpx
 import pytest
 
+from schemas.examples.retarget import RETARGET_ME, TRACK_ME
+
 pytestmark = pytest.mark.http
 
 GENERATOR = shutil.which("openapi-python-client") or str(
@@ -95,6 +97,20 @@ def _call(package: ModuleType, operation_id: str, **values: Any) -> Any:
         return module.sync_detailed(client=client, **kwargs)
 
 
+def _post(base: str, path: str, spec: dict[str, Any]) -> dict[str, Any]:
+    """The answer to the first named example of ``POST path``."""
+    answer = httpx.post(f"{base}{path}", json=_first_example(spec["paths"][path]["post"]))
+    assert answer.status_code in (200, 201), answer.text
+    return dict(answer.json())
+
+
+def _stored(base: str, endpoint: str, body: dict[str, Any]) -> str:
+    """The id of ``body`` planned at ``/v1/trajectories{endpoint}`` and stored."""
+    answer = httpx.post(f"{base}/v1/trajectories{endpoint}?store=true", json=body, timeout=60)
+    assert answer.status_code == 200, answer.text
+    return str(answer.json()["id"])
+
+
 def _first_example(op: dict[str, Any]) -> Any:
     examples = op["requestBody"]["content"]["application/json"]["examples"]
     return next(iter(examples.values()))["value"]
@@ -113,9 +129,18 @@ def test_generated_client_on_every_endpoint(
     values = {
         "trajectory_id": stored["id"],
         "program_id": program["id"],
+        "session_id": _post(live_server, "/v1/navigation", spec)["id"],
         "rate": 10.0,
         "realtime": False,
         "image_format": "svg",
+    }
+    # the operations on a trajectory of their own kind: a retarget needs a time-optimal
+    # motion that lasts past the examples' `at`, a track observation a stored track answer
+    own_trajectory = {
+        "/v1/trajectories/{trajectory_id}/retarget": _stored(live_server, "", RETARGET_ME),
+        "/v1/trajectories/track/{trajectory_id}/observation": _stored(
+            live_server, "/track", TRACK_ME
+        ),
     }
     called = set()
     for path, ops in spec["paths"].items():
@@ -123,6 +148,8 @@ def test_generated_client_on_every_endpoint(
             module = _module(package, op["operationId"])
             names = set(inspect.signature(module.sync_detailed).parameters)
             kwargs = {k: v for k, v in values.items() if k in names}
+            if path in own_trajectory:
+                kwargs["trajectory_id"] = own_trajectory[path]
             if "body" in names:
                 kwargs["body"] = _first_example(op)
                 if path.endswith("/replay"):
@@ -149,6 +176,9 @@ def test_generated_client_on_every_endpoint(
     delete = _op(spec, "/v1/programs/{program_id}", "delete")
     assert _call(package, delete, program_id=program["id"]).status_code == 204
     called.add(delete)
+    forget = _op(spec, "/v1/navigation/{session_id}", "delete")
+    assert _call(package, forget, session_id=values["session_id"]).status_code == 204
+    called.add(forget)
     every = {op["operationId"] for ops in spec["paths"].values() for op in ops.values()}
     assert called == every
 
