@@ -9,7 +9,7 @@ services:
       - "8000:8000"
     environment:
       WAYPATH_DATABASE_URL: sqlite:////data/waypath.sqlite3
-      WAYPATH_MAX_CONCURRENT_SOLVES: "4"
+      WAYPATH_PLANNER_WORKERS: "0"
     volumes:
       - waypath-data:/data
     restart: unless-stopped

@@ -15,9 +15,11 @@ from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.guards import JsonBodyGuard
 from service.metrics import MetricsMiddleware, ServiceMetrics
-from service.pool import PlannerPool
+from service.planners import install_pool_error_handlers, make_pool, pool_lifespan
+from service.request_id import RequestIdMiddleware
 from service.routes import (
     cartesian,
+    faults,
     health,
     metrics,
     paths,
@@ -28,7 +30,6 @@ from service.routes import (
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
-from solvers.kernels import start_warm_up
 
 __all__ = ["app", "create_app"]
 
@@ -42,9 +43,8 @@ Errors are RFC 9457 `application/problem+json` documents.
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Start compiling the numba kernels in the background, then open the storage."""
-    app.state.warm_up = start_warm_up()
-    async with storage_lifespan(app):
+    """Start the planner processes (warming in the background), then open the storage."""
+    async with pool_lifespan(app), storage_lifespan(app):
         yield
 
 
@@ -59,11 +59,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
-    app.state.pool = PlannerPool(settings.max_concurrent_solves, settings.queue_timeout)
+    app.state.pool = make_pool(settings)
     app.state.metrics = ServiceMetrics(app.state.pool)
     install_error_handlers(app)
+    install_pool_error_handlers(app)
     app.add_middleware(JsonBodyGuard)
-    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)  # outermost: sees all
+    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    app.add_middleware(RequestIdMiddleware)  # outermost: every answer carries the id
     app.include_router(health.router)
     app.include_router(metrics.router)
     app.include_router(cartesian.router)
@@ -72,6 +74,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)
+    if settings.test_faults:
+        app.include_router(faults.router)
     return app
 
 

@@ -18,6 +18,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from service.request_id import current_request_id
 from solvers import errors as solver_errors
 
 __all__ = [
@@ -101,6 +102,9 @@ def problem(
         "detail": detail,
         "errors": [{"loc": list(loc), "msg": msg} for loc, msg in errors],
     }
+    request_id = current_request_id()
+    if request_id is not None:
+        body["request_id"] = request_id
     for key, value in (extras or {}).items():
         if key not in body:
             body[key] = _clean(value)

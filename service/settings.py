@@ -20,8 +20,16 @@ class Settings(BaseSettings):
     """Largest accepted request body [bytes]."""
     max_samples: int = 200_000
     """Most samples in one answer (``duration * sample_rate``)."""
-    max_concurrent_solves: int = 4
-    """Planner calls running at once; more wait in the queue."""
+    planner_workers: int = 0
+    """Planner processes, and planner calls running at once (0: the number of cores)."""
+    worker_memory_mb: int = 4096
+    """Address-space cap of each planner process [MiB] (0: none); past it a call fails."""
+    deadline_grace: float = 0.2
+    """How long past its deadline a planner call may run before its worker is killed [s]."""
+    drain_timeout: float = 10.0
+    """On shutdown, how long running planner calls may finish before they are killed [s]."""
+    test_faults: bool = False
+    """Test-only: mount ``POST /v1/_faults/{kind}`` (planners that hang, exit or crash)."""
     queue_timeout: float = 10.0
     """How long a request may wait for a free planner slot [s] before a 503."""
     solve_timeout: float = 20.0

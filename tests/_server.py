@@ -49,10 +49,10 @@ def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
             stderr=subprocess.STDOUT,
         )
     base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 300  # a cold numba cache: the workers compile first
     while True:
         try:
-            if httpx.get(f"{base}/livez", timeout=1.0).status_code == 200:
+            if httpx.get(f"{base}/readyz", timeout=1.0).status_code == 200:
                 break
         except httpx.HTTPError:
             pass

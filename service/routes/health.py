@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Request, Response
 
 from schemas.service import Health, SolverInfo, SolverList
 from solvers.backends import available_backends
@@ -18,11 +18,21 @@ async def livez() -> Health:
     return Health(status="ok")
 
 
-@router.get("/readyz", summary="Readiness: the solver back-ends import")
-async def readyz(request: Request) -> Health:
-    """Ready when the required back-ends are importable."""
+@router.get(
+    "/readyz",
+    summary="Readiness: the planner processes are warm and the solver back-ends import",
+    responses={503: {"model": Health, "description": "Starting (workers warming) or degraded"}},
+)
+async def readyz(request: Request, response: Response) -> Health:
+    """Ready (200) when every planner worker has answered and the required back-ends import."""
     missing = [b.name for b in available_backends() if b.required and not b.available]
-    return Health(status="ok" if not missing else "degraded", missing=missing)
+    if missing:
+        response.status_code = 503
+        return Health(status="degraded", missing=missing)
+    if not request.app.state.pool.ready:
+        response.status_code = 503
+        return Health(status="starting")
+    return Health(status="ok")
 
 
 @router.get("/v1/solvers", summary="Solver back-ends present and their versions")

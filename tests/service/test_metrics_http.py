@@ -5,6 +5,7 @@ from __future__ import annotations
 import httpx
 import pytest
 
+from service.pool import available_cores
 from tests._metrics import metric, series
 
 pytestmark = pytest.mark.http
@@ -52,6 +53,6 @@ def test_planner_failures_are_counted_by_problem_type(http: httpx.Client) -> Non
 
 
 def test_planner_pool_gauges(http: httpx.Client) -> None:
-    assert metric(http, "waypath_planner_slots") == 4
+    assert metric(http, "waypath_planner_slots") == available_cores()  # planner_workers = 0
     assert metric(http, "waypath_planner_in_flight") == 0
     assert metric(http, "waypath_planner_queued") == 0

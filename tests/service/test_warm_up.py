@@ -1,4 +1,4 @@
-"""The app's start-up compiles every numba kernel in the background."""
+"""The app's start-up warms the planner workers: every kernel is loaded before /readyz is ok."""
 
 from __future__ import annotations
 
@@ -7,22 +7,18 @@ from pathlib import Path
 
 from service.app import create_app, lifespan
 from service.settings import Settings
-from solvers.paths import _astar
-from solvers.trajectory import _profile_kernel
+from tests.service._pool_probe import kernels_ready
 
 
-def test_start_up_compiles_the_kernels(tmp_path: Path) -> None:
-    app = create_app(Settings(database_url=f"sqlite:///{tmp_path / 'w.sqlite3'}"))
+def test_start_up_warms_the_planner_workers(tmp_path: Path) -> None:
+    settings = Settings(database_url=f"sqlite:///{tmp_path / 'w.sqlite3'}", planner_workers=1)
+    app = create_app(settings)
 
     async def start_and_stop() -> None:
         async with lifespan(app):
-            assert app.state.storage is not None  # the start-up does not wait for the compile
-            thread = app.state.warm_up
-            assert thread.daemon and thread.name == "waypath-numba-warm-up"
-            thread.join(timeout=300)
-            assert not thread.is_alive()
+            assert app.state.storage is not None  # the start-up does not wait for the workers
+            await asyncio.wait_for(app.state.pool_warming, timeout=300)
+            assert app.state.pool.ready
+            assert await app.state.pool.run(kernels_ready) == (True, True, True)
 
     asyncio.run(start_and_stop())
-    assert _astar._WARM.is_set()
-    assert _profile_kernel.plan_two_state.signatures  # compiled (or loaded from the cache)
-    assert _profile_kernel.solve_two_state.signatures
