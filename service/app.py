@@ -27,6 +27,7 @@ from service.routes import (
     programs,
     stored_trajectories,
     trajectories,
+    trajectory_store,
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
@@ -71,6 +72,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(cartesian.router)
     app.include_router(trajectories.router)
     app.include_router(stored_trajectories.router)
+    app.include_router(trajectory_store.router)
     app.include_router(programs.router)
     app.include_router(paths.router)
     app.include_router(plans.router)

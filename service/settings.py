@@ -32,6 +32,14 @@ class Settings(BaseSettings):
     """Test-only: mount ``POST /v1/_faults/{kind}`` (planners that hang, exit or crash)."""
     queue_timeout: float = 10.0
     """How long a request may wait for a free planner slot [s] before a 503."""
+    max_stored_trajectories: int = 100_000
+    """Most stored answers at once (``?store=true``); past it a store is a 413."""
+    max_stored_answer_bytes: int = 32 * 1024 * 1024
+    """Largest answer that may be stored [bytes of JSON]; a larger one is a 413."""
+    retention_days: float = 30.0
+    """Stored answers older than this are deleted [days] (0: kept until deleted)."""
+    navigation_ttl: float = 86_400.0
+    """Navigation sessions not updated for this long are deleted [s]."""
     solve_timeout: float = 20.0
     """Budget of one planner call [s]; back-ends get it as their time limit."""
 

@@ -1,11 +1,16 @@
-"""Durable storage of trajectories and taught programs (SQLite, standard library).
+"""Durable storage of trajectories, taught programs and navigation sessions (SQLAlchemy 2).
 
 One :class:`Storage` per application, opened on start-up from
-``settings.database_url`` (``sqlite:///PATH``). The database runs in WAL mode,
-so readers never wait for a writer; every call takes a lock around the one
-connection, which makes the object safe to share between the worker threads
-that serve concurrent requests. Each write is committed before the call
-returns, so nothing acknowledged is lost when the process stops.
+``settings.database_url``: SQLite (the embedded default, WAL mode, each commit
+synced) or PostgreSQL, where several service processes share one database.
+Opening it applies the migrations (:func:`service.db.upgrade`). Every write
+is committed before the call returns, so nothing acknowledged is lost when a
+process stops. Ids are 128-bit random (``uuid4``), never guessable.
+
+Programs edited through several processes at once keep every point, in
+order: adding a point locks the program's row (``SELECT ... FOR UPDATE`` on
+PostgreSQL; on SQLite every write transaction starts ``BEGIN IMMEDIATE``),
+so points are numbered one after another.
 
 A stored trajectory keeps the full answer (the JSON the client received) and,
 in their own columns, the breakpoints and coefficients, so tables and streams
@@ -15,15 +20,18 @@ re-evaluate the motion without reading back a large answer with samples.
 from __future__ import annotations
 
 import json
-import sqlite3
-import threading
 import time
 import uuid
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
+
+from sqlalchemy import Connection, delete, func, insert, select, update
+from sqlalchemy.exc import IntegrityError
+
+from service.db import make_engine, sqlite_path, upgrade
+from service.tables import navigation_sessions, program_points, programs, trajectories
 
 __all__ = [
     "ProgramPointRecord",
@@ -32,43 +40,6 @@ __all__ = [
     "StoredMotion",
     "sqlite_path",
 ]
-
-_SCHEMA = """
-CREATE TABLE IF NOT EXISTS trajectories (
-    id           TEXT PRIMARY KEY,
-    created_at   REAL NOT NULL,
-    dof          INTEGER NOT NULL,
-    breakpoints  TEXT NOT NULL,
-    coefficients TEXT NOT NULL,
-    body         TEXT NOT NULL
-);
-CREATE TABLE IF NOT EXISTS programs (
-    id         TEXT PRIMARY KEY,
-    created_at REAL NOT NULL,
-    name       TEXT NOT NULL,
-    dof        INTEGER NOT NULL,
-    speed      REAL,
-    limits     TEXT
-);
-CREATE TABLE IF NOT EXISTS program_points (
-    program_id TEXT NOT NULL REFERENCES programs(id) ON DELETE CASCADE,
-    position   INTEGER NOT NULL,
-    joints     TEXT NOT NULL,
-    speed      REAL,
-    PRIMARY KEY (program_id, position)
-);
-"""
-
-
-def sqlite_path(database_url: str) -> str:
-    """The file path of a ``sqlite:///PATH`` URL (``sqlite:////abs/path`` for absolute ones)."""
-    prefix = "sqlite:///"
-    if not database_url.startswith(prefix) or len(database_url) == len(prefix):
-        raise ValueError(
-            f"database_url = {database_url!r} is not supported; use sqlite:///PATH "
-            "(WAYPATH_DATABASE_URL)"
-        )
-    return database_url[len(prefix) :]
 
 
 @dataclass(frozen=True)
@@ -101,133 +72,194 @@ class ProgramRecord:
     speed: float | None
     limits: dict[str, Any] | None
     points: list[ProgramPointRecord]
+    owner: str | None = None
+
+
+def _new_id() -> str:
+    return uuid.uuid4().hex
 
 
 class Storage:
-    """Trajectories and programs in one SQLite file; safe to share between threads."""
+    """Trajectories, programs and navigation sessions; safe to share between threads."""
 
-    def __init__(self, database_url: str) -> None:
-        path = sqlite_path(database_url)
-        if path != ":memory:":
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-        self._lock = threading.Lock()
-        self._conn = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
-        with self._locked() as conn:
-            conn.execute("PRAGMA journal_mode=WAL")
-            conn.execute("PRAGMA synchronous=NORMAL")
-            conn.execute("PRAGMA foreign_keys=ON")
-            conn.execute("PRAGMA busy_timeout=5000")
-            conn.executescript(_SCHEMA)
+    def __init__(self, database_url: str, *, migrate: bool = True) -> None:
+        self._engine = make_engine(database_url)
+        self._sqlite = self._engine.dialect.name == "sqlite"
+        if migrate:
+            upgrade(self._engine)
+
+    @property
+    def dialect(self) -> str:
+        """``sqlite`` or ``postgresql``."""
+        return str(self._engine.dialect.name)
 
     @contextmanager
-    def _locked(self) -> Iterator[sqlite3.Connection]:
-        with self._lock:
-            yield self._conn
-
-    @contextmanager
-    def _transaction(self) -> Iterator[sqlite3.Connection]:
-        with self._locked() as conn:
-            conn.execute("BEGIN IMMEDIATE")
+    def _write(self) -> Iterator[Connection]:
+        """One write transaction (SQLite: ``BEGIN IMMEDIATE``, the write lock at once)."""
+        with self._engine.connect() as conn:
+            if not self._sqlite:
+                with conn.begin():
+                    yield conn
+                return
+            conn.exec_driver_sql("BEGIN IMMEDIATE")
             try:
                 yield conn
             except BaseException:
-                conn.execute("ROLLBACK")
+                conn.exec_driver_sql("ROLLBACK")
                 raise
-            conn.execute("COMMIT")
+            conn.exec_driver_sql("COMMIT")
+
+    @contextmanager
+    def _read(self) -> Iterator[Connection]:
+        with self._engine.connect() as conn:
+            yield conn
 
     def close(self) -> None:
-        """Close the connection (the data stays in the file)."""
-        with self._locked() as conn:
-            conn.close()
+        """Close every connection (the data stays in the database)."""
+        self._engine.dispose()
 
     # -- trajectories -------------------------------------------------------
 
-    def save_trajectory(self, body: dict[str, Any]) -> str:
-        """Store an answer (a trajectory body as JSON-ready dict); return its new id."""
-        new_id = uuid.uuid4().hex
-        stored = dict(body, id=new_id)
-        with self._transaction() as conn:
-            conn.execute(
-                "INSERT INTO trajectories (id, created_at, dof, breakpoints, coefficients, body) "
-                "VALUES (?, ?, ?, ?, ?, ?)",
-                (
-                    new_id,
-                    time.time(),
-                    int(body["dof"]),
-                    json.dumps(body["breakpoints"]),
-                    json.dumps(body["coefficients"]),
-                    json.dumps(stored, allow_nan=False, separators=(",", ":")),
-                ),
-            )
+    def save_trajectory(
+        self,
+        body: dict[str, Any],
+        *,
+        owner: str | None = None,
+        idempotency_key: str | None = None,
+    ) -> str:
+        """Store an answer (a trajectory body as JSON-ready dict); return its new id.
+
+        With an ``idempotency_key`` that was stored before, nothing is stored and
+        the earlier id is returned (a client's retry makes no duplicate).
+        """
+        if idempotency_key is not None:
+            earlier = self.trajectory_for_key(idempotency_key)
+            if earlier is not None:
+                return earlier
+        new_id = _new_id()
+        text = json.dumps(dict(body, id=new_id), allow_nan=False, separators=(",", ":"))
+        row = {
+            "id": new_id,
+            "created_at": time.time(),
+            "dof": int(body["dof"]),
+            "breakpoints": json.dumps(body["breakpoints"]),
+            "coefficients": json.dumps(body["coefficients"]),
+            "body": text,
+            "owner": owner,
+            "size_bytes": len(text),
+            "idempotency_key": idempotency_key,
+        }
+        try:
+            with self._write() as conn:
+                conn.execute(insert(trajectories), row)
+        except IntegrityError:
+            earlier = None if idempotency_key is None else self.trajectory_for_key(idempotency_key)
+            if earlier is None:
+                raise
+            return earlier  # the same key stored at the same moment by another process
         return new_id
+
+    def trajectory_for_key(self, idempotency_key: str) -> str | None:
+        """The id stored under an ``Idempotency-Key``, or None."""
+        query = select(trajectories.c.id).where(trajectories.c.idempotency_key == idempotency_key)
+        with self._read() as conn:
+            found = conn.execute(query).scalar_one_or_none()
+        return None if found is None else str(found)
 
     def trajectory_body(self, trajectory_id: str) -> str | None:
         """The stored answer as JSON text, or None if there is no such id."""
-        with self._locked() as conn:
-            row = conn.execute(
-                "SELECT body FROM trajectories WHERE id = ?", (trajectory_id,)
-            ).fetchone()
-        return None if row is None else str(row[0])
+        query = select(trajectories.c.body).where(trajectories.c.id == trajectory_id)
+        with self._read() as conn:
+            found = conn.execute(query).scalar_one_or_none()
+        return None if found is None else str(found)
+
+    def trajectory_owner(self, trajectory_id: str) -> tuple[bool, str | None]:
+        """Whether the trajectory exists, and who stored it (None: stored without a key)."""
+        query = select(trajectories.c.owner).where(trajectories.c.id == trajectory_id)
+        with self._read() as conn:
+            row = conn.execute(query).first()
+        return (False, None) if row is None else (True, row[0])
 
     def trajectory_motion(self, trajectory_id: str) -> StoredMotion | None:
         """Breakpoints and coefficients of a stored trajectory, or None."""
-        with self._locked() as conn:
-            row = conn.execute(
-                "SELECT dof, breakpoints, coefficients FROM trajectories WHERE id = ?",
-                (trajectory_id,),
-            ).fetchone()
+        columns = (trajectories.c.dof, trajectories.c.breakpoints, trajectories.c.coefficients)
+        query = select(*columns).where(trajectories.c.id == trajectory_id)
+        with self._read() as conn:
+            row = conn.execute(query).first()
         if row is None:
             return None
         return StoredMotion(trajectory_id, int(row[0]), json.loads(row[1]), json.loads(row[2]))
 
+    def delete_trajectory(self, trajectory_id: str) -> bool:
+        """Delete a stored trajectory; False if there was none."""
+        with self._write() as conn:
+            result = conn.execute(delete(trajectories).where(trajectories.c.id == trajectory_id))
+        return result.rowcount > 0
+
+    def trajectory_count(self) -> int:
+        """How many trajectories are stored."""
+        with self._read() as conn:
+            return int(conn.execute(select(func.count()).select_from(trajectories)).scalar_one())
+
+    def expire_trajectories(self, older_than: float) -> int:
+        """Delete the trajectories stored before ``older_than`` (Unix time [s]); return how many."""
+        query = delete(trajectories).where(trajectories.c.created_at < older_than)
+        with self._write() as conn:
+            return int(conn.execute(query).rowcount)
+
     # -- programs -----------------------------------------------------------
 
     def create_program(
-        self, name: str, dof: int, speed: float | None, limits: dict[str, Any] | None
+        self,
+        name: str,
+        dof: int,
+        speed: float | None,
+        limits: dict[str, Any] | None,
+        *,
+        owner: str | None = None,
     ) -> ProgramRecord:
         """Create an empty program and return it."""
-        record = ProgramRecord(uuid.uuid4().hex, time.time(), name, dof, speed, limits, [])
-        with self._transaction() as conn:
-            conn.execute(
-                "INSERT INTO programs (id, created_at, name, dof, speed, limits) "
-                "VALUES (?, ?, ?, ?, ?, ?)",
-                (
-                    record.id,
-                    record.created_at,
-                    name,
-                    dof,
-                    speed,
-                    None if limits is None else json.dumps(limits),
-                ),
-            )
+        record = ProgramRecord(_new_id(), time.time(), name, dof, speed, limits, [], owner)
+        row = {
+            "id": record.id,
+            "created_at": record.created_at,
+            "name": name,
+            "dof": dof,
+            "speed": speed,
+            "limits": None if limits is None else json.dumps(limits),
+            "owner": owner,
+        }
+        with self._write() as conn:
+            conn.execute(insert(programs), row)
         return record
 
     def program(self, program_id: str) -> ProgramRecord | None:
         """A program with its points, or None."""
-        with self._locked() as conn:
-            row = conn.execute(
-                "SELECT id, created_at, name, dof, speed, limits FROM programs WHERE id = ?",
-                (program_id,),
-            ).fetchone()
+        query = select(programs).where(programs.c.id == program_id)
+        points = (
+            select(program_points.c.position, program_points.c.joints, program_points.c.speed)
+            .where(program_points.c.program_id == program_id)
+            .order_by(program_points.c.position)
+        )
+        with self._read() as conn:
+            row = conn.execute(query).first()
             if row is None:
                 return None
-            points = conn.execute(
-                "SELECT position, joints, speed FROM program_points "
-                "WHERE program_id = ? ORDER BY position",
-                (program_id,),
-            ).fetchall()
-        return _program(row, points)
+            rows = conn.execute(points).all()
+        return _program(row._mapping, rows)
 
     def programs(self, limit: int, offset: int) -> tuple[int, list[ProgramRecord]]:
         """The total count and one page of programs (oldest first, points omitted)."""
-        with self._locked() as conn:
-            total = int(conn.execute("SELECT COUNT(*) FROM programs").fetchone()[0])
-            rows = conn.execute(
-                "SELECT id, created_at, name, dof, speed, limits FROM programs "
-                "ORDER BY created_at, id LIMIT ? OFFSET ?",
-                (limit, offset),
-            ).fetchall()
-        return total, [_program(row, []) for row in rows]
+        page = (
+            select(programs)
+            .order_by(programs.c.created_at, programs.c.id)
+            .limit(limit)
+            .offset(offset)
+        )
+        with self._read() as conn:
+            total = int(conn.execute(select(func.count()).select_from(programs)).scalar_one())
+            rows = conn.execute(page).all()
+        return total, [_program(row._mapping, []) for row in rows]
 
     def add_point(
         self, program_id: str, joints: list[float], speed: float | None, max_points: int
@@ -236,41 +268,84 @@ class Storage:
 
         Raises :class:`OverflowError` when the program already holds ``max_points``.
         """
-        with self._transaction() as conn:
-            found = conn.execute("SELECT 1 FROM programs WHERE id = ?", (program_id,))
-            if found.fetchone() is None:
+        lock = select(programs.c.id).where(programs.c.id == program_id).with_for_update()
+        count_query = (
+            select(func.count())
+            .select_from(program_points)
+            .where(program_points.c.program_id == program_id)
+        )
+        with self._write() as conn:
+            if conn.execute(lock).first() is None:
                 return None
-            count = int(
-                conn.execute(
-                    "SELECT COUNT(*) FROM program_points WHERE program_id = ?", (program_id,)
-                ).fetchone()[0]
-            )
+            count = int(conn.execute(count_query).scalar_one())
             if count >= max_points:
                 raise OverflowError(count)
-            conn.execute(
-                "INSERT INTO program_points (program_id, position, joints, speed) "
-                "VALUES (?, ?, ?, ?)",
-                (program_id, count, json.dumps(joints), speed),
-            )
+            row = {
+                "program_id": program_id,
+                "position": count,
+                "joints": json.dumps(joints),
+                "speed": speed,
+            }
+            conn.execute(insert(program_points), row)
         return ProgramPointRecord(count, joints, speed)
 
     def delete_program(self, program_id: str) -> bool:
         """Delete a program and its points; False if there was none."""
-        with self._transaction() as conn:
-            cursor = conn.execute("DELETE FROM programs WHERE id = ?", (program_id,))
-        return cursor.rowcount > 0
+        with self._write() as conn:
+            result = conn.execute(delete(programs).where(programs.c.id == program_id))
+        return result.rowcount > 0
+
+    # -- navigation sessions ------------------------------------------------
+
+    def put_navigation(self, body: bytes, session_id: str | None = None) -> str:
+        """Store a session's state: a new session (no id: a new one is made) or a replacement."""
+        now = time.time()
+        with self._write() as conn:
+            if session_id is not None:
+                changed = conn.execute(
+                    update(navigation_sessions)
+                    .where(navigation_sessions.c.id == session_id)
+                    .values(body=body, updated=now)
+                )
+                if changed.rowcount > 0:
+                    return session_id
+            new_id = session_id or _new_id()
+            row = {"id": new_id, "body": body, "created": now, "updated": now}
+            conn.execute(insert(navigation_sessions), row)
+        return new_id
+
+    def get_navigation(self, session_id: str) -> bytes | None:
+        """A session's state, or None."""
+        query = select(navigation_sessions.c.body).where(navigation_sessions.c.id == session_id)
+        with self._read() as conn:
+            found = conn.execute(query).scalar_one_or_none()
+        return None if found is None else bytes(found)
+
+    def delete_navigation(self, session_id: str) -> bool:
+        """Delete a session; False if there was none."""
+        query = delete(navigation_sessions).where(navigation_sessions.c.id == session_id)
+        with self._write() as conn:
+            return bool(conn.execute(query).rowcount > 0)
+
+    def expire_navigation(self, max_age: float) -> int:
+        """Delete the sessions not updated for ``max_age`` seconds; return how many."""
+        cutoff = time.time() - max_age
+        query = delete(navigation_sessions).where(navigation_sessions.c.updated < cutoff)
+        with self._write() as conn:
+            return int(conn.execute(query).rowcount)
 
 
-def _program(row: tuple[Any, ...], points: list[tuple[Any, ...]]) -> ProgramRecord:
+def _program(row: Any, points: Sequence[Any]) -> ProgramRecord:
     return ProgramRecord(
-        id=str(row[0]),
-        created_at=float(row[1]),
-        name=str(row[2]),
-        dof=int(row[3]),
-        speed=None if row[4] is None else float(row[4]),
-        limits=None if row[5] is None else json.loads(row[5]),
+        id=str(row["id"]),
+        created_at=float(row["created_at"]),
+        name=str(row["name"]),
+        dof=int(row["dof"]),
+        speed=None if row["speed"] is None else float(row["speed"]),
+        limits=None if row["limits"] is None else json.loads(row["limits"]),
         points=[
             ProgramPointRecord(int(p[0]), json.loads(p[1]), None if p[2] is None else float(p[2]))
             for p in points
         ],
+        owner=row["owner"],
     )

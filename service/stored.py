@@ -11,7 +11,9 @@ stream) find it again.
 
 from __future__ import annotations
 
+import json
 import threading
+import time
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from typing import Annotated, TypeVar
@@ -20,11 +22,23 @@ from fastapi import Depends, FastAPI, Query, Request
 from starlette.concurrency import run_in_threadpool
 
 from schemas.trajectories import TrajectoryBody
+from service.auth import current_owner
+from service.settings import Settings
 from service.storage import Storage
+from solvers.errors import InvalidInput, TooLarge
 
-__all__ = ["StorageDep", "StoreQuery", "get_storage", "keep_if_asked", "storage_lifespan"]
+__all__ = [
+    "IDEMPOTENCY_HEADER",
+    "StorageDep",
+    "StoreQuery",
+    "get_storage",
+    "keep_if_asked",
+    "storage_lifespan",
+]
 
 BodyT = TypeVar("BodyT", bound=TrajectoryBody)
+
+IDEMPOTENCY_HEADER = "Idempotency-Key"
 
 StoreQuery = Annotated[
     bool,
@@ -69,13 +83,46 @@ def get_storage(request: Request) -> Storage:
 StorageDep = Annotated[Storage, Depends(get_storage)]
 
 
-def _save(storage: Storage, answer: BodyT) -> BodyT:
-    new_id = storage.save_trajectory(answer.model_dump(mode="json"))
+def _save(storage: Storage, settings: Settings, answer: BodyT, key: str | None) -> BodyT:
+    body = answer.model_dump(mode="json")
+    size = len(json.dumps(body, separators=(",", ":")))
+    if size > settings.max_stored_answer_bytes:
+        raise TooLarge(
+            f"the answer is {size} bytes of JSON, over the limit of "
+            f"{settings.max_stored_answer_bytes} bytes for a stored answer "
+            "(max_stored_answer_bytes); ask for fewer samples or do not store",
+            loc=("query", "store"),
+            extras={"limit": settings.max_stored_answer_bytes, "size": size},
+        )
+    if settings.retention_days > 0:
+        storage.expire_trajectories(time.time() - settings.retention_days * 86_400.0)
+    if key is None or storage.trajectory_for_key(key) is None:
+        count = storage.trajectory_count()
+        if count >= settings.max_stored_trajectories:
+            raise TooLarge(
+                f"the store holds {count} answers, the limit (max_stored_trajectories = "
+                f"{settings.max_stored_trajectories}); delete some first",
+                loc=("query", "store"),
+                extras={"limit": settings.max_stored_trajectories},
+            )
+    new_id = storage.save_trajectory(body, owner=current_owner(), idempotency_key=key)
     return answer.model_copy(update={"id": new_id})
 
 
 async def keep_if_asked(request: Request, answer: BodyT, store: bool) -> BodyT:
-    """Store ``answer`` when ``store`` is set and return it with its ``id``."""
+    """Store ``answer`` when ``store`` is set and return it with its ``id``.
+
+    A request with an ``Idempotency-Key`` header that was stored before gets
+    the earlier ``id`` and stores nothing new (a client's retry is safe).
+    """
     if not store:
         return answer
-    return await run_in_threadpool(_save, _storage_of(request.app), answer)
+    key = request.headers.get(IDEMPOTENCY_HEADER)
+    if key is not None and not 1 <= len(key) <= 256:
+        raise InvalidInput(
+            f"{IDEMPOTENCY_HEADER} is {len(key)} characters long; 1 to 256 are accepted",
+            loc=("header", IDEMPOTENCY_HEADER.lower()),
+        )
+    storage = _storage_of(request.app)
+    settings = request.app.state.settings
+    return await run_in_threadpool(_save, storage, settings, answer, key)

@@ -28,7 +28,7 @@ def _free_port() -> int:
 def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
     """Run uvicorn with its database at ``db`` (and ``WAYPATH_*`` overrides); yield its URL."""
     port = _free_port()
-    env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{db}", **env_overrides)
+    env = {**os.environ, "WAYPATH_DATABASE_URL": f"sqlite:///{db}", **env_overrides}
     with log.open("ab") as out:
         proc = subprocess.Popen(
             [

@@ -1,0 +1,1 @@
+"""Alembic migrations of waypath's database (applied by :func:`service.db.upgrade`)."""
