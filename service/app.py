@@ -13,8 +13,10 @@ from fastapi import FastAPI
 
 from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
+from service.failsafe import FailsafeMiddleware
 from service.guards import JsonBodyGuard
-from service.metrics import MetricsMiddleware, ServiceMetrics
+from service.logs import configure_logging
+from service.metrics import MetricsMiddleware, ServiceMetrics, mark_worker_dead
 from service.planners import install_pool_error_handlers, make_pool, pool_lifespan
 from service.request_id import RequestIdMiddleware
 from service.routes import (
@@ -45,8 +47,11 @@ Errors are RFC 9457 `application/problem+json` documents.
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     """Start the planner processes (warming in the background), then open the storage."""
-    async with pool_lifespan(app), storage_lifespan(app):
-        yield
+    try:
+        async with pool_lifespan(app), storage_lifespan(app):
+            yield
+    finally:
+        mark_worker_dead()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -58,6 +63,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         lifespan=lifespan,
     )
+    configure_logging(settings.log_level)
+    app.add_middleware(FailsafeMiddleware)  # innermost: the one place an unhandled error ends
     app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = make_pool(settings)

@@ -1,29 +1,46 @@
-"""Prometheus metrics of one application (``GET /metrics``).
+"""Prometheus metrics of one application (``GET /metrics``), right with several workers.
 
 Requests are counted and timed by route *template* (``/v1/programs/{program_id}``,
 never the raw path; unmatched paths share the label ``unmatched``), method and
 status, so the number of series stays bounded whatever clients send. The
-planner pool's running and waiting calls are read when scraped; planner
-failures are counted by problem type; open setpoint streams are a gauge.
+planner pool's running and waiting calls and its slots, planner failures by
+problem type and open setpoint streams are there too.
 
-Each application has its own registry, so several apps in one process (tests)
-never collide.
+With ``PROMETHEUS_MULTIPROC_DIR`` set (an empty directory, made before the
+server starts), prometheus_client keeps every value in files there, and a
+scrape of any worker of ``uvicorn --workers N`` reads them all: counts are the
+host's, gauges the sum over the live workers. Without it, each application
+has its own registry (several apps in one process never collide). Across
+hosts (replicas), scrape each replica and sum in Prometheus.
 """
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import AsyncIterator
 
-from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram
+from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram, multiprocess
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.logs import request_log
 from service.pool import PlannerPool
 
-__all__ = ["LATENCY_BUCKETS", "MetricsMiddleware", "ServiceMetrics"]
+__all__ = [
+    "LATENCY_BUCKETS",
+    "MetricsMiddleware",
+    "ServiceMetrics",
+    "mark_worker_dead",
+    "multiprocess_dir",
+]
 
 #: Request latency buckets [s]: from a health check to a long solve.
 LATENCY_BUCKETS = (0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30)
+
+
+def multiprocess_dir() -> str | None:
+    """The multiprocess directory, when prometheus_client's multiprocess mode is on."""
+    return os.environ.get("PROMETHEUS_MULTIPROC_DIR") or None
 
 
 class ServiceMetrics:
@@ -50,23 +67,25 @@ class ServiceMetrics:
             ["type"],
             registry=self.registry,
         )
-        self.streams = Gauge(
-            "waypath_streams_active", "Setpoint streams being sent", registry=self.registry
+        self.streams = self._gauge("waypath_streams_active", "Setpoint streams being sent")
+        pool.running_gauge = self._gauge("waypath_planner_in_flight", "Planner calls running now")
+        pool.waiting_gauge = self._gauge(
+            "waypath_planner_queued", "Planner calls waiting for a free slot"
         )
-        running = Gauge(
-            "waypath_planner_in_flight", "Planner calls running now", registry=self.registry
+        self._gauge("waypath_planner_slots", "Planner calls allowed at once").set(
+            pool.max_concurrent
         )
-        running.set_function(lambda: pool.running)
-        waiting = Gauge(
-            "waypath_planner_queued",
-            "Planner calls waiting for a free slot",
-            registry=self.registry,
-        )
-        waiting.set_function(lambda: pool.waiting)
-        capacity = Gauge(
-            "waypath_planner_slots", "Planner calls allowed at once", registry=self.registry
-        )
-        capacity.set(pool.max_concurrent)
+
+    def _gauge(self, name: str, documentation: str) -> Gauge:
+        return Gauge(name, documentation, registry=self.registry, multiprocess_mode="livesum")
+
+    def exposition_registry(self) -> CollectorRegistry:
+        """What a scrape reads: every worker's files in multiprocess mode, else this app's."""
+        if multiprocess_dir() is None:
+            return self.registry
+        registry = CollectorRegistry()
+        multiprocess.MultiProcessCollector(registry)
+        return registry
 
     def solver_failure(self, problem_type: str) -> None:
         """Count one planner failure of ``problem_type`` (a problem slug)."""
@@ -82,6 +101,12 @@ class ServiceMetrics:
             self.streams.dec()
 
 
+def mark_worker_dead() -> None:
+    """Drop this process's live gauges from the multiprocess files (at shutdown)."""
+    if multiprocess_dir() is not None:
+        multiprocess.mark_process_dead(os.getpid())
+
+
 def _route_template(scope: Scope) -> str:
     route = scope.get("route")
     path = getattr(route, "path", None)
@@ -89,7 +114,7 @@ def _route_template(scope: Scope) -> str:
 
 
 class MetricsMiddleware:
-    """Pure ASGI middleware: count and time every HTTP request by route template."""
+    """Pure ASGI middleware: count, time and log every HTTP request by route template."""
 
     def __init__(self, app: ASGIApp, metrics: ServiceMetrics) -> None:
         self.app = app
@@ -109,13 +134,15 @@ class MetricsMiddleware:
                 status = int(message["status"])
             await send(message)
 
-        try:
-            await self.app(scope, receive, send_and_note)
-        finally:
-            labels = {
-                "method": str(scope.get("method", "")),
-                "route": _route_template(scope),
-                "status": str(status),
-            }
-            self.metrics.requests.labels(**labels).inc()
-            self.metrics.latency.labels(**labels).observe(time.perf_counter() - start)
+        with request_log(scope) as write_log:
+            try:
+                await self.app(scope, receive, send_and_note)
+            finally:
+                labels = {
+                    "method": str(scope.get("method", "")),
+                    "route": _route_template(scope),
+                    "status": str(status),
+                }
+                self.metrics.requests.labels(**labels).inc()
+                self.metrics.latency.labels(**labels).observe(time.perf_counter() - start)
+                write_log(status)

@@ -11,13 +11,13 @@ problem naming the request id, and one log line.
 from __future__ import annotations
 
 import asyncio
-import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI, Request
 
 from service.errors import ProblemResponse, problem
+from service.logs import get_logger
 from service.pool import PlannerPool, WorkerDied
 from service.request_id import current_request_id
 from service.settings import Settings
@@ -25,7 +25,7 @@ from service.worker import PlannerError
 
 __all__ = ["install_pool_error_handlers", "make_pool", "pool_lifespan"]
 
-log = logging.getLogger("waypath.pool")
+log = get_logger("waypath.pool")
 
 
 def make_pool(settings: Settings) -> PlannerPool:
@@ -64,10 +64,10 @@ def install_pool_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(WorkerDied)
     async def _died(request: Request, exc: WorkerDied) -> ProblemResponse:
-        log.error("planner worker died: %s (exit code %s)", exc.detail, exc.exitcode)
+        log.error("planner-died", detail=exc.detail, exit_code=exc.exitcode)
         return _internal(exc.detail, {"exit_code": exc.exitcode})
 
     @app.exception_handler(PlannerError)
     async def _raised(request: Request, exc: PlannerError) -> ProblemResponse:
-        log.error("planner raised %s: %s\n%s", exc.kind, exc.message, exc.trace)
+        log.error("planner-raised", kind=exc.kind, message=exc.message, trace=exc.trace)
         return _internal("the planner failed unexpectedly", {})

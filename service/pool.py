@@ -31,16 +31,18 @@ import asyncio
 import logging
 import multiprocessing
 import os
+import time
 from collections.abc import Callable
 from concurrent.futures import CancelledError
 from concurrent.futures import TimeoutError as FutureTimeout
-from typing import Any, ParamSpec, TypeVar
+from typing import Any, ParamSpec, Protocol, TypeVar
 
 from pebble import ProcessExpired, ProcessPool
 from starlette.concurrency import run_in_threadpool
 
 from service import worker
-from solvers.errors import Overloaded, SolverTimeout
+from service.logs import note_planner
+from solvers.errors import Overloaded, SolverTimeout, WaypathError
 
 __all__ = ["PlannerPool", "WorkerDied", "available_cores"]
 
@@ -68,6 +70,15 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+class _Gauge(Protocol):
+    def inc(self, amount: float = 1) -> None: ...
+
+
+class _NoGauge:
+    def inc(self, amount: float = 1) -> None:
+        """Nothing to count into."""
+
+
 class WorkerDied(Exception):
     """The worker running a call died (signal, exit, memory cap): a 500 ``internal``."""
 
@@ -75,6 +86,18 @@ class WorkerDied(Exception):
         super().__init__(detail)
         self.detail = detail
         self.exitcode = exitcode
+
+
+def _status_of(exc: BaseException) -> str:
+    if isinstance(exc, SolverTimeout):
+        return "timeout"
+    if isinstance(exc, WaypathError):
+        return type(exc).__name__
+    if isinstance(exc, WorkerDied):
+        return "died"
+    if isinstance(exc, asyncio.CancelledError):
+        return "cancelled"
+    return "error"
 
 
 def _by_reference(fn: Callable[..., Any]) -> bool:
@@ -104,9 +127,31 @@ class PlannerPool:
         self._warned: set[str] = set()
         self.ready = False
         self._ready_event = asyncio.Event()
-        self.running = 0
-        self.waiting = 0
+        self._running = 0
+        self._waiting = 0
+        self.running_gauge: _Gauge = _NoGauge()
+        self.waiting_gauge: _Gauge = _NoGauge()
         self.replaced = 0
+
+    @property
+    def running(self) -> int:
+        """Planner calls running now."""
+        return self._running
+
+    @running.setter
+    def running(self, value: int) -> None:
+        self.running_gauge.inc(value - self._running)
+        self._running = value
+
+    @property
+    def waiting(self) -> int:
+        """Planner calls waiting for a slot."""
+        return self._waiting
+
+    @waiting.setter
+    def waiting(self, value: int) -> None:
+        self.waiting_gauge.inc(value - self._waiting)
+        self._waiting = value
 
     # -- life cycle ---------------------------------------------------------
 
@@ -199,6 +244,19 @@ class PlannerPool:
     ) -> R:
         assert self._pool is not None
         budget = self.deadline_of(args, kwargs)
+        started = time.perf_counter()
+        try:
+            result: R = await self._wait(fn, args, kwargs, budget)
+        except BaseException as exc:
+            note_planner(status=_status_of(exc), seconds=round(time.perf_counter() - started, 6))
+            raise
+        note_planner(status="ok", seconds=round(time.perf_counter() - started, 6))
+        return result
+
+    async def _wait(
+        self, fn: Callable[..., R], args: tuple[Any, ...], kwargs: dict[str, Any], budget: float
+    ) -> R:
+        assert self._pool is not None
         future = self._pool.schedule(
             worker.call, args=(fn, args, kwargs), timeout=budget + self.grace
         )

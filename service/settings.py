@@ -28,6 +28,8 @@ class Settings(BaseSettings):
     """How long past its deadline a planner call may run before its worker is killed [s]."""
     drain_timeout: float = 10.0
     """On shutdown, how long running planner calls may finish before they are killed [s]."""
+    log_level: str = "INFO"
+    """Level of the JSON log lines on stderr (``DEBUG``, ``INFO``, ``WARNING``, ...)."""
     test_faults: bool = False
     """Test-only: mount ``POST /v1/_faults/{kind}`` (planners that hang, exit or crash)."""
     queue_timeout: float = 10.0

@@ -25,7 +25,7 @@ def _free_port() -> int:
 
 
 @contextmanager
-def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
+def running_server(db: Path, log: Path, *uvicorn_args: str, **env_overrides: str) -> Iterator[str]:
     """Run uvicorn with its database at ``db`` (and ``WAYPATH_*`` overrides); yield its URL."""
     port = _free_port()
     env = {**os.environ, "WAYPATH_DATABASE_URL": f"sqlite:///{db}", **env_overrides}
@@ -42,6 +42,7 @@ def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
                 str(port),
                 "--log-level",
                 "warning",
+                *uvicorn_args,
             ],
             cwd=ROOT,
             env=env,

@@ -18,5 +18,5 @@ router = APIRouter(tags=["service"])
 )
 def metrics(request: Request) -> Response:
     """The application's metrics in the Prometheus text format."""
-    registry = request.app.state.metrics.registry
+    registry = request.app.state.metrics.exposition_registry()
     return Response(generate_latest(registry), media_type=CONTENT_TYPE_LATEST)
