@@ -10,11 +10,13 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
 
+from service.auth import AuthMiddleware, bind_host, check_start_up, is_loopback, load_keys
 from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.failsafe import FailsafeMiddleware
-from service.guards import JsonBodyGuard
+from service.guards import LOOPBACK_NAMES, HostGuard, JsonBodyGuard, SecurityHeaders
 from service.logs import configure_logging
 from service.metrics import MetricsMiddleware, ServiceMetrics, mark_worker_dead
 from service.planners import install_pool_error_handlers, make_pool, pool_lifespan
@@ -46,12 +48,23 @@ Errors are RFC 9457 `application/problem+json` documents.
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Start the planner processes (warming in the background), then open the storage."""
+    """Check the key rule, start the planner processes (warming), then open the storage."""
+    check_start_up(app.state.settings, app.state.api_keys)
     try:
         async with pool_lifespan(app), storage_lifespan(app):
             yield
     finally:
         mark_worker_dead()
+
+
+def host_allow_list(settings: Settings) -> list[str]:
+    """The ``Host`` values to accept: the setting, loopback names on loopback, else any."""
+    if settings.allowed_hosts:
+        return list(settings.allowed_hosts)
+    host = bind_host(settings)
+    if host is not None and is_loopback(host):
+        return list(LOOPBACK_NAMES)
+    return []
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -64,15 +77,43 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=lifespan,
     )
     configure_logging(settings.log_level)
-    app.add_middleware(FailsafeMiddleware)  # innermost: the one place an unhandled error ends
-    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
     app.state.settings = settings
     app.state.pool = make_pool(settings)
     app.state.metrics = ServiceMetrics(app.state.pool)
+    app.state.api_keys = load_keys(settings)
     install_error_handlers(app)
     install_pool_error_handlers(app)
-    app.add_middleware(JsonBodyGuard)
+    # middleware: the first added is the innermost
+    app.add_middleware(FailsafeMiddleware)  # the one place an unhandled error ends
+    app.add_middleware(
+        JsonBodyGuard,
+        max_depth=settings.max_json_depth,
+        body_timeout=settings.body_timeout,
+        max_body_bytes=settings.max_body_bytes,
+    )
+    app.add_middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes)
+    app.add_middleware(
+        AuthMiddleware, keys=app.state.api_keys, open_beyond_loopback=settings.auth == "none"
+    )
+    allowed_hosts = host_allow_list(settings)
+    if allowed_hosts:
+        app.add_middleware(HostGuard, allowed=allowed_hosts)
+    if settings.cors_origins:
+        app.add_middleware(
+            CORSMiddleware,
+            allow_origins=settings.cors_origins,
+            allow_methods=["GET", "POST", "DELETE", "OPTIONS"],
+            allow_headers=[
+                "Authorization",
+                "X-API-Key",
+                "Content-Type",
+                "Idempotency-Key",
+                "X-Request-ID",
+            ],
+            expose_headers=["X-Request-ID", "Retry-After"],
+        )
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    app.add_middleware(SecurityHeaders)
     app.add_middleware(RequestIdMiddleware)  # outermost: every answer carries the id
     app.include_router(health.router)
     app.include_router(metrics.router)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import Literal
 
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
@@ -28,6 +29,22 @@ class Settings(BaseSettings):
     """How long past its deadline a planner call may run before its worker is killed [s]."""
     drain_timeout: float = 10.0
     """On shutdown, how long running planner calls may finish before they are killed [s]."""
+    api_keys: str | None = None
+    """API keys: JSON ``[{"name", "sha256", "scopes": ["plan", "store", "admin"]}]``."""
+    api_keys_file: str | None = None
+    """A file holding the same JSON as ``api_keys`` (read at start-up)."""
+    auth: Literal["keys", "none"] = "keys"
+    """``none``: serve without keys even beyond loopback (on purpose, e.g. behind a gateway)."""
+    bind_host: str | None = None
+    """The address the server listens on, when not uvicorn's ``--host`` (the key rule uses it)."""
+    allowed_hosts: list[str] = []
+    """``Host`` header values accepted (``*.example.com`` allowed); empty: see docs/service.md."""
+    cors_origins: list[str] = []
+    """Origins allowed by CORS; empty: CORS off (no cross-origin browser access)."""
+    max_json_depth: int = 32
+    """Deepest nesting of arrays and objects in a JSON body; deeper is a 422."""
+    body_timeout: float = 30.0
+    """Longest wait for the next piece of a request body [s]; past it a 408."""
     log_level: str = "INFO"
     """Level of the JSON log lines on stderr (``DEBUG``, ``INFO``, ``WARNING``, ...)."""
     test_faults: bool = False
