@@ -16,7 +16,7 @@ from service.auth import AuthMiddleware, bind_host, check_start_up, is_loopback,
 from service.body_limit import BodyLimitMiddleware
 from service.errors import install_error_handlers
 from service.failsafe import FailsafeMiddleware
-from service.guards import LOOPBACK_NAMES, HostGuard, JsonBodyGuard, SecurityHeaders
+from service.guards import LOOPBACK_NAMES, SECURITY_HEADERS, HostGuard, JsonBodyGuard
 from service.logs import configure_logging
 from service.metrics import MetricsMiddleware, ServiceMetrics, mark_worker_dead
 from service.planners import install_pool_error_handlers, make_pool, pool_lifespan
@@ -113,8 +113,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             expose_headers=["X-Request-ID", "Retry-After"],
         )
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
-    app.add_middleware(SecurityHeaders)
-    app.add_middleware(RequestIdMiddleware)  # outermost: every answer carries the id
+    # outermost: every answer carries its id and the security headers
+    app.add_middleware(RequestIdMiddleware, headers=SECURITY_HEADERS)
     app.include_router(health.router)
     app.include_router(metrics.router)
     app.include_router(cartesian.router)

@@ -10,9 +10,10 @@
   ``max_json_depth`` or with a key twice in one object gets a 422 ``validation``
   problem (JSON's last-one-wins would silently drop a value); a body whose next
   piece does not come within ``body_timeout`` seconds gets a 408.
-- :class:`SecurityHeaders`: ``X-Content-Type-Options: nosniff``,
+- :data:`SECURITY_HEADERS` (``X-Content-Type-Options: nosniff``,
   ``X-Frame-Options: DENY``, ``Referrer-Policy: no-referrer``,
-  ``Content-Security-Policy: frame-ancestors 'none'`` on every answer.
+  ``Content-Security-Policy: frame-ancestors 'none'``) go on every answer
+  with its request id (:class:`service.request_id.RequestIdMiddleware`).
 
 The body size cap is :class:`service.body_limit.BodyLimitMiddleware`.
 """
@@ -25,13 +26,13 @@ import json
 from typing import Any
 
 import numpy as np
-from starlette.datastructures import Headers, MutableHeaders
+from starlette.datastructures import Headers
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.errors import body_too_large, problem, unsupported_media_type
 
-__all__ = ["HostGuard", "JsonBodyGuard", "SecurityHeaders", "is_json", "json_shape_error"]
+__all__ = ["SECURITY_HEADERS", "HostGuard", "JsonBodyGuard", "is_json", "json_shape_error"]
 
 LOOPBACK_NAMES = ("localhost", "127.0.0.1", "[::1]", "::1")
 SECURITY_HEADERS = {
@@ -220,25 +221,3 @@ class HostGuard:
                 await answer(scope, receive, send)
                 return
         await self.app(scope, receive, send)
-
-
-class SecurityHeaders:
-    """Pure ASGI middleware: the security headers on every answer."""
-
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        """Add the headers to the answer's start."""
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-
-        async def send_with_headers(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                headers = MutableHeaders(scope=message)
-                for name, value in SECURITY_HEADERS.items():
-                    headers.setdefault(name, value)
-            await send(message)
-
-        await self.app(scope, receive, send_with_headers)

@@ -35,10 +35,11 @@ def _accepted(value: str | None) -> str:
 
 
 class RequestIdMiddleware:
-    """Pure ASGI middleware: set the request id and add it to the answer's headers."""
+    """Pure ASGI middleware: set the request id; add it (and ``headers``) to every answer."""
 
-    def __init__(self, app: ASGIApp) -> None:
+    def __init__(self, app: ASGIApp, headers: dict[str, str] | None = None) -> None:
         self.app = app
+        self.headers = dict(headers or {})
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve the request with its id set."""
@@ -56,7 +57,10 @@ class RequestIdMiddleware:
 
         async def send_with_id(message: Message) -> None:
             if message["type"] == "http.response.start":
-                MutableHeaders(scope=message)[REQUEST_ID_HEADER] = request_id
+                headers = MutableHeaders(scope=message)
+                headers[REQUEST_ID_HEADER] = request_id
+                for name, value in self.headers.items():
+                    headers.setdefault(name, value)
             await send(message)
 
         try:
