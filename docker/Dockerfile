@@ -27,10 +27,19 @@ USER waypath
 RUN python -m solvers.kernels
 ENV WAYPATH_DATABASE_URL=sqlite:////data/waypath.sqlite3
 VOLUME ["/data"]
+# Connection limits and timeouts of uvicorn (its UVICORN_* variables; `make serve` sets the same):
+# at most 256 connections and tasks (more get a 503 at once), idle keep-alive connections closed
+# after 5 s, and on SIGTERM 15 s for running requests before they are cut (the planner pool
+# drains for WAYPATH_DRAIN_TIMEOUT and kills what remains). The service runs its database
+# migrations itself at start-up (`python -m service.db upgrade` does it by hand).
+ENV UVICORN_LIMIT_CONCURRENCY=256 \
+    UVICORN_TIMEOUT_KEEP_ALIVE=5 \
+    UVICORN_TIMEOUT_GRACEFUL_SHUTDOWN=15 \
+    WAYPATH_DRAIN_TIMEOUT=10
 
 EXPOSE 8000
 HEALTHCHECK --interval=30s --timeout=5s --start-period=30s --retries=3 \
-    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/livez', timeout=4).status == 200 else 1)"]
+    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/readyz', timeout=4).status == 200 else 1)"]
 
 # The same command as `make serve`, listening on every interface of the container.
 CMD ["python", "-m", "uvicorn", "service.app:app", "--host", "0.0.0.0", "--port", "8000"]

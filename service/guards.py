@@ -4,7 +4,8 @@
   (``*.example.com`` patterns allowed); with none configured and the server on
   loopback, only loopback names (``localhost``, ``127.0.0.1``, ``[::1]``), which
   keeps a DNS-rebinding page from reaching an open local service. A 400
-  ``invalid-host`` problem otherwise.
+  ``invalid-host`` problem otherwise (``/livez`` and ``/readyz`` excepted: probes
+  send the pod's address).
 - :class:`JsonBodyGuard`: a body sent with a ``Content-Type`` that is not JSON
   gets a 415 ``unsupported-media-type`` problem; a JSON body nested deeper than
   ``max_json_depth`` or with a key twice in one object gets a 422 ``validation``
@@ -35,6 +36,8 @@ from service.errors import body_too_large, problem, unsupported_media_type
 __all__ = ["SECURITY_HEADERS", "HostGuard", "JsonBodyGuard", "is_json", "json_shape_error"]
 
 LOOPBACK_NAMES = ("localhost", "127.0.0.1", "[::1]", "::1")
+#: Health probes come with the pod's address as Host (Kubernetes): never refused for it.
+PROBE_PATHS = frozenset({"/livez", "/readyz"})
 SECURITY_HEADERS = {
     "X-Content-Type-Options": "nosniff",
     "X-Frame-Options": "DENY",
@@ -207,7 +210,7 @@ class HostGuard:
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Pass a request whose ``Host`` matches; answer 400 ``invalid-host`` otherwise."""
-        if scope["type"] == "http":
+        if scope["type"] == "http" and scope.get("path") not in PROBE_PATHS:
             host = _host_of(scope).lower()
             if not any(fnmatch.fnmatchcase(host, pattern) for pattern in self.allowed):
                 detail = f"Host {host!r} is not one this service answers to (allowed_hosts)"

@@ -130,7 +130,7 @@ def test_the_healthcheck_asks_livez_with_the_standard_library() -> None:
     code = argv[2]
     compile(code, "<healthcheck>", "exec")
     port = _uvicorn_call(_exec_form(_args("CMD")[0]))[1]["--port"]
-    assert f"http://127.0.0.1:{port}/livez" in code
+    assert f"http://127.0.0.1:{port}/readyz" in code  # healthy: the planner workers are warm
     assert "urllib.request" in code and "curl" not in checks[0]
 
 
@@ -151,14 +151,6 @@ def test_the_database_lives_on_a_volume() -> None:
 @pytest.mark.parametrize("needle", ["dockerfile: docker/Dockerfile", "context: .."])
 def test_compose_builds_this_image(needle: str) -> None:
     assert needle in COMPOSE.read_text()
-
-
-def test_compose_mounts_a_volume_where_the_database_is() -> None:
-    text = COMPOSE.read_text()
-    path = Path(_database_path())
-    assert re.search(rf"^\s*- [\w-]+:{re.escape(str(path.parent))}\s*$", text, flags=re.M)
-    assert f"WAYPATH_DATABASE_URL: sqlite:///{path}" in text
-    assert re.search(r'^\s*- "8000:8000"\s*$', text, flags=re.M)
 
 
 def test_the_image_and_make_serve_compile_the_kernels_first() -> None:

@@ -116,9 +116,10 @@ def test_open_service_refuses_foreign_hosts_duplicate_keys_and_deep_json(
         "access-control-allow-origin"
         not in http.get("/livez", headers={"Origin": "https://x.example"}).headers
     )
-    rebinding = http.get("/livez", headers={"Host": "evil.example:8000"})
+    rebinding = http.get("/v1/solvers", headers={"Host": "evil.example:8000"})
     assert rebinding.status_code == 400 and rebinding.json()["type"] == "/problems/invalid-host"
-    assert http.get("/livez", headers={"Host": "localhost:1234"}).status_code == 200
+    assert http.get("/v1/solvers", headers={"Host": "localhost:1234"}).status_code == 200
+    assert http.get("/livez", headers={"Host": "10.1.2.3:8000"}).status_code == 200  # probes
     body = '{"method": "cubic", "method": "linear", "waypoints": [[0.0], [1.0]], "times": [0, 1]}'
     dup = http.post("/v1/trajectories", content=body, headers={"Content-Type": "application/json"})
     assert dup.status_code == 422 and "twice" in dup.json()["detail"]
