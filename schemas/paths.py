@@ -58,8 +58,8 @@ Point2 = Annotated[list[Coordinate], Field(min_length=2, max_length=2)]
 """``[x, y]`` [m]."""
 Configuration = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 """``[x, y]`` [m], or ``[x, y, theta]`` [m, m, rad] for a robot that turns."""
-Size = Annotated[float, Field(gt=0.0, le=MAX_ABS_VALUE)]
-"""A strictly positive length [m]."""
+Size = Annotated[float, Field(ge=1e-9, le=MAX_ABS_VALUE)]
+"""A positive length [m], at least 1e-9 m (smaller ones vanish against the coordinates)."""
 Length = Annotated[float, Field(ge=0.0, le=MAX_ABS_VALUE)]
 """A length [m], zero allowed."""
 Angle = Annotated[float, Field(ge=-1000.0, le=1000.0)]

@@ -203,7 +203,9 @@ def install_error_handlers(app: FastAPI) -> None:
         detail = str(exc.detail) if exc.detail else title
         if exc.status_code == 413:
             return body_too_large(request.app.state.settings.max_body_bytes)
-        return problem(slug, exc.status_code, title, detail)
+        answer = problem(slug, exc.status_code, title, detail)
+        answer.headers.update(exc.headers or {})  # a 405 keeps its Allow header
+        return answer
 
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception) -> ProblemResponse:

@@ -15,7 +15,7 @@ import httpx
 
 ROOT = Path(__file__).resolve().parents[1]
 
-__all__ = ["ROOT", "running_server"]
+__all__ = ["ROOT", "running_server", "server_process"]
 
 
 def _free_port() -> int:
@@ -27,6 +27,15 @@ def _free_port() -> int:
 @contextmanager
 def running_server(db: Path, log: Path, *uvicorn_args: str, **env_overrides: str) -> Iterator[str]:
     """Run uvicorn with its database at ``db`` (and ``WAYPATH_*`` overrides); yield its URL."""
+    with server_process(db, log, *uvicorn_args, **env_overrides) as (base, _proc):
+        yield base
+
+
+@contextmanager
+def server_process(
+    db: Path, log: Path, *uvicorn_args: str, **env_overrides: str
+) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    """:func:`running_server`, yielding the process too (for the kill tests)."""
     port = _free_port()
     env = {**os.environ, "WAYPATH_DATABASE_URL": f"sqlite:///{db}", **env_overrides}
     with log.open("ab") as out:
@@ -62,7 +71,7 @@ def running_server(db: Path, log: Path, *uvicorn_args: str, **env_overrides: str
             raise RuntimeError(f"uvicorn did not start:\n{log.read_text()}")
         time.sleep(0.2)
     try:
-        yield base
+        yield base, proc
     finally:
         proc.terminate()
         try:
