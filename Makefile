@@ -6,7 +6,13 @@ STAMP  := $(VENV)/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
 
-.PHONY: serve test lint typecheck unit bench clean
+# uvicorn reads these (its UVICORN_* variables), here and in the image: connection limit,
+# idle keep-alive timeout, and the bounded drain on SIGTERM.
+export UVICORN_LIMIT_CONCURRENCY ?= 256
+export UVICORN_TIMEOUT_KEEP_ALIVE ?= 5
+export UVICORN_TIMEOUT_GRACEFUL_SHUTDOWN ?= 15
+
+.PHONY: serve test lint typecheck unit bench clean db-upgrade schemathesis loadtest
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -36,6 +42,15 @@ test: lint typecheck unit
 
 bench: $(VENV)/.bench-installed
 	$(BIN)/python -m bench
+
+db-upgrade: $(STAMP)
+	$(BIN)/python -m service.db upgrade
+
+schemathesis: $(STAMP)
+	bash .ci/schemathesis.sh $(BIN)/python
+
+loadtest: $(VENV)/.bench-installed
+	$(BIN)/python -m bench --only loadtest
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache
