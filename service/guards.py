@@ -24,6 +24,7 @@ from __future__ import annotations
 import asyncio
 import fnmatch
 import json
+from collections.abc import Awaitable
 from typing import Any
 
 import numpy as np
@@ -32,9 +33,11 @@ from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.errors import body_too_large, problem, unsupported_media_type
+from service.logs import get_logger
 
 __all__ = ["SECURITY_HEADERS", "HostGuard", "JsonBodyGuard", "is_json", "json_shape_error"]
 
+_log = get_logger("waypath.guards")
 LOOPBACK_NAMES = ("localhost", "127.0.0.1", "[::1]", "::1")
 #: Health probes come with the pod's address as Host (Kubernetes): never refused for it.
 PROBE_PATHS = frozenset({"/livez", "/readyz"})
@@ -191,7 +194,34 @@ class JsonBodyGuard:
                 return {"type": "http.request", "body": body, "more_body": False}
             return await receive()
 
-        await self.app(scope, replay, send)
+        if scope.get("method") != "POST":
+            await self.app(scope, replay, send)
+            return
+        await _cancel_when_gone(self.app(scope, replay, send), receive)
+
+
+async def _cancel_when_gone(serve: Awaitable[None], receive: Receive) -> None:
+    """Serve, and cancel the work (a planner call is killed) when the client disconnects."""
+    work = asyncio.ensure_future(serve)
+
+    async def disconnected() -> None:
+        while (await receive())["type"] != "http.disconnect":
+            pass
+
+    watcher = asyncio.ensure_future(disconnected())
+    try:
+        await asyncio.wait({work, watcher}, return_when=asyncio.FIRST_COMPLETED)
+    finally:
+        if not work.done():
+            work.cancel()
+            _log.info("client-gone", cancelled=True)
+        watcher.cancel()
+    try:
+        await work
+    except asyncio.CancelledError:
+        if not watcher.cancelled() and watcher.done():
+            return  # the client went away: nobody to answer
+        raise
 
 
 def _host_of(scope: Scope) -> str:

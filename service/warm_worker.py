@@ -27,3 +27,15 @@ def _import_adapters() -> None:
 
 
 _import_adapters()
+
+
+def _first_request() -> None:
+    """Plan one small cubic end to end: the lazy parts of a first answer happen here, once."""
+    from schemas.trajectories import TrajectoryRequest
+    from service.adapters.trajectories import plan_request
+
+    body = {"method": "cubic", "waypoints": [[0.0], [1.0]], "times": [0.0, 1.0]}
+    plan_request(TrajectoryRequest.model_validate(body), 1000)
+
+
+_first_request()

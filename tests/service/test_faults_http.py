@@ -62,3 +62,18 @@ def test_readyz_is_ready_and_every_answer_has_a_request_id(faulty: httpx.Client)
     missing = faulty.get("/nowhere")
     assert missing.status_code == 404
     assert missing.json()["request_id"] == missing.headers["x-request-id"]
+
+
+def test_a_client_that_goes_away_frees_its_planner(tmp_path: Path) -> None:
+    env = {
+        "WAYPATH_TEST_FAULTS": "true",
+        "WAYPATH_PLANNER_WORKERS": "1",
+        "WAYPATH_QUEUE_TIMEOUT": "3",
+    }
+    with running_server(tmp_path / "g.sqlite3", tmp_path / "g.log", **env) as base:
+        with pytest.raises(httpx.ReadTimeout):  # the client gives up on a 60 s call
+            httpx.post(f"{base}/v1/_faults/sleep", params={"seconds": 60}, json={}, timeout=1.0)
+        # the only worker was freed (killed and replaced): no 503 after the queue timeout
+        answer = httpx.post(f"{base}/v1/_faults/sleep", params={"seconds": 0}, timeout=30.0)
+        assert answer.status_code == 200
+    assert "client-gone" in (tmp_path / "g.log").read_text()

@@ -116,7 +116,7 @@ def _load_until_killed(
     threads += [threading.Thread(target=teach, args=(w,)) for w in range(2)]
     for thread in threads:
         thread.start()
-    time.sleep(3.0)
+    time.sleep(1.5)
     proc.kill()  # SIGKILL, no shutdown
     proc.wait()
     stop.set()

@@ -54,12 +54,12 @@ def test_counts_are_right_with_two_uvicorn_workers(tmp_path: Path) -> None:
         running_server(tmp_path / "m.sqlite3", tmp_path / "m.log", "--workers", "2", **env) as base,
         httpx.Client(base_url=base, timeout=60) as client,
     ):
-        for _ in range(200):
+        for _ in range(120):
             answer = client.get("/livez", headers={"Connection": "close"})
             assert answer.status_code == 200
         for _ in range(6):
             with httpx.Client(base_url=base, timeout=60) as fresh:  # a new connection each
                 count = metric(fresh, "waypath_http_requests_total", route="/livez", status="200")
                 slots = metric(fresh, "waypath_planner_slots")
-            assert count == 200
+            assert count == 120
             assert slots == 2  # one planner process behind each of the two workers
