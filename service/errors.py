@@ -19,6 +19,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from schemas._base import Problem
+from service.request_id import current_request_id
 from solvers import errors as solver_errors
 
 __all__ = [
@@ -133,6 +134,9 @@ def problem(
         "detail": detail,
         "errors": [{"loc": list(loc), "msg": msg} for loc, msg in errors],
     }
+    request_id = current_request_id()
+    if request_id is not None:
+        body["request_id"] = request_id
     for key, value in (extras or {}).items():
         if key not in body:
             body[key] = _clean(value)
@@ -231,7 +235,9 @@ def install_error_handlers(app: FastAPI) -> None:
         detail = str(exc.detail) if exc.detail else title
         if exc.status_code == 413:
             return body_too_large(request.app.state.settings.max_body_bytes)
-        return problem(slug, exc.status_code, title, detail)
+        answer = problem(slug, exc.status_code, title, detail)
+        answer.headers.update(exc.headers or {})  # a 405 keeps its Allow header
+        return answer
 
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception) -> ProblemResponse:

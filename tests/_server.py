@@ -15,7 +15,7 @@ import httpx
 
 ROOT = Path(__file__).resolve().parents[1]
 
-__all__ = ["ROOT", "running_server"]
+__all__ = ["ROOT", "running_server", "server_process"]
 
 
 def _free_port() -> int:
@@ -25,10 +25,19 @@ def _free_port() -> int:
 
 
 @contextmanager
-def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
+def running_server(db: Path, log: Path, *uvicorn_args: str, **env_overrides: str) -> Iterator[str]:
     """Run uvicorn with its database at ``db`` (and ``WAYPATH_*`` overrides); yield its URL."""
+    with server_process(db, log, *uvicorn_args, **env_overrides) as (base, _proc):
+        yield base
+
+
+@contextmanager
+def server_process(
+    db: Path, log: Path, *uvicorn_args: str, **env_overrides: str
+) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    """:func:`running_server`, yielding the process too (for the kill tests)."""
     port = _free_port()
-    env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{db}", **env_overrides)
+    env = {**os.environ, "WAYPATH_DATABASE_URL": f"sqlite:///{db}", **env_overrides}
     with log.open("ab") as out:
         proc = subprocess.Popen(
             [
@@ -42,6 +51,7 @@ def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
                 str(port),
                 "--log-level",
                 "warning",
+                *uvicorn_args,
             ],
             cwd=ROOT,
             env=env,
@@ -49,10 +59,10 @@ def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
             stderr=subprocess.STDOUT,
         )
     base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 300  # a cold numba cache: the workers compile first
     while True:
         try:
-            if httpx.get(f"{base}/livez", timeout=1.0).status_code == 200:
+            if httpx.get(f"{base}/readyz", timeout=1.0).status_code == 200:
                 break
         except httpx.HTTPError:
             pass
@@ -61,7 +71,7 @@ def running_server(db: Path, log: Path, **env_overrides: str) -> Iterator[str]:
             raise RuntimeError(f"uvicorn did not start:\n{log.read_text()}")
         time.sleep(0.2)
     try:
-        yield base
+        yield base, proc
     finally:
         proc.terminate()
         try:

@@ -52,7 +52,9 @@ async def create_session(
     storage: StorageDep,
 ) -> NavigationResponse:
     """Plan on the map known at the start (unknown cells free); the answer carries the `id`."""
-    return await request.app.state.pool.run(open_session, body, request.app.state.settings, storage)
+    return await request.app.state.pool.run_in_thread(
+        open_session, body, request.app.state.settings, storage
+    )
 
 
 @router.post(
@@ -81,7 +83,7 @@ async def post_observations(
 ) -> NavigationResponse:
     """Cells are world cell centres [m]; the repair is incremental (D* Lite)."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(observe, session_id, body, settings, storage)
+    return await request.app.state.pool.run_in_thread(observe, session_id, body, settings, storage)
 
 
 @router.get("/{session_id}", summary="A navigation session", responses=RESPONSES)
@@ -90,7 +92,7 @@ async def get_session(
 ) -> NavigationSession:
     """The current path, the robot's position and the map as known."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(show_session, session_id, settings, storage)
+    return await request.app.state.pool.run_in_thread(show_session, session_id, settings, storage)
 
 
 @router.delete(
@@ -98,5 +100,5 @@ async def get_session(
 )
 async def remove_session(request: Request, session_id: SessionId, storage: StorageDep) -> Response:
     """Forget the session."""
-    await request.app.state.pool.run(delete_session, session_id, storage)
+    await request.app.state.pool.run_in_thread(delete_session, session_id, storage)
     return Response(status_code=204)
