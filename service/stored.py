@@ -14,9 +14,9 @@ from __future__ import annotations
 import json
 import threading
 import time
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Mapping
 from contextlib import asynccontextmanager
-from typing import Annotated, TypeVar
+from typing import Annotated, Any, TypeVar
 
 from fastapi import Depends, FastAPI, Query, Request
 from starlette.concurrency import run_in_threadpool
@@ -83,8 +83,16 @@ def get_storage(request: Request) -> Storage:
 StorageDep = Annotated[Storage, Depends(get_storage)]
 
 
-def _save(storage: Storage, settings: Settings, answer: BodyT, key: str | None) -> BodyT:
+def _save(
+    storage: Storage,
+    settings: Settings,
+    answer: BodyT,
+    key: str | None,
+    keep: Mapping[str, Any] | None = None,
+) -> BodyT:
     body = answer.model_dump(mode="json")
+    if keep:
+        body.update(keep)
     size = len(json.dumps(body, separators=(",", ":")))
     if size > settings.max_stored_answer_bytes:
         raise TooLarge(
@@ -109,8 +117,13 @@ def _save(storage: Storage, settings: Settings, answer: BodyT, key: str | None) 
     return answer.model_copy(update={"id": new_id})
 
 
-async def keep_if_asked(request: Request, answer: BodyT, store: bool) -> BodyT:
+async def keep_if_asked(
+    request: Request, answer: BodyT, store: bool, keep: Mapping[str, Any] | None = None
+) -> BodyT:
     """Store ``answer`` when ``store`` is set and return it with its ``id``.
+
+    ``keep``: members stored with the answer that the request fixed (the
+    ``limits`` a later retarget defaults to); ``GET`` shows them too.
 
     A request with an ``Idempotency-Key`` header that was stored before gets
     the earlier ``id`` and stores nothing new (a client's retry is safe).
@@ -125,4 +138,4 @@ async def keep_if_asked(request: Request, answer: BodyT, store: bool) -> BodyT:
         )
     storage = _storage_of(request.app)
     settings = request.app.state.settings
-    return await run_in_threadpool(_save, storage, settings, answer, key)
+    return await run_in_threadpool(_save, storage, settings, answer, key, keep)

@@ -40,8 +40,8 @@ def limits_for(request: RetargetRequest, body: dict[str, Any], trajectory_id: st
     stored = body.get("limits")
     if stored is None:
         raise InvalidInput(
-            f"limits are required: trajectory {trajectory_id} was stored without its limits "
-            "(only a retargeted answer stores them)",
+            f"limits are required: trajectory {trajectory_id} was stored without limits "
+            "(its request gave none)",
             loc=("limits",),
         )
     return JointLimits.model_validate(stored)

@@ -38,4 +38,6 @@ async def create_trajectory(
     """Plan with the requested method; the answer's certificate is recomputed from it."""
     settings = request.app.state.settings
     answer = await request.app.state.pool.run(plan_request, body, settings.max_samples)
-    return await keep_if_asked(request, answer, store)
+    # the limits are kept with a stored answer: a retarget of it defaults to them
+    keep = None if body.limits is None else {"limits": body.limits.model_dump(exclude_none=True)}
+    return await keep_if_asked(request, answer, store, keep)

@@ -122,11 +122,22 @@ def test_reconnecting_with_last_event_id_resumes_on_the_new_motion(http: httpx.C
         assert data["velocity"] == pytest.approx(table["velocity"][k], abs=1e-12)
 
 
-def test_limits_come_from_the_stored_retarget_else_they_are_required(http: httpx.Client) -> None:
-    old = _store(http, RETARGET_ME)
-    r = _retarget(http, old["id"], {"at": 1.0, "target": {"position": [1.0, 1.0]}})
+def test_limits_come_from_the_stored_request_else_they_are_required(http: httpx.Client) -> None:
+    unlimited = _store(
+        http, {"method": "cubic", "waypoints": [[0.0, 0.0], [1.0, 1.0]], "times": [0.0, 3.0]}
+    )
+    r = _retarget(http, unlimited["id"], {"at": 1.0, "target": {"position": [1.0, 1.0]}})
     assert r.status_code == 422
     assert r.json()["errors"][0]["loc"] == ["body", "limits"]
+    # a stored answer keeps its request's limits: the retarget defaults to them
+    old = _store(http, RETARGET_ME)
+    assert http.get(f"/v1/trajectories/{old['id']}").json()["limits"] == RETARGET_ME["limits"]
+    without = dict(RETARGET_EXAMPLES["new_goal_at_rest"]["value"])
+    del without["limits"]
+    plain = _retarget(http, old["id"], without)
+    assert plain.status_code == 200, plain.text
+    assert plain.json()["limits"] == RETARGET_ME["limits"]
+    old = _store(http, RETARGET_ME)
     first = _retarget(http, old["id"], RETARGET_EXAMPLES["new_goal_at_rest"]["value"]).json()
     second = _retarget(http, first["id"], {"at": 2.0, "target": {"position": [0.0, 0.0]}})
     assert second.status_code == 200, second.text
