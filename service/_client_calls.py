@@ -17,11 +17,14 @@ import numpy as np
 from pydantic import BaseModel
 from scipy.interpolate import PPoly
 
+from schemas.arm import ArmPlanResponse, RobotsResponse, SceneCheckResponse
 from schemas.cartesian import CartesianResponse, TrackResponse
+from schemas.navigation import NavigationResponse, NavigationSession, SimulationResponse
 from schemas.paths import PathResponse
 from schemas.plans import PlanResponse
 from schemas.plots import TrajectoryList
-from schemas.programs import Program, ProgramList, ProgramPoint
+from schemas.programs import Program, ProgramList, ProgramPoint, RecordingResponse
+from schemas.retarget import RetargetResponse, TrackRetargetResponse
 from schemas.service import Health, SolverList
 from schemas.setpoints import JointTrajectory, SetpointEvent, SetpointTable
 from schemas.trajectories import TrajectoryBody, TrajectoryResponse
@@ -121,7 +124,7 @@ class calls:  # noqa: N801 - a namespace of builders, one per endpoint
 
     @staticmethod
     def get(path: str, model: type[M]) -> Call[M]:
-        """A GET answered by ``model`` (``/livez``, ``/readyz``, ``/v1/solvers``)."""
+        """A GET answered by ``model`` (``/livez``, ``/v1/solvers``, ``/v1/robots``, ...)."""
         return Call("GET", path, _model(model))
 
     @staticmethod
@@ -178,6 +181,64 @@ class calls:  # noqa: N801 - a namespace of builders, one per endpoint
     def plan(body: Body, store: bool = False) -> Call[PlanResponse]:
         """``POST /v1/plans``."""
         return calls.post("/v1/plans", body, PlanResponse, store)
+
+    @staticmethod
+    def arm_plan(body: Body, store: bool = False) -> Call[ArmPlanResponse]:
+        """``POST /v1/plans/arm``."""
+        return calls.post("/v1/plans/arm", body, ArmPlanResponse, store)
+
+    @staticmethod
+    def scene_check(body: Body) -> Call[SceneCheckResponse]:
+        """``POST /v1/scenes/check``."""
+        return calls.post("/v1/scenes/check", body, SceneCheckResponse)
+
+    @staticmethod
+    def robots() -> Call[RobotsResponse]:
+        """``GET /v1/robots``."""
+        return calls.get("/v1/robots", RobotsResponse)
+
+    @staticmethod
+    def navigation(body: Body) -> Call[NavigationResponse]:
+        """``POST /v1/navigation``: open a session (its ``id`` is in the answer)."""
+        return calls.post("/v1/navigation", body, NavigationResponse)
+
+    @staticmethod
+    def navigation_observations(session_id: str, body: Body) -> Call[NavigationResponse]:
+        """``POST /v1/navigation/{id}/observations``."""
+        path = f"/v1/navigation/{_id(session_id)}/observations"
+        return calls.post(path, body, NavigationResponse)
+
+    @staticmethod
+    def navigation_session(session_id: str) -> Call[NavigationSession]:
+        """``GET /v1/navigation/{id}``."""
+        return calls.get(f"/v1/navigation/{_id(session_id)}", NavigationSession)
+
+    @staticmethod
+    def delete_navigation(session_id: str) -> Call[None]:
+        """``DELETE /v1/navigation/{id}``."""
+        return Call("DELETE", f"/v1/navigation/{_id(session_id)}", _nothing)
+
+    @staticmethod
+    def simulate_navigation(body: Body) -> Call[SimulationResponse]:
+        """``POST /v1/navigation/simulate``."""
+        return calls.post("/v1/navigation/simulate", body, SimulationResponse)
+
+    @staticmethod
+    def retarget(trajectory_id: str, body: Body) -> Call[RetargetResponse]:
+        """``POST /v1/trajectories/{id}/retarget`` (the answer is stored, its own ``id``)."""
+        path = f"/v1/trajectories/{_id(trajectory_id)}/retarget"
+        return calls.post(path, body, RetargetResponse)
+
+    @staticmethod
+    def track_observation(trajectory_id: str, body: Body) -> Call[TrackRetargetResponse]:
+        """``POST /v1/trajectories/track/{id}/observation`` (stored, its own ``id``)."""
+        path = f"/v1/trajectories/track/{_id(trajectory_id)}/observation"
+        return calls.post(path, body, TrackRetargetResponse)
+
+    @staticmethod
+    def delete_trajectory(trajectory_id: str) -> Call[None]:
+        """``DELETE /v1/trajectories/{id}``."""
+        return Call("DELETE", f"/v1/trajectories/{_id(trajectory_id)}", _nothing)
 
     @staticmethod
     def stored(trajectory_id: str) -> Call[TrajectoryBody]:
@@ -254,6 +315,12 @@ class calls:  # noqa: N801 - a namespace of builders, one per endpoint
     def replay(program_id: str, body: Body, store: bool = False) -> Call[TrajectoryResponse]:
         """``POST /v1/programs/{id}/replay``."""
         return calls.post(f"/v1/programs/{_id(program_id)}/replay", body, TrajectoryResponse, store)
+
+    @staticmethod
+    def record_program(program_id: str, body: Body) -> Call[RecordingResponse]:
+        """``POST /v1/programs/{id}/recording`` (the motion is stored, its own ``id``)."""
+        path = f"/v1/programs/{_id(program_id)}/recording"
+        return calls.post(path, body, RecordingResponse)
 
     @staticmethod
     def stream(trajectory_id: str, rate: float, realtime: bool = True) -> Call[None]:

@@ -91,6 +91,17 @@ class _Endpoints:
     track = Endpoint(calls.track)
     path = Endpoint(calls.path)
     plan = Endpoint(calls.plan)
+    arm_plan = Endpoint(calls.arm_plan)
+    scene_check = Endpoint(calls.scene_check)
+    robots = Endpoint(calls.robots)
+    navigation = Endpoint(calls.navigation)
+    navigation_observations = Endpoint(calls.navigation_observations)
+    navigation_session = Endpoint(calls.navigation_session)
+    delete_navigation = Endpoint(calls.delete_navigation)
+    simulate_navigation = Endpoint(calls.simulate_navigation)
+    retarget = Endpoint(calls.retarget)
+    track_observation = Endpoint(calls.track_observation)
+    delete_trajectory = Endpoint(calls.delete_trajectory)
     stored = Endpoint(calls.stored)
     stored_list = Endpoint(calls.stored_list)
     table = Endpoint(calls.table)
@@ -104,6 +115,7 @@ class _Endpoints:
     delete_program = Endpoint(calls.delete_program)
     add_point = Endpoint(calls.add_point)
     replay = Endpoint(calls.replay)
+    record_program = Endpoint(calls.record_program)
 
 
 class Client(_Endpoints):

@@ -10,8 +10,25 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from schemas.arm import ArmPlanResponse, RobotsResponse, SceneCheckResponse
+from schemas.examples.arm import ARM_PLAN_EXAMPLES, SCENE_CHECK_EXAMPLES
+from schemas.examples.navigation import (
+    NAVIGATION_EXAMPLES,
+    OBSERVATION_EXAMPLES,
+    SIMULATE_EXAMPLES,
+)
 from schemas.examples.plans import PLAN_EXAMPLES
+from schemas.examples.programs import RECORDING_EXAMPLES
+from schemas.examples.retarget import (
+    RETARGET_EXAMPLES,
+    RETARGET_ME,
+    TRACK_ME,
+    TRACK_OBSERVATION_EXAMPLES,
+)
+from schemas.navigation import NavigationResponse, NavigationSession, SimulationResponse
 from schemas.plans import PlanResponse
+from schemas.programs import RecordingResponse
+from schemas.retarget import RetargetResponse, TrackRetargetResponse
 from schemas.trajectories import TrajectoryResponse
 from service.cli import app, endpoint_for
 from service.client import AsyncClient, Client, WaypathProblem, to_ppoly
@@ -102,6 +119,76 @@ def test_async_client(live_server: str) -> None:
 
     plan, count = asyncio.run(run())
     assert plan.verification.ok and count >= 2
+
+
+def test_client_arm_plans_scene_checks_and_robots(live_server: str) -> None:
+    with Client(live_server) as client:
+        robots = client.robots()
+        assert isinstance(robots, RobotsResponse)
+        panda = next(r for r in robots.robots if r.name == "panda")
+        arm = client.arm_plan(ARM_PLAN_EXAMPLES["panda_over_a_table"]["value"], store=True)
+        assert isinstance(arm, ArmPlanResponse) and arm.verification.ok
+        assert arm.min_clearance is not None and arm.min_clearance >= 0.02
+        assert arm.id is not None and len(arm.goal_joints) == panda.dof
+        assert client.stored(arm.id).coefficients == arm.coefficients
+        check = client.scene_check(SCENE_CHECK_EXAMPLES["ur5e_trajectory"]["value"])
+        assert isinstance(check, SceneCheckResponse) and check.trajectory is not None
+        configurations = SCENE_CHECK_EXAMPLES["panda_configurations"]["value"]
+        reports = client.scene_check(configurations).configurations
+        assert reports is not None and [r.index for r in reports] == [0, 1]
+        with pytest.raises(WaypathProblem) as wrong_dof:
+            client.scene_check(dict(configurations, configurations=[[0.0, 0.0]]))
+        assert wrong_dof.value.status == 422 and wrong_dof.value.detail
+
+
+def test_client_navigation_sessions_and_simulation(live_server: str) -> None:
+    with Client(live_server) as client:
+        opened = client.navigation(NAVIGATION_EXAMPLES["all_unknown"]["value"])
+        assert isinstance(opened, NavigationResponse) and opened.verification.ok
+        seen = OBSERVATION_EXAMPLES["wall_seen_after_a_step"]["value"]
+        repaired = client.navigation_observations(opened.id, seen)
+        assert isinstance(repaired, NavigationResponse) and repaired.position == [0.75, 0.75]
+        assert all(cell not in repaired.path for cell in seen["blocked"])
+        session = client.navigation_session(opened.id)
+        assert isinstance(session, NavigationSession) and session.observations == 1
+        assert session.path == repaired.path
+        client.delete_navigation(opened.id)
+        with pytest.raises(WaypathProblem) as gone:
+            client.navigation_session(opened.id)
+        assert gone.value.status == 404 and gone.value.type.startswith("/problems/")
+        run = client.simulate_navigation(SIMULATE_EXAMPLES["dstar_lite_rays"]["value"])
+        assert isinstance(run, SimulationResponse) and run.status == "reached"
+        assert run.length >= run.optimal_length > 0.0
+
+
+def test_client_retargets_observes_deletes_and_records(live_server: str) -> None:
+    with Client(live_server) as client:
+        first = client.trajectory(RETARGET_ME, store=True)
+        assert first.id is not None
+        example = RETARGET_EXAMPLES["new_goal_at_rest"]["value"]
+        moved = client.retarget(first.id, example)
+        assert isinstance(moved, RetargetResponse) and moved.verification.ok
+        assert moved.retargeted_from.id == first.id and moved.id not in (None, first.id)
+        np.testing.assert_allclose(to_ppoly(moved)(moved.breakpoints[-1]), [-1.0, 1.0], atol=1e-6)
+        assert moved.id is not None
+        client.delete_trajectory(moved.id)
+        with pytest.raises(WaypathProblem) as deleted:
+            client.stored(moved.id)
+        assert deleted.value.status == 404
+        tracked = client.track(TRACK_ME, store=True)
+        assert tracked.id is not None
+        observation = TRACK_OBSERVATION_EXAMPLES["part_faster_and_shifted"]["value"]
+        again = client.track_observation(tracked.id, observation)
+        assert isinstance(again, TrackRetargetResponse) and again.verification.ok
+        assert again.retargeted_from.id == tracked.id
+        program = client.create_program({"name": "taught", "dof": 2})
+        demonstration = RECORDING_EXAMPLES["two_joint_demonstration"]["value"]
+        recorded = client.record_program(program.id, demonstration)
+        assert isinstance(recorded, RecordingResponse) and recorded.id is not None
+        assert recorded.readings == len(demonstration["times"])
+        assert max(recorded.max_deviation) <= demonstration["tolerance"]
+        assert client.stored(recorded.id).breakpoints == recorded.breakpoints
+        client.delete_program(program.id)
 
 
 def test_cli_plan_check_and_files(live_server: str, tmp_path: Path) -> None:
