@@ -6,6 +6,7 @@ import asyncio
 import json
 from pathlib import Path
 
+import httpx
 import numpy as np
 import pytest
 from typer.testing import CliRunner
@@ -233,3 +234,17 @@ def test_cli_scenarios_agree_with_moving_ai(live_server: str) -> None:
     result = CliRunner().invoke(app, ["scenarios", *files, *options])
     assert result.exit_code == 0, result.output
     assert "6/6 agree" in result.output and "median" in result.output
+
+
+def test_api_key_is_sent_as_a_bearer_token() -> None:
+    seen: list[str | None] = []
+
+    def answer(request: httpx.Request) -> httpx.Response:
+        seen.append(request.headers.get("authorization"))
+        return httpx.Response(200, json={"robots": []})
+
+    with Client("http://waypath.test", api_key="k-123", transport=httpx.MockTransport(answer)) as c:
+        assert c.robots().robots == []
+    with Client("http://waypath.test", transport=httpx.MockTransport(answer)) as c:
+        c.robots()
+    assert seen == ["Bearer k-123", None]
