@@ -36,7 +36,7 @@ $(VENV)/.bench-installed: $(STAMP)
 	@touch $@
 
 serve: $(SERVE_STAMP)
-	@echo "step 2/3: compiling the numba kernels (about 100 s the first time; then loaded from numba's cache in about 1 s)"
+	@echo "step 2/3: compiling the numba kernels (two to three minutes the first time; then loaded from numba's cache in about 1 s)"
 	@$(BIN)/python -m solvers.kernels
 	@echo "step 3/3: listening on http://$(HOST):$(PORT) (viewer: /viewer, docs: /docs)"
 	$(BIN)/python -m uvicorn service.app:app --host $(HOST) --port $(PORT)
