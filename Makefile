@@ -49,6 +49,7 @@ typecheck: $(STAMP)
 	$(BIN)/mypy
 
 unit: $(STAMP)
+	$(BIN)/python -m solvers.kernels  # compile the numba kernels once, before any test server starts
 	$(BIN)/python -m pytest
 
 test: lint typecheck unit
