@@ -11,6 +11,10 @@ both ends, velocities, accelerations, continuity), solved exactly:
   ``continuous_acceleration`` (C2 cubic spline);
 * quintic with position, velocity and acceleration at both ends of every segment
   (given, heuristic) or a C4 quintic spline (``continuous_acceleration``).
+
+Two waypoints (one segment, any number of joints, at rest or with given end
+values) take the closed form of :mod:`solvers.trajectory._closed_form` instead
+of building and solving the system; the promises are the same either way.
 """
 
 from __future__ import annotations
@@ -23,7 +27,9 @@ from numpy.typing import NDArray
 
 from solvers.certificate import BoundaryCondition, Promises, ViaPoint
 from solvers.errors import InvalidInput
+from solvers.trajectory._closed_form import cubic_coefficients, quintic_coefficients
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
+from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory.result import MotionResult
 
 __all__ = ["ViaMode", "cubic", "heuristic_accelerations", "heuristic_velocities", "quintic"]
@@ -112,19 +118,29 @@ def _promises(
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
 
 
+def _ends_mask(shape: tuple[int, ...]) -> NDArray[np.bool_]:
+    """Mask (N x dof) of the two end waypoints."""
+    mask = np.zeros(shape, dtype=bool)
+    mask[[0, -1]] = True
+    return mask
+
+
 def _positions(form: PolynomialFormulation, waypoints: FloatArray) -> NDArray[np.bool_]:
     """Fix every segment's positions at both ends; return the mask of the two end waypoints."""
-    n, dof = waypoints.shape
-    for m in range(n - 1):
+    for m in range(waypoints.shape[0] - 1):
         form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
         form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
-    ends_mask = np.zeros((n, dof), dtype=bool)
-    ends_mask[[0, -1]] = True
-    return ends_mask
+    return _ends_mask(waypoints.shape)
+
+
+def _rest_or_hermite(*ends: FloatArray) -> str:
+    """How the diagnostics name a two-waypoint closed form."""
+    at_rest = all(not np.any(e) for e in ends)
+    return "rest to rest" if at_rest else "Hermite, given end values"
 
 
 def _solve(
-    form: PolynomialFormulation,
+    form: PolynomialFormulation | FloatArray,
     waypoints: FloatArray,
     times: FloatArray,
     fixed: list[Fixed],
@@ -132,14 +148,21 @@ def _solve(
     formulation: str,
     started: float,
 ) -> MotionResult:
-    """Solve the formulation exactly and state its promises from the request's values."""
-    traj, solve = solve_linear_problem(form.build(), times)
+    """Solve ``form`` exactly (or take its closed-form coefficients) and state its promises.
+
+    The promises come from the request's values, the same on either path.
+    """
+    if isinstance(form, PolynomialFormulation):
+        traj, solve = solve_linear_problem(form.build(), times)
+        solver, status = solve.solver, solve.status.value
+    else:
+        traj, solver, status = PiecewisePolynomial(times, form), "closed-form", "solved"
     return MotionResult(
         trajectory=traj,
         promises=_promises(waypoints, times, fixed, continuity),
         formulation=formulation,
-        solver=solve.solver,
-        status=solve.status.value,
+        solver=solver,
+        status=status,
         timings={"solve": time.perf_counter() - started},
     )
 
@@ -160,6 +183,16 @@ def cubic(
     v_in = np.full((n, dof), np.nan) if velocities is None else velocities
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
     v = _ends_default_to_rest(v_in)
+    if n == 2:
+        return _solve(
+            cubic_coefficients(waypoints[0], waypoints[1], v[0], v[1], times[1] - times[0]),
+            waypoints,
+            times,
+            [(1, v, _ends_mask(v.shape), None)],
+            1,
+            f"cubic, two waypoints, closed form ({_rest_or_hermite(v)})",
+            start,
+        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 3, dof)
     ends_mask = _positions(form, waypoints)
@@ -208,6 +241,19 @@ def quintic(
     _check_interior("accelerations", a_in, via_velocities, False)
     v = _ends_default_to_rest(v_in)
     a = _ends_default_to_rest(a_in)
+    if n == 2:
+        ends = _ends_mask(v.shape)
+        return _solve(
+            quintic_coefficients(
+                waypoints[0], waypoints[1], v[0], v[1], a[0], a[1], times[1] - times[0]
+            ),
+            waypoints,
+            times,
+            [(1, v, ends, None), (2, a, ends, None)],
+            2,
+            f"quintic, two waypoints, closed form ({_rest_or_hermite(v, a)})",
+            start,
+        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 5, dof)
     ends_mask = _positions(form, waypoints)
