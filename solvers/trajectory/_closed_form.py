@@ -26,43 +26,53 @@ __all__ = ["cubic_coefficients", "quintic_coefficients"]
 FloatArray = NDArray[np.float64]
 
 
-def _start(q0: FloatArray, v0: FloatArray, order: int) -> FloatArray:
-    """Coefficient array (1, dof, order) with the start position and velocity in place."""
-    c = np.empty((1, q0.size, order))
-    c[0, :, 0] = q0
-    c[0, :, 1] = v0
+#: c2..c5 times T^2..T^5 from the rows (dq, v0 T, v1 T, a0 T^2, a1 T^2)
+_QUINTIC = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.5, 0.0],
+        [10.0, -6.0, -4.0, -1.5, 0.5],
+        [-15.0, 8.0, 7.0, 1.5, -1.0],
+        [6.0, -3.0, -3.0, -0.5, 0.5],
+    ]
+)
+#: c2, c3 times T^2, T^3 from the rows (dq, v0 T, v1 T)
+_CUBIC = np.array([[3.0, -2.0, -1.0], [-2.0, 1.0, 1.0]])
+
+
+def _hermite(
+    positions: FloatArray,
+    velocities: FloatArray,
+    scaled: list[FloatArray],
+    duration: float,
+    weights: FloatArray,
+) -> FloatArray:
+    """Coefficients (1, dof, K) from the end ``positions`` (2, dof) and scaled end values.
+
+    ``scaled`` holds the end velocities times ``T`` and accelerations times
+    ``T^2`` (2, dof each), all in position units: one matrix product combines
+    them with ``dq``, and ``T^k`` unscales. Zero end values add exact zeros.
+    """
+    t = float(duration)
+    k = weights.shape[0] + 2
+    rows = np.concatenate([(positions[1] - positions[0])[None, :], *scaled])
+    c = np.empty((1, positions.shape[1], k))
+    c[0, :, 0] = positions[0]
+    c[0, :, 1] = velocities[0]
+    c[0, :, 2:] = (weights @ rows).T / np.array([t**p for p in range(2, k)])
     return c
 
 
 def cubic_coefficients(
-    q0: FloatArray, q1: FloatArray, v0: FloatArray, v1: FloatArray, duration: float
+    positions: FloatArray, velocities: FloatArray, duration: float
 ) -> FloatArray:
-    """Coefficients (1, dof, 4) of the cubic meeting positions and velocities at both ends."""
-    t = float(duration)
-    dq = q1 - q0
-    c = _start(q0, v0, 4)
-    c[0, :, 2] = 3.0 * dq / t**2 - (2.0 * v0 + v1) / t
-    c[0, :, 3] = -2.0 * dq / t**3 + (v0 + v1) / t**2
-    return c
+    """Coefficients (1, dof, 4) of the cubic meeting the (2, dof) end positions and velocities."""
+    return _hermite(positions, velocities, [velocities * duration], duration, _CUBIC)
 
 
 def quintic_coefficients(
-    q0: FloatArray,
-    q1: FloatArray,
-    v0: FloatArray,
-    v1: FloatArray,
-    a0: FloatArray,
-    a1: FloatArray,
-    duration: float,
+    positions: FloatArray, velocities: FloatArray, accelerations: FloatArray, duration: float
 ) -> FloatArray:
-    """Coefficients (1, dof, 6) of the quintic meeting q, dq/dt and d2q/dt2 at both ends."""
+    """Coefficients (1, dof, 6) of the quintic meeting the (2, dof) end q, dq/dt and d2q/dt2."""
     t = float(duration)
-    dq = q1 - q0
-    c = _start(q0, v0, 6)
-    c[0, :, 2] = 0.5 * a0
-    c[0, :, 3] = 10.0 * dq / t**3 - (6.0 * v0 + 4.0 * v1) / t**2 - (3.0 * a0 - a1) / (2.0 * t)
-    c[0, :, 4] = (
-        -15.0 * dq / t**4 + (8.0 * v0 + 7.0 * v1) / t**3 + (3.0 * a0 - 2.0 * a1) / (2.0 * t**2)
-    )
-    c[0, :, 5] = 6.0 * dq / t**5 - 3.0 * (v0 + v1) / t**4 + (a1 - a0) / (2.0 * t**3)
-    return c
+    scaled = [velocities * t, accelerations * (t * t)]
+    return _hermite(positions, velocities, scaled, t, _QUINTIC)

@@ -67,10 +67,15 @@ def heuristic_accelerations(
     return a
 
 
-def _ends_default_to_rest(values: FloatArray) -> FloatArray:
+def _ends_default_to_rest(values: FloatArray, given: bool = True) -> FloatArray:
+    """``values`` with NaN at the two ends replaced by 0 (``given = False``: all NaN, known)."""
+    if not given:  # rest at the ends, interior left free (NaN), without scanning for NaN
+        out = np.zeros_like(values)
+        out[1:-1] = np.nan
+        return out
     out = values.copy()
-    out[0] = np.where(np.isnan(out[0]), 0.0, out[0])
-    out[-1] = np.where(np.isnan(out[-1]), 0.0, out[-1])
+    ends = out[[0, -1]]
+    out[[0, -1]] = np.where(np.isnan(ends), 0.0, ends)
     return out
 
 
@@ -99,22 +104,22 @@ def _promises(
 ) -> Promises:
     """Boundary and via promises from the request's values (not the solution)."""
     n, dof = waypoints.shape
+    t = times.tolist()  # Python floats once, not one float() per promise
+    first, last = waypoints[0].tolist(), waypoints[-1].tolist()
     boundary: list[BoundaryCondition] = []
     for j in range(dof):
-        boundary.append(BoundaryCondition(float(times[0]), j, 0, float(waypoints[0, j])))
-        boundary.append(BoundaryCondition(float(times[-1]), j, 0, float(waypoints[-1, j])))
+        boundary.append(BoundaryCondition(t[0], j, 0, first[j]))
+        boundary.append(BoundaryCondition(t[-1], j, 0, last[j]))
     for derivative, values, mask, note in fixed:
-        for i in range(n):
-            for j in range(dof):
-                if mask[i, j]:
-                    boundary.append(
-                        BoundaryCondition(float(times[i]), j, derivative, float(values[i, j]), note)
-                    )
-    vias = [
-        ViaPoint(float(times[i]), j, float(waypoints[i, j]))
-        for i in range(1, n - 1)
-        for j in range(dof)
-    ]
+        rows, cols = np.nonzero(mask)  # row-major: waypoint by waypoint, joints in order
+        boundary += [
+            BoundaryCondition(t[i], j, derivative, value, note)
+            for i, j, value in zip(
+                rows.tolist(), cols.tolist(), values[rows, cols].tolist(), strict=True
+            )
+        ]
+    inner = waypoints.tolist()
+    vias = [ViaPoint(t[i], j, inner[i][j]) for i in range(1, n - 1) for j in range(dof)]
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
 
 
@@ -135,7 +140,7 @@ def _positions(form: PolynomialFormulation, waypoints: FloatArray) -> NDArray[np
 
 def _rest_or_hermite(*ends: FloatArray) -> str:
     """How the diagnostics name a two-waypoint closed form."""
-    at_rest = all(not np.any(e) for e in ends)
+    at_rest = not any(e.any() for e in ends)
     return "rest to rest" if at_rest else "Hermite, given end values"
 
 
@@ -182,10 +187,10 @@ def cubic(
     n, dof = waypoints.shape
     v_in = np.full((n, dof), np.nan) if velocities is None else velocities
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
-    v = _ends_default_to_rest(v_in)
+    v = _ends_default_to_rest(v_in, velocities is not None)
     if n == 2:
         return _solve(
-            cubic_coefficients(waypoints[0], waypoints[1], v[0], v[1], times[1] - times[0]),
+            cubic_coefficients(waypoints, v, times[1] - times[0]),
             waypoints,
             times,
             [(1, v, _ends_mask(v.shape), None)],
@@ -239,14 +244,12 @@ def quintic(
     a_in = np.full((n, dof), np.nan) if accelerations is None else accelerations
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
     _check_interior("accelerations", a_in, via_velocities, False)
-    v = _ends_default_to_rest(v_in)
-    a = _ends_default_to_rest(a_in)
+    v = _ends_default_to_rest(v_in, velocities is not None)
+    a = _ends_default_to_rest(a_in, accelerations is not None)
     if n == 2:
         ends = _ends_mask(v.shape)
         return _solve(
-            quintic_coefficients(
-                waypoints[0], waypoints[1], v[0], v[1], a[0], a[1], times[1] - times[0]
-            ),
+            quintic_coefficients(waypoints, v, a, times[1] - times[0]),
             waypoints,
             times,
             [(1, v, ends, None), (2, a, ends, None)],
