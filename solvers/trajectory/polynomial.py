@@ -11,6 +11,10 @@ both ends, velocities, accelerations, continuity), solved exactly:
   ``continuous_acceleration`` (C2 cubic spline);
 * quintic with position, velocity and acceleration at both ends of every segment
   (given, heuristic) or a C4 quintic spline (``continuous_acceleration``).
+
+Two waypoints (one segment, any number of joints, at rest or with given end
+values) take the closed form of :mod:`solvers.trajectory._closed_form` instead
+of building and solving the system; the promises are the same either way.
 """
 
 from __future__ import annotations
@@ -23,7 +27,9 @@ from numpy.typing import NDArray
 
 from solvers.certificate import BoundaryCondition, Promises, ViaPoint
 from solvers.errors import InvalidInput
+from solvers.trajectory._closed_form import cubic_coefficients, quintic_coefficients
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
+from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory.result import MotionResult
 
 __all__ = ["ViaMode", "cubic", "heuristic_accelerations", "heuristic_velocities", "quintic"]
@@ -61,10 +67,15 @@ def heuristic_accelerations(
     return a
 
 
-def _ends_default_to_rest(values: FloatArray) -> FloatArray:
+def _ends_default_to_rest(values: FloatArray, given: bool = True) -> FloatArray:
+    """``values`` with NaN at the two ends replaced by 0 (``given = False``: all NaN, known)."""
+    if not given:  # rest at the ends, interior left free (NaN), without scanning for NaN
+        out = np.zeros_like(values)
+        out[1:-1] = np.nan
+        return out
     out = values.copy()
-    out[0] = np.where(np.isnan(out[0]), 0.0, out[0])
-    out[-1] = np.where(np.isnan(out[-1]), 0.0, out[-1])
+    ends = out[[0, -1]]
+    out[[0, -1]] = np.where(np.isnan(ends), 0.0, ends)
     return out
 
 
@@ -93,38 +104,48 @@ def _promises(
 ) -> Promises:
     """Boundary and via promises from the request's values (not the solution)."""
     n, dof = waypoints.shape
+    t = times.tolist()  # Python floats once, not one float() per promise
+    first, last = waypoints[0].tolist(), waypoints[-1].tolist()
     boundary: list[BoundaryCondition] = []
     for j in range(dof):
-        boundary.append(BoundaryCondition(float(times[0]), j, 0, float(waypoints[0, j])))
-        boundary.append(BoundaryCondition(float(times[-1]), j, 0, float(waypoints[-1, j])))
+        boundary.append(BoundaryCondition(t[0], j, 0, first[j]))
+        boundary.append(BoundaryCondition(t[-1], j, 0, last[j]))
     for derivative, values, mask, note in fixed:
-        for i in range(n):
-            for j in range(dof):
-                if mask[i, j]:
-                    boundary.append(
-                        BoundaryCondition(float(times[i]), j, derivative, float(values[i, j]), note)
-                    )
-    vias = [
-        ViaPoint(float(times[i]), j, float(waypoints[i, j]))
-        for i in range(1, n - 1)
-        for j in range(dof)
-    ]
+        rows, cols = np.nonzero(mask)  # row-major: waypoint by waypoint, joints in order
+        boundary += [
+            BoundaryCondition(t[i], j, derivative, value, note)
+            for i, j, value in zip(
+                rows.tolist(), cols.tolist(), values[rows, cols].tolist(), strict=True
+            )
+        ]
+    inner = waypoints.tolist()
+    vias = [ViaPoint(t[i], j, inner[i][j]) for i in range(1, n - 1) for j in range(dof)]
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
+
+
+def _ends_mask(shape: tuple[int, ...]) -> NDArray[np.bool_]:
+    """Mask (N x dof) of the two end waypoints."""
+    mask = np.zeros(shape, dtype=bool)
+    mask[[0, -1]] = True
+    return mask
 
 
 def _positions(form: PolynomialFormulation, waypoints: FloatArray) -> NDArray[np.bool_]:
     """Fix every segment's positions at both ends; return the mask of the two end waypoints."""
-    n, dof = waypoints.shape
-    for m in range(n - 1):
+    for m in range(waypoints.shape[0] - 1):
         form.set_value(m, False, 0, waypoints[m], f"position at waypoint {m}")
         form.set_value(m, True, 0, waypoints[m + 1], f"position at waypoint {m + 1}")
-    ends_mask = np.zeros((n, dof), dtype=bool)
-    ends_mask[[0, -1]] = True
-    return ends_mask
+    return _ends_mask(waypoints.shape)
+
+
+def _rest_or_hermite(*ends: FloatArray) -> str:
+    """How the diagnostics name a two-waypoint closed form."""
+    at_rest = not any(e.any() for e in ends)
+    return "rest to rest" if at_rest else "Hermite, given end values"
 
 
 def _solve(
-    form: PolynomialFormulation,
+    form: PolynomialFormulation | FloatArray,
     waypoints: FloatArray,
     times: FloatArray,
     fixed: list[Fixed],
@@ -132,14 +153,21 @@ def _solve(
     formulation: str,
     started: float,
 ) -> MotionResult:
-    """Solve the formulation exactly and state its promises from the request's values."""
-    traj, solve = solve_linear_problem(form.build(), times)
+    """Solve ``form`` exactly (or take its closed-form coefficients) and state its promises.
+
+    The promises come from the request's values, the same on either path.
+    """
+    if isinstance(form, PolynomialFormulation):
+        traj, solve = solve_linear_problem(form.build(), times)
+        solver, status = solve.solver, solve.status.value
+    else:
+        traj, solver, status = PiecewisePolynomial(times, form), "closed-form", "solved"
     return MotionResult(
         trajectory=traj,
         promises=_promises(waypoints, times, fixed, continuity),
         formulation=formulation,
-        solver=solve.solver,
-        status=solve.status.value,
+        solver=solver,
+        status=status,
         timings={"solve": time.perf_counter() - started},
     )
 
@@ -159,7 +187,17 @@ def cubic(
     n, dof = waypoints.shape
     v_in = np.full((n, dof), np.nan) if velocities is None else velocities
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
-    v = _ends_default_to_rest(v_in)
+    v = _ends_default_to_rest(v_in, velocities is not None)
+    if n == 2:
+        return _solve(
+            cubic_coefficients(waypoints, v, times[1] - times[0]),
+            waypoints,
+            times,
+            [(1, v, _ends_mask(v.shape), None)],
+            1,
+            f"cubic, two waypoints, closed form ({_rest_or_hermite(v)})",
+            start,
+        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 3, dof)
     ends_mask = _positions(form, waypoints)
@@ -206,8 +244,19 @@ def quintic(
     a_in = np.full((n, dof), np.nan) if accelerations is None else accelerations
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
     _check_interior("accelerations", a_in, via_velocities, False)
-    v = _ends_default_to_rest(v_in)
-    a = _ends_default_to_rest(a_in)
+    v = _ends_default_to_rest(v_in, velocities is not None)
+    a = _ends_default_to_rest(a_in, accelerations is not None)
+    if n == 2:
+        ends = _ends_mask(v.shape)
+        return _solve(
+            quintic_coefficients(waypoints, v, a, times[1] - times[0]),
+            waypoints,
+            times,
+            [(1, v, ends, None), (2, a, ends, None)],
+            2,
+            f"quintic, two waypoints, closed form ({_rest_or_hermite(v, a)})",
+            start,
+        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 5, dof)
     ends_mask = _positions(form, waypoints)
