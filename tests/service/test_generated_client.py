@@ -179,6 +179,10 @@ def test_generated_client_on_every_endpoint(
     forget = _op(spec, "/v1/navigation/{session_id}", "delete")
     assert _call(package, forget, session_id=values["session_id"]).status_code == 204
     called.add(forget)
+    drop = _op(spec, "/v1/trajectories/{trajectory_id}", "delete")
+    assert _call(package, drop, trajectory_id=stored["id"]).status_code == 204
+    assert httpx.get(f"{live_server}/v1/trajectories/{stored['id']}").status_code == 404
+    called.add(drop)
     every = {op["operationId"] for ops in spec["paths"].values() for op in ops.values()}
     assert called == every
 
