@@ -20,7 +20,16 @@ for _ in $(seq 1 300); do
 done
 # content_type_conformance joins the checks once the OpenAPI document declares problems as
 # application/problem+json (the viewer branch's change).
-"$(dirname "$PY")/schemathesis" run "http://127.0.0.1:$PORT/openapi.json" \
-  --checks not_a_server_error,response_schema_conformance \
+ST="$(dirname "$PY")/schemathesis"
+STREAM='/v1/trajectories/{trajectory_id}/stream'
+"$ST" run "http://127.0.0.1:$PORT/openapi.json" \
+  --checks not_a_server_error,response_schema_conformance --exclude-path "$STREAM" \
+  --max-examples "${SCHEMATHESIS_MAX_EXAMPLES:-10}" --generation-deterministic \
+  --phases examples,coverage,fuzzing --request-timeout 30 --workers 2
+# The stream's documented schema is the whole text/event-stream body (a string, which code
+# generators follow); schemathesis would check each event against it, so the stream is run
+# for server errors only.
+"$ST" run "http://127.0.0.1:$PORT/openapi.json" \
+  --checks not_a_server_error --include-path "$STREAM" \
   --max-examples "${SCHEMATHESIS_MAX_EXAMPLES:-10}" --generation-deterministic \
   --phases examples,coverage,fuzzing --request-timeout 30 --workers 2

@@ -52,7 +52,7 @@ class MapMetaData(StrictModel):
 
     width: Annotated[int, Field(ge=1, le=MAX_ROS_GRID_SIDE)] = Field(description="cells per row")
     height: Annotated[int, Field(ge=1, le=MAX_ROS_GRID_SIDE)] = Field(description="rows")
-    resolution: Annotated[float, Field(gt=0.0, le=1.0e6)] = Field(description="cell side [m]")
+    resolution: Annotated[float, Field(ge=1e-9, le=1.0e6)] = Field(description="cell side [m]")
     origin: RosPose = Field(default_factory=RosPose)
     map_load_time: dict[str, Any] | None = Field(default=None, description="ignored")
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -198,10 +199,7 @@ def check_scene_request(request: SceneCheckRequest) -> SceneCheckResponse:
             )
     clearance = None
     if request.trajectory is not None:
-        traj = PiecewisePolynomial(
-            np.asarray(request.trajectory.breakpoints, dtype=float),
-            np.asarray(request.trajectory.coefficients, dtype=float),
-        )
+        traj = _trajectory_of(request.trajectory.breakpoints, request.trajectory.coefficients)
         if traj.dof != arm.dof:
             raise InvalidInput(
                 f"trajectory has {traj.dof} coordinates; the robot has {arm.dof} joints",
@@ -307,3 +305,30 @@ def scene_clearance_checks(
                 extras={"s": s, "t": t, "link": link, "object": other, "distance": distance},
             )
     return proof.checks(model.describe(proof.nearest))
+
+
+def _trajectory_of(
+    breakpoints: Sequence[float], coefficients: Sequence[Sequence[Sequence[float]]]
+) -> PiecewisePolynomial:
+    """The posted trajectory body's motion; a 422 naming the field when its shape is off."""
+    pieces = len(breakpoints) - 1
+    if len(coefficients) != pieces:
+        raise InvalidInput(
+            f"trajectory.coefficients has {len(coefficients)} pieces; breakpoints give "
+            f"{pieces} (M = len(breakpoints) - 1)",
+            loc=("trajectory", "coefficients"),
+        )
+    shapes = {(len(piece), len(row)) for piece in coefficients for row in piece}
+    if len(shapes) != 1 or min(next(iter(shapes))) < 1:
+        raise InvalidInput(
+            "trajectory.coefficients must be M x dof x (degree + 1) with the same dof and "
+            "degree in every piece",
+            loc=("trajectory", "coefficients"),
+        )
+    times = np.asarray(breakpoints, dtype=float)
+    if pieces < 1 or np.any(np.diff(times) <= 0.0):
+        raise InvalidInput(
+            "trajectory.breakpoints must be at least two strictly increasing times",
+            loc=("trajectory", "breakpoints"),
+        )
+    return PiecewisePolynomial(times, np.asarray(coefficients, dtype=float))

@@ -235,13 +235,14 @@ def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> 
 def record(program: ProgramRecord, body: RecordingRequest, max_samples: int) -> RecordingResponse:
     """Fit the readings within the tolerance and certify the fit (runs in a worker thread)."""
     times = np.asarray(body.times, dtype=float)
-    positions = np.asarray(body.positions, dtype=float) if body.positions else np.zeros((0, 0))
-    if len({len(row) for row in body.positions}) != 1 or positions.shape[1] != program.dof:
-        raise InvalidInput(
-            f"every row of positions must have dof = {program.dof} entries "
-            f"(program {program.id!r})",
-            loc=("positions",),
-        )
+    for k, row in enumerate(body.positions):
+        if len(row) != program.dof:
+            raise InvalidInput(
+                f"positions[{k}] has {len(row)} entries; every row must have dof = "
+                f"{program.dof} (program {program.id!r})",
+                loc=("positions", k),
+            )
+    positions = np.asarray(body.positions, dtype=float).reshape(len(body.positions), program.dof)
     fit = fit_recording(times, positions, body.tolerance)
     trajectory = PiecewisePolynomial(fit.breakpoints, fit.coefficients)
     limits = {

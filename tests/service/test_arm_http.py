@@ -75,3 +75,19 @@ def test_start_in_collision_names_link_object_and_depth(http: httpx.Client) -> N
     assert problem_body["type"] == "/problems/start-in-collision"
     assert problem_body["object"] == "post" and problem_body["depth"] > 0
     assert problem_body["link"].startswith("panda_link")
+
+
+def test_scene_check_refuses_a_trajectory_body_of_the_wrong_shape(http: httpx.Client) -> None:
+    body = {
+        "robot": {"preset": "panda"},
+        "scene": {"objects": [{"id": "post", "type": "sphere", "radius": 0.1,
+                               "pose": {"position": [0.5, 0.5, 0.5]}}]},
+        "trajectory": {"breakpoints": [0.0, 2.0], "coefficients": [[[0.0]], [[0.0]]]},
+    }  # fmt: skip
+    r = http.post("/v1/scenes/check", json=body)
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"][0]["loc"] == ["body", "trajectory", "coefficients"]
+    assert "2 pieces" in r.json()["detail"]
+    body["trajectory"] = {"breakpoints": [0.0, 2.0], "coefficients": [[[0.0], [0.0, 1.0]]]}
+    ragged = http.post("/v1/scenes/check", json=body)
+    assert ragged.status_code == 422, ragged.text

@@ -77,7 +77,7 @@ def test_recording_errors(http: httpx.Client) -> None:
     pid = _program(http, 2)
     good = RECORDING_EXAMPLES["two_joint_demonstration"]["value"]
     r = http.post(f"/v1/programs/{pid}/recording", json={**good, "positions": [[0.0]] * 41})
-    assert r.status_code == 422 and r.json()["errors"][0]["loc"][-1] == "positions"
+    assert r.status_code == 422 and r.json()["errors"][0]["loc"][1:] == ["positions", 0]
     times = list(good["times"])
     times[5] = times[4]
     r = http.post(f"/v1/programs/{pid}/recording", json={**good, "times": times})

@@ -108,6 +108,10 @@ def dilate_occupancy(blocked: NDArray[np.bool_], reach_cells: float) -> NDArray[
     """
     if reach_cells <= 0.0:
         return blocked.copy()
+    if reach_cells > max(blocked.shape):
+        # every cell is closer than that to a wall (at most half the side away): all blocked,
+        # without a structuring element of (2 reach + 3)^2 cells
+        return np.ones_like(blocked, dtype=bool)
     k = math.ceil(reach_cells) + 1
     offsets = np.arange(-k, k + 1)
     gap_i = np.maximum(np.abs(offsets) - 1, 0)

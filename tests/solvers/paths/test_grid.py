@@ -401,3 +401,13 @@ def test_start_equals_goal_off_a_cell_centre_is_the_empty_motion() -> None:
         result = plan_path(PathProblem(method, room(), Robot("point"), p, p.copy(), resolution=0.5))
         assert result.length == 0.0 and result.path.tolist() == [p.tolist(), p.tolist()]
         assert result.certificate.ok
+
+
+def test_dilation_beyond_the_grid_blocks_every_cell_at_once() -> None:
+    from solvers.paths.methods.grid import dilate_occupancy
+
+    free = np.zeros((3, 5), dtype=bool)
+    # a 3 x 5 grid: every cell is within 2.5 cells of a wall, as the full rule finds too
+    assert dilate_occupancy(free, 2.5).all()
+    assert dilate_occupancy(free, 4e8).all()  # a 1e-9 m cell under a 0.4 m robot
+    assert not dilate_occupancy(free, 0.5).all()
