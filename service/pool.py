@@ -32,9 +32,10 @@ import logging
 import multiprocessing
 import os
 import time
-from collections.abc import Callable
+from collections.abc import AsyncIterator, Callable
 from concurrent.futures import CancelledError
 from concurrent.futures import TimeoutError as FutureTimeout
+from contextlib import asynccontextmanager
 from typing import Any, ParamSpec, Protocol, TypeVar
 
 from pebble import ProcessExpired, ProcessPool
@@ -229,13 +230,19 @@ class PlannerPool:
         """
         if self._pool is not None and not self.ready:
             await self._ready_event.wait()
-        await self._admit()
-        self.running += 1
-        try:
+        async with self._slot():
             if self._pool is None or not _by_reference(fn):
                 self._warn_thread(fn)
                 return await run_in_threadpool(fn, *args, **kwargs)
             return await self._in_worker(fn, args, kwargs)
+
+    @asynccontextmanager
+    async def _slot(self) -> AsyncIterator[None]:
+        """One admitted call: a slot taken (or 503 ``overloaded``), counted while it runs."""
+        await self._admit()
+        self.running += 1
+        try:
+            yield
         finally:
             self.running -= 1
             self._semaphore.release()
@@ -247,13 +254,8 @@ class PlannerPool:
         lock): short repairs whose arguments cannot cross a process boundary.
         It has no hard deadline; its planner keeps to its own budget.
         """
-        await self._admit()
-        self.running += 1
-        try:
+        async with self._slot():
             return await run_in_threadpool(fn, *args, **kwargs)
-        finally:
-            self.running -= 1
-            self._semaphore.release()
 
     async def _in_worker(
         self, fn: Callable[..., R], args: tuple[Any, ...], kwargs: dict[str, Any]

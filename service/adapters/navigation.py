@@ -36,7 +36,7 @@ from service.adapters.ros import as_occupancy
 from service.errors import NotFound
 from service.settings import Settings
 from service.storage import Storage
-from solvers.certificate import Certificate, refuse_unless_ok
+from solvers.certificate import refuse_unless_ok
 from solvers.errors import InvalidInput, NoPath, TooLarge
 from solvers.navigation import UNKNOWN, KnownMap, Plan
 from solvers.navigation.known_map import BLOCKED, grid_states
@@ -88,10 +88,6 @@ def _path_points(known: KnownMap, plan: Plan) -> list[list[float]]:
     return known.centres(cells).tolist()
 
 
-def _strict(certificate: Certificate) -> None:
-    refuse_unless_ok(certificate, what="the navigation answer")
-
-
 def _robot(session: Session) -> list[int]:
     """The robot's cell ``[row, col]``."""
     return list(divmod(session.search.start, session.known.shape[1]))
@@ -114,7 +110,7 @@ def _answer(
             extras={"id": session_id if kept else None, "expansions": plan.expansions},
         )
     certificate = session.certificate(plan)
-    _strict(certificate)
+    refuse_unless_ok(certificate, what="the navigation answer")
     return NavigationResponse(
         id=session_id,
         path=_path_points(known, plan),
@@ -277,7 +273,7 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
             simulate(problem.__class__(**{**problem.__dict__, "planner": "astar"})).stats[0]
         )
     elapsed = time.perf_counter() - t0
-    _strict(result.certificate)
+    refuse_unless_ok(result.certificate, what="the navigation answer")
     ratio = 1.0 if result.optimal_length == 0 else result.length / result.optimal_length
     return SimulationResponse(
         status=result.status,
