@@ -21,9 +21,14 @@ import numpy as np
 
 from schemas.scenes import MoveItScene
 from service.adapters.scenes import scene_from_spec
-from solvers.arm import CollisionModel, arm_preset, plan_arm, prove_clearance
-from solvers.arm._plan import _time
-from solvers.arm._rrt import rrt_connect
+from solvers.arm import (
+    CollisionModel,
+    arm_preset,
+    plan_arm,
+    prove_clearance,
+    rrt_connect,
+    time_joint_path,
+)
 from solvers.errors import WaypathError
 from tests.solvers.arm.mbm import DATA, FAMILIES, problem
 
@@ -59,7 +64,7 @@ def _ompl(model: CollisionModel, start: np.ndarray, goal: np.ndarray, limits: di
     lim = model.arm.robot.limits
     out: dict = {"ok": True, "time": elapsed, "length": _length(rrt.path)}
     try:
-        motion = _time(rrt.path, limits, lim.lower, lim.upper)
+        motion = time_joint_path(rrt.path, limits, lim.lower, lim.upper)
         traj = motion.trajectory
         out["duration"] = traj.duration
         out["clearance"] = prove_clearance(

@@ -3,7 +3,7 @@
 For every 512 x 512 map in ``../shared/data/movingai`` (and arena2 for
 agreement): the median query time of
 
-* ours: the compiled search (``solvers.paths._astar.Lattice``: jump point
+* ours: the compiled search (``solvers.paths.Lattice``: jump point
   search here, exact octile costs) on the map's prepared lattice, and the whole
   ``plan_path`` call (lattice, search, path and certificate);
 * tcod ``CustomGraph`` with 8 edges, diagonal edges conditioned on both side
@@ -29,8 +29,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench._report import target
-from solvers.paths import PathProblem, Robot, World, occupancy_from_rows, plan_path
-from solvers.paths._astar import Lattice, astar
+from solvers.paths import (
+    Lattice,
+    PathProblem,
+    Robot,
+    World,
+    grid_astar,
+    occupancy_from_rows,
+    plan_path,
+)
 
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "movingai"
 MAPS_512 = ["maze512-1-0.map", "random512-10-0.map", "8room_000.map", "Berlin_0_512.map"]
@@ -212,7 +219,7 @@ def main(quick: bool) -> str:
     timed_per_map = 20 if quick else 60
     repeats = 2 if quick else 3
     agree_per_map = 300 if quick else None
-    astar(np.ones((1, 2, 2), bool), [((0, 0, 0), 0.0)], [((0, 1, 1), 0.0)])  # compile / load
+    grid_astar(np.ones((1, 2, 2), bool), [((0, 0, 0), 0.0)], [((0, 1, 1), 0.0)])  # compile / load
     lines = [
         "| map | timed | ours [ms] | ours plan_path [ms] | tcod CustomGraph [ms] "
         "| scipy dijkstra [ms] | pyastar2d [ms] | tcod / ours (median of ratios) "

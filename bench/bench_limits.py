@@ -29,7 +29,7 @@ import numpy as np
 
 from bench._report import target
 from solvers.trajectory import TrajectorySpec, plan_trajectory
-from solvers.trajectory._path_timing import geometric_path
+from solvers.trajectory.compiled import geometric_path
 
 V_PATH, A_PATH = 2.0, 4.0
 
@@ -99,7 +99,7 @@ def _rtb_duration(move: dict[str, np.ndarray]) -> tuple[float, Callable[[], obje
 
 def _kernel_call(move: dict[str, np.ndarray], jerk: bool) -> Callable[[], object]:
     """Our compiled two-state kernel: profiles and the synchronized piecewise cubic."""
-    from solvers.trajectory import _profile_kernel as kernel
+    from solvers.trajectory import compiled as kernel
 
     rest = np.zeros(6)
     args = (
@@ -301,7 +301,7 @@ def _any_state_calls(
     """Ruckig's ``calculate`` and our kernel's fused plan for one any-state move."""
     import ruckig
 
-    from solvers.trajectory import _profile_kernel as kernel
+    from solvers.trajectory import compiled as kernel
 
     inp = ruckig.InputParameter(6)
     inp.current_position, inp.target_position = list(move["start"]), list(move["goal"])

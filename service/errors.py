@@ -18,7 +18,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from schemas._base import Problem
+from schemas import Problem
 from service.request_id import current_request_id
 from solvers import errors as solver_errors
 

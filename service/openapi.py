@@ -19,8 +19,7 @@ from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 from pydantic import BaseModel
 
-from schemas import examples
-from schemas._base import Problem
+from schemas import Problem, examples
 from schemas.setpoints import JointTrajectory, SetpointEvent, StreamEnd
 from service.errors import PROBLEM_MEDIA_TYPE
 

@@ -13,10 +13,10 @@ import threading
 import time
 from collections.abc import Callable
 
-from solvers.arm._kernel import warm_up as warm_up_arm
+from solvers.arm import warm_up as warm_up_arm
 from solvers.navigation.dstar_lite import warm_up as warm_up_navigation
 from solvers.paths import warm_up as warm_up_paths
-from solvers.trajectory._profile_kernel import warm_up as warm_up_profiles
+from solvers.trajectory.compiled import warm_up as warm_up_profiles
 
 __all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from schemas._base import Check, Diagnostics, Verification
+from schemas import Check, Diagnostics, Verification
 from schemas.trajectories import Samples
 from solvers.certificate import Certificate
 from solvers.trajectory import CertifiedMotion

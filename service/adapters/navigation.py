@@ -17,7 +17,7 @@ from contextlib import contextmanager
 import numpy as np
 from numpy.typing import NDArray
 
-from schemas._base import Diagnostics
+from schemas import Diagnostics
 from schemas.navigation import (
     NavigationCreate,
     NavigationDiagnostics,

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from schemas._base import Diagnostics
+from schemas import Diagnostics
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.motion import verification_model
 from service.adapters.ros import as_occupancy

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from schemas._base import Diagnostics
+from schemas import Diagnostics
 from schemas.plans import PlanRequest, PlanResponse
 from schemas.trajectories import TrajectoryBody
 from service.adapters.motion import body_fields, verification_model

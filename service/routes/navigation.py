@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Body, Path, Request, Response
 
-from schemas._base import Problem
+from schemas import Problem
 from schemas.examples.navigation import (
     NAVIGATION_EXAMPLES,
     OBSERVATION_EXAMPLES,

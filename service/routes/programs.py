@@ -7,7 +7,7 @@ from typing import Annotated
 from fastapi import APIRouter, Body, Path, Query, Request, Response
 from starlette.concurrency import run_in_threadpool
 
-from schemas._base import MAX_WAYPOINTS, Problem
+from schemas import MAX_WAYPOINTS, Problem
 from schemas.examples.programs import (
     POINT_EXAMPLES,
     PROGRAM_EXAMPLES,

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Body, Header, Path, Query, Request
 from fastapi.responses import PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
 
-from schemas._base import Problem
+from schemas import Problem
 from schemas.examples.retarget import RETARGET_EXAMPLES, TRACK_OBSERVATION_EXAMPLES
 from schemas.retarget import (
     RetargetRequest,

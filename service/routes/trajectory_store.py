@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Response
 
-from schemas._base import Problem
+from schemas import Problem
 from service.auth import current_owner, current_scopes
 from service.errors import NotFound, problem
 from service.routes.stored_trajectories import RESPONSES, TrajectoryId

@@ -2,9 +2,11 @@
 
 from solvers.arm._certify import ClearanceProof, prove_clearance
 from solvers.arm._collision import CollisionModel, Contact
+from solvers.arm._kernel import warm_up
 from solvers.arm._model import ArmModel, LinkShape
-from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm
+from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm, time_joint_path
 from solvers.arm._presets import ARM_PRESETS, arm_preset, preset_text
+from solvers.arm._rrt import rrt_connect
 from solvers.arm._scene import Scene
 from solvers.arm._scene import SceneObject as SceneItem
 from solvers.arm._shapes import SHAPE_KINDS, Shape, pose_matrix
@@ -32,4 +34,7 @@ __all__ = [
     "pose_matrix",
     "preset_text",
     "prove_clearance",
+    "rrt_connect",
+    "time_joint_path",
+    "warm_up",
 ]

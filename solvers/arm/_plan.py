@@ -31,7 +31,7 @@ from solvers.arm._sco import optimize_path
 from solvers.errors import GoalInCollision, NoPath, SolverTimeout, StartInCollision, WaypathError
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 
-__all__ = ["ArmPlan", "check_endpoint", "plan_arm"]
+__all__ = ["ArmPlan", "check_endpoint", "plan_arm", "time_joint_path"]
 
 FloatArray = NDArray[np.float64]
 
@@ -96,9 +96,10 @@ def _dense_ok(model: CollisionModel, path: FloatArray, threshold: float) -> bool
     return all(model.fast(p, threshold) for p in pts)
 
 
-def _time(
+def time_joint_path(
     path: FloatArray, limits: dict[str, FloatArray | None], lower: FloatArray, upper: FloatArray
 ) -> MotionResult:
+    """Time a joint path (time-optimal through its distinct rows) within the joint bounds [rad]."""
     keep = [0] + [k for k in range(1, len(path)) if np.abs(path[k] - path[k - 1]).max() > 1e-9]
     waypoints = path[keep]
     if waypoints.shape[0] < 2:
@@ -223,7 +224,7 @@ def _timed_and_proven(
     for _ in range(3):
         t0 = time.perf_counter()
         try:
-            motion = _time(waypoints, limits, lim.lower, lim.upper)
+            motion = time_joint_path(waypoints, limits, lim.lower, lim.upper)
         except WaypathError:
             return None
         t1 = time.perf_counter()

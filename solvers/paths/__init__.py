@@ -17,6 +17,7 @@
 
 from solvers.budget import Budget
 from solvers.paths._astar import Lattice, move_mask, warm_up
+from solvers.paths._astar import astar as grid_astar
 from solvers.paths.cspace import ConfigurationSpace, ThetaSlice, grow_obstacle, minkowski_segment
 from solvers.paths.planner import PathResult, plan_path, start_budget
 from solvers.paths.problem import (
@@ -60,6 +61,7 @@ __all__ = [
     "check_fields",
     "circle_obstacle",
     "get_method",
+    "grid_astar",
     "grow_obstacle",
     "method_names",
     "minkowski_segment",
