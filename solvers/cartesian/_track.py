@@ -9,15 +9,20 @@ time ``T`` the hand must be at ``p(T)`` moving with ``v``:
 * tracking: IK knots every ``knot_interval`` over ``[T, T + tracking_time]``,
   joint velocities from the Jacobian at each knot, cubic Hermite segments
   between them (the engine's ``cubic`` with given via velocities);
-* approach: one quintic from rest at ``start`` (t = 0) to ``(q_T, qdot_T,
-  qddot_T)``, ``qddot_T`` the tracking's initial acceleration (so the joint
-  motion is C2 at the meeting).
+* approach: one quintic from the start state at ``t_0`` (rest at ``start`` and
+  ``t_0 = 0`` for :func:`plan_track`; the stored motion's state at ``at`` for
+  :func:`solvers.cartesian.retrack.retrack`) to ``(q_T, qdot_T, qddot_T)``,
+  ``qddot_T`` the tracking's initial acceleration (so the joint motion is C2 at
+  the meeting).
 
 ``T`` is feasible when every IK exists, the manipulability margin holds and
 the whole motion stays within the joint position, velocity and acceleration
-limits (exact from the polynomials). The earliest feasible ``T`` is found on a
-grid of ``max_meeting_time / 400`` and refined by bisection to 1e-6 s
-between the last infeasible and the first feasible grid time.
+limits (exact from the polynomials). The earliest feasible ``T`` after ``t_0``
+is found on a grid of ``max_meeting_time / 400`` and refined by bisection to
+1e-6 s between the last infeasible and the first feasible grid time
+(:func:`search_meeting`); :func:`track_result` then doubles the knots until
+the proven tracking distance meets ``tracking_tolerance``. Both planners (a new
+track and a retargeted one) are this one :class:`TrackPlanner`.
 """
 
 from __future__ import annotations
@@ -50,7 +55,15 @@ from solvers.kinematics import (
 from solvers.trajectory import CertifiedMotion, MotionResult, PiecewisePolynomial, certify_motion
 from solvers.trajectory.polynomial import cubic, quintic
 
-__all__ = ["ConveyorPart", "TrackResult", "certify_track", "plan_track"]
+__all__ = [
+    "ConveyorPart",
+    "TrackPlanner",
+    "TrackResult",
+    "certify_track",
+    "plan_track",
+    "search_meeting",
+    "track_result",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -152,8 +165,12 @@ class _Candidate:
     knot_times: FloatArray
 
 
-class _Planner:
-    """Everything fixed for one request; :meth:`attempt` tries one meeting time."""
+class TrackPlanner:
+    """Everything fixed for one request; :meth:`attempt` tries one meeting time.
+
+    The approach starts at time ``start_time`` [s] in the state ``start``,
+    ``start_velocity``, ``start_acceleration`` (rest when not given).
+    """
 
     def __init__(
         self,
@@ -164,9 +181,17 @@ class _Planner:
         tracking_time: float,
         knot_interval: float,
         min_manipulability: float,
+        *,
+        start_time: float = 0.0,
+        start_velocity: FloatArray | None = None,
+        start_acceleration: FloatArray | None = None,
     ) -> None:
         self.robot = robot
         self.start = start
+        self.start_time = float(start_time)
+        rest = np.zeros(robot.dof)
+        self.start_velocity = rest if start_velocity is None else start_velocity
+        self.start_acceleration = rest if start_acceleration is None else start_acceleration
         self.part = part
         self.task = task
         self.tracking_time = tracking_time
@@ -212,12 +237,11 @@ class _Planner:
     def _approach(
         self, t: float, q: FloatArray, qdot: FloatArray, qddot: FloatArray
     ) -> MotionResult:
-        dof = self.robot.dof
         return quintic(
             np.stack([self.start, q]),
-            np.array([0.0, t]),
-            np.stack([np.zeros(dof), qdot]),
-            np.stack([np.zeros(dof), qddot]),
+            np.array([self.start_time, t]),
+            np.stack([self.start_velocity, qdot]),
+            np.stack([self.start_acceleration, qddot]),
             "given",
         )
 
@@ -238,14 +262,24 @@ class _Planner:
     def _necessary(self, t: float, q: FloatArray, qdot: FloatArray) -> None:
         """Cheap conditions every feasible approach meets (mean value theorem).
 
-        Some time in (0, t) has ``|qdot| >= |q_T - q_0| / t`` and
-        ``|qddot| >= |qdot_T| / t``; and ``|qdot_T|`` itself must be within the limit.
+        Some time in (t_0, t) has ``|qdot| >= |q_T - q_0| / (t - t_0)`` and
+        ``|qddot| >= |qdot_T - qdot_0| / (t - t_0)``; and ``|qdot_T|`` itself must
+        be within the limit.
         """
         limits = self.robot.limits
+        span = t - self.start_time
         for name, need, bound in (
-            ("mean velocity |q_T - q_0| / T", np.abs(q - self.start) / t, limits.velocity),
+            (
+                "mean velocity |q_T - q_0| / (T - t_0)",
+                np.abs(q - self.start) / span,
+                limits.velocity,
+            ),
             ("meeting velocity |qdot_T|", np.abs(qdot), limits.velocity),
-            ("mean acceleration |qdot_T| / T", np.abs(qdot) / t, limits.acceleration),
+            (
+                "mean acceleration |qdot_T - qdot_0| / (T - t_0)",
+                np.abs(qdot - self.start_velocity) / span,
+                limits.acceleration,
+            ),
         ):
             over = np.flatnonzero(need > bound * (1 + 1e-9))
             if over.size:
@@ -267,7 +301,7 @@ class _Planner:
         return _Candidate(t, approach, tracking, times)
 
 
-def _feasible(planner: _Planner, t: float, knots: int) -> tuple[_Candidate | None, str]:
+def _feasible(planner: TrackPlanner, t: float, knots: int) -> tuple[_Candidate | None, str]:
     try:
         return planner.attempt(t, knots), ""
     except _NotFeasible as exc:
@@ -283,20 +317,21 @@ def _out_of_reach_for_good(robot: Robot, part: ConveyorPart, t: float) -> bool:
     return bool(np.linalg.norm(where) > robot.reach() and where @ part.velocity > 0.0)
 
 
-def _search(
-    planner: _Planner, max_meeting_time: float, knots: int, time_budget: float
+def search_meeting(
+    planner: TrackPlanner, max_meeting_time: float, knots: int, time_budget: float
 ) -> _Candidate:
+    """The earliest feasible meeting in ``(t_0, t_0 + max_meeting_time]`` (module docstring)."""
     deadline = time.monotonic() + time_budget
-    grid = np.linspace(0.0, max_meeting_time, GRID_STEPS + 1)[1:]
-    last_bad = 0.0
+    grid = planner.start_time + np.linspace(0.0, max_meeting_time, GRID_STEPS + 1)[1:]
+    last_bad = planner.start_time
     reasons: list[tuple[float, str]] = []
     found: _Candidate | None = None
     for t in grid:
         if time.monotonic() > deadline:
             raise SolverTimeout(
                 f"the meeting-time search used its budget of {time_budget:g} s at t = {t:.4g} s "
-                f"of max_meeting_time = {max_meeting_time:g} s without a feasible meeting; "
-                "lower max_meeting_time",
+                f"of max_meeting_time = {max_meeting_time:g} s (from t = "
+                f"{planner.start_time:.4g} s) without a feasible meeting; lower max_meeting_time",
                 loc=("max_meeting_time",),
                 extras={"searched_until": float(t), "time_budget": time_budget},
             )
@@ -327,25 +362,78 @@ def _search(
     return found
 
 
-def _combine(candidate: _Candidate, robot: Robot) -> MotionResult:
+def _combine(candidate: _Candidate, planner: TrackPlanner, formulation: str) -> MotionResult:
+    """Approach and tracking as one motion; the start state at ``t_0`` is a promise."""
     approach, tracking = candidate.approach, candidate.tracking
-    traj = PiecewisePolynomial.concatenate([approach.trajectory, tracking.trajectory])
-    limits = robot.limits
-    boundary = [b for b in approach.promises.boundary if b.time == 0.0]
-    boundary += [b for b in tracking.promises.boundary]
+    limits = planner.robot.limits
     promises = Promises(
-        boundary=boundary,
+        boundary=[b for b in approach.promises.boundary if b.time == planner.start_time]
+        + list(tracking.promises.boundary),
         vias=[*approach.promises.vias, *tracking.promises.vias],
         continuity_order=1,
         limits={1: limits.velocity, 2: limits.acceleration},
         position_bounds=(limits.lower, limits.upper),
     )
     return MotionResult(
-        trajectory=traj,
+        trajectory=PiecewisePolynomial.concatenate([approach.trajectory, tracking.trajectory]),
         promises=promises,
-        formulation="quintic approach from rest + cubic Hermite tracking through IK knots",
+        formulation=formulation,
         solver=approach.solver,
         timings={**approach.timings, **tracking.timings},
+    )
+
+
+def track_result(
+    planner: TrackPlanner,
+    candidate: _Candidate,
+    knots: int,
+    *,
+    tracking_tolerance: float,
+    formulation: str,
+    notes: list[str],
+    loc: tuple[str, ...],
+) -> TrackResult:
+    """The motion of ``candidate``, with the knots doubled until tracking meets its tolerance.
+
+    Raises :class:`Infeasible` (at ``loc``) when the meeting fails with more knots.
+    """
+    robot, part = planner.robot, planner.part
+    while True:
+        motion = _combine(candidate, planner, formulation)
+        traj = motion.trajectory
+        report = certified_deviation(
+            robot,
+            part.distance_at,
+            traj.evaluate,
+            motion_pieces(traj.breakpoints[1:], traj.coefficients[1:]),
+            target=tracking_tolerance,
+            target_speed=float(np.linalg.norm(part.velocity)),
+        )
+        if report.bound <= tracking_tolerance or 2 * knots > MAX_KNOTS:
+            break
+        knots *= 2
+        notes.append(f"tracking strayed {report.bound:.3g} m: {knots} knots")
+        refined, why = _feasible(planner, candidate.meeting_time, knots)
+        if refined is None:
+            raise Infeasible(
+                f"with {knots} tracking knots the meeting at t = {candidate.meeting_time:.6g} s "
+                f"no longer works: {why}",
+                loc=loc,
+            )
+        candidate = refined
+    q_meet, qdot_meet = planner.meeting_state(candidate.meeting_time)
+    return TrackResult(
+        motion=motion,
+        part=part,
+        task=planner.task,
+        meeting_time=candidate.meeting_time,
+        meeting_q=q_meet,
+        meeting_qdot=qdot_meet,
+        knot_times=candidate.knot_times,
+        tracking=report,
+        tracking_tolerance=tracking_tolerance,
+        min_manipulability=planner.min_manipulability,
+        notes=notes,
     )
 
 
@@ -385,46 +473,18 @@ def plan_track(
             loc=("knot_interval",),
             extras={"limit": MAX_KNOTS},
         )
-    planner = _Planner(robot, start_q, part, task, tracking_time, knot_interval, min_manipulability)
-    notes: list[str] = []
-    candidate = _search(planner, max_meeting_time, knots, time_budget)
-    while True:
-        motion = _combine(candidate, robot)
-        traj = motion.trajectory
-        tracking_pieces = motion_pieces(traj.breakpoints[1:], traj.coefficients[1:])
-        report = certified_deviation(
-            robot,
-            part.distance_at,
-            traj.evaluate,
-            tracking_pieces,
-            target=tracking_tolerance,
-            target_speed=float(np.linalg.norm(part.velocity)),
-        )
-        if report.bound <= tracking_tolerance or 2 * knots > MAX_KNOTS:
-            break
-        knots *= 2
-        notes.append(f"tracking strayed {report.bound:.3g} m: {knots} knots")
-        refined, why = _feasible(planner, candidate.meeting_time, knots)
-        if refined is None:
-            raise Infeasible(
-                f"with {knots} tracking knots the meeting at t = {candidate.meeting_time:.6g} s "
-                f"no longer works: {why}",
-                loc=("target",),
-            )
-        candidate = refined
-    q_meet, qdot_meet = planner.meeting_state(candidate.meeting_time)
-    return TrackResult(
-        motion=motion,
-        part=part,
-        task=task,
-        meeting_time=candidate.meeting_time,
-        meeting_q=q_meet,
-        meeting_qdot=qdot_meet,
-        knot_times=candidate.knot_times,
-        tracking=report,
+    planner = TrackPlanner(
+        robot, start_q, part, task, tracking_time, knot_interval, min_manipulability
+    )
+    candidate = search_meeting(planner, max_meeting_time, knots, time_budget)
+    return track_result(
+        planner,
+        candidate,
+        knots,
         tracking_tolerance=tracking_tolerance,
-        min_manipulability=min_manipulability,
-        notes=notes,
+        formulation="quintic approach from rest + cubic Hermite tracking through IK knots",
+        notes=[],
+        loc=("target",),
     )
 
 
@@ -461,6 +521,7 @@ def certify_track(
         if got.size == 0:
             continue
         err = float(np.linalg.norm(got - want))
+        scale = max(1.0, float(np.linalg.norm(want)))
         checks.append(
             CheckResult(
                 "boundary",
@@ -468,10 +529,12 @@ def certify_track(
                 0.0,
                 err,
                 err,
-                math.isfinite(err)
-                and err <= DEFAULT_TOLERANCE * max(1.0, float(np.linalg.norm(want))),
+                math.isfinite(err) and err <= DEFAULT_TOLERANCE * scale,
                 t=t_meet,
-                note="|J(q) qdot - part velocity| at the meeting time, from the polynomial",
+                note="|J(q) qdot - part velocity| at the meeting time, from the polynomial "
+                "(FK and Jacobian in floats: error not bounded)",
+                tolerance=DEFAULT_TOLERANCE * scale,
+                scale=scale,
             )
         )
     knots = hand_pose_checks(
@@ -487,7 +550,8 @@ def certify_track(
     for quantity in ("hand_position", "hand_orientation"):
         group = [ch for ch in knots if ch.quantity == quantity]
         if group:
-            worst = max(group, key=lambda ch: ch.actual)
+            # the knot furthest beyond its own tolerance: ok exactly when every knot is
+            worst = max(group, key=lambda ch: (not ch.ok, ch.residual / (ch.tolerance or 1.0)))
             checks.append(
                 replace(
                     worst,
@@ -520,6 +584,9 @@ def certify_track(
             note="largest hand-to-part distance while tracking: measured "
             f"{report.max_sampled:.3g} m at t = {report.t:.6g} s, proven bound "
             f"{report.bound:.3g} m",
+            tolerance=0.0,
+            scale=result.tracking_tolerance,
+            error=max(0.0, report.bound - report.max_sampled),
         )
     )
     certified = certify_motion(result.motion, strict=strict, extra_checks=[*checks, *extra_checks])

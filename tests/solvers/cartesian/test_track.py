@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -13,9 +14,10 @@ from solvers.cartesian import (
     default_min_manipulability,
     plan_track,
 )
-from solvers.cartesian._track import _feasible, _Planner
+from solvers.cartesian._track import TrackPlanner, TrackResult, _feasible
+from solvers.cartesian.retrack import retrack
 from solvers.errors import Infeasible, SolverTimeout
-from solvers.kinematics import Pose, Task, hand_transform, preset
+from solvers.kinematics import Pose, Robot, Task, hand_transform, preset
 
 
 def _fk_2r(q: np.ndarray) -> np.ndarray:
@@ -63,7 +65,7 @@ def test_meeting_time_is_the_earliest_feasible() -> None:
     part = ConveyorPart(np.array([1.5, -0.8]), np.array([0.0, 0.1]))
     threshold = default_min_manipulability(robot)
     result = plan_track(robot, start, part, tracking_time=2.0, min_manipulability=threshold)
-    planner = _Planner(robot, start, part, Task.POSITION, 2.0, 0.05, threshold)
+    planner = TrackPlanner(robot, start, part, Task.POSITION, 2.0, 0.05, threshold)
     knots = result.knot_times.size - 1
     assert _feasible(planner, result.meeting_time, knots)[0] is not None
     for earlier in (result.meeting_time - 1e-4, result.meeting_time * 0.9, result.meeting_time / 2):
@@ -122,3 +124,71 @@ def test_refusals(
             min_manipulability=0.04,
             **options,
         )
+
+
+def _planar_track() -> tuple[Robot, TrackResult]:
+    robot = preset("planar_2r")
+    part = ConveyorPart(np.array([1.5, -0.8]), np.array([0.0, 0.1]))
+    threshold = default_min_manipulability(robot)
+    result = plan_track(
+        robot, np.array([0.0, 1.5]), part, tracking_time=2.0, min_manipulability=threshold
+    )
+    return robot, result
+
+
+def test_every_tracking_line_states_its_tolerance_scale_and_error() -> None:
+    """The meeting, knot and tracking lines: ok is exactly residual <= tolerance."""
+    robot, result = _planar_track()
+    certified, report = certify_track(robot, result)
+    lines = {c.quantity: c for c in certified.certificate.checks}
+    for quantity in ("hand_position", "hand_velocity", "tracking_distance"):
+        line = lines[quantity]
+        assert line.tolerance is not None and line.scale is not None, quantity
+        assert line.ok == (line.residual <= line.tolerance), quantity
+    speed = lines["hand_velocity"]
+    part_speed = float(np.linalg.norm(result.part.velocity))
+    assert speed.scale == max(1.0, part_speed)
+    assert speed.tolerance == pytest.approx(1e-9 * speed.scale, rel=1e-15)
+    distance = lines["tracking_distance"]
+    assert distance.tolerance == 0.0 and distance.scale == result.tracking_tolerance
+    # the exact largest distance lies in [measured, proven bound]: error is their gap
+    assert distance.error == pytest.approx(report.bound - report.max_sampled, abs=0.0)
+    assert 0.0 <= distance.error <= distance.actual
+
+
+def test_a_failing_knot_line_fails_its_own_tolerance() -> None:
+    """Knots off the part: the line shown is a failing knot, its residual above its tolerance."""
+    robot, result = _planar_track()
+    far = replace(result.part, position=result.part.position + np.array([1e-3, 0.0]))
+    certified, _ = certify_track(robot, replace(result, part=far), strict=False)
+    checks = certified.certificate.checks
+    knots = [c for c in checks if c.kind == "via" and "knots" in (c.note or "")]
+    assert knots and not knots[0].ok
+    assert knots[0].residual > knots[0].tolerance
+
+
+def test_a_retargeted_track_starts_in_the_old_state_and_certifies() -> None:
+    """retrack: the same planner from the old motion's state at ``at``; continuity across it."""
+    robot, result = _planar_track()
+    old = result.motion.trajectory
+    at = 1.0
+    seen = ConveyorPart(np.array([1.4, -0.6]), np.array([0.0, 0.12]))
+    new, whole = retrack(
+        robot,
+        old,
+        at,
+        seen,
+        tracking_time=1.0,
+        min_manipulability=default_min_manipulability(robot),
+    )
+    certified, _ = certify_track(robot, new)
+    assert certified.certificate.ok
+    assert new.meeting_time > at
+    traj = new.motion.trajectory
+    assert traj.start_time == at
+    for order in (0, 1, 2):  # the new motion leaves the old one's exact state at `at`
+        want = old.evaluate([at], order)[0]
+        assert traj.evaluate([at], order)[0] == pytest.approx(want, abs=1e-12)
+    hand = _fk_2r(traj.evaluate([new.meeting_time]))[0]
+    assert hand == pytest.approx(seen.position + new.meeting_time * seen.velocity, abs=1e-9)
+    assert whole.evaluate([0.5])[0] == pytest.approx(old.evaluate([0.5])[0], abs=0.0)
