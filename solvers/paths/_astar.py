@@ -155,7 +155,9 @@ class Lattice:
 
     ``free`` has shape ``(slices, rows, cols)``. With one slice, 8-connected
     moves and no corner cutting, :meth:`search` runs jump point search
-    (:mod:`solvers.paths._jps`); otherwise A* over the precomputed move mask.
+    (:mod:`solvers.paths._jps`); otherwise A* over the precomputed move mask
+    (:func:`move_mask`, or ``moves`` when the caller allows fewer moves than
+    the free cells would: a move bit is then set only for a move known clear).
     Both are optimal and return every cell of the path.
     """
 
@@ -166,13 +168,14 @@ class Lattice:
         diagonal: bool = True,
         corner_cutting: bool = False,
         jump_points: bool | None = None,
+        moves: NDArray[np.uint8] | None = None,
     ) -> None:
         slices, rows, cols = free.shape
         if (slices * rows * cols) >= 2**31 - 2:
             raise ValueError("lattice too large for 32-bit node indices")
         self.shape = (int(slices), int(rows), int(cols))
         if jump_points is None:
-            jump_points = slices == 1 and diagonal and not corner_cutting
+            jump_points = slices == 1 and diagonal and not corner_cutting and moves is None
         if jump_points and not (slices == 1 and diagonal and not corner_cutting):
             raise ValueError("jump point search needs one slice, 8 moves and no corner cutting")
         self.jump_points = jump_points
@@ -183,9 +186,8 @@ class Lattice:
             self.work = Workspace(self.padded.size + 1)
         else:
             self.flat_free = np.ascontiguousarray(free.reshape(-1), dtype=np.uint8)
-            self.flat_mask = np.ascontiguousarray(
-                move_mask(free, diagonal, corner_cutting).reshape(-1)
-            )
+            mask = move_mask(free, diagonal, corner_cutting) if moves is None else moves
+            self.flat_mask = np.ascontiguousarray(mask.reshape(-1), dtype=np.uint8)
             self.work = Workspace(self.flat_free.size + 1)
 
     def search(

@@ -17,15 +17,28 @@
 * :func:`with_heading`: a planar path becomes ``(x, y, theta)`` rows for a
   turning robot, the heading interpolated by arc length from the start's to
   the goal's.
+* :func:`corridors` and :meth:`PlanarSetup.through_corridors`: free space is
+  *closed* (a configuration is free iff the robot keeps at least the clearance
+  from every obstacle, equality included). Where two C-obstacles touch along a
+  piece of boundary (two obstacles exactly ``2 (r + clearance)`` apart), that
+  piece is free, but it has no area, so the polygonal free region (the bounds
+  minus the union of the C-obstacles) loses it. Such *corridors* are the
+  pieces of the C-obstacles' boundaries that lie in no C-obstacle's interior
+  and not on the free region; when the method finds no path inside one free
+  part, the route runs through them: a shortest chain start -> corridor ->
+  ... -> goal (Dijkstra), each leg inside one free part planned by the
+  method itself, each corridor walked along its boundary pieces.
 """
 
 from __future__ import annotations
 
+import heapq
 import time
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
 from numpy.typing import NDArray
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
@@ -38,9 +51,11 @@ from solvers.paths.verify import segment_clearances, sweep_tolerance, world_scal
 from solvers.paths.world import Robot
 
 __all__ = [
+    "Leg",
     "PlanarSetup",
     "attach",
     "component_of",
+    "corridors",
     "drop_repeats",
     "growth_text",
     "join_pieces",
@@ -53,6 +68,90 @@ __all__ = [
 
 #: Relative tolerance (times the world's size) of the exact clearance of a joining piece.
 _JOIN_TOLERANCE = 1e-9
+#: Most corridor ends that join the free parts (the legs between them grow with the square).
+MAX_CORRIDOR_PORTS = 64
+
+Leg = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64] | None]
+"""A method's planar path between two points of one free part (``k x 2``), or ``None``."""
+
+
+def corridors(space: ConfigurationSpace, free: BaseGeometry) -> NDArray[np.float64]:
+    """Boundary pieces ``(n, 2, 2)`` of the C-obstacles that are free but have no area.
+
+    The C-obstacles' boundaries are noded together; a piece is a corridor when
+    its midpoint lies inside the bounds, in no C-obstacle's interior and not
+    on the free region (between two pieces' nodes nothing changes, so the
+    midpoint decides for the whole piece). None when the disc the obstacles
+    grow by is zero (obstacles that merely touch would leave seams).
+    """
+    parts = [p for p in space.parts() if not p.is_empty]
+    grows = space.clearance + space.robot.inflation > 0.0
+    if not parts or not grows:
+        return np.zeros((0, 2, 2))
+    lines = shapely.union_all(shapely.boundary(np.asarray(parts, dtype=object)))
+    coords = [np.asarray(g.coords, dtype=float) for g in getattr(lines, "geoms", [lines])]
+    pieces = [np.stack([c[:-1], c[1:]], axis=1) for c in coords if len(c) > 1]
+    if not pieces:
+        return np.zeros((0, 2, 2))
+    segments = np.concatenate(pieces)
+    mids = shapely.points(0.5 * (segments[:, 0] + segments[:, 1]))
+    x0, y0, x1, y1 = space.bounds
+    keep = shapely.covered_by(mids, shapely.box(x0, y0, x1, y1)) & ~shapely.covered_by(mids, free)
+    inside = shapely.STRtree(parts).query(mids, predicate="within")[0]
+    keep[inside] = False
+    return segments[keep]
+
+
+def _corridor_route(setup: PlanarSetup, leg: Leg) -> list[NDArray[np.float64]] | None:
+    """Shortest start -> ... -> goal chain of legs (one free part each) and corridors."""
+    segments = corridors(setup.space, setup.free)
+    if segments.shape[0] == 0:
+        return None
+    ends, index = np.unique(segments.reshape(-1, 2), axis=0, return_inverse=True)
+    index = index.reshape(-1, 2)
+    nodes = [setup.start, setup.goal, *ends]
+    adjacency: dict[int, list[tuple[int, float, NDArray[np.float64]]]] = {}
+    for a, b in index:
+        a, b = int(a) + 2, int(b) + 2
+        step = float(np.hypot(*(nodes[b] - nodes[a])))
+        adjacency.setdefault(a, []).append((b, step, np.stack([nodes[a], nodes[b]])))
+        adjacency.setdefault(b, []).append((a, step, np.stack([nodes[b], nodes[a]])))
+    part_of = {k: component_of(setup.free, nodes[k]) for k in range(len(nodes))}
+    ports = [k for k in range(len(nodes)) if part_of[k] is not None]
+    if len(ports) > MAX_CORRIDOR_PORTS + 2:
+        return None
+    for i, a in enumerate(ports):
+        for b in ports[i + 1 :]:
+            if part_of[a] != part_of[b]:
+                continue
+            found = leg(nodes[a], nodes[b])
+            if found is None:
+                continue
+            length = float(np.sum(np.hypot(*np.diff(found, axis=0).T)))
+            adjacency.setdefault(a, []).append((b, length, found))
+            adjacency.setdefault(b, []).append((a, length, found[::-1]))
+    best = {0: 0.0}
+    back: dict[int, tuple[int, NDArray[np.float64]]] = {}
+    queue = [(0.0, 0)]
+    while queue:
+        cost, k = heapq.heappop(queue)
+        if k == 1:
+            break
+        if cost > best.get(k, np.inf):
+            continue
+        for n, step, piece in adjacency.get(k, []):
+            if cost + step < best.get(n, np.inf):
+                best[n] = cost + step
+                back[n] = (k, piece)
+                heapq.heappush(queue, (cost + step, n))
+    if 1 not in back:
+        return None
+    chain: list[NDArray[np.float64]] = []
+    k = 1
+    while k != 0:
+        k, piece = back[k]
+        chain[:0] = list(piece)
+    return chain
 
 
 def planar_robot(problem: PathProblem, cspace: ConfigurationSpace) -> Robot:
@@ -212,6 +311,7 @@ class PlanarSetup:
     head: list[NDArray[np.float64]]
     tail: list[NDArray[np.float64]]
     seconds: float
+    routed: list[str] = field(default_factory=list)
 
     @property
     def start(self) -> NDArray[np.float64]:
@@ -228,9 +328,19 @@ class PlanarSetup:
         rows = join_pieces([*self.head[:-1], *planar, *self.tail[1:]])
         return with_heading(rows, self.problem.start, self.problem.goal)
 
+    def through_corridors(self, leg: Leg) -> list[NDArray[np.float64]] | None:
+        """Planar points start -> goal through the corridors (module docstring), or ``None``."""
+        chain = _corridor_route(self, leg)
+        if chain is not None:
+            self.routed.append(
+                "the route passes a corridor of zero width (C-obstacles touching along their "
+                "boundary: the robot keeps exactly the clearance there)"
+            )
+        return chain
+
     def notes(self) -> list[str]:
         """What a user should know about how the ends and the heading were handled."""
-        out = []
+        out = list(self.routed)
         if len(self.head) > 1 or len(self.tail) > 1:
             out.append(
                 "an end in the conservative margin of the C-obstacles joins by a short piece"

@@ -259,10 +259,21 @@ def grow_convex(ring: NDArray[np.float64], distance: float) -> Polygon:
     out[base[owner] + 1 + index] = ring[owner] + reach[:, None] * np.column_stack(
         [np.cos(angle), np.sin(angle)]
     )
-    for edge, slot in ((before, base), (after, base + steps + 1)):
+    half = np.tan(delta / 2.0)
+    for edge, slot, knee, sign in (
+        (before, base, base + 1, 1.0),
+        (after, base + steps + 1, base + steps, -1.0),
+    ):
         length = np.sqrt(edge[:, 0] * edge[:, 0] + edge[:, 1] * edge[:, 1])
         ux, uy = distance * edge[:, 0] / length, distance * edge[:, 1] / length
         out[slot] = ring + np.column_stack([uy, -ux])
+        # the knee next to a straight edge lies on that edge's offset line: put it there
+        # in the same arithmetic (tangent point plus d tan(delta / 2) along the edge), so
+        # that two obstacles exactly 2 d apart share that piece of boundary exactly
+        single = steps == 1
+        pick = ~single if sign < 0 else np.ones_like(single)
+        along = (sign * half)[:, None] * np.column_stack([ux, uy])
+        out[knee[pick]] = (ring + np.column_stack([uy, -ux]) + along)[pick]
     return Polygon(out)
 
 

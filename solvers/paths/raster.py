@@ -10,6 +10,16 @@ A grid cell is blocked iff its open square meets the (closed) C-obstacles:
 shapely's ``intersects and not touches``. A cell that only touches an
 obstacle stays free: a path through free cell centres keeps a positive
 distance from every C-obstacle.
+
+Free space is closed (equality of the clearance is free), and the path uses
+cell *centres*: a MIXED cell whose centre lies in no C-obstacle's interior
+(outside, or on a boundary) is a free configuration too
+(:func:`boundary_centres`; so a passage exactly ``2 (r + clearance)`` wide
+whose centreline runs through a row of centres is admitted). Such a cell is
+free, but its moves are not all clear:
+:func:`clear_moves` keeps a move from or to it only when the straight piece
+between the two centres meets no C-obstacle's interior (it may run along a
+boundary). Every other move joins two cells whose open squares are free.
 """
 
 from __future__ import annotations
@@ -21,9 +31,24 @@ import shapely
 from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
-__all__ = ["FREE", "FULL", "MIXED", "Parts", "classify_squares", "quadtree_leaves", "rasterize"]
+__all__ = [
+    "FREE",
+    "FULL",
+    "MIXED",
+    "MOVES",
+    "Parts",
+    "boundary_centres",
+    "classify_squares",
+    "clear_moves",
+    "pieces_clear",
+    "quadtree_leaves",
+    "rasterize",
+    "rasterize_cells",
+]
 
 FREE, MIXED, FULL = 0, 1, 2
+#: The lattice moves ``(d_row, d_col)`` in the order of the search's move bits.
+MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
 
 
 class Parts:
@@ -157,10 +182,105 @@ def rasterize(
     check: Callable[[str], None] | None = None,
 ) -> NDArray[np.bool_]:
     """Blocked mask ``(rows, cols)``: cell ``(i, j)`` is ``[x0 + j r, ...] x [y0 + i r, ...]``."""
+    return rasterize_cells(region, origin, resolution, shape, check)[0]
+
+
+def rasterize_cells(
+    region: Parts,
+    origin: tuple[float, float],
+    resolution: float,
+    shape: tuple[int, int],
+    check: Callable[[str], None] | None = None,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """:func:`rasterize`'s blocked mask and the mask of its one-cell MIXED leaves.
+
+    Only a MIXED cell (its square meets a C-obstacle but no one C-obstacle
+    contains it) can have its centre on a C-obstacle's boundary.
+    """
     blocked = np.zeros(shape, dtype=bool)
+    mixed = np.zeros(shape, dtype=bool)
     rows_0, cols_0, sizes, classes = quadtree_leaves(region, origin, resolution, shape, check)
     for i, j, size in zip(
         rows_0[classes != FREE], cols_0[classes != FREE], sizes[classes != FREE], strict=True
     ):
         blocked[i : i + size, j : j + size] = True
-    return blocked
+    unit = (classes == MIXED) & (sizes == 1)
+    mixed[rows_0[unit], cols_0[unit]] = True
+    return blocked, mixed
+
+
+def pieces_clear(
+    region: Parts, start: NDArray[np.float64], end: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """Whether each straight piece ``start[k] -> end[k]`` meets no C-obstacle's interior.
+
+    It may touch or run along a C-obstacle's boundary (the closed free space).
+    """
+    clear = np.ones(start.shape[0], dtype=bool)
+    if start.shape[0] == 0 or len(region) == 0:
+        return clear
+    lines = shapely.linestrings(np.stack([start, end], axis=1))
+    same = np.all(start == end, axis=1)
+    lines[same] = shapely.points(start[same])
+    pieces, parts = region.tree.query(lines, predicate="intersects")
+    enters = ~shapely.touches(lines[pieces], region.parts[parts])
+    clear[pieces[enters]] = False
+    return clear
+
+
+def boundary_centres(
+    region: Parts,
+    origin: tuple[float, float],
+    resolution: float,
+    rows: NDArray[np.int64],
+    cols: NDArray[np.int64],
+) -> NDArray[np.bool_]:
+    """Whether each cell's centre lies in no C-obstacle's interior (a closed-free configuration)."""
+    if rows.size == 0 or len(region) == 0:
+        return np.zeros(rows.size, dtype=bool)
+    centres = np.column_stack(
+        [origin[0] + (cols + 0.5) * resolution, origin[1] + (rows + 0.5) * resolution]
+    )
+    points = shapely.points(centres)
+    on = np.ones(rows.size, dtype=bool)
+    on[region.tree.query(points, predicate="within")[0]] = False
+    return on
+
+
+def clear_moves(
+    region: Parts,
+    origin: tuple[float, float],
+    resolution: float,
+    free: NDArray[np.bool_],
+    boundary: NDArray[np.bool_],
+    base: NDArray[np.uint8],
+) -> NDArray[np.uint8]:
+    """``base`` (the move bits of ``free``) without the moves of ``boundary`` cells that enter.
+
+    ``free`` and ``boundary`` are ``(rows, cols)``; a move from or to a
+    boundary cell keeps its bit only when :func:`pieces_clear` proves it.
+    """
+    out = base.copy()
+    rows, cols = free.shape
+    bi, bj = np.nonzero(boundary)
+    if bi.size == 0:
+        return out
+    opposite = (1, 0, 3, 2, 7, 6, 5, 4)
+    for m, (di, dj) in enumerate(MOVES):
+        # both directions of every move that has a boundary cell at one end
+        for si, sj in ((bi, bj), (bi - di, bj - dj)):
+            ok = (si >= 0) & (si < rows) & (sj >= 0) & (sj < cols)
+            si, sj = si[ok], sj[ok]
+            has = (out[si, sj] >> m) & 1 == 1
+            si, sj = si[has], sj[has]
+            if si.size == 0:
+                continue
+            ti, tj = si + di, sj + dj
+            a = np.column_stack([origin[0] + (sj + 0.5) * resolution,
+                                 origin[1] + (si + 0.5) * resolution])  # fmt: skip
+            b = np.column_stack([origin[0] + (tj + 0.5) * resolution,
+                                 origin[1] + (ti + 0.5) * resolution])  # fmt: skip
+            blocked = ~pieces_clear(region, a, b)
+            out[si[blocked], sj[blocked]] &= np.uint8(~(1 << m) & 0xFF)
+            out[ti[blocked], tj[blocked]] &= np.uint8(~(1 << opposite[m]) & 0xFF)
+    return out

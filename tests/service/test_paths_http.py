@@ -318,3 +318,38 @@ def test_a_robot_side_below_a_nanometre_is_refused(http: httpx.Client) -> None:
     assert "robot.length = 1e-300" in problem["detail"] and "1e-09" in problem["detail"]
     request["robot"] = {"shape": "rod", "length": 1e-9}
     assert http.post("/v1/paths", json=request).status_code == 200
+
+
+@pytest.mark.parametrize("method", ["grid", "visibility"])
+def test_a_passage_exactly_2r_wide_over_http(http: httpx.Client, method: str) -> None:
+    """Closed free space: walls exactly 2 r apart admit the disc; 1e-9 m less is no-path."""
+
+    def request(gap: float) -> dict[str, Any]:
+        top = 1.0 + gap
+        return {
+            "method": method,
+            "bounds": [-0.25, -0.25, 10.25, 4.25],
+            "obstacles": [
+                {"type": "box", "center": [5.0, 0.375], "size": [2.0, 1.25], "angle": 0.0},
+                {
+                    "type": "box",
+                    "center": [5.0, (top + 4.25) / 2],
+                    "size": [2.0, 4.25 - top],
+                    "angle": 0.0,
+                },
+            ],
+            "robot": {"shape": "circle", "radius": 1.0},
+            "start": [1.0, 2.0],
+            "goal": [9.0, 2.0],
+            **({"resolution": 0.5} if method == "grid" else {}),
+        }
+
+    r = http.post("/v1/paths", json=request(2.0))
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["verification"]["ok"] is True
+    assert body["min_clearance"] == 0.0
+    line = shapely.LineString(body["path"])
+    walls = [shapely.box(4.0, -0.25, 6.0, 1.0), shapely.box(4.0, 3.0, 6.0, 4.25)]
+    assert min(line.distance(w) for w in walls) == 1.0  # independent: exactly r, never less
+    _problem(http.post("/v1/paths", json=request(2.0 - 1e-9)), 422, "no-path")

@@ -5,7 +5,15 @@ the bounds (or the occupancy grid's origin); cell ``(i, j)`` has centre
 ``origin + ((j + 1/2) r, (i + 1/2) r)``. A cell is blocked when its open square
 meets a C-obstacle (:mod:`solvers.paths.raster`); for an occupancy world at
 its own resolution the blocked cells are the occupancy's, dilated exactly by
-the robot's radius plus the clearance.
+the robot's radius plus the clearance. Free space is closed: for a translating
+robot in a rasterized world, a cell whose square meets a C-obstacle but whose
+centre lies in no C-obstacle's interior (the robot keeps at least the
+clearance there, equality included) is free, and its moves are kept only where the piece
+between the centres meets no C-obstacle's interior
+(:func:`solvers.paths.raster.clear_moves`): a passage exactly
+``2 (r + clearance)`` wide whose centreline runs through a row of centres is
+found. (An aligned occupancy world and a turning robot's slices keep the
+open-square rule.)
 
 Moves go between free cell centres: straight (cost ``r``) and, with
 ``connectivity = 8``, diagonal (cost ``sqrt(2) r``) when both side cells are
@@ -35,10 +43,16 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from solvers.errors import NoPath
-from solvers.paths._astar import Lattice
+from solvers.paths._astar import Lattice, move_mask
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
-from solvers.paths.raster import Parts, rasterize
+from solvers.paths.raster import (
+    Parts,
+    boundary_centres,
+    clear_moves,
+    rasterize,
+    rasterize_cells,
+)
 from solvers.paths.registry import (
     GRID_OPTIONS,
     NUMBA_KERNELS,
@@ -65,11 +79,16 @@ class GridLattice:
         origin: tuple[float, float],
         resolution: float,
         cspace: ConfigurationSpace,
+        boundary: NDArray[np.bool_] | None = None,
+        parts: Parts | None = None,
     ) -> None:
         self.blocked = blocked
         self.origin = origin
         self.resolution = resolution
         self.cspace = cspace
+        #: free cells whose square meets a C-obstacle (their moves are checked one by one)
+        self.boundary = boundary
+        self.parts = parts
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -154,10 +173,19 @@ def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budg
         blocked = dilate_occupancy(occupancy.blocked, reach / r)[None]
     else:
         problem.limits.check_shapes(len(world.all_obstacles), slices)
+        if not cspace.turning:
+            parts = Parts(cspace.parts())
+            budget.check("rasterizing the grid")
+            layer, mixed = rasterize_cells(parts, origin, r, (rows, cols), budget.check)
+            ci, cj = np.nonzero(mixed)
+            on = boundary_centres(parts, origin, r, ci, cj)
+            boundary = np.zeros_like(layer)
+            boundary[ci[on], cj[on]] = True
+            return GridLattice((layer & ~boundary)[None], origin, r, cspace, boundary, parts)
         layers = []
         for k in range(slices):
             budget.check("rasterizing the grid")
-            parts = Parts(cspace.parts(k if cspace.turning else None))
+            parts = Parts(cspace.parts(k))
             layers.append(rasterize(parts, origin, r, (rows, cols), budget.check))
         blocked = np.stack(layers)
     return GridLattice(blocked, origin, r, cspace)
@@ -287,11 +315,14 @@ def _search(
 
     Raises :class:`NoPath` when the start's free region does not reach the goal.
     """
-    search = Lattice(
-        free,
-        diagonal=problem.connectivity == 8,
-        corner_cutting=problem.corner_cutting,
-    )
+    diagonal = problem.connectivity == 8
+    moves = None
+    if lattice.boundary is not None and lattice.parts is not None and lattice.boundary.any():
+        base = move_mask(free, diagonal, problem.corner_cutting)[0]
+        moves = clear_moves(
+            lattice.parts, lattice.origin, lattice.resolution, free[0], lattice.boundary, base
+        )[None]
+    search = Lattice(free, diagonal=diagonal, corner_cutting=problem.corner_cutting, moves=moves)
     nodes, expanded, cost = search.search(
         [(node, c) for node, c, _ in starts],
         [(node, c) for node, c, _ in goals],

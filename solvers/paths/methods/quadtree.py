@@ -10,7 +10,14 @@ a piece of edge of positive length. The graph joins the centres of adjacent
 free leaves through the midpoint ``m`` of their shared piece of edge, with
 weight ``|c_A - m| + |m - c_B|``; Dijkstra (scipy ``csgraph``) finds the
 shortest such chain. Every piece lies inside a free leaf (convex), so the path
-keeps a positive distance from the C-obstacles.
+keeps the clearance.
+
+Free space is closed: a one-cell mixed leaf whose centre lies in no
+C-obstacle's interior (the robot keeps at least the clearance there, equality
+included) is free too, and its two pieces to each neighbour are kept only when
+they meet no C-obstacle's interior (:func:`solvers.paths.raster.pieces_clear`),
+so a passage exactly ``2 (r + clearance)`` wide whose centreline runs through a
+row of finest-cell centres is found.
 
 A start or goal joins the centre of a free leaf it touches (its own leaf, or
 one of those around its finest cell) by a straight piece checked with the
@@ -33,7 +40,15 @@ from scipy.sparse.csgraph import dijkstra
 from solvers.errors import InvalidInput, NoPath
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
-from solvers.paths.raster import FREE, FULL, Parts, quadtree_leaves
+from solvers.paths.raster import (
+    FREE,
+    FULL,
+    MIXED,
+    Parts,
+    boundary_centres,
+    pieces_clear,
+    quadtree_leaves,
+)
 from solvers.paths.registry import PATH_METHODS, USES_RESOLUTION
 from solvers.paths.verify import segment_clearances
 
@@ -58,6 +73,7 @@ class QuadtreeGraph:
         sizes: NDArray[np.int64],
         states: NDArray[np.int8],
         shape: tuple[int, int],
+        parts: Parts | None = None,
     ) -> None:
         self.origin = origin
         self.unit = unit
@@ -70,6 +86,13 @@ class QuadtreeGraph:
             i, j, size = rows0[leaf], cols0[leaf], sizes[leaf]
             self.labels[i : i + size, j : j + size] = leaf
         self.free = states == FREE
+        #: one-cell mixed leaves whose centre is a closed-free configuration
+        self.boundary = np.zeros(len(states), dtype=bool)
+        if parts is not None:
+            mixed = np.flatnonzero((states == MIXED) & (sizes == 1))
+            closed = boundary_centres(parts, origin, unit, rows0[mixed], cols0[mixed])
+            self.boundary[mixed[closed]] = True
+            self.free |= self.boundary
         self.centres = np.column_stack(
             [
                 origin[0] + (cols0 + sizes / 2) * unit,
@@ -77,6 +100,18 @@ class QuadtreeGraph:
             ]
         )
         self.edges, self.midpoints = self._adjacency()
+        if parts is not None and self.boundary.any():
+            self._drop_entering_edges(parts)
+
+    def _drop_entering_edges(self, parts: Parts) -> None:
+        """Remove the edges of boundary leaves whose pieces enter a C-obstacle's interior."""
+        edges, mids = self.edges, self.midpoints
+        check = np.flatnonzero(self.boundary[edges[:, 0]] | self.boundary[edges[:, 1]])
+        a, b = self.centres[edges[check, 0]], self.centres[edges[check, 1]]
+        clear = pieces_clear(parts, a, mids[check]) & pieces_clear(parts, mids[check], b)
+        keep = np.ones(edges.shape[0], dtype=bool)
+        keep[check[~clear]] = False
+        self.edges, self.midpoints = edges[keep], mids[keep]
 
     def _pairs(
         self, a: NDArray[np.int64], b: NDArray[np.int64], along: NDArray[np.int64]
@@ -166,8 +201,9 @@ def build_quadtree(
         ("resolution",),
     )
     problem.limits.check_shapes(len(problem.world.all_obstacles), 1)
-    leaves = quadtree_leaves(Parts(cspace.obstacles), (x0, y0), r, (rows, cols), check)
-    return QuadtreeGraph((x0, y0), r, *leaves, (rows, cols))
+    parts = Parts(cspace.obstacles)
+    leaves = quadtree_leaves(parts, (x0, y0), r, (rows, cols), check)
+    return QuadtreeGraph((x0, y0), r, *leaves, (rows, cols), parts)
 
 
 def _joins(

@@ -222,21 +222,35 @@ def _translating(problem: PathProblem, cspace: ConfigurationSpace, budget: Budge
     budget.check("topological: decomposing free space into convex regions")
     t1 = time.perf_counter()
     tol = 1e-12 * max(1.0, float(np.abs(tri.vertices).max()))
-    s_tris, g_tris = tri.containing(setup.start, tol), tri.containing(setup.goal, tol)
-    route = None
-    if s_tris.size and g_tris.size:
-        s_regs = {int(regions.region_of[t]) for t in s_tris}
-        g_regs = {int(regions.region_of[t]) for t in g_tris}
-        common = s_regs & g_regs
+
+    def topological_route(a: NDArray[np.float64], b: NDArray[np.float64]) -> list[int] | None:
+        a_tris, b_tris = tri.containing(a, tol), tri.containing(b, tol)
+        if not (a_tris.size and b_tris.size):
+            return None
+        a_regs = {int(regions.region_of[t]) for t in a_tris}
+        b_regs = {int(regions.region_of[t]) for t in b_tris}
+        common = a_regs & b_regs
         if common:
-            route = [min(common)]
-        else:
-            routes = [_region_path(regions, a, b) for a in sorted(s_regs) for b in sorted(g_regs)]
-            found = [r for r in routes if r is not None]
-            route = min(found, key=len) if found else None
+            return [min(common)]
+        routes = [_region_path(regions, u, v) for u in sorted(a_regs) for v in sorted(b_regs)]
+        found = [r for r in routes if r is not None]
+        return min(found, key=len) if found else None
+
+    def leg(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64] | None:
+        found = topological_route(a, b)
+        return None if found is None else np.asarray(_portal_choice(regions, found, a, b))
+
+    route = topological_route(setup.start, setup.goal)
     if route is None:
-        raise no_path_between(setup.free, setup.start, setup.goal, problem, "topological network")
-    planar = _portal_choice(regions, route, setup.start, setup.goal)
+        chain = setup.through_corridors(leg)
+        if chain is None:
+            raise no_path_between(
+                setup.free, setup.start, setup.goal, problem, "topological network"
+            )
+        planar = list(chain)
+        route = []
+    else:
+        planar = _portal_choice(regions, route, setup.start, setup.goal)
     t2 = time.perf_counter()
     count = len(regions.polygons)
     debug = None

@@ -310,9 +310,22 @@ def plan_triangulation(
     budget.check("triangulation: triangulating")
     t2 = time.perf_counter()
     tol = 1e-12 * max(1.0, float(np.abs(tri.vertices).max()))
+
+    def leg(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64] | None:
+        found = midpoint_channel(tri, a, b, tol)
+        if found is None:
+            return None
+        if shorten and found.portals:
+            return np.asarray(funnel(a, b, _oriented_portals(tri, found)), dtype=float)
+        return found.points
+
     channel = midpoint_channel(tri, setup.start, setup.goal, tol)
     if channel is None:
-        raise no_path_between(setup.free, setup.start, setup.goal, problem, "triangulation")
+        chain = setup.through_corridors(leg)
+        if chain is None:
+            raise no_path_between(setup.free, setup.start, setup.goal, problem, "triangulation")
+        points = np.asarray(chain, dtype=float)
+        channel = Channel(points, [], [], float(np.sum(np.hypot(*np.diff(points, axis=0).T))), 0)
     planar = channel.points
     if shorten and channel.portals:
         planar = funnel(setup.start, setup.goal, _oriented_portals(tri, channel))

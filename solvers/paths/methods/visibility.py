@@ -39,7 +39,7 @@ from shapely.geometry.base import BaseGeometry
 
 from solvers.errors import TooLarge
 from solvers.paths._boundary import Boundary
-from solvers.paths._freespace import no_path_between, prepare_planar
+from solvers.paths._freespace import PlanarSetup, no_path_between, prepare_planar
 from solvers.paths._graph import Adjacency, astar
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath
@@ -214,6 +214,21 @@ def build_visibility_graph(
     )
 
 
+def _through_corridors(graph: VisibilityGraph, setup: PlanarSetup) -> VisibilityPath | None:
+    """The shortest chain of visibility paths and zero-width corridors (``_freespace``)."""
+
+    def leg(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64] | None:
+        found = graph.shortest_path(a, b)
+        return None if found is None else found.points
+
+    chain = setup.through_corridors(leg)
+    if chain is None:
+        return None
+    points = np.asarray(chain, dtype=float)
+    length = float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
+    return VisibilityPath(points, length, 0, [])
+
+
 @PATH_METHODS.register(
     "visibility",
     flags={TURNING_AS_DISC},
@@ -229,6 +244,8 @@ def plan_visibility(
     budget.check("visibility: building the graph")
     t2 = time.perf_counter()
     found = graph.shortest_path(setup.start, setup.goal)
+    if found is None:
+        found = _through_corridors(graph, setup)
     t3 = time.perf_counter()
     if found is None:
         raise no_path_between(setup.free, setup.start, setup.goal, problem, "visibility graph")

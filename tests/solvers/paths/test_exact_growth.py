@@ -22,8 +22,9 @@ from shapely.geometry import Point, Polygon
 from shapely.geometry.polygon import orient
 
 from solvers.errors import NoPath
-from solvers.paths import PathProblem, Robot, World, box_obstacle, plan_path
+from solvers.paths import PATH_METHODS, PathProblem, Robot, World, box_obstacle, plan_path
 from solvers.paths.obstacles import ARC_SEGMENTS, safe_buffer
+from solvers.paths.registry import USES_RESOLUTION
 
 EPS = 1e-9
 SHAPES = {
@@ -122,3 +123,57 @@ def test_the_no_path_message_states_the_real_growth() -> None:
     with pytest.raises(NoPath) as info:
         plan_path(problem)
     assert "radius 0.5 m plus clearance 0.05 m = 0.55 m" in info.value.detail
+
+
+# Closed free space: walls y in [-0.25, 1] and [1 + gap, 4.25] between x = 4 and 6, a disc of
+# radius 1; with gap = 2 the passage is exactly 2 r wide, its centreline y = 2 runs through
+# the cell centres of a 0.5 m grid laid from the bounds' corner (-0.25, -0.25). Every float
+# here is exact.
+EXACT_R = 1.0
+
+
+def _slot(gap: float) -> World:
+    low = box_obstacle((5.0, 0.375), (2.0, 1.25), 0.0, 0)
+    top = 1.0 + gap
+    high = box_obstacle((5.0, (top + 4.25) / 2), (2.0, 4.25 - top), 0.0, 1)
+    return World.build((-0.25, -0.25, 10.25, 4.25), [low, high])
+
+
+def _slot_problem(method: str, gap: float) -> PathProblem:
+    return PathProblem(
+        method=method,
+        world=_slot(gap),
+        robot=Robot("circle", radius=EXACT_R),
+        start=np.array([1.0, 2.0]),
+        goal=np.array([9.0, 2.0]),
+        resolution=0.5 if PATH_METHODS.info(method).has(USES_RESOLUTION) else None,
+    )
+
+
+def _through_the_slot(method: str) -> bool:
+    return method != "potential_field"  # its steps keep a positive gap (see its docstring)
+
+
+@pytest.mark.parametrize("method", PATH_METHODS.names())
+def test_a_passage_exactly_2r_wide_is_free_space(method: str) -> None:
+    """Closed free space: the robot passes keeping exactly r from both walls, certified."""
+    problem = _slot_problem(method, 2.0)
+    if not _through_the_slot(method):
+        with pytest.raises(NoPath):
+            plan_path(problem)
+        return
+    result = plan_path(problem)
+    assert result.certificate.ok
+    assert result.min_clearance == 0.0  # exactly r from the walls: shapely's distance is exact
+    line = shapely.LineString(result.path[:, :2])
+    assert line.covers(shapely.LineString([(4.0, 2.0), (6.0, 2.0)]))  # along the centreline
+    # independent oracle: every vertex and the whole polyline keep r from both walls
+    walls = [shapely.box(4.0, -0.25, 6.0, 1.0), shapely.box(4.0, 3.0, 6.0, 4.25)]
+    assert min(line.distance(w) for w in walls) == EXACT_R
+
+
+@pytest.mark.parametrize("method", PATH_METHODS.names())
+def test_a_passage_a_nanometre_narrower_is_refused(method: str) -> None:
+    """2 r - 1e-9: no configuration in the passage keeps r from both walls."""
+    with pytest.raises(NoPath):
+        plan_path(_slot_problem(method, 2.0 - 1e-9))
