@@ -5,9 +5,9 @@ from an edge's midpoint (along its outward normal) is inside the grown
 polygon, one at ``r + eps`` is outside (the old ``r / cos(pi / 32)`` growth
 failed the second); every point of the true Minkowski sum is covered; and no
 vertex of the grown polygon is nearer than ``r`` or farther than
-``r / cos(pi / 32)`` from the obstacle. Then a corridor of width ``2 r`` (plus
-what each method needs: nothing for the polygonal methods but a rounding
-margin, one cell for the lattices) is found, with a true certificate.
+``r / cos(pi / 32)`` from the obstacle. Then a corridor of width ``2 r`` plus
+a margin is found by every method, and (closed free space) one exactly ``2 r``
+wide too, with a true certificate, while ``2 r - 1e-9`` is refused.
 """
 
 from __future__ import annotations
