@@ -102,7 +102,9 @@ def corridors(space: ConfigurationSpace, free: BaseGeometry) -> NDArray[np.float
     return segments[keep]
 
 
-def _corridor_route(setup: PlanarSetup, leg: Leg) -> list[NDArray[np.float64]] | None:
+def _corridor_route(
+    setup: PlanarSetup, leg: Leg, check: Callable[[str], None]
+) -> list[NDArray[np.float64]] | None:
     """Shortest start -> ... -> goal chain of legs (one free part each) and corridors."""
     segments = corridors(setup.space, setup.free)
     if segments.shape[0] == 0:
@@ -124,6 +126,7 @@ def _corridor_route(setup: PlanarSetup, leg: Leg) -> list[NDArray[np.float64]] |
         for b in ports[i + 1 :]:
             if part_of[a] != part_of[b]:
                 continue
+            check("routing through zero-width corridors")
             found = leg(nodes[a], nodes[b])
             if found is None:
                 continue
@@ -328,9 +331,12 @@ class PlanarSetup:
         rows = join_pieces([*self.head[:-1], *planar, *self.tail[1:]])
         return with_heading(rows, self.problem.start, self.problem.goal)
 
-    def through_corridors(self, leg: Leg) -> list[NDArray[np.float64]] | None:
-        """Planar points start -> goal through the corridors (module docstring), or ``None``."""
-        chain = _corridor_route(self, leg)
+    def through_corridors(self, leg: Leg, budget: Budget) -> list[NDArray[np.float64]] | None:
+        """Planar points start -> goal through the corridors (module docstring), or ``None``.
+
+        ``budget`` is checked before every leg (it raises ``SolverTimeout``).
+        """
+        chain = _corridor_route(self, leg, budget.check)
         if chain is not None:
             self.routed.append(
                 "the route passes a corridor of zero width (C-obstacles touching along their "

@@ -242,7 +242,7 @@ def _translating(problem: PathProblem, cspace: ConfigurationSpace, budget: Budge
 
     route = topological_route(setup.start, setup.goal)
     if route is None:
-        chain = setup.through_corridors(leg)
+        chain = setup.through_corridors(leg, budget)
         if chain is None:
             raise no_path_between(
                 setup.free, setup.start, setup.goal, problem, "topological network"

@@ -321,7 +321,7 @@ def plan_triangulation(
 
     channel = midpoint_channel(tri, setup.start, setup.goal, tol)
     if channel is None:
-        chain = setup.through_corridors(leg)
+        chain = setup.through_corridors(leg, budget)
         if chain is None:
             raise no_path_between(setup.free, setup.start, setup.goal, problem, "triangulation")
         points = np.asarray(chain, dtype=float)

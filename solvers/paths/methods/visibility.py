@@ -214,14 +214,16 @@ def build_visibility_graph(
     )
 
 
-def _through_corridors(graph: VisibilityGraph, setup: PlanarSetup) -> VisibilityPath | None:
+def _through_corridors(
+    graph: VisibilityGraph, setup: PlanarSetup, budget: Budget
+) -> VisibilityPath | None:
     """The shortest chain of visibility paths and zero-width corridors (``_freespace``)."""
 
     def leg(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64] | None:
         found = graph.shortest_path(a, b)
         return None if found is None else found.points
 
-    chain = setup.through_corridors(leg)
+    chain = setup.through_corridors(leg, budget)
     if chain is None:
         return None
     points = np.asarray(chain, dtype=float)
@@ -245,7 +247,7 @@ def plan_visibility(
     t2 = time.perf_counter()
     found = graph.shortest_path(setup.start, setup.goal)
     if found is None:
-        found = _through_corridors(graph, setup)
+        found = _through_corridors(graph, setup, budget)
     t3 = time.perf_counter()
     if found is None:
         raise no_path_between(setup.free, setup.start, setup.goal, problem, "visibility graph")
