@@ -20,6 +20,7 @@ from solvers.trajectory.lspb import lspb
 from solvers.trajectory.multi_lspb import multi_lspb
 from solvers.trajectory.polynomial import quintic
 from solvers.trajectory.ptp import ptp
+from solvers.trajectory.sampling import sample
 
 RATE = 100.0  # Hz
 DOF = 6
@@ -63,13 +64,32 @@ def _median_time(fn: Callable[[], object], repeats: int) -> float:
     return statistics.median(samples)
 
 
+def _side_by_side(
+    ours: Callable[[], object], peer: Callable[[], object], repeats: int
+) -> tuple[float, float]:
+    """Median times of ``ours`` and ``peer``, called in alternation (same load on both)."""
+    ours()
+    peer()
+    mine, theirs = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        ours()
+        middle = time.perf_counter()
+        peer()
+        mine.append(middle - start)
+        theirs.append(time.perf_counter() - middle)
+    return statistics.median(mine), statistics.median(theirs)
+
+
 def _grid(duration: float) -> np.ndarray:
     return np.append(np.arange(0.0, duration - 1e-9, 1.0 / RATE), duration)
 
 
 def _ours_quintic() -> tuple[np.ndarray, float]:
+    """Plan and sample positions, velocities and accelerations (what ``jtraj`` returns)."""
     result = quintic(np.vstack([START, GOAL]), np.array([0.0, DURATION]))
-    return result.trajectory.evaluate(_grid(DURATION)), result.trajectory.duration
+    samples = sample(result.trajectory, RATE, 1_000_000)
+    return samples.position, result.trajectory.duration
 
 
 def _ours_lspb(acceleration: np.ndarray) -> tuple[np.ndarray, float]:
@@ -99,16 +119,18 @@ def _rtb_rows(repeats: int) -> list[Row]:
     t = _grid(DURATION)
     ours, our_t = _ours_quintic()
     peer = rtb.jtraj(START, GOAL, t).q
+    # q, qd and qdd on both sides, called in alternation
+    our_time, peer_time = _side_by_side(_ours_quintic, lambda: rtb.jtraj(START, GOAL, t), repeats)
     rows.append(
         Row(
-            "rest-to-rest quintic, 6 joints, 3 s",
+            "rest-to-rest quintic, 6 joints, 3 s (q, qd, qdd)",
             "quintic",
             "rtb jtraj",
             our_t,
             float(t[-1]),
             float(np.max(np.abs(ours - peer))),
-            _median_time(_ours_quintic, repeats),
-            _median_time(lambda: rtb.jtraj(START, GOAL, t), repeats),
+            our_time,
+            peer_time,
         )
     )
     # rtb's trapezoidal default cruise speed V = 1.5 |dq| / T is the blend acceleration

@@ -9,6 +9,7 @@ from solvers.certificate._checks import (
 )
 from solvers.certificate._promises import (
     BoundaryCondition,
+    BoundaryTable,
     FeasibilityCondition,
     Promises,
     ViaPoint,
@@ -20,6 +21,7 @@ __all__ = [
     "CAP_FRACTION",
     "DEFAULT_TOLERANCE",
     "BoundaryCondition",
+    "BoundaryTable",
     "Certificate",
     "CheckResult",
     "FeasibilityCondition",

@@ -11,7 +11,7 @@ from solvers.certificate import _kernel as kernel
 from solvers.certificate import _tables as tables
 from solvers.certificate._checks import UNIT_ROUNDOFF
 from solvers.certificate._exact import exact_value, local_time
-from solvers.certificate._promises import Promises
+from solvers.certificate._promises import BoundaryTable, Promises
 from solvers.certificate._scales import CAP_FRACTION, scales_from_points
 
 __all__ = ["EXACT_BUDGET", "PRECISION", "Answer"]
@@ -20,6 +20,31 @@ __all__ = ["EXACT_BUDGET", "PRECISION", "Answer"]
 EXACT_BUDGET = 2000
 #: A float value is refined exactly when its error bound exceeds this fraction of its tolerance.
 PRECISION = 1e-3
+
+
+Points = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]
+
+
+def _points(promises: Promises) -> Points:
+    """(times, joints, orders, values) of the boundary conditions, then the vias."""
+    boundary, vias = promises.boundary, promises.vias
+    if isinstance(boundary, BoundaryTable) and not vias:
+        return boundary.times, boundary.joints, boundary.derivatives, boundary.values
+    if isinstance(boundary, BoundaryTable):
+        columns = [
+            boundary.times.tolist(),
+            boundary.joints.tolist(),
+            boundary.derivatives.tolist(),
+            boundary.values.tolist(),
+        ]
+    else:
+        columns = [list(col) for col in zip(*boundary, strict=True)][:4] or [[]] * 4
+    return (
+        np.array(columns[0] + [v.time for v in vias], dtype=float),
+        np.array(columns[1] + [v.joint for v in vias], dtype=np.int64),
+        np.array(columns[2] + [0] * len(vias), dtype=np.int64),
+        np.array(columns[3] + [v.value for v in vias], dtype=float),
+    )
 
 
 class Answer:
@@ -45,14 +70,7 @@ class Answer:
         top = max([self.k, *(d + 1 for d in limit_orders)])
         self.budget = EXACT_BUDGET
         self.boundary_count = len(promises.boundary)
-        columns = [list(col) for col in zip(*promises.boundary, strict=True)][:4] or [[]] * 4
-        vias = promises.vias
-        points = (
-            np.array(columns[0] + [v.time for v in vias], dtype=float),
-            np.array(columns[1] + [v.joint for v in vias], dtype=np.int64),
-            np.array(columns[2] + [0] * len(vias), dtype=np.int64),
-            np.array(columns[3] + [v.value for v in vias], dtype=float),
-        )
+        points = _points(promises)
         self.points = points
         jump_orders = max(promises.continuity_order + 1, max(limit_orders, default=0))
         dof = self.c.shape[1]

@@ -8,13 +8,20 @@ within it) or is not small against the tolerance are recomputed exactly.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
 
 import numpy as np
 
 from solvers.certificate._answer import Answer
 from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult
-from solvers.certificate._promises import QUANTITIES, BoundaryCondition, Promises, ViaPoint
+from solvers.certificate._promises import (
+    QUANTITIES,
+    BoundaryCondition,
+    BoundaryTable,
+    Promises,
+    ViaPoint,
+)
 
 __all__ = ["boundary_checks", "join_notes", "via_checks"]
 
@@ -95,11 +102,11 @@ def _value_checks(
     return checks
 
 
-def boundary_checks(answer: Answer, boundary: list[BoundaryCondition]) -> list[CheckResult]:
+def boundary_checks(answer: Answer, boundary: Sequence[BoundaryCondition]) -> list[CheckResult]:
     """Every condition the request set at a time: ``q_j^(d)(t) == value``."""
     if not boundary:
         return []
-    notes = [bc.note for bc in boundary]
+    notes = boundary.notes if isinstance(boundary, BoundaryTable) else [bc.note for bc in boundary]
     return _value_checks(answer, "boundary", slice(0, len(boundary)), notes)
 
 

@@ -52,12 +52,15 @@ def _hermite(
     ``T^2`` (2, dof each), all in position units: one matrix product combines
     them with ``dq``, and ``T^k`` unscales. Zero end values add exact zeros.
     """
-    t = float(duration)
     k = weights.shape[0] + 2
-    rows = np.concatenate([(positions[1] - positions[0])[None, :], *scaled])
+    rows = np.empty((1 + 2 * len(scaled), positions.shape[1]))
+    np.subtract(positions[1], positions[0], out=rows[0])
+    for i, values in enumerate(scaled):
+        rows[1 + 2 * i : 3 + 2 * i] = values
     c = np.empty((1, positions.shape[1], k))
     c[0, :, 0] = positions[0]
     c[0, :, 1] = velocities[0]
+    t = float(duration)
     c[0, :, 2:] = (weights @ rows).T / np.array([t**p for p in range(2, k)])
     return c
 

@@ -6,6 +6,7 @@ Segment ``m``, coordinate ``j`` is ``q_j(t) = sum_k c[m, j, k] (t - t_m)^k`` for
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Sequence
@@ -47,6 +48,22 @@ def taylor_shift(coefficients: FloatArray, shift: float | FloatArray) -> FloatAr
             acc = acc * shift + c[..., power] * math.comb(power, n)
         out[..., n] = acc
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _derivative_rows(k: int, orders: tuple[int, ...]) -> FloatArray:
+    """Rows (K * len(orders), K) that map coefficients to every derivative's coefficients.
+
+    Row ``p * len(orders) + i`` gives the ``tau^p`` coefficient of the
+    ``orders[i]``-th derivative (``(p + d)! / p!`` at column ``p + d``).
+    """
+    table = np.zeros((k, len(orders), k))
+    for i, d in enumerate(orders):
+        for power in range(d, k):
+            table[power - d, i, power] = math.perm(power, d)
+    rows = table.reshape(k * len(orders), k)
+    rows.flags.writeable = False
+    return rows
 
 
 def _batched_roots_in(coefficients: FloatArray, h: FloatArray) -> FloatArray:
@@ -101,7 +118,10 @@ class PiecewisePolynomial:
             raise ValueError(
                 f"coefficients must be (M, dof, K) with M = {b.size - 1}, got {c.shape}"
             )
-        if not (np.isfinite(b).all() and np.isfinite(c).all()):
+        # a finite sum has finite terms (NaN and inf propagate); only an overflowing
+        # sum of finite terms needs the elementwise look
+        finite = math.isfinite(b.sum() + c.sum()) or (np.isfinite(b).all() and np.isfinite(c).all())
+        if not finite:
             raise ValueError("breakpoints and coefficients must be finite")
         if (b[1:] <= b[:-1]).any():
             raise ValueError("breakpoints must be strictly increasing")
@@ -146,14 +166,45 @@ class PiecewisePolynomial:
 
     def evaluate(self, times: ArrayLike, derivative: int = 0) -> FloatArray:
         """Values of the ``derivative``-th derivative at ``times``: shape (len(times), dof)."""
+        return self.evaluate_orders(times, (derivative,))[0]
+
+    def evaluate_orders(self, times: ArrayLike, orders: Sequence[int]) -> list[FloatArray]:
+        """Values of several derivatives at ``times`` at once: one (len(times), dof) per order.
+
+        Every joint and order in one product per segment: the powers
+        ``tau^k`` of each time against the stacked derivative coefficients
+        (K, len(orders) * dof) of its segment (for sorted times each segment's
+        samples are one slice; otherwise the coefficients are gathered per time).
+        """
         t = np.atleast_1d(np.asarray(times, dtype=float))
-        idx = self.segment_of(t)
-        tau = t - self.breakpoints[idx]
-        c = derivative_coefficients(self.coefficients, derivative)[idx]  # (n, dof, K)
-        out = np.zeros((t.size, self.dof))
-        for power in range(self.order - 1 - derivative, -1, -1):
-            out = out * tau[:, None] + c[:, :, power]
-        return out
+        c, dof, k = self.coefficients, self.dof, self.order
+        rows = _derivative_rows(k, tuple(orders))
+        idx = None
+        if self.segments == 1:
+            tau = t - self.breakpoints[0]
+            # stacked[p, i * dof + j] = coefficient of tau^p in d^orders[i] q_j / dt^orders[i]
+            stacked = (rows @ c[0].T).reshape(1, k, len(orders) * dof)
+        else:
+            idx = self.segment_of(t)
+            tau = t - self.breakpoints[idx]
+            stacked = (rows @ c.transpose(0, 2, 1)).reshape(self.segments, k, len(orders) * dof)
+        power_rows = np.empty((k, t.size))  # tau^p, one contiguous row per power
+        power_rows[0] = 1.0
+        for power in range(1, k):
+            np.multiply(power_rows[power - 1], tau, out=power_rows[power])
+        powers = power_rows.T
+        if idx is None:
+            out = powers @ stacked[0]
+        elif t.size < 2 or bool(np.all(idx[1:] >= idx[:-1])):
+            out = np.empty((t.size, stacked.shape[2]))
+            cuts = np.searchsorted(idx, np.arange(self.segments + 1)).tolist()
+            for m in range(self.segments):
+                lo, hi = cuts[m], cuts[m + 1]
+                if hi > lo:
+                    np.matmul(powers[lo:hi], stacked[m], out=out[lo:hi])
+        else:
+            out = np.einsum("nk,nkj->nj", powers, stacked[idx])
+        return [out[:, i * dof : (i + 1) * dof] for i in range(len(orders))]
 
     def derivative(self, order: int = 1) -> PiecewisePolynomial:
         """The ``order``-th derivative as a piecewise polynomial (same coefficient length)."""

@@ -19,13 +19,14 @@ of building and solving the system; the promises are the same either way.
 
 from __future__ import annotations
 
+import functools
 import time
 from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.certificate import BoundaryCondition, Promises, ViaPoint
+from solvers.certificate import BoundaryTable, Promises, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory._closed_form import cubic_coefficients, quintic_coefficients
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
@@ -80,6 +81,8 @@ def _ends_default_to_rest(values: FloatArray, given: bool = True) -> FloatArray:
 
 
 def _check_interior(name: str, values: FloatArray, mode: ViaMode, required: bool) -> None:
+    if values.shape[0] <= 2:  # no interior waypoint
+        return
     interior = values[1:-1]
     if required and np.isnan(interior).any():
         i, j = np.argwhere(np.isnan(interior))[0]
@@ -104,20 +107,25 @@ def _promises(
 ) -> Promises:
     """Boundary and via promises from the request's values (not the solution)."""
     n, dof = waypoints.shape
-    t = times.tolist()  # Python floats once, not one float() per promise
-    first, last = waypoints[0].tolist(), waypoints[-1].tolist()
-    boundary: list[BoundaryCondition] = []
-    for j in range(dof):
-        boundary.append(BoundaryCondition(t[0], j, 0, first[j]))
-        boundary.append(BoundaryCondition(t[-1], j, 0, last[j]))
+    # the columns (time, joint, derivative, value, note) of every condition in one
+    # table: end positions joint by joint, then each group row-major
+    ends = np.array([0, n - 1] * dof)
+    joints = np.repeat(np.arange(dof), 2)
+    columns: list[tuple[FloatArray, NDArray[np.intp], int, FloatArray, str | None]] = [
+        (times[ends], joints, 0, waypoints[ends, joints], None)
+    ]
     for derivative, values, mask, note in fixed:
         rows, cols = np.nonzero(mask)  # row-major: waypoint by waypoint, joints in order
-        boundary += [
-            BoundaryCondition(t[i], j, derivative, value, note)
-            for i, j, value in zip(
-                rows.tolist(), cols.tolist(), values[rows, cols].tolist(), strict=True
-            )
-        ]
+        columns.append((times[rows], cols, derivative, values[rows, cols], note))
+    count = [col[1].size for col in columns]
+    boundary = BoundaryTable(
+        np.concatenate([col[0] for col in columns]),
+        np.concatenate([col[1] for col in columns]),
+        np.repeat([col[2] for col in columns], count),
+        np.concatenate([col[3] for col in columns]),
+        [col[4] for col, size in zip(columns, count, strict=True) for _ in range(size)],
+    )
+    t = times.tolist()
     inner = waypoints.tolist()
     vias = [ViaPoint(t[i], j, inner[i][j]) for i in range(1, n - 1) for j in range(dof)]
     return Promises(boundary=boundary, vias=vias, continuity_order=continuity)
@@ -138,14 +146,63 @@ def _positions(form: PolynomialFormulation, waypoints: FloatArray) -> NDArray[np
     return _ends_mask(waypoints.shape)
 
 
-def _rest_or_hermite(*ends: FloatArray) -> str:
-    """How the diagnostics name a two-waypoint closed form."""
-    at_rest = not any(e.any() for e in ends)
-    return "rest to rest" if at_rest else "Hermite, given end values"
+@functools.lru_cache(maxsize=32)
+def _end_pattern(dof: int, orders: int) -> tuple[NDArray[np.intp], ...]:
+    """Waypoint (0 or 1), joint and derivative of each promise of a two-waypoint answer.
+
+    The order of :func:`_promises`: both end positions joint by joint, then each
+    derivative 1 .. orders at waypoint 0 (joints in order), then at waypoint 1.
+    """
+    ends = np.repeat([[0, 1]], dof, axis=0).ravel()
+    joints = np.repeat(np.arange(dof), 2)
+    rows = np.repeat([0, 1], dof)
+    cols = np.tile(np.arange(dof), 2)
+    pattern = (
+        np.concatenate([ends, np.tile(rows, orders)]),
+        np.concatenate([joints, np.tile(cols, orders)]),
+        np.repeat(np.arange(orders + 1), [2 * dof] * (orders + 1)),
+    )
+    for column in pattern:
+        column.flags.writeable = False
+    return pattern
+
+
+def _two_waypoints(
+    kind: Literal["cubic", "quintic"],
+    waypoints: FloatArray,
+    times: FloatArray,
+    given: list[FloatArray | None],
+    started: float,
+) -> MotionResult:
+    """One segment, any number of joints: the closed form, promises straight from the request.
+
+    ``given``: the end velocities (and accelerations), (2, dof) with NaN for
+    rest, or None for rest everywhere; no system is built or solved.
+    """
+    ends = [np.zeros_like(waypoints) if g is None else np.where(np.isnan(g), 0.0, g) for g in given]
+    duration = float(times[1] - times[0])
+    if kind == "cubic":
+        coefficients = cubic_coefficients(waypoints, ends[0], duration)
+    else:
+        coefficients = quintic_coefficients(waypoints, ends[0], ends[1], duration)
+    at_rest = all(g is None for g in given) or not any(e.any() for e in ends)
+    index, joints, orders = _end_pattern(waypoints.shape[1], len(ends))
+    k = 2 * waypoints.shape[1]  # the end positions come first
+    values = np.concatenate([waypoints[index[:k], joints[:k]], *[e.ravel() for e in ends]])
+    boundary = BoundaryTable(times[index], joints, orders, values, [None] * joints.size)
+    return MotionResult(
+        trajectory=PiecewisePolynomial(times, coefficients),
+        promises=Promises(boundary=boundary, continuity_order=len(ends)),
+        formulation=f"{kind}, two waypoints, closed form "
+        f"({'rest to rest' if at_rest else 'Hermite, given end values'})",
+        solver="closed-form",
+        status="solved",
+        timings={"solve": time.perf_counter() - started},
+    )
 
 
 def _solve(
-    form: PolynomialFormulation | FloatArray,
+    form: PolynomialFormulation,
     waypoints: FloatArray,
     times: FloatArray,
     fixed: list[Fixed],
@@ -153,15 +210,9 @@ def _solve(
     formulation: str,
     started: float,
 ) -> MotionResult:
-    """Solve ``form`` exactly (or take its closed-form coefficients) and state its promises.
-
-    The promises come from the request's values, the same on either path.
-    """
-    if isinstance(form, PolynomialFormulation):
-        traj, solve = solve_linear_problem(form.build(), times)
-        solver, status = solve.solver, solve.status.value
-    else:
-        traj, solver, status = PiecewisePolynomial(times, form), "closed-form", "solved"
+    """Solve ``form`` exactly and state its promises (from the request's values)."""
+    traj, solve = solve_linear_problem(form.build(), times)
+    solver, status = solve.solver, solve.status.value
     return MotionResult(
         trajectory=traj,
         promises=_promises(waypoints, times, fixed, continuity),
@@ -185,19 +236,11 @@ def cubic(
     """
     start = time.perf_counter()
     n, dof = waypoints.shape
+    if n == 2:
+        return _two_waypoints("cubic", waypoints, times, [velocities], start)
     v_in = np.full((n, dof), np.nan) if velocities is None else velocities
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
     v = _ends_default_to_rest(v_in, velocities is not None)
-    if n == 2:
-        return _solve(
-            cubic_coefficients(waypoints, v, times[1] - times[0]),
-            waypoints,
-            times,
-            [(1, v, _ends_mask(v.shape), None)],
-            1,
-            f"cubic, two waypoints, closed form ({_rest_or_hermite(v)})",
-            start,
-        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 3, dof)
     ends_mask = _positions(form, waypoints)
@@ -240,23 +283,14 @@ def quintic(
     """
     start = time.perf_counter()
     n, dof = waypoints.shape
+    if n == 2:
+        return _two_waypoints("quintic", waypoints, times, [velocities, accelerations], start)
     v_in = np.full((n, dof), np.nan) if velocities is None else velocities
     a_in = np.full((n, dof), np.nan) if accelerations is None else accelerations
     _check_interior("velocities", v_in, via_velocities, via_velocities == "given" and n > 2)
     _check_interior("accelerations", a_in, via_velocities, False)
     v = _ends_default_to_rest(v_in, velocities is not None)
     a = _ends_default_to_rest(a_in, accelerations is not None)
-    if n == 2:
-        ends = _ends_mask(v.shape)
-        return _solve(
-            quintic_coefficients(waypoints, v, a, times[1] - times[0]),
-            waypoints,
-            times,
-            [(1, v, ends, None), (2, a, ends, None)],
-            2,
-            f"quintic, two waypoints, closed form ({_rest_or_hermite(v, a)})",
-            start,
-        )
     h = np.diff(times)
     form = PolynomialFormulation(h, 5, dof)
     ends_mask = _positions(form, waypoints)

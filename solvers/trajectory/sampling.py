@@ -41,11 +41,7 @@ def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDA
 
 
 def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Samples:
-    """Evaluate position, velocity and acceleration at the contract's sample times."""
+    """Position, velocity and acceleration at the contract's sample times (one evaluation)."""
     t = sample_times(trajectory.start_time, trajectory.end_time, rate, max_samples)
-    return Samples(
-        t=t,
-        position=trajectory.evaluate(t, 0),
-        velocity=trajectory.evaluate(t, 1),
-        acceleration=trajectory.evaluate(t, 2),
-    )
+    position, velocity, acceleration = trajectory.evaluate_orders(t, (0, 1, 2))
+    return Samples(t=t, position=position, velocity=velocity, acceleration=acceleration)
