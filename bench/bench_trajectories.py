@@ -252,8 +252,18 @@ def _certificate_rows(repeats: int) -> list[str]:
     for name, spec in specs.items():
         motion = plan_trajectory(spec)
         checks = len(certify_motion(motion).certificate.checks)
-        planner = _median_time(lambda spec=spec: plan_trajectory(spec), repeats)
-        certificate = _median_time(lambda motion=motion: certify_motion(motion), repeats)
+        planner, certificate = _side_by_side(
+            lambda spec=spec: plan_trajectory(spec),  # type: ignore[misc]
+            lambda motion=motion: certify_motion(motion),  # type: ignore[misc]
+            repeats,
+        )
+        target(
+            "trajectories",
+            f"certificate / planner, {name}",
+            value=certificate / planner,
+            limit=1.0,
+            unit="x",
+        )
         lines.append(
             f"| {name} | {checks} | {planner * 1e6:.1f} | {certificate * 1e6:.1f} | "
             f"{certificate / planner:.2f}x |"

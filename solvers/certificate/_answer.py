@@ -12,7 +12,7 @@ from solvers.certificate import _tables as tables
 from solvers.certificate._checks import UNIT_ROUNDOFF
 from solvers.certificate._exact import exact_value, local_time
 from solvers.certificate._promises import BoundaryTable, Promises
-from solvers.certificate._scales import CAP_FRACTION, scales_from_points
+from solvers.certificate._scales import CAP_FRACTION
 
 __all__ = ["EXACT_BUDGET", "PRECISION", "Answer"]
 
@@ -80,25 +80,29 @@ class Answer:
         if promises.position_bounds is not None:
             both = np.abs(np.concatenate(promises.position_bounds))
             positions = float(np.max(both[np.isfinite(both)], initial=0.0))
-        lims = (np.array(limit_orders, dtype=np.int64), bounds)
         duration = float(self.t[-1] - self.t[0])
-        self.scales = scales_from_points(points, lims, positions, top, duration)
-        self.caps = CAP_FRACTION * self.scales
-        rule = (
-            self.base,
-            self.factor,
-            kernel.bound_factor(self.k, extremum=True),
-            PRECISION,
-            self.caps,
+        rule = np.array(
+            [
+                self.base,
+                self.factor,
+                kernel.bound_factor(self.k, extremum=True),
+                PRECISION,
+                CAP_FRACTION,
+                positions,
+                top,
+                duration,
+            ]
         )
-        self.values, planes, summaries, limits = tables.survey(
+        self.scales, self.values, planes, summaries, limits = tables.survey(
             self.t,
             self.c,
-            points,
+            *points,
             rule,
             jump_orders,
-            lims,
+            np.array(limit_orders, dtype=np.int64),
+            bounds,
         )
+        self.caps = CAP_FRACTION * self.scales
         self.limit_rows = dict(zip(limit_orders, limits, strict=True))
         self._jumps = {d: (planes[d], summaries[d]) for d in range(jump_orders)}
         self._refined: set[int] = set()

@@ -14,8 +14,16 @@ from numpy.typing import NDArray
 
 from solvers._numba import numba
 from solvers.certificate._kernel import _derivative, _horner, extrema
+from solvers.certificate._scales import scales_from_points
 
-__all__ = ["finite_and_increasing", "jump_table", "limit_table", "value_table"]
+__all__ = [
+    "finite_and_increasing",
+    "jump_summary",
+    "jump_table",
+    "limit_table",
+    "survey",
+    "value_table",
+]
 
 _U = 2.0**-53
 
@@ -182,18 +190,36 @@ def limit_table(
 def survey(
     t: NDArray[np.float64],
     c: NDArray[np.float64],
-    points: tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]],
-    rule: tuple[float, float, float, float, NDArray[np.float64]],
+    times: NDArray[np.float64],
+    joints: NDArray[np.int64],
+    orders: NDArray[np.int64],
+    expected: NDArray[np.float64],
+    rule: NDArray[np.float64],
     jump_orders: int,
-    limits: tuple[NDArray[np.int64], NDArray[np.float64]],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Every table of one answer in one call: values, jump planes and summaries, limits.
+    limit_orders: NDArray[np.int64],
+    bounds: NDArray[np.float64],
+) -> tuple[
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]:
+    """Every table of one answer in one call: scales, values, jump planes and summaries, limits.
 
-    ``rule``: base tolerance, Horner and extremum error factors, precision
-    fraction, caps per order; ``jump_orders``: derivatives 0 .. jump_orders - 1
-    get jump planes; ``limits``: the orders with limits and the limits (L, dof).
+    Plain arrays only (a tuple argument costs more to dispatch than the work).
+    ``times, joints, orders, expected``: the promised values; ``rule``: base
+    tolerance, Horner and extremum error factors, precision fraction, cap
+    fraction, the largest finite |position bound|, the number of scale orders and
+    the motion's duration; ``jump_orders``: derivatives 0 .. jump_orders - 1 get
+    jump planes; ``limit_orders``, ``bounds``: the orders with limits and the
+    limits (L, dof). Returns the request's scales ``R_d``, the value table, the
+    jump planes and summaries and the limit tables.
     """
-    base, factor, extremum, precision, caps = rule
+    base, factor, extremum, precision = rule[0], rule[1], rule[2], rule[3]
+    points = (times, joints, orders, expected)
+    scales = scales_from_points(points, (limit_orders, bounds), rule[5], int(rule[6]), rule[7])
+    caps = rule[4] * scales
     values = value_table(t, c, points, (base, factor, precision, caps))
     segments, dof = c.shape[0], c.shape[1]
     planes = np.zeros((jump_orders, 8, max(segments - 1, 0), dof))
@@ -202,8 +228,7 @@ def survey(
         cap = caps[min(d, caps.size - 1)]
         planes[d] = jump_table(t, c, d, (base, factor, precision, cap))
         summaries[d] = jump_summary(planes[d])
-    orders, bounds = limits
-    tables = np.zeros((orders.size, 8, dof))
-    for i in range(orders.size):
-        tables[i] = limit_table(t, c, orders[i], bounds[i], (base, extremum))
-    return values, planes, summaries, tables
+    tables = np.zeros((limit_orders.size, 8, dof))
+    for i in range(limit_orders.size):
+        tables[i] = limit_table(t, c, limit_orders[i], bounds[i], (base, extremum))
+    return scales, values, planes, summaries, tables

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from fractions import Fraction
+from itertools import repeat
 
 import numpy as np
 
@@ -61,14 +62,14 @@ def _value_checks(
     names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
     if not refine and not table[6].any():  # the common case: every line as measured
         value, residual, tol, scale, error, _, _, ok, _, _ = table.tolist()
-        notes = notes if notes is not None else [None] * len(times)
-        return [
-            CheckResult(kind, *line)
-            for line in zip(
-                names, expected, value, residual, [bool(f) for f in ok], joints, times,
-                [None] * len(times), notes, tol, scale, error, strict=True,
+        n = len(times)
+        return list(
+            map(
+                CheckResult, repeat(kind, n), names, expected, value, residual, map(bool, ok),
+                joints, times, repeat(None, n), repeat(None, n) if notes is None else notes,
+                tol, scale, error,
             )
-        ]  # fmt: skip
+        )  # fmt: skip
     checks = []
     for i, row in enumerate(zip(*table.tolist(), strict=True)):
         value, residual, tol, scale, error, segment, capped, ok, _, again = row

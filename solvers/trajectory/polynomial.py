@@ -163,7 +163,7 @@ def _end_pattern(dof: int, orders: int) -> tuple[NDArray[np.intp], ...]:
         np.repeat(np.arange(orders + 1), [2 * dof] * (orders + 1)),
     )
     for column in pattern:
-        column.flags.writeable = False
+        column.flags.writeable = False  # shared: every answer takes a copy
     return pattern
 
 
@@ -189,7 +189,9 @@ def _two_waypoints(
     index, joints, orders = _end_pattern(waypoints.shape[1], len(ends))
     k = 2 * waypoints.shape[1]  # the end positions come first
     values = np.concatenate([waypoints[index[:k], joints[:k]], *[e.ravel() for e in ends]])
-    boundary = BoundaryTable(times[index], joints, orders, values, [None] * joints.size)
+    boundary = BoundaryTable(
+        times[index], joints.copy(), orders.copy(), values, [None] * joints.size
+    )
     return MotionResult(
         trajectory=PiecewisePolynomial(times, coefficients),
         promises=Promises(boundary=boundary, continuity_order=len(ends)),
