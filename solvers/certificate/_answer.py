@@ -38,7 +38,15 @@ def _points(promises: Promises) -> Points:
             boundary.values.tolist(),
         ]
     else:
-        columns = [list(col) for col in zip(*boundary, strict=True)][:4] or [[]] * 4
+        rows = list(zip(*boundary, strict=True))[:4] or [()] * 4
+        if not vias:
+            return (
+                np.array(rows[0], dtype=float),
+                np.array(rows[1], dtype=np.int64),
+                np.array(rows[2], dtype=np.int64),
+                np.array(rows[3], dtype=float),
+            )
+        columns = [list(col) for col in rows]
     return (
         np.array(columns[0] + [v.time for v in vias], dtype=float),
         np.array(columns[1] + [v.joint for v in vias], dtype=np.int64),
@@ -105,7 +113,10 @@ class Answer:
         self.caps = CAP_FRACTION * self.scales
         self.limit_rows = dict(zip(limit_orders, limits, strict=True))
         self._jumps = {d: (planes[d], summaries[d]) for d in range(jump_orders)}
-        self._refined: set[int] = set()
+        # orders whose knots need no exact look: refined already (one look at every plane)
+        marked: list[bool] = np.any(planes[:, 7], axis=(1, 2)).tolist()
+        self._refined: set[int] = {d for d in range(jump_orders) if not marked[d]}
+        self._continuous: dict[int, bool] = {}
         self._extrema: dict[
             int, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
         ] = {}
@@ -167,6 +178,13 @@ class Answer:
                 summary = tables.jump_summary(planes)
             self._jumps[d] = (planes, summary)
         return planes, summary
+
+    def continuous(self, d: int) -> bool:
+        """Whether every knot of the ``d``-th derivative of every joint is within its tolerance."""
+        known = self._continuous.get(d)
+        if known is None:
+            known = self._continuous[d] = bool(self.jumps(d)[1][2].all())
+        return known
 
     def _exact_jump(self, d: int, m: int, j: int, planes: NDArray[np.float64]) -> None:
         tol = float(planes[3, m, j])

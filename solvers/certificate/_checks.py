@@ -8,7 +8,9 @@ from the exact value of the returned answer (``error``); ``ok`` is exactly
 
 from __future__ import annotations
 
+import itertools
 import math
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -68,10 +70,13 @@ class Certificate:
         return [c for c in self.checks if not c.ok]
 
 
+_OK = operator.attrgetter("ok")
+
+
 def combine(tolerance: float, *groups: Sequence[CheckResult]) -> Certificate:
     """Build a certificate from groups of checks."""
-    checks = tuple(c for group in groups for c in group)
-    return Certificate(ok=all(c.ok for c in checks), tolerance=tolerance, checks=checks)
+    checks = tuple(itertools.chain.from_iterable(groups))
+    return Certificate(ok=all(map(_OK, checks)), tolerance=tolerance, checks=checks)
 
 
 def finite_or_nan(x: float) -> float:

@@ -10,6 +10,7 @@ is reported as a second, failing check.
 from __future__ import annotations
 
 import math
+from itertools import repeat
 
 from solvers.certificate._answer import Answer
 from solvers.certificate._checks import CheckResult
@@ -56,7 +57,17 @@ def continuity_checks(answer: Answer, order: int) -> list[CheckResult]:
     for d in range(order + 1):
         _, summary = answer.jumps(d)
         quantity = Promises.quantity(d)
-        rows = zip(*summary[:9].tolist(), strict=True)
+        columns = summary[:9].tolist()  # knot, error, all ok, beyond, gap, ok, tol, scale, capped
+        if all(columns[2]) and not any(columns[8]):  # common: one line per joint as measured
+            n = len(columns[0])
+            at = [int(k) + 1 for k in columns[0]]
+            checks += map(
+                CheckResult, repeat("continuity", n), repeat(quantity, n), repeat(0.0, n),
+                columns[4], columns[4], map(bool, columns[5]), range(n), [times[k] for k in at],
+                at, repeat(note, n), columns[6], columns[7], columns[1],
+            )  # fmt: skip
+            continue
+        rows = zip(*columns, strict=True)
         for j, (m, err, all_ok, beyond, gap, ok, tol, scale, capped) in enumerate(rows):
             m = int(m)
             if capped:

@@ -9,7 +9,9 @@ extremum whatever the rounding. A value near the edge is re-evaluated exactly.
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import replace
+from itertools import repeat
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,16 +62,32 @@ def limit_checks(answer: Answer, d: int, limit: NDArray[np.float64]) -> list[Che
     """``max |q_j^(d)| <= limit_j`` for every joint with a finite limit."""
     rows = answer.limit_rows[d]
     peaks, times, segments, taus, errors, tols, scales, near = rows.tolist()
+    bounds = limit.tolist()
     quantity = Promises.quantity(d)
-    checks: list[CheckResult] = []
-    smooth = [True] * limit.size
+    smooth = True
     if answer.t.size > 2 and d > 0:
-        rows = [answer.jumps(e)[1][2] for e in range(d)]
-        smooth = np.logical_and.reduce(rows).tolist() if d > 1 else rows[0].astype(bool).tolist()
-    for j, bound in enumerate(limit.tolist()):
-        if not math.isfinite(bound):
+        smooth = all(answer.continuous(e) for e in range(d))
+    finite = [math.isfinite(b) for b in bounds]
+    if smooth and not any(near) and all(finite) and all(map(math.isfinite, peaks)):
+        # the common case: every joint limited, nothing jumps, no exact evaluation needed
+        over = [max(0.0, p + e - b) for p, e, b in zip(peaks, errors, bounds, strict=True)]
+        n = len(bounds)
+        return list(
+            map(
+                CheckResult, repeat("limit", n), repeat(quantity, n), bounds, peaks, over,
+                map(operator.le, over, tols), range(n), times, repeat(None, n),
+                repeat(_NOTE, n), tols, scales, errors,
+            )
+        )  # fmt: skip
+    smooth_joint = [True] * limit.size
+    if not smooth:
+        planes = [answer.jumps(e)[1][2] for e in range(d)]
+        smooth_joint = np.logical_and.reduce(planes).astype(bool).tolist()
+    checks: list[CheckResult] = []
+    for j, bound in enumerate(bounds):
+        if not finite[j]:
             continue
-        broken = None if smooth[j] else _discontinuity(answer, j, d)
+        broken = None if smooth_joint[j] else _discontinuity(answer, j, d)
         if broken is not None:
             checks.append(replace(broken, expected=bound))
             continue
@@ -82,16 +100,16 @@ def limit_checks(answer: Answer, d: int, limit: NDArray[np.float64]) -> list[Che
                 # extremum bound, 2K / (5K + 2) <= 2/5 of it, and the final rounding
                 peak = abs(float(exact))
                 error = error * 2.0 / 5.0 + UNIT_ROUNDOFF * peak
-        finite = math.isfinite(peak)
-        excess = max(0.0, peak + error - bound) if finite else math.nan
+        is_finite = math.isfinite(peak)
+        excess = max(0.0, peak + error - bound) if is_finite else math.nan
         checks.append(
             CheckResult(
                 "limit",
                 quantity,
                 bound,
-                peak if finite else math.nan,
+                peak if is_finite else math.nan,
                 excess,
-                finite and excess <= tol,
+                is_finite and excess <= tol,
                 j,
                 times[j],
                 None,

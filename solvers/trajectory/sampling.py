@@ -34,10 +34,12 @@ def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDA
             loc=("sample_rate",),
             extras={"limit": max_samples, "samples": count},
         )
-    k = np.arange(count - 1, dtype=float)
-    t = start + k / rate
-    t = t[t < end - 1e-9 / rate]
-    return np.append(t, end)
+    t = np.empty(count)
+    np.divide(np.arange(count - 1, dtype=float), rate, out=t[:-1])
+    t[:-1] += start
+    keep = int(np.searchsorted(t[:-1], end - 1e-9 / rate))  # the times before end (ascending)
+    t[keep] = end
+    return t[: keep + 1]
 
 
 def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Samples:
