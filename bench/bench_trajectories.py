@@ -39,6 +39,8 @@ VIAS = np.array(
 )
 SEGMENT = 2.0  # s per via segment
 TACC = 0.4  # s, mstraj blend time
+_ENDS = np.vstack([START, GOAL])
+_TIMES = np.array([0.0, DURATION])
 
 
 @dataclass
@@ -87,7 +89,7 @@ def _grid(duration: float) -> np.ndarray:
 
 def _ours_quintic() -> tuple[np.ndarray, float]:
     """Plan and sample positions, velocities and accelerations (what ``jtraj`` returns)."""
-    result = quintic(np.vstack([START, GOAL]), np.array([0.0, DURATION]))
+    result = quintic(_ENDS, _TIMES)  # inputs built once, as the peer's are
     samples = sample(result.trajectory, RATE, 1_000_000)
     return samples.position, result.trajectory.duration
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["cubic_coefficients", "quintic_coefficients"]
+__all__ = ["cubic_coefficients", "quintic_coefficients", "rest_to_rest_coefficients"]
 
 FloatArray = NDArray[np.float64]
 
@@ -79,3 +79,18 @@ def quintic_coefficients(
     t = float(duration)
     scaled = [velocities * t, accelerations * (t * t)]
     return _hermite(positions, velocities, scaled, t, _QUINTIC)
+
+
+def rest_to_rest_coefficients(positions: FloatArray, duration: float, order: int) -> FloatArray:
+    """Coefficients (1, dof, order) of the cubic (4) or quintic (6) at rest at both ends.
+
+    The same numbers as :func:`cubic_coefficients` / :func:`quintic_coefficients`
+    with zero end values (whose terms are exact zeros), without building them.
+    """
+    weights = (_CUBIC if order == 4 else _QUINTIC)[:, :1]
+    t = float(duration)
+    c = np.zeros((1, positions.shape[1], order))
+    c[0, :, 0] = positions[0]
+    dq = positions[1:] - positions[:1]
+    c[0, :, 2:] = (weights @ dq).T / np.array([t**p for p in range(2, order)])
+    return c

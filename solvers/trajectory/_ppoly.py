@@ -11,6 +11,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TypeGuard
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -64,6 +65,11 @@ def _derivative_rows(k: int, orders: tuple[int, ...]) -> FloatArray:
     rows = table.reshape(k * len(orders), k)
     rows.flags.writeable = False
     return rows
+
+
+def _is_vector(times: ArrayLike) -> TypeGuard[FloatArray]:
+    """Whether ``times`` is already a 1-D float array (no conversion needed)."""
+    return isinstance(times, np.ndarray) and times.ndim == 1 and times.dtype == np.float64
 
 
 def _batched_roots_in(coefficients: FloatArray, h: FloatArray) -> FloatArray:
@@ -120,7 +126,8 @@ class PiecewisePolynomial:
             )
         # a finite sum has finite terms (NaN and inf propagate); only an overflowing
         # sum of finite terms needs the elementwise look
-        finite = math.isfinite(b.sum() + c.sum()) or (np.isfinite(b).all() and np.isfinite(c).all())
+        total = float(np.add.reduce(b) + np.add.reduce(c, axis=None))
+        finite = math.isfinite(total) or (np.isfinite(b).all() and np.isfinite(c).all())
         if not finite:
             raise ValueError("breakpoints and coefficients must be finite")
         if (b[1:] <= b[:-1]).any():
@@ -176,18 +183,19 @@ class PiecewisePolynomial:
         (K, len(orders) * dof) of its segment (for sorted times each segment's
         samples are one slice; otherwise the coefficients are gathered per time).
         """
-        t = np.atleast_1d(np.asarray(times, dtype=float))
-        c, dof, k = self.coefficients, self.dof, self.order
+        t = times if _is_vector(times) else np.atleast_1d(np.asarray(times, dtype=float))
+        c = self.coefficients
+        segments, dof, k = c.shape
         rows = _derivative_rows(k, tuple(orders))
         idx = None
-        if self.segments == 1:
+        if segments == 1:
             tau = t - self.breakpoints[0]
             # stacked[p, i * dof + j] = coefficient of tau^p in d^orders[i] q_j / dt^orders[i]
             stacked = (rows @ c[0].T).reshape(1, k, len(orders) * dof)
         else:
             idx = self.segment_of(t)
             tau = t - self.breakpoints[idx]
-            stacked = (rows @ c.transpose(0, 2, 1)).reshape(self.segments, k, len(orders) * dof)
+            stacked = (rows @ c.transpose(0, 2, 1)).reshape(segments, k, len(orders) * dof)
         power_rows = np.empty((k, t.size))  # tau^p, one contiguous row per power
         power_rows[0] = 1.0
         for power in range(1, k):
@@ -197,8 +205,8 @@ class PiecewisePolynomial:
             out = powers @ stacked[0]
         elif t.size < 2 or bool(np.all(idx[1:] >= idx[:-1])):
             out = np.empty((t.size, stacked.shape[2]))
-            cuts = np.searchsorted(idx, np.arange(self.segments + 1)).tolist()
-            for m in range(self.segments):
+            cuts = np.searchsorted(idx, np.arange(segments + 1)).tolist()
+            for m in range(segments):
                 lo, hi = cuts[m], cuts[m + 1]
                 if hi > lo:
                     np.matmul(powers[lo:hi], stacked[m], out=out[lo:hi])

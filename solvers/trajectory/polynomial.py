@@ -28,7 +28,11 @@ from numpy.typing import NDArray
 
 from solvers.certificate import BoundaryTable, Promises, ViaPoint
 from solvers.errors import InvalidInput
-from solvers.trajectory._closed_form import cubic_coefficients, quintic_coefficients
+from solvers.trajectory._closed_form import (
+    cubic_coefficients,
+    quintic_coefficients,
+    rest_to_rest_coefficients,
+)
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
 from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory.result import MotionResult
@@ -179,22 +183,30 @@ def _two_waypoints(
     ``given``: the end velocities (and accelerations), (2, dof) with NaN for
     rest, or None for rest everywhere; no system is built or solved.
     """
-    ends = [np.zeros_like(waypoints) if g is None else np.where(np.isnan(g), 0.0, g) for g in given]
     duration = float(times[1] - times[0])
-    if kind == "cubic":
-        coefficients = cubic_coefficients(waypoints, ends[0], duration)
+    index, joints, orders = _end_pattern(waypoints.shape[1], len(given))
+    k = 2 * waypoints.shape[1]  # the end positions come first, then the end values
+    values = np.zeros(joints.size)
+    values[:k] = waypoints[index[:k], joints[:k]]
+    at_rest = all(g is None for g in given)
+    if at_rest:
+        coefficients = rest_to_rest_coefficients(waypoints, duration, 2 * len(given) + 2)
     else:
-        coefficients = quintic_coefficients(waypoints, ends[0], ends[1], duration)
-    at_rest = all(g is None for g in given) or not any(e.any() for e in ends)
-    index, joints, orders = _end_pattern(waypoints.shape[1], len(ends))
-    k = 2 * waypoints.shape[1]  # the end positions come first
-    values = np.concatenate([waypoints[index[:k], joints[:k]], *[e.ravel() for e in ends]])
+        ends = [
+            np.zeros_like(waypoints) if g is None else np.where(np.isnan(g), 0.0, g) for g in given
+        ]
+        at_rest = not any(e.any() for e in ends)
+        if kind == "cubic":
+            coefficients = cubic_coefficients(waypoints, ends[0], duration)
+        else:
+            coefficients = quintic_coefficients(waypoints, ends[0], ends[1], duration)
+        values[k:] = np.concatenate([e.ravel() for e in ends])
     boundary = BoundaryTable(
         times[index], joints.copy(), orders.copy(), values, [None] * joints.size
     )
     return MotionResult(
         trajectory=PiecewisePolynomial(times, coefficients),
-        promises=Promises(boundary=boundary, continuity_order=len(ends)),
+        promises=Promises(boundary=boundary, continuity_order=len(given)),
         formulation=f"{kind}, two waypoints, closed form "
         f"({'rest to rest' if at_rest else 'Hermite, given end values'})",
         solver="closed-form",
