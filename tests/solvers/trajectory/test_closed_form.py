@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from solvers.certificate import BoundaryCondition
+from solvers.certificate import BoundaryCondition, BoundaryTable
 from solvers.trajectory import certify_motion
 from solvers.trajectory._formulation import PolynomialFormulation, solve_linear_problem
 from solvers.trajectory.polynomial import cubic, quintic
@@ -112,3 +114,42 @@ def test_moving_ends_are_named_hermite() -> None:
     result = quintic(W, T, np.array([[1.0], [0.0]]))
     assert "Hermite" in result.formulation
     _check_result(result, T, [W, np.array([[1.0], [0.0]]), np.zeros((2, 1))])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 40), st.floats(0.01, 100.0), st.integers(0, 2**32 - 1))
+def test_rest_to_rest_is_the_hermite_form_with_zero_ends_bit_for_bit(
+    dof: int, duration: float, seed: int
+) -> None:
+    rng = np.random.default_rng(seed)
+    ends = rng.normal(size=(2, dof)) * 10.0 ** rng.integers(-3, 4)
+    times = np.array([0.0, duration])
+    zeros = np.zeros((2, dof))
+    for plan, given_ends in ((cubic, [zeros]), (quintic, [zeros, zeros])):
+        at_rest = plan(ends, times)
+        hermite = plan(ends, times, *given_ends)
+        assert np.array_equal(at_rest.trajectory.coefficients, hermite.trajectory.coefficients)
+        assert list(at_rest.promises.boundary) == list(hermite.promises.boundary)
+        _check_result(at_rest, times, [ends, *given_ends])
+
+
+def test_boundary_table_certifies_like_the_list_of_its_rows() -> None:
+    """The columns the certificate reads give the same lines as the tuples they stand for."""
+    rng = np.random.default_rng(7)
+    ends = rng.normal(size=(2, 5))
+    result = quintic(ends, np.array([0.5, 2.0]), rng.normal(size=(2, 5)))
+    table = result.promises.boundary
+    assert isinstance(table, BoundaryTable)
+    rows = list(table)
+    assert len(table) == len(rows) == 30 and table[3] == rows[3] and table == rows
+    as_list = replace(result, promises=replace(result.promises, boundary=rows))
+    assert certify_motion(result).certificate == certify_motion(as_list).certificate
+    # a promise the answer breaks fails in both forms
+    broken = BoundaryTable(
+        table.times, table.joints, table.derivatives, table.values + 1e-3, list(table.notes)
+    )
+    for boundary in (broken, list(broken)):
+        motion = replace(result, promises=replace(result.promises, boundary=boundary))
+        certificate = certify_motion(motion, strict=False).certificate
+        assert not certificate.ok
+        assert sum(not c.ok for c in certificate.checks) == 30

@@ -71,3 +71,28 @@ def test_concatenate_requires_contiguity() -> None:
     assert joined.order == 3 and joined.segments == 2
     with pytest.raises(ValueError, match="contiguous"):
         PiecewisePolynomial.concatenate([a, b.shifted(0.5)])
+
+
+@given(st.integers(1, 5), st.integers(1, 4), st.integers(1, 7), st.integers(0, 2**32 - 1))
+def test_evaluate_orders_equals_polyval_per_segment(
+    segments: int, dof: int, k: int, seed: int
+) -> None:
+    rng = np.random.default_rng(seed)
+    breaks = np.cumsum(np.concatenate([[rng.uniform(-2, 2)], rng.uniform(0.1, 2, segments)]))
+    c = rng.normal(size=(segments, dof, k))
+    p = PiecewisePolynomial(breaks, c)
+    sorted_times = np.linspace(breaks[0] - 0.1, breaks[-1] + 0.1, 41)
+    for times in (sorted_times, rng.permutation(sorted_times), [float(breaks[-1])]):
+        orders = (0, 1, 2, k)
+        values = p.evaluate_orders(times, orders)
+        t = np.atleast_1d(np.asarray(times, dtype=float))
+        seg = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, segments - 1)
+        for d, got in zip(orders, values, strict=True):
+            assert got.shape == (t.size, dof)
+            for i in range(t.size):
+                for j in range(dof):
+                    row = np.polynomial.polynomial.polyder(c[seg[i], j], d) if d else c[seg[i], j]
+                    want = np.polynomial.polynomial.polyval(t[i] - breaks[seg[i]], row)
+                    size = np.polynomial.polynomial.polyval(abs(t[i] - breaks[seg[i]]), abs(row))
+                    assert abs(got[i, j] - want) <= 1e-13 * max(1.0, size)
+            assert np.allclose(got, p.evaluate(times, d), rtol=1e-13, atol=1e-13)
