@@ -122,7 +122,9 @@ def _rtb_rows(repeats: int) -> list[Row]:
     ours, our_t = _ours_quintic()
     peer = rtb.jtraj(START, GOAL, t).q
     # q, qd and qdd on both sides, called in alternation
-    our_time, peer_time = _side_by_side(_ours_quintic, lambda: rtb.jtraj(START, GOAL, t), repeats)
+    our_time, peer_time = _side_by_side(
+        _ours_quintic, lambda: rtb.jtraj(START, GOAL, t), 10 * repeats
+    )
     rows.append(
         Row(
             "rest-to-rest quintic, 6 joints, 3 s (q, qd, qdd)",
@@ -302,5 +304,5 @@ def main(quick: bool) -> str:
             f"{r.remark} |"
         )
     lines += ["", "Certificate cost (same answer, medians; target: at most 1x the planner):", ""]
-    lines += _certificate_rows(repeats * 3)
+    lines += _certificate_rows(repeats * 10)
     return "\n".join(lines)
