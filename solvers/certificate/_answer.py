@@ -11,8 +11,8 @@ from solvers.certificate import _kernel as kernel
 from solvers.certificate import _tables as tables
 from solvers.certificate._checks import UNIT_ROUNDOFF
 from solvers.certificate._exact import exact_value, local_time
-from solvers.certificate._promises import Promises
-from solvers.certificate._scales import CAP_FRACTION, scales_from_points
+from solvers.certificate._promises import BoundaryTable, Promises
+from solvers.certificate._scales import CAP_FRACTION
 
 __all__ = ["EXACT_BUDGET", "PRECISION", "Answer"]
 
@@ -20,6 +20,39 @@ __all__ = ["EXACT_BUDGET", "PRECISION", "Answer"]
 EXACT_BUDGET = 2000
 #: A float value is refined exactly when its error bound exceeds this fraction of its tolerance.
 PRECISION = 1e-3
+
+
+Points = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]
+
+
+def _points(promises: Promises) -> Points:
+    """(times, joints, orders, values) of the boundary conditions, then the vias."""
+    boundary, vias = promises.boundary, promises.vias
+    if isinstance(boundary, BoundaryTable) and not vias:
+        return boundary.times, boundary.joints, boundary.derivatives, boundary.values
+    if isinstance(boundary, BoundaryTable):
+        columns = [
+            boundary.times.tolist(),
+            boundary.joints.tolist(),
+            boundary.derivatives.tolist(),
+            boundary.values.tolist(),
+        ]
+    else:
+        rows = list(zip(*boundary, strict=True))[:4] or [()] * 4
+        if not vias:
+            return (
+                np.array(rows[0], dtype=float),
+                np.array(rows[1], dtype=np.int64),
+                np.array(rows[2], dtype=np.int64),
+                np.array(rows[3], dtype=float),
+            )
+        columns = [list(col) for col in rows]
+    return (
+        np.array(columns[0] + [v.time for v in vias], dtype=float),
+        np.array(columns[1] + [v.joint for v in vias], dtype=np.int64),
+        np.array(columns[2] + [0] * len(vias), dtype=np.int64),
+        np.array(columns[3] + [v.value for v in vias], dtype=float),
+    )
 
 
 class Answer:
@@ -45,14 +78,7 @@ class Answer:
         top = max([self.k, *(d + 1 for d in limit_orders)])
         self.budget = EXACT_BUDGET
         self.boundary_count = len(promises.boundary)
-        columns = [list(col) for col in zip(*promises.boundary, strict=True)][:4] or [[]] * 4
-        vias = promises.vias
-        points = (
-            np.array(columns[0] + [v.time for v in vias], dtype=float),
-            np.array(columns[1] + [v.joint for v in vias], dtype=np.int64),
-            np.array(columns[2] + [0] * len(vias), dtype=np.int64),
-            np.array(columns[3] + [v.value for v in vias], dtype=float),
-        )
+        points = _points(promises)
         self.points = points
         jump_orders = max(promises.continuity_order + 1, max(limit_orders, default=0))
         dof = self.c.shape[1]
@@ -62,28 +88,35 @@ class Answer:
         if promises.position_bounds is not None:
             both = np.abs(np.concatenate(promises.position_bounds))
             positions = float(np.max(both[np.isfinite(both)], initial=0.0))
-        lims = (np.array(limit_orders, dtype=np.int64), bounds)
         duration = float(self.t[-1] - self.t[0])
-        self.scales = scales_from_points(points, lims, positions, top, duration)
-        self.caps = CAP_FRACTION * self.scales
-        rule = (
-            self.base,
-            self.factor,
-            kernel.bound_factor(self.k, extremum=True),
-            PRECISION,
-            self.caps,
+        rule = np.array(
+            [
+                self.base,
+                self.factor,
+                kernel.bound_factor(self.k, extremum=True),
+                PRECISION,
+                CAP_FRACTION,
+                positions,
+                top,
+                duration,
+            ]
         )
-        self.values, planes, summaries, limits = tables.survey(
+        self.scales, self.values, planes, summaries, limits = tables.survey(
             self.t,
             self.c,
-            points,
+            *points,
             rule,
             jump_orders,
-            lims,
+            np.array(limit_orders, dtype=np.int64),
+            bounds,
         )
+        self.caps = CAP_FRACTION * self.scales
         self.limit_rows = dict(zip(limit_orders, limits, strict=True))
         self._jumps = {d: (planes[d], summaries[d]) for d in range(jump_orders)}
-        self._refined: set[int] = set()
+        # orders whose knots need no exact look: refined already (one look at every plane)
+        marked: list[bool] = np.any(planes[:, 7], axis=(1, 2)).tolist()
+        self._refined: set[int] = {d for d in range(jump_orders) if not marked[d]}
+        self._continuous: dict[int, bool] = {}
         self._extrema: dict[
             int, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
         ] = {}
@@ -145,6 +178,13 @@ class Answer:
                 summary = tables.jump_summary(planes)
             self._jumps[d] = (planes, summary)
         return planes, summary
+
+    def continuous(self, d: int) -> bool:
+        """Whether every knot of the ``d``-th derivative of every joint is within its tolerance."""
+        known = self._continuous.get(d)
+        if known is None:
+            known = self._continuous[d] = bool(self.jumps(d)[1][2].all())
+        return known
 
     def _exact_jump(self, d: int, m: int, j: int, planes: NDArray[np.float64]) -> None:
         tol = float(planes[3, m, j])

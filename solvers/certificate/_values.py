@@ -8,13 +8,21 @@ within it) or is not small against the tolerance are recomputed exactly.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
+from itertools import repeat
 
 import numpy as np
 
 from solvers.certificate._answer import Answer
 from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult
-from solvers.certificate._promises import QUANTITIES, BoundaryCondition, Promises, ViaPoint
+from solvers.certificate._promises import (
+    QUANTITIES,
+    BoundaryCondition,
+    BoundaryTable,
+    Promises,
+    ViaPoint,
+)
 
 __all__ = ["boundary_checks", "join_notes", "via_checks"]
 
@@ -54,14 +62,14 @@ def _value_checks(
     names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
     if not refine and not table[6].any():  # the common case: every line as measured
         value, residual, tol, scale, error, _, _, ok, _, _ = table.tolist()
-        notes = notes if notes is not None else [None] * len(times)
-        return [
-            CheckResult(kind, *line)
-            for line in zip(
-                names, expected, value, residual, [bool(f) for f in ok], joints, times,
-                [None] * len(times), notes, tol, scale, error, strict=True,
+        n = len(times)
+        return list(
+            map(
+                CheckResult, repeat(kind, n), names, expected, value, residual, map(bool, ok),
+                joints, times, repeat(None, n), repeat(None, n) if notes is None else notes,
+                tol, scale, error,
             )
-        ]  # fmt: skip
+        )  # fmt: skip
     checks = []
     for i, row in enumerate(zip(*table.tolist(), strict=True)):
         value, residual, tol, scale, error, segment, capped, ok, _, again = row
@@ -95,11 +103,11 @@ def _value_checks(
     return checks
 
 
-def boundary_checks(answer: Answer, boundary: list[BoundaryCondition]) -> list[CheckResult]:
+def boundary_checks(answer: Answer, boundary: Sequence[BoundaryCondition]) -> list[CheckResult]:
     """Every condition the request set at a time: ``q_j^(d)(t) == value``."""
     if not boundary:
         return []
-    notes = [bc.note for bc in boundary]
+    notes = boundary.notes if isinstance(boundary, BoundaryTable) else [bc.note for bc in boundary]
     return _value_checks(answer, "boundary", slice(0, len(boundary)), notes)
 
 

@@ -34,18 +34,16 @@ def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDA
             loc=("sample_rate",),
             extras={"limit": max_samples, "samples": count},
         )
-    k = np.arange(count - 1, dtype=float)
-    t = start + k / rate
-    t = t[t < end - 1e-9 / rate]
-    return np.append(t, end)
+    t = np.empty(count)
+    np.divide(np.arange(count - 1, dtype=float), rate, out=t[:-1])
+    t[:-1] += start
+    keep = int(np.searchsorted(t[:-1], end - 1e-9 / rate))  # the times before end (ascending)
+    t[keep] = end
+    return t[: keep + 1]
 
 
 def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Samples:
-    """Evaluate position, velocity and acceleration at the contract's sample times."""
+    """Position, velocity and acceleration at the contract's sample times (one evaluation)."""
     t = sample_times(trajectory.start_time, trajectory.end_time, rate, max_samples)
-    return Samples(
-        t=t,
-        position=trajectory.evaluate(t, 0),
-        velocity=trajectory.evaluate(t, 1),
-        acceleration=trajectory.evaluate(t, 2),
-    )
+    position, velocity, acceleration = trajectory.evaluate_orders(t, (0, 1, 2))
+    return Samples(t=t, position=position, velocity=velocity, acceleration=acceleration)
