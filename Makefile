@@ -6,8 +6,10 @@ STAMP  := $(VENV)/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
 
-# uvicorn reads these (its UVICORN_* variables), here and in the image: connection limit,
-# idle keep-alive timeout, and the bounded drain on SIGTERM.
+# uvicorn reads these (its UVICORN_* variables), here and in the image: the HTTP protocol with
+# a header read timeout (WAYPATH_HEADER_TIMEOUT), connection limit, idle keep-alive timeout,
+# and the bounded drain on SIGTERM.
+export UVICORN_HTTP ?= service.guards_protocol:HeaderTimeoutProtocol
 export UVICORN_LIMIT_CONCURRENCY ?= 256
 export UVICORN_TIMEOUT_KEEP_ALIVE ?= 5
 export UVICORN_TIMEOUT_GRACEFUL_SHUTDOWN ?= 15

@@ -28,11 +28,13 @@ RUN python -m solvers.kernels
 ENV WAYPATH_DATABASE_URL=sqlite:////data/waypath.sqlite3
 VOLUME ["/data"]
 # Connection limits and timeouts of uvicorn (its UVICORN_* variables; `make serve` sets the same):
-# at most 256 connections and tasks (more get a 503 at once), idle keep-alive connections closed
+# the HTTP protocol that drops a connection whose request head is not complete within
+# WAYPATH_HEADER_TIMEOUT (10 s), at most 256 connections and tasks (more get a 503 at once), idle keep-alive connections closed
 # after 5 s, and on SIGTERM 15 s for running requests before they are cut (the planner pool
 # drains for WAYPATH_DRAIN_TIMEOUT and kills what remains). The service runs its database
 # migrations itself at start-up (`python -m service.db upgrade` does it by hand).
-ENV UVICORN_LIMIT_CONCURRENCY=256 \
+ENV UVICORN_HTTP=service.guards_protocol:HeaderTimeoutProtocol \
+    UVICORN_LIMIT_CONCURRENCY=256 \
     UVICORN_TIMEOUT_KEEP_ALIVE=5 \
     UVICORN_TIMEOUT_GRACEFUL_SHUTDOWN=15 \
     WAYPATH_DRAIN_TIMEOUT=10

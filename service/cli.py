@@ -86,7 +86,13 @@ def serve(
         typer.echo("compiling the numba kernels")
         compile_kernels()
     typer.echo(f"listening on http://{host}:{port} (viewer: /viewer, docs: /docs)")
-    uvicorn.run("service.app:app", host=host, port=port, log_level="info")
+    uvicorn.run(
+        "service.app:app",
+        host=host,
+        port=port,
+        log_level="info",
+        http="service.guards_protocol:HeaderTimeoutProtocol",  # header read timeout
+    )
 
 
 @app.command()

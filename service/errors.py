@@ -165,8 +165,8 @@ def unsupported_media_type(content_type: str) -> ProblemResponse:
 
 
 def _wire_loc(loc: Sequence[str | int]) -> list[str | int]:
-    """A solver ``loc`` on the wire: body fields get ``body``; query and path ones keep theirs."""
-    if loc and loc[0] in ("query", "path"):
+    """A solver ``loc`` on the wire: body fields get ``body``; query, path, header keep theirs."""
+    if loc and loc[0] in ("query", "path", "header"):
         return list(loc)
     return ["body", *loc]
 
@@ -209,7 +209,10 @@ def install_error_handlers(app: FastAPI) -> None:
         slug, status, title = _problem_type(exc)
         request.app.state.metrics.solver_failure(slug)
         errors = [(_wire_loc(loc), msg) for loc, msg in exc.errors]
-        return problem(slug, status, title, exc.detail, errors, exc.extras)
+        answer = problem(slug, status, title, exc.detail, errors, exc.extras)
+        if status == 503 and "retry_after" in exc.extras:  # overloaded: when to come back
+            answer.headers["Retry-After"] = str(exc.extras["retry_after"])
+        return answer
 
     @app.exception_handler(NotFound)
     async def _not_found(request: Request, exc: NotFound) -> ProblemResponse:

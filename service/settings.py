@@ -61,6 +61,12 @@ class Settings(BaseSettings):
     """Navigation sessions not updated for this long are deleted [s]."""
     solve_timeout: float = 20.0
     """Budget of one planner call [s]; back-ends get it as their time limit."""
+    max_streams: int = 64
+    """Most setpoint streams one service process serves at once; one more is a 503."""
+    header_timeout: float = 10.0
+    """Longest wait for a request's complete headers [s] (``service.guards_protocol``)."""
+    max_work_per_second: float = 50_000.0
+    """Cap on a request's estimated work per second of its budget (0: none); see docs/service.md."""
     navigation_max_sessions: int = 64
     """Most navigation sessions stored at once; opening one more is a 413."""
     navigation_max_cells: int = 1_048_576

@@ -289,8 +289,17 @@ class Storage:
         limits: dict[str, Any] | None,
         *,
         owner: str | None = None,
+        idempotency_key: str | None = None,
     ) -> ProgramRecord:
-        """Create an empty program and return it."""
+        """Create an empty program and return it.
+
+        With an ``idempotency_key`` that was used before, nothing is created and
+        the earlier program is returned as it is now (a client's retry is safe).
+        """
+        if idempotency_key is not None:
+            earlier = self._program_for_key(idempotency_key)
+            if earlier is not None:
+                return earlier
         record = ProgramRecord(_new_id(), time.time(), name, dof, speed, limits, [], owner)
         row = {
             "id": record.id,
@@ -300,10 +309,23 @@ class Storage:
             "speed": speed,
             "limits": None if limits is None else json.dumps(limits),
             "owner": owner,
+            "idempotency_key": idempotency_key,
         }
-        with self._write() as conn:
-            conn.execute(insert(programs), row)
+        try:
+            with self._write() as conn:
+                conn.execute(insert(programs), row)
+        except IntegrityError:
+            same = None if idempotency_key is None else self._program_for_key(idempotency_key)
+            if same is None:
+                raise
+            return same  # the same key used at the same moment by another process
         return record
+
+    def _program_for_key(self, idempotency_key: str) -> ProgramRecord | None:
+        query = select(programs.c.id).where(programs.c.idempotency_key == idempotency_key)
+        with self._read() as conn:
+            found = conn.execute(query).scalar_one_or_none()
+        return None if found is None else self.program(str(found))
 
     def program(self, program_id: str) -> ProgramRecord | None:
         """A program with its points, or None."""
@@ -334,11 +356,18 @@ class Storage:
         return total, [_program(row._mapping, []) for row in rows]
 
     def add_point(
-        self, program_id: str, joints: list[float], speed: float | None, max_points: int
+        self,
+        program_id: str,
+        joints: list[float],
+        speed: float | None,
+        max_points: int,
+        idempotency_key: str | None = None,
     ) -> ProgramPointRecord | None:
         """Append a point; None if the program is gone.
 
         Raises :class:`OverflowError` when the program already holds ``max_points``.
+        A point recorded before with the same ``idempotency_key`` in this program
+        is returned as it is, and nothing is appended (under the program's lock).
         """
         lock = select(programs.c.id).where(programs.c.id == program_id).with_for_update()
         count_query = (
@@ -349,6 +378,15 @@ class Storage:
         with self._write() as conn:
             if conn.execute(lock).first() is None:
                 return None
+            if idempotency_key is not None:
+                columns = program_points.c
+                earlier = conn.execute(
+                    select(columns.position, columns.joints, columns.speed)
+                    .where(columns.program_id == program_id)
+                    .where(columns.idempotency_key == idempotency_key)
+                ).first()
+                if earlier is not None:
+                    return _point(earlier)
             count = int(conn.execute(count_query).scalar_one())
             if count >= max_points:
                 raise OverflowError(count)
@@ -357,6 +395,7 @@ class Storage:
                 "position": count,
                 "joints": json.dumps(joints),
                 "speed": speed,
+                "idempotency_key": idempotency_key,
             }
             conn.execute(insert(program_points), row)
         return ProgramPointRecord(count, joints, speed)
@@ -408,6 +447,13 @@ class Storage:
             return int(conn.execute(query).scalar_one())
 
 
+def _point(row: Sequence[Any]) -> ProgramPointRecord:
+    """A point from its ``(position, joints, speed)`` row."""
+    return ProgramPointRecord(
+        int(row[0]), json.loads(row[1]), None if row[2] is None else float(row[2])
+    )
+
+
 def _program(row: Any, points: Sequence[Any]) -> ProgramRecord:
     return ProgramRecord(
         id=str(row["id"]),
@@ -416,9 +462,6 @@ def _program(row: Any, points: Sequence[Any]) -> ProgramRecord:
         dof=int(row["dof"]),
         speed=None if row["speed"] is None else float(row["speed"]),
         limits=None if row["limits"] is None else json.loads(row["limits"]),
-        points=[
-            ProgramPointRecord(int(p[0]), json.loads(p[1]), None if p[2] is None else float(p[2]))
-            for p in points
-        ],
+        points=[_point(p) for p in points],
         owner=row["owner"],
     )

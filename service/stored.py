@@ -32,6 +32,7 @@ __all__ = [
     "StorageDep",
     "StoreQuery",
     "get_storage",
+    "idempotency_key",
     "keep_if_asked",
     "storage_lifespan",
 ]
@@ -117,6 +118,17 @@ def _save(
     return answer.model_copy(update={"id": new_id})
 
 
+def idempotency_key(request: Request) -> str | None:
+    """The request's ``Idempotency-Key`` (1 to 256 characters), or None."""
+    key = request.headers.get(IDEMPOTENCY_HEADER)
+    if key is not None and not 1 <= len(key) <= 256:
+        raise InvalidInput(
+            f"{IDEMPOTENCY_HEADER} is {len(key)} characters long; 1 to 256 are accepted",
+            loc=("header", IDEMPOTENCY_HEADER.lower()),
+        )
+    return key
+
+
 async def keep_if_asked(
     request: Request, answer: BodyT, store: bool, keep: Mapping[str, Any] | None = None
 ) -> BodyT:
@@ -130,12 +142,7 @@ async def keep_if_asked(
     """
     if not store:
         return answer
-    key = request.headers.get(IDEMPOTENCY_HEADER)
-    if key is not None and not 1 <= len(key) <= 256:
-        raise InvalidInput(
-            f"{IDEMPOTENCY_HEADER} is {len(key)} characters long; 1 to 256 are accepted",
-            loc=("header", IDEMPOTENCY_HEADER.lower()),
-        )
+    key = idempotency_key(request)
     storage = _storage_of(request.app)
     settings = request.app.state.settings
     return await run_in_threadpool(_save, storage, settings, answer, key, keep)

@@ -9,6 +9,14 @@ generator back while the client is slow. Starlette cancels the generator when
 the client disconnects; a comment line every :data:`KEEPALIVE` seconds keeps
 idle connections open at low rates.
 
+The events of a chunk are computed (evaluated and formatted) in a worker
+thread, so a long unpaced stream never holds the event loop: between chunks
+the loop serves other requests and notices a client that went away (the
+stream then ends at once). :class:`StreamLimit` caps the streams one process
+serves at once (``max_streams``): one more gets a 503 ``overloaded`` problem
+with ``Retry-After``. Every stream logs one ``stream-ended`` line (setpoint
+events sent, whether it completed or its client went away).
+
 Following a retarget: before every setpoint the stream asks ``follow`` whether
 its trajectory was retargeted; if so it sends ``event: retarget`` (``data:
 {"id", "at", "from_index"}``, no ``id:`` line) and takes the setpoints from
@@ -22,14 +30,20 @@ from __future__ import annotations
 
 import asyncio
 import json
+import threading
+import weakref
 from collections.abc import AsyncIterator, Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from service.errors import Overloaded
+from service.logs import get_logger
 from solvers.trajectory import PiecewisePolynomial
 
-__all__ = ["CHUNK", "KEEPALIVE", "Switch", "setpoint_events"]
+__all__ = ["CHUNK", "KEEPALIVE", "StreamLimit", "Switch", "setpoint_events"]
+
+_log = get_logger("waypath.streams")
 
 #: Setpoints evaluated (and, unpaced, sent) together.
 CHUNK = 256
@@ -72,6 +86,68 @@ def _retarget_event(switch: Switch, index: int) -> str:
     return f"event: retarget\ndata: {data}\n\n"
 
 
+def _chunk_events(
+    trajectory: PiecewisePolynomial, chunk: np.ndarray, first: int
+) -> list[tuple[float, str]]:
+    """``(t, event text)`` of the setpoints at ``chunk`` (indices from ``first``)."""
+    rows = zip(
+        chunk.tolist(),
+        trajectory.evaluate(chunk, 0).tolist(),
+        trajectory.evaluate(chunk, 1).tolist(),
+        trajectory.evaluate(chunk, 2).tolist(),
+        strict=True,
+    )
+    return [(row[0], _event(first + i, *row)) for i, row in enumerate(rows)]
+
+
+class _Ticket:
+    """One admitted stream (weakly held by its :class:`StreamLimit`)."""
+
+
+class StreamLimit:
+    """At most ``max_streams`` streams at once in this process; one more is a 503.
+
+    A stream's ticket is released when its events end, are cut, or (never
+    started) are garbage collected: the limit holds its tickets weakly.
+    """
+
+    def __init__(self, max_streams: int) -> None:
+        self.max_streams = max_streams
+        self._live: weakref.WeakSet[_Ticket] = weakref.WeakSet()
+        self._lock = threading.Lock()  # routes may admit from worker threads
+
+    @property
+    def active(self) -> int:
+        """Streams running (or admitted and not yet started) now."""
+        return len(self._live)
+
+    def admit(self, events: AsyncIterator[str]) -> AsyncIterator[str]:
+        """``events`` counted against the limit, or :class:`Overloaded` when it is full."""
+        ticket = _Ticket()
+        with self._lock:
+            if len(self._live) >= self.max_streams:
+                raise Overloaded(
+                    f"{len(self._live)} streams are running, the limit of this process "
+                    f"(max_streams = {self.max_streams}); retry later",
+                    extras={"retry_after": 1, "limit": self.max_streams},
+                )
+            self._live.add(ticket)
+        return self._guarded(ticket, events)
+
+    async def _guarded(self, ticket: _Ticket, events: AsyncIterator[str]) -> AsyncIterator[str]:
+        sent = 0
+        completed = False
+        try:
+            async for text in events:
+                sent += text.count("\n\n")
+                yield text
+            completed = True
+        finally:
+            with self._lock:
+                self._live.discard(ticket)
+            _log.info("stream-ended", events=sent, completed=completed, client_gone=not completed)
+
+
 async def setpoint_events(
     trajectory: PiecewisePolynomial,
     times: np.ndarray,
@@ -89,16 +165,9 @@ async def setpoint_events(
     pending: list[str] = []
     k = first
     while k < times.size:
-        chunk = times[k : k + CHUNK]
-        rows = zip(
-            chunk.tolist(),
-            trajectory.evaluate(chunk, 0).tolist(),
-            trajectory.evaluate(chunk, 1).tolist(),
-            trajectory.evaluate(chunk, 2).tolist(),
-            strict=True,
-        )
+        events = await asyncio.to_thread(_chunk_events, trajectory, times[k : k + CHUNK], k)
         switched = False
-        for t, position, velocity, acceleration in rows:
+        for t, text in events:
             if realtime and start + (t - origin) > loop.time():
                 if pending:
                     yield "".join(pending)
@@ -110,7 +179,7 @@ async def setpoint_events(
                 trajectory, times, switched = switch.trajectory, switch.times, True
             if switched:
                 break
-            pending.append(_event(k, t, position, velocity, acceleration))
+            pending.append(text)
             k += 1
         if not realtime or switched:
             yield "".join(pending)

@@ -52,6 +52,8 @@ programs = Table(
     Column("speed", Float, nullable=True),
     Column("limits", Text, nullable=True),
     Column("owner", String(128), nullable=True),
+    Column("idempotency_key", String(256), nullable=True),
+    UniqueConstraint("idempotency_key", name="uq_programs_idempotency_key"),
 )
 
 #: One taught point; ``position`` is its place in the program (0, 1, 2, ... without gaps).
@@ -67,6 +69,8 @@ program_points = Table(
     Column("position", Integer, primary_key=True),
     Column("joints", Text, nullable=False),
     Column("speed", Float, nullable=True),
+    Column("idempotency_key", String(256), nullable=True),
+    UniqueConstraint("program_id", "idempotency_key", name="uq_program_points_idempotency_key"),
 )
 
 #: A navigation session's state, an opaque blob its owner (the navigation routes) encodes.

@@ -51,6 +51,8 @@ def server_process(
                 str(port),
                 "--log-level",
                 "warning",
+                "--http",
+                "service.guards_protocol:HeaderTimeoutProtocol",  # as `make serve` runs it
                 *uvicorn_args,
             ],
             cwd=ROOT,

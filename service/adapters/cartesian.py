@@ -18,6 +18,7 @@ from schemas.cartesian import (
 from service.adapters.arm import scene_clearance_checks
 from service.adapters.motion import body_fields
 from service.adapters.robots import robot_from_spec, target_pose
+from solvers.budget import Budget
 from solvers.cartesian import (
     ConveyorPart,
     certify_straight_line,
@@ -41,9 +42,15 @@ def _margin(robot: Robot, requested: float | None) -> float:
     return default_min_manipulability(robot) if requested is None else requested
 
 
-def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> CartesianResponse:
-    """Plan, certify and sample one straight-line request (runs in a worker thread)."""
+def plan_cartesian_request(
+    request: CartesianRequest, max_samples: int, time_budget: float | None = None
+) -> CartesianResponse:
+    """Plan, certify and sample one straight-line request (runs in a planner worker).
+
+    ``time_budget`` [s]: the line's refinement stops with ``solver-timeout`` once spent.
+    """
     began = time.perf_counter()
+    budget = None if time_budget is None else Budget(time_budget, hint="raise the tolerance")
     robot = robot_from_spec(request.robot, request.limits)
     goal = target_pose(robot, request.goal.position, request.goal.orientation, "goal")
     threshold = _margin(robot, request.min_manipulability)
@@ -60,6 +67,7 @@ def plan_cartesian_request(request: CartesianRequest, max_samples: int) -> Carte
         min_manipulability=threshold,
         max_points=request.max_points,
         sample_rate=request.sample_rate,
+        budget=budget,
     )
     planned = time.perf_counter()
     scene = scene_clearance_checks(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -11,6 +12,7 @@ from schemas.paths import PathRequest, PathResponse
 from service.adapters.motion import verification_model
 from service.adapters.ros import as_occupancy
 from service.settings import Settings
+from solvers.budget import Budget
 from solvers.paths import (
     Obstacle,
     PathLimits,
@@ -56,12 +58,17 @@ def check_request_fields(request: PathRequest) -> None:
 
 
 def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
-    """Translate the request into plain inputs (fields checked, occupancy parsed)."""
+    """Translate the request into plain inputs (fields checked, occupancy parsed).
+
+    Parsing the occupancy grid and building the world count against the time
+    budget: the planner gets what is left of it.
+    """
     check_request_fields(request)
     budget = settings.solve_timeout
     if request.time_budget is not None:
         budget = min(budget, request.time_budget)
     limits = PathLimits(time_budget=budget)
+    parsing = Budget(budget, hint="send a smaller or coarser occupancy grid")
     occupancy = None
     if request.occupancy is not None:
         spec = as_occupancy(request.occupancy)  # a ROS OccupancyGrid too
@@ -74,6 +81,8 @@ def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
         bounds = occupancy.bounds
     obstacles = occupancy.obstacles() if occupancy is not None else _obstacles(request)
     world = World.build(bounds, obstacles, occupancy)
+    parsing.check("parsing the occupancy grid and building the world")
+    limits = replace(limits, time_budget=parsing.remaining)
     r = request.robot
     robot = Robot(
         shape=r.shape,

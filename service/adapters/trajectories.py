@@ -8,11 +8,14 @@ field checks, planning, certificate, samples), and translates its one result.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.motion import body_fields
 from service.adapters.robots import tool_velocity_matrix
+from solvers.budget import Budget
 from solvers.errors import InvalidInput
 from solvers.trajectory import (
     TRAJECTORY_METHODS,
@@ -117,7 +120,15 @@ def _objective(request: TrajectoryRequest) -> str:
     return wanted
 
 
-def plan_request(request: TrajectoryRequest, max_samples: int) -> TrajectoryResponse:
-    """Plan, certify and sample one request (runs in a worker thread)."""
-    certified = solve(to_spec(request), max_samples=max_samples, strict=request.strict)
+def plan_request(
+    request: TrajectoryRequest, max_samples: int, time_budget: float | None = None
+) -> TrajectoryResponse:
+    """Plan, certify and sample one request (runs in a planner worker).
+
+    ``time_budget`` [s]: the planner stops itself with ``solver-timeout`` once spent.
+    """
+    spec = to_spec(request)
+    if time_budget is not None:
+        spec = replace(spec, budget=Budget(time_budget, hint="solve_timeout of the service"))
+    certified = solve(spec, max_samples=max_samples, strict=request.strict)
     return TrajectoryResponse(**body_fields(certified, request.method))

@@ -29,7 +29,9 @@ async def cartesian_trajectory(
 ) -> CartesianResponse:
     """Straight line in Cartesian space: IK at via points, timed in joint space, certified by FK."""
     settings = request.app.state.settings
-    answer = await request.app.state.pool.run(plan_cartesian_request, body, settings.max_samples)
+    answer = await request.app.state.pool.run(
+        plan_cartesian_request, body, settings.max_samples, settings.solve_timeout
+    )
     return await keep_if_asked(request, answer, store)
 
 

@@ -37,7 +37,7 @@ from service.adapters.programs import (
 )
 from service.errors import NotFound
 from service.storage import ProgramRecord, Storage
-from service.stored import StorageDep, StoreQuery, keep_if_asked
+from service.stored import StorageDep, StoreQuery, idempotency_key, keep_if_asked
 from solvers.errors import TooLarge
 
 __all__ = ["router"]
@@ -61,12 +61,21 @@ def _program(storage: Storage, program_id: str) -> ProgramRecord:
 
 @router.post("", status_code=201, summary="Create an empty program", responses=RESPONSES)
 def create_program(
-    body: Annotated[ProgramCreate, Body(openapi_examples=PROGRAM_EXAMPLES)], storage: StorageDep
+    request: Request,
+    body: Annotated[ProgramCreate, Body(openapi_examples=PROGRAM_EXAMPLES)],
+    storage: StorageDep,
 ) -> Program:
-    """A program has a name, a number of joints, and optionally a default speed and limits."""
+    """A program has a name, a number of joints, and optionally a default speed and limits.
+
+    With an `Idempotency-Key` used before, the earlier program is answered and
+    nothing new is created (a client's retry is safe).
+    """
     check_limits(body)
     limits = None if body.limits is None else body.limits.model_dump(exclude_none=True)
-    return program_model(storage.create_program(body.name, body.dof, body.speed, limits))
+    created = storage.create_program(
+        body.name, body.dof, body.speed, limits, idempotency_key=idempotency_key(request)
+    )
+    return program_model(created)
 
 
 @router.get("", summary="List programs, oldest first")
@@ -107,14 +116,21 @@ def delete_program(program_id: ProgramId, storage: StorageDep) -> Response:
     responses=RESPONSES,
 )
 def add_point(
+    request: Request,
     program_id: ProgramId,
     body: Annotated[PointCreate, Body(openapi_examples=POINT_EXAMPLES)],
     storage: StorageDep,
 ) -> ProgramPoint:
-    """Append joint positions (and an optional speed for the move there) to the program."""
+    """Append joint positions (and an optional speed for the move there) to the program.
+
+    With an `Idempotency-Key` used before in this program, the earlier point is
+    answered and nothing is appended (a client's retry is safe).
+    """
     check_point(_program(storage, program_id), body)
     try:
-        point = storage.add_point(program_id, body.positions, body.speed, MAX_WAYPOINTS)
+        point = storage.add_point(
+            program_id, body.positions, body.speed, MAX_WAYPOINTS, idempotency_key(request)
+        )
     except OverflowError:
         raise TooLarge(
             f"program {program_id!r} already holds {MAX_WAYPOINTS} points, the cap "

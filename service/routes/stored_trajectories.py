@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import threading
 from typing import Annotated, Any, Literal, TypeVar
 
 from fastapi import APIRouter, Body, Header, Path, Query, Request
@@ -31,7 +32,7 @@ from service.setpoints import (
 )
 from service.storage import Storage, StoredMotion
 from service.stored import StorageDep, get_storage
-from service.streaming import Switch, setpoint_events
+from service.streaming import StreamLimit, Switch, setpoint_events
 from solvers.errors import InvalidInput
 
 __all__ = ["router"]
@@ -52,6 +53,12 @@ RESPONSES: dict[int | str, dict[str, object]] = {
     404: {"model": Problem, "description": "No trajectory with this id"},
     413: {"model": Problem, "description": "More setpoints than max_samples"},
     422: {"model": Problem, "description": "Invalid query parameter"},
+}
+#: The stream's own: 503 when ``max_streams`` streams are running.
+STREAM_RESPONSES: dict[int | str, dict[str, object]] = {
+    **RESPONSES,
+    503: {"model": Problem, "description": "Too many streams at once (max_streams)"},
+    200: {"content": {"text/event-stream": {}}},
 }
 
 
@@ -111,7 +118,7 @@ def get_table(
     "/{trajectory_id}/stream",
     summary="Server-Sent Events: one setpoint an event, paced in real time",
     response_class=StreamingResponse,
-    responses={**RESPONSES, 200: {"content": {"text/event-stream": {}}}},
+    responses=STREAM_RESPONSES,
 )
 def stream(
     request: Request,
@@ -153,13 +160,27 @@ def stream(
         return Switch(new_id, at, new, setpoint_times(new, rate, max_samples))
 
     first = 0 if last_event_id is None else last_event_id + 1
+    events = _stream_limit(request).admit(
+        setpoint_events(trajectory, times, realtime, first, follow)
+    )
     return StreamingResponse(
-        request.app.state.metrics.track_stream(
-            setpoint_events(trajectory, times, realtime, first, follow)
-        ),
+        request.app.state.metrics.track_stream(events),
         media_type="text/event-stream",
         headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"},
     )
+
+
+_limit_lock = threading.Lock()
+
+
+def _stream_limit(request: Request) -> StreamLimit:
+    """The app's :class:`StreamLimit` (``max_streams``), made on first use."""
+    state = request.app.state
+    with _limit_lock:
+        limit: StreamLimit | None = getattr(state, "stream_limit", None)
+        if limit is None:
+            limit = state.stream_limit = StreamLimit(state.settings.max_streams)
+    return limit
 
 
 AnswerT = TypeVar("AnswerT", RetargetResponse, TrackRetargetResponse)

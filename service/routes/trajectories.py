@@ -9,6 +9,7 @@ from fastapi import APIRouter, Body, Request
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.trajectories import plan_request
+from service.costs import refuse_costly_trajectory
 from service.errors import PROBLEM_RESPONSES
 from service.method_docs import method_examples, method_table
 from service.stored import StoreQuery, keep_if_asked
@@ -37,7 +38,18 @@ async def create_trajectory(
 ) -> TrajectoryResponse:
     """Plan with the requested method; the answer's certificate is recomputed from it."""
     settings = request.app.state.settings
-    answer = await request.app.state.pool.run(plan_request, body, settings.max_samples)
+    refuse_costly_trajectory(
+        body.method,
+        len(body.waypoints),
+        len(body.waypoints[0]),
+        objective="snap" if body.min_snap else body.objective.removeprefix("min_"),
+        limited=body.limits is not None,
+        budget=settings.solve_timeout,
+        work_per_second=settings.max_work_per_second,
+    )
+    answer = await request.app.state.pool.run(
+        plan_request, body, settings.max_samples, settings.solve_timeout
+    )
     # the limits are kept with a stored answer: a retarget of it defaults to them
     keep = None if body.limits is None else {"limits": body.limits.model_dump(exclude_none=True)}
     return await keep_if_asked(request, answer, store, keep)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.cartesian._line import CartesianLine, describe_point
 from solvers.errors import Infeasible
 from solvers.kinematics import Robot, Task, inverse_kinematics, manipulability, task_jacobian
@@ -64,8 +65,12 @@ def scan_line(
     task: Task,
     min_manipulability: float,
     samples: int,
+    budget: Budget | None = None,
 ) -> LineScan:
-    """IK at ``samples + 1`` equally spaced points of the line, checked as described above."""
+    """IK at ``samples + 1`` equally spaced points of the line, checked as described above.
+
+    ``budget``: checked before every IK solve.
+    """
     s_values = np.linspace(0.0, 1.0, samples + 1)
     qs = np.empty((samples + 1, robot.dof))
     measure = np.empty(samples + 1)
@@ -74,6 +79,8 @@ def scan_line(
     for j in range(samples + 1):
         s = float(s_values[j])
         if j > 0:
+            if budget is not None:
+                budget.check("scanning the line by inverse kinematics")
             qs[j], method = _solve(robot, line, s, qs[j - 1])
             methods.add(method)
         measure[j] = manipulability(task_jacobian(robot, qs[j], task))[0]

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.cartesian._certificate import (
     hand_pose_checks,
     line_checks,
@@ -129,9 +130,12 @@ def _refine(
     split: list[int],
     max_points: int,
     tolerance: float,
+    budget: Budget | None = None,
 ) -> None:
     """Halve the segments listed in ``split`` (IK at each midpoint, seeded from the scan)."""
     for k in sorted(split, reverse=True):
+        if budget is not None:
+            budget.check(f"refining the line to tolerance = {tolerance:g} m")
         if len(via_s) >= max_points:
             raise TooLarge(
                 f"tolerance = {tolerance:g} m needs more than max_points = {max_points} via "
@@ -158,6 +162,7 @@ def _via_points(
     segments: int | None,
     tolerance: float | None,
     max_points: int,
+    budget: Budget | None = None,
 ) -> tuple[list[float], list[FloatArray]]:
     if tolerance is None:
         count = segments or 1
@@ -165,14 +170,15 @@ def _via_points(
         return [float(s) for s in scan.s[::step]], [q for q in scan.q[::step]]
     via_s, via_q = [0.0, 1.0], [scan.q[0], scan.q[-1]]
     while True:
-        bounds = [
-            _joint_linear_bound(robot, line, via_q[k], via_q[k + 1], tolerance)
-            for k in range(len(via_s) - 1)
-        ]
+        bounds = []
+        for k in range(len(via_s) - 1):
+            if budget is not None:
+                budget.check(f"bounding the deviation to tolerance = {tolerance:g} m")
+            bounds.append(_joint_linear_bound(robot, line, via_q[k], via_q[k + 1], tolerance))
         split = [k for k, b in enumerate(bounds) if b > tolerance]
         if not split:
             return via_s, via_q
-        _refine(robot, line, scan, via_s, via_q, split, max_points, tolerance)
+        _refine(robot, line, scan, via_s, via_q, split, max_points, tolerance, budget)
 
 
 def plan_straight_line(
@@ -186,10 +192,12 @@ def plan_straight_line(
     min_manipulability: float,
     max_points: int = 512,
     sample_rate: float = 0.0,
+    budget: Budget | None = None,
 ) -> StraightLineResult:
     """Plan the straight-line motion from ``start`` (joints) to ``goal`` (pose).
 
     ``sample_rate`` [Hz]: with linear timing, segments take whole command periods.
+    ``budget``: checked between the IK solves and deviation bounds of the refinement.
     """
     if segments is not None and tolerance is not None:
         raise InvalidInput("give either segments or tolerance, not both", loc=("tolerance",))
@@ -201,10 +209,12 @@ def plan_straight_line(
     # the goal itself first, so that an unreachable goal is named as such
     inverse_kinematics(robot, line.goal, start_q, restarts=4, label="goal", loc=("goal",))
     samples = scan_samples(line.length, rotation, segments if tolerance is None else None)
-    scan = scan_line(robot, line, start_q, task, min_manipulability, samples)
-    via_s, via_q = _via_points(robot, line, scan, segments, tolerance, max_points)
+    scan = scan_line(robot, line, start_q, task, min_manipulability, samples, budget)
+    via_s, via_q = _via_points(robot, line, scan, segments, tolerance, max_points, budget)
     notes: list[str] = []
     while True:
+        if budget is not None:
+            budget.check("timing and bounding the straight line")
         motion = joint_timing(np.asarray(via_q), robot.limits, timing, sample_rate)
         traj = motion.trajectory
         pieces = motion_pieces(traj.breakpoints, traj.coefficients)
@@ -222,7 +232,7 @@ def plan_straight_line(
             ).bound
             > tolerance
         ]
-        _refine(robot, line, scan, via_s, via_q, split, max_points, tolerance)
+        _refine(robot, line, scan, via_s, via_q, split, max_points, tolerance, budget)
         notes.append(f"the spline strayed {report.bound:.3g} m: split {len(split)} segment(s)")
     return StraightLineResult(
         motion=motion,

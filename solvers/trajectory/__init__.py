@@ -10,6 +10,7 @@ underscore are this package's own.
 
 from solvers.trajectory._ppoly import PiecewisePolynomial, derivative_coefficients, taylor_shift
 from solvers.trajectory.inputs import as_matrix, resolve_times
+from solvers.trajectory.min_jerk import min_jerk_work
 from solvers.trajectory.planner import plan_trajectory, solve
 from solvers.trajectory.registry import (
     COMMON_FIELDS,
@@ -36,6 +37,7 @@ __all__ = [
     "as_matrix",
     "certify_motion",
     "derivative_coefficients",
+    "min_jerk_work",
     "plan_trajectory",
     "refuse_unused_fields",
     "resolve_times",

@@ -202,11 +202,15 @@ def solve_limited_qp(
     return result, problem.coefficients(np.asarray(result.x, dtype=float))
 
 
-def limits_feasible(problem: LimitedQP) -> bool:
-    """Whether any ``y`` meets the conditions and the bounds (a HiGHS LP, objective zero)."""
+def limits_feasible(problem: LimitedQP, *, time_limit: float = 10.0) -> bool:
+    """Whether any ``y`` meets the conditions and the bounds (a HiGHS LP, objective zero).
+
+    An LP stopped by ``time_limit`` [s] counts as not feasible: the caller's budget
+    check then names the phase.
+    """
     qp = problem.qp
     if problem.contradicted:
         return False
     if qp.h is None or qp.G is None or not qp.h.size or problem.nullspace.shape[1] == 0:
         return True
-    return solve_lp(np.zeros(problem.nullspace.shape[1]), qp.G, qp.h).found
+    return solve_lp(np.zeros(problem.nullspace.shape[1]), qp.G, qp.h, time_limit=time_limit).found

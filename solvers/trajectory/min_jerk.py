@@ -23,6 +23,7 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.certificate import BoundaryCondition, Promises, ViaPoint
 from solvers.errors import Infeasible, InvalidInput, SolverFailed
 from solvers.trajectory._formulation import (
@@ -41,7 +42,7 @@ from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._time_scale import smallest_scale
 from solvers.trajectory.result import MotionResult
 
-__all__ = ["min_jerk"]
+__all__ = ["min_jerk", "min_jerk_work"]
 
 FloatArray = NDArray[np.float64]
 
@@ -93,9 +94,11 @@ class _Planner:
         a: FloatArray,
         limits: dict[int, FloatArray],
         objective: str,
+        budget: Budget | None = None,
     ) -> None:
         self.waypoints, self.v, self.a = waypoints, v, a
         self.limits, self.objective = limits, objective
+        self.budget = budget
         self.solves = 0
         self.iterations = 0
         self.notes: list[str] = []
@@ -113,17 +116,31 @@ class _Planner:
         margin: float = MARGINS[0],
     ) -> FloatArray | None:
         """Scaled coefficients of ``joint`` (M (degree+1),), or None when not solved."""
+        phase = f"the minimum-{self.objective} QP of joint {joint}"
+        limit = self.time_left(phase)
         qp = build_limited_qp(self.problem(durations), joint, self.bounds(joint, margin))
-        result, x = solve_limited_qp(qp)
+        result, x = solve_limited_qp(qp, time_limit=limit)
+        self.time_left(phase)  # a QP stopped by its time limit is a timeout, not a failure
         self.solves += 1
         self.iterations += result.iterations or 0
         return x
 
     def feasible(self, durations: FloatArray, joint: int) -> bool:
         """Whether ``joint`` can meet its bounds with these durations (an LP, no objective)."""
+        phase = f"the time-scale search of joint {joint}"
+        limit = self.time_left(phase)
         self.solves += 1
         qp = build_limited_qp(self.problem(durations), joint, self.bounds(joint))
-        return limits_feasible(qp)
+        feasible = limits_feasible(qp, time_limit=limit)
+        self.time_left(phase)  # an LP stopped by its time limit is a timeout, not "infeasible"
+        return feasible
+
+    def time_left(self, phase: str) -> float:
+        """Seconds the next solve may take: the budget's rest (raises once it is spent)."""
+        if self.budget is None:
+            return 10.0
+        self.budget.check(phase)
+        return max(self.budget.remaining, 1e-3)
 
     def stationary(self, joint: int) -> bool:
         """The joint stays at one position at rest: any time scale suits it."""
@@ -211,18 +228,20 @@ def min_jerk(
     accelerations: FloatArray | None,
     limits: dict[int, FloatArray],
     objective: str = "jerk",
+    budget: Budget | None = None,
 ) -> MotionResult:
     """Minimum-jerk (``objective = "snap"``: minimum-snap) segments within ``limits``.
 
     ``times`` (N,) absolute [s] or None (free: the smallest time scale that
     meets the limits). ``limits[d]`` (dof,): bound on ``|d^d q / dt^d|``.
+    ``budget``: checked before every QP and LP, whose own time limit is its rest.
     """
     clock = time.perf_counter()
     if objective not in _OBJECTIVES:
         raise InvalidInput(f"objective = {objective!r} is not 'jerk' or 'snap'", loc=("objective",))
     n, dof = waypoints.shape
     v, a = _ends(velocities, n, dof), _ends(accelerations, n, dof)
-    planner = _Planner(waypoints, v, a, limits, objective)
+    planner = _Planner(waypoints, v, a, limits, objective, budget)
     if times is None:
         if not limits:
             raise InvalidInput(
@@ -280,6 +299,21 @@ def min_jerk(
         timings={"solve": time.perf_counter() - clock},
         notes=([f"{planner.solves} QP/LP solves"] if planner.solves else []) + planner.notes,
     )
+
+
+def min_jerk_work(waypoints: int, joints: int, objective: str, limited: bool) -> float:
+    """Estimated work of a request [units, about 1 ms each on one unloaded core].
+
+    With limits every joint solves QPs and LPs over its ``u = (N - 1)(degree + 1)``
+    coefficients, dense in ``u`` (about ``u^2`` per joint, measured from 3 to 20
+    waypoints of 16 joints: 5 s to 220 s); without limits one dense linear solve
+    (about ``u^3 / 1.4e6``).
+    """
+    degree = _OBJECTIVES[objective][0] if objective in _OBJECTIVES else 7
+    unknowns = float(max(waypoints - 1, 1) * (degree + 1))
+    if limited:
+        return joints * unknowns**2
+    return unknowns**3 / 1.4e6
 
 
 def _limited(

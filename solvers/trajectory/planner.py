@@ -45,6 +45,8 @@ def solve(spec: TrajectorySpec, *, max_samples: int, strict: bool = True) -> Cer
     if spec.tool is not None:
         spec = _with_tool_velocities(spec, spec.tool)
     motion = plan_trajectory(spec)
+    if spec.budget is not None:
+        spec.budget.check(f"planning the {spec.method} trajectory")
     if spec.tool is not None:
         tool_checks = _tool_velocity_checks(spec, spec.tool, motion)
     certified = certify_motion(motion, strict=strict, extra_checks=tool_checks)

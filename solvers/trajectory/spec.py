@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.trajectory.inputs import resolve_times
 
 if TYPE_CHECKING:
@@ -37,7 +38,8 @@ class TrajectorySpec:
 
     ``given``: the request fields the client set (wire names, ``None`` values
     excluded); :func:`solvers.trajectory.solve` refuses those the method does
-    not declare (:mod:`solvers.trajectory.registry`).
+    not declare (:mod:`solvers.trajectory.registry`). ``budget``: the request's
+    wall-clock budget; methods with an iterative solve check it as they go.
     """
 
     method: str
@@ -57,6 +59,7 @@ class TrajectorySpec:
     options: dict[str, object] = field(default_factory=dict)
     tool: ToolVelocities | None = None
     given: frozenset[str] = frozenset()
+    budget: Budget | None = None
 
     @property
     def dof(self) -> int:

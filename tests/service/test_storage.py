@@ -54,7 +54,7 @@ def test_sqlite_urls() -> None:
 def test_migrations_reach_head_and_match_the_tables(database_url: str) -> None:
     storage = Storage(database_url)
     engine = make_engine(database_url)
-    assert current_revision(engine) == "0002"
+    assert current_revision(engine) == "0003"
     names = set(inspect(engine).get_table_names())
     assert {"trajectories", "programs", "program_points", "navigation_sessions"} <= names
     columns = {c["name"] for c in inspect(engine).get_columns("trajectories")}

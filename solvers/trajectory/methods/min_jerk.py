@@ -33,4 +33,5 @@ def plan_min_jerk(spec: TrajectorySpec) -> MotionResult:
         spec.accelerations,
         {d: np.asarray(v, dtype=float) for d, v in limits.items() if v is not None},
         objective,
+        spec.budget,
     )
