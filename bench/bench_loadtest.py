@@ -58,6 +58,7 @@ def _start(app: str, folder: Path) -> tuple[subprocess.Popen[bytes], str]:
     env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{folder}/load.sqlite3")
     command = [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1", "--port", str(port)]
     command += ["--log-level", "warning", "--limit-concurrency", "256"]
+    command += ["--http", "service.guards_protocol:HeaderTimeoutProtocol"]  # as `make serve`
     log = (folder / f"{app.split(':')[0]}.log").open("ab")
     proc = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"

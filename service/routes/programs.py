@@ -35,6 +35,7 @@ from service.adapters.programs import (
     record,
     replay,
 )
+from service.costs import refuse_costly_trajectory
 from service.errors import NotFound
 from service.storage import ProgramRecord, Storage
 from service.stored import StorageDep, StoreQuery, idempotency_key, keep_if_asked
@@ -160,8 +161,18 @@ async def replay_program(
     Without a body: `cubic` with heuristic via velocities, starting at t = 0.
     """
     program = await run_in_threadpool(_program, storage, program_id)
-    max_samples = request.app.state.settings.max_samples
+    settings = request.app.state.settings
+    max_samples = settings.max_samples
     options = body or ReplayRequest()
+    refuse_costly_trajectory(
+        options.method,
+        len(program.points),
+        program.dof,
+        objective="jerk",
+        limited=program.limits is not None,
+        budget=settings.solve_timeout,
+        work_per_second=settings.max_work_per_second,
+    )
     answer = await request.app.state.pool.run(replay, program, options, max_samples)
     return await keep_if_asked(request, answer, store)
 

@@ -114,6 +114,23 @@ def test_min_jerk_snap_10_by_16_solves_or_stops_on_its_budget(server: Server) ->
     _small_cubic_is_served(server)
 
 
+def test_a_min_jerk_replay_of_a_long_program_is_refused_before_solving(server: Server) -> None:
+    limits = {"velocity": [1.0] * 16, "acceleration": [2.0] * 16, "jerk": [10.0] * 16}
+    program = server.client.post(
+        "/v1/programs", json={"name": "long", "dof": 16, "speed": 1.0, "limits": limits}
+    ).json()
+    for k in range(15):
+        point = {"positions": [0.1 * k] * 16}
+        assert server.client.post(f"/v1/programs/{program['id']}/points", json=point).is_success
+    answer = server.client.post(
+        f"/v1/programs/{program['id']}/replay", json={"method": "min_jerk"}, timeout=10.0
+    )
+    assert answer.status_code == 413, answer.text
+    body = answer.json()
+    assert body["estimate"] == 16 * (14 * 6) ** 2  # objective jerk: degree 5
+    assert body["limit"] == WORK_PER_SECOND * SOLVE_TIMEOUT
+
+
 def test_a_cartesian_line_at_1e_7_stops_on_its_budget(server: Server) -> None:
     request = dict(CARTESIAN_EXAMPLES["ur5e_line"]["value"], tolerance=1e-7)
     answer = server.client.post("/v1/trajectories/cartesian", json=request)
