@@ -22,12 +22,15 @@ tie-breaking key and the work arrays are shared with jump point search in
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections import OrderedDict
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers._numba import numba
+from solvers.paths._cell_kernel import warm_up as warm_up_cells
 from solvers.paths._jps import jps_search, straight_tables
 from solvers.paths._search_kernel import (
     SQRT2,
@@ -41,7 +44,15 @@ from solvers.paths._search_kernel import (
     _seed,
 )
 
-__all__ = ["TIE_WEIGHT", "Lattice", "Workspace", "astar", "move_mask", "warm_up"]
+__all__ = [
+    "TIE_WEIGHT",
+    "Lattice",
+    "Workspace",
+    "astar",
+    "move_mask",
+    "prepared_lattice",
+    "warm_up",
+]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -257,11 +268,62 @@ def astar(
     return lattice.search(sources, targets, turn_cost)
 
 
+#: Most lattice nodes the prepared lattices kept by :func:`prepared_lattice` hold in all.
+PREPARED_NODES = 2_000_000
+_PREPARED: OrderedDict[tuple[object, ...], tuple[threading.Lock, Lattice]] = OrderedDict()
+_PREPARED_LOCK = threading.Lock()
+
+
+@contextmanager
+def prepared_lattice(
+    free: NDArray[np.bool_], *, diagonal: bool = True, corner_cutting: bool = False
+) -> Iterator[Lattice]:
+    """A :class:`Lattice` for ``free``, prepared once and reused while its map comes back.
+
+    Preparing a lattice (jump tables, move masks, work arrays) costs more than
+    many searches on it; like a peer's prepared graph it is kept (least
+    recently used first out, at most :data:`PREPARED_NODES` nodes in all; a
+    larger map is never kept),
+    keyed by the free cells themselves and the move rules, so a later request
+    on the same map, from any world, searches at once. The work arrays are not
+    thread-safe: a lattice in use by another thread is not shared, a private
+    one is built instead.
+    """
+    free = np.ascontiguousarray(free, dtype=bool)
+    if free.size > PREPARED_NODES:
+        yield Lattice(free, diagonal=diagonal, corner_cutting=corner_cutting)
+        return
+    key = (free.shape, np.packbits(free).tobytes(), bool(diagonal), bool(corner_cutting))
+    with _PREPARED_LOCK:
+        entry = _PREPARED.get(key)
+        if entry is not None:
+            _PREPARED.move_to_end(key)
+    if entry is None:
+        entry = (threading.Lock(), Lattice(free, diagonal=diagonal, corner_cutting=corner_cutting))
+        with _PREPARED_LOCK:
+            entry = _PREPARED.setdefault(key, entry)
+            total = sum(lattice.work.g.size for _, lattice in _PREPARED.values())
+            while total > PREPARED_NODES:
+                _, (_, dropped) = _PREPARED.popitem(last=False)
+                total -= dropped.work.g.size
+    lock, lattice = entry
+    if not lock.acquire(blocking=False):
+        yield Lattice(free, diagonal=diagonal, corner_cutting=corner_cutting)
+        return
+    try:
+        yield lattice
+    finally:
+        lock.release()
+
+
 _WARM = threading.Event()
 
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) both search kernels once per process.
+
+    The certificate's kernel over occupancy cells (:mod:`solvers.paths._cell_kernel`)
+    is compiled here too.
 
     A cold compile takes several seconds; the dispatcher calls this before a
     request's time budget starts, and the service calls it in a background
@@ -269,6 +331,7 @@ def warm_up() -> None:
     """
     if _WARM.is_set():
         return
+    warm_up_cells()  # the certificate's loop over occupancy cells
     free = np.ones((2, 3, 3), dtype=bool)
     Lattice(free[:1]).search([((0, 0, 0), 0.0)], [((0, 2, 2), 0.0)])
     Lattice(free, jump_points=False).search([((0, 0, 0), 0.0)], [((1, 2, 2), 0.0)])

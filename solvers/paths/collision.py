@@ -146,6 +146,36 @@ def _ccw_ring(polygon: Polygon) -> NDArray[np.float64]:
     return np.asarray(ring, dtype=float)[:-1, :2]
 
 
+def _aligned_boxes(regions: Sequence[Polygon]) -> NDArray[np.bool_]:
+    """Which polygons are axis-aligned rectangles (4 vertices on their bounding box's corners)."""
+    if not regions:
+        return np.zeros(0, dtype=bool)
+    geoms = np.asarray(regions, dtype=object)
+    counts = shapely.get_num_coordinates(geoms)
+    coords = shapely.get_coordinates(geoms)
+    bounds = shapely.bounds(geoms)
+    owner = np.repeat(np.arange(len(geoms)), counts)
+    b = bounds[owner]
+    on_corner = ((coords[:, 0] == b[:, 0]) | (coords[:, 0] == b[:, 2])) & (
+        (coords[:, 1] == b[:, 1]) | (coords[:, 1] == b[:, 3])
+    )
+    all_on = np.logical_and.reduceat(on_corner, np.cumsum(counts) - counts)
+    box_area = (bounds[:, 2] - bounds[:, 0]) * (bounds[:, 3] - bounds[:, 1])
+    # four corners of the box, none twice (a repeated corner halves the area)
+    full = shapely.area(geoms) >= 0.75 * box_area
+    holes = shapely.get_num_interior_rings(geoms) > 0
+    return (counts == 5) & all_on & full & (box_area > 0.0) & ~holes
+
+
+def _box_object(
+    centre: NDArray[np.float64], size: tuple[float, float, float], angle: float = 0.0
+) -> fcl.CollisionObject:
+    """An FCL box of ``size`` about ``centre`` (x, y, z), turned by ``angle`` about z."""
+    c, s = math.cos(angle), math.sin(angle)
+    rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return fcl.CollisionObject(fcl.Box(*size), fcl.Transform(rotation, centre))
+
+
 def _convex_pieces(polygon: Polygon) -> list[Polygon]:
     """Split a polygon into convex pieces (itself, or its constrained Delaunay triangles)."""
     if abs(polygon.convex_hull.area - polygon.area) <= 1e-12 * max(1.0, polygon.area):
@@ -161,7 +191,8 @@ class FclScene:
         self.half_height = float(half_height)
         self._objects: list[fcl.CollisionObject] = []
         h = self.half_height
-        for obstacle in obstacles:
+        boxes = _aligned_boxes([o.region for o in obstacles])
+        for obstacle, aligned in zip(obstacles, boxes, strict=True):
             if obstacle.kind == "circle":
                 assert obstacle.center is not None and obstacle.radius is not None
                 cx, cy = obstacle.center
@@ -169,6 +200,11 @@ class FclScene:
                 self._objects.append(
                     fcl.CollisionObject(geom, fcl.Transform(np.array([cx, cy, 0.0])))
                 )
+                continue
+            if aligned:  # occupancy cells, walls: FCL's own box, cheaper than a prism
+                x0, y0, x1, y1 = obstacle.region.bounds
+                centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2, 0.0])
+                self._objects.append(_box_object(centre, (x1 - x0, y1 - y0, 2.0 * h)))
                 continue
             for piece in _convex_pieces(obstacle.region):
                 self._objects.append(fcl.CollisionObject(_prism(_ccw_ring(piece), -h, h)))
@@ -200,9 +236,9 @@ class FclScene:
             length = float(np.hypot(d[0], d[1]))
             if length == 0.0:
                 return self._query_object(Point(a), inflation)
-            normal = np.array([-d[1], d[0]]) / length * SLAB_HALF_WIDTH
-            ring = np.array([a - normal, b - normal, b + normal, a + normal])
-            return fcl.CollisionObject(_prism(ring, -slab, slab)), inflation
+            centre = np.array([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, 0.0])
+            size = (length, 2.0 * SLAB_HALF_WIDTH, 2.0 * slab)
+            return _box_object(centre, size, math.atan2(d[1], d[0])), inflation
         if isinstance(shape, Polygon):
             hull = shape.convex_hull
             if isinstance(hull, Polygon) and hull.area > 0.0:

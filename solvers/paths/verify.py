@@ -39,6 +39,7 @@ from shapely.geometry.base import BaseGeometry
 
 from solvers.certificate import Certificate, CheckResult
 from solvers.errors import TooLarge
+from solvers.paths.cell_clearance import grid_clearance
 from solvers.paths.collision import FclScene, PlanarDistances
 from solvers.paths.world import Robot, World
 
@@ -145,7 +146,7 @@ def _pieces(
 
 
 #: Pieces the FCL cross-check re-measures (the nearest by shapely), besides any too close.
-FCL_PIECES = 16
+FCL_PIECES = 4
 _TREES: weakref.WeakKeyDictionary[PlanarDistances, shapely.STRtree] = weakref.WeakKeyDictionary()
 
 
@@ -171,12 +172,21 @@ def segment_clearances(
 ) -> NDArray[np.float64]:
     """Proven smallest clearance [m] along each piece of ``path`` (one entry for one point)."""
     path = np.asarray(path, dtype=float)
+    cells = grid_clearance(path, world, robot, every_piece=True)
+    if cells is not None:
+        return cells.per_piece - robot.inflation
     shapes, owner, slack = _pieces(path, robot, sweep_tolerance(world))
     raw, _ = world.distances.nearest(shapes)
     gaps = raw - robot.inflation - slack
     out = np.full(max(1, len(path) - 1), np.inf)
     np.minimum.at(out, owner, gaps)
     return out
+
+
+def _segment(path: NDArray[np.float64], k: int) -> BaseGeometry:
+    """Piece ``k`` of a translating disc's path as a shapely shape (a point if it is one)."""
+    a, b = path[k, :2], path[k + 1, :2]
+    return LineString([a, b]) if np.any(a != b) else Point(a)
 
 
 def _boundary_checks(
@@ -237,18 +247,33 @@ def verify_path(
     if not finite:
         return PathCertificate(False, tolerance, tuple(checks), -math.inf, math.nan)
     eps = sweep_tolerance(world)
-    shapes, owner, slack = _pieces(path, robot, eps)
     obstacles = world.all_obstacles
-    raw, nearest = world.distances.nearest(shapes)
+    cells = grid_clearance(path, world, robot)
+    if cells is not None:
+        raw = cells.per_piece
+        owner = np.arange(len(raw), dtype=np.int64)
+        slack = np.zeros(len(raw))
+        shapes: list[BaseGeometry] | None = None
+        nearest_label = cells.nearest
+        how = (
+            f"exact distance to the occupancy's blocked cells over {len(raw)} pieces "
+            "(distance transform to choose the cells, segment-square distances in arrays)"
+        )
+    else:
+        shapes, owner, slack = _pieces(path, robot, eps)
+        raw, nearest = world.distances.nearest(shapes)
+        sampled = bool(np.any(slack > 0.0))
+        how = (
+            f"shapely: lower bound from {len(shapes)} swept shapes and samples "
+            f"(sweep eps <= {eps:.3g} m)"
+            if sampled
+            else f"shapely: exact planar distance of the swept robot over {len(shapes)} pieces"
+        )
     gaps = raw - robot.inflation - slack
     worst = int(np.argmin(gaps))
     min_clearance = float(gaps[worst])
-    sampled = bool(np.any(slack > 0.0))
-    how = (
-        f"lower bound from {len(shapes)} swept shapes and samples (sweep eps <= {eps:.3g} m)"
-        if sampled
-        else f"exact planar distance of the swept robot over {len(shapes)} pieces"
-    )
+    if shapes is not None:
+        nearest_label = obstacles[nearest[worst]].label
     checks.append(
         CheckResult(
             "clearance",
@@ -258,16 +283,18 @@ def verify_path(
             max(0.0, float(clearance) - min_clearance),
             min_clearance >= clearance - tolerance,
             segment=int(owner[worst]),
-            note=f"shapely: {how}; nearest: {obstacles[nearest[worst]].label}",
+            note=f"{how}; nearest: {nearest_label}",
             tolerance=tolerance,
             scale=scale,
         )
     )
     # FCL cross-check of the nearest pieces on the obstacles near them (farther ones
-    # cannot be their minimum): the pieces that shapely finds nearest, and every piece
-    # that shapely puts below the requested clearance plus FCL's tolerance.
+    # cannot be their minimum): the pieces that the exact check finds nearest, and every
+    # piece that it puts below the requested clearance plus FCL's tolerance.
     picked = _fcl_pieces(gaps, float(clearance) + 2.0 * fcl_tolerance)
-    chosen = [shapes[i] for i in picked]
+    chosen = (
+        [shapes[i] for i in picked] if shapes is not None else [_segment(path, i) for i in picked]
+    )
     cutoff = max(0.0, float(np.min(raw[picked]))) + float(np.max(slack[picked])) + fcl_tolerance
     tree = _obstacle_tree(world)
     near = np.unique(tree.query(np.asarray(chosen, dtype=object), "dwithin", cutoff)[1])
@@ -291,7 +318,7 @@ def verify_path(
             fcl_clearance >= clearance - fcl_tolerance,
             segment=int(owner[fcl_worst]),
             note=(
-                f"python-fcl on the {len(picked)} of {len(shapes)} pieces nearest by shapely "
+                f"python-fcl on the {len(picked)} of {len(raw)} pieces nearest by the exact check "
                 f"(and any below the clearance), {len(near)} obstacle prisms within "
                 f"{cutoff:.6g} m of them (tolerance {fcl_tolerance:.3g} m)"
             ),

@@ -220,7 +220,7 @@ class World:
     occupancy: OccupancyGrid | None = None
     frame: tuple[Obstacle, ...] = field(default=())
 
-    @property
+    @cached_property
     def all_obstacles(self) -> tuple[Obstacle, ...]:
         """Request obstacles (or occupancy runs) followed by the four walls."""
         return self.obstacles + self.frame

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from solvers.errors import NoPath
-from solvers.paths._astar import Lattice
+from solvers.paths._astar import prepared_lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
 from solvers.paths.raster import Parts, rasterize
@@ -201,6 +201,10 @@ def _joints(
     k = cspace.slice_of(float(point[2])) if cspace.turning else 0
     joints: list[Joint] = []
     at_centre = lattice.centre(ci, cj) == (point[0], point[1]) and not lattice.blocked[k, ci, cj]
+    if at_centre and not cspace.turning:
+        # on the lattice already: the joining piece has length 0, and the dispatcher has
+        # checked the point's own clearance (>= problem.clearance, the robot's real shape)
+        return [((k, ci, cj), 0.0, [point, np.array([point[0], point[1]])])]
     reach = 0 if at_centre else 1  # a point at a free centre is on the lattice already
     for i in range(max(0, ci - reach), min(rows, ci + reach + 1)):
         for j in range(max(0, cj - reach), min(cols, cj + reach + 1)):
@@ -287,16 +291,15 @@ def _search(
 
     Raises :class:`NoPath` when the start's free region does not reach the goal.
     """
-    search = Lattice(
-        free,
-        diagonal=problem.connectivity == 8,
-        corner_cutting=problem.corner_cutting,
-    )
-    nodes, expanded, cost = search.search(
-        [(node, c) for node, c, _ in starts],
-        [(node, c) for node, c, _ in goals],
-        turn_cost=_turn_cost(problem, lattice.cspace),
-    )
+    with prepared_lattice(
+        free, diagonal=problem.connectivity == 8, corner_cutting=problem.corner_cutting
+    ) as search:
+        nodes, expanded, cost = search.search(
+            [(node, c) for node, c, _ in starts],
+            [(node, c) for node, c, _ in goals],
+            turn_cost=_turn_cost(problem, lattice.cspace),
+        )
+        jump_points = search.jump_points
     if len(nodes) == 0:
         _, rows, cols = lattice.shape
         raise NoPath(
@@ -306,7 +309,7 @@ def _search(
             loc=("goal",),
             extras={"expanded": expanded},
         )
-    return nodes, expanded, cost, search.jump_points
+    return nodes, expanded, cost, jump_points
 
 
 def _trace(
