@@ -1,7 +1,7 @@
 """End-to-end plans: path search, smoothing as a QP, timing onto limits."""
 
 from solvers.plans.pipeline import PlanResult, plan_motion
-from solvers.plans.smoothing import SmoothingResult, densify, smooth_polyline
+from solvers.plans.smoothing import SmoothingResult, densify, simplify_polyline, smooth_polyline
 from solvers.plans.timing import motion_clearance, time_polyline
 
 __all__ = [
@@ -10,6 +10,7 @@ __all__ = [
     "densify",
     "motion_clearance",
     "plan_motion",
+    "simplify_polyline",
     "smooth_polyline",
     "time_polyline",
 ]

@@ -21,6 +21,7 @@ continuity, limits, exact from the polynomial) with the continuous clearance.
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -30,7 +31,7 @@ from solvers.certificate import Certificate, CheckResult, certify, combine
 from solvers.errors import InvalidInput, VerificationFailed
 from solvers.paths import PathProblem, PathResult, path_length, plan_path, start_budget
 from solvers.paths.verify import segment_clearances
-from solvers.plans.smoothing import smooth_polyline
+from solvers.plans.smoothing import simplify_polyline, smooth_polyline
 from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 from solvers.trajectory.polynomial import cubic
@@ -41,6 +42,8 @@ FloatArray = NDArray[np.float64]
 
 #: Fractions of each point's spare clearance kept free of smoothing, tried in turn.
 _MARGINS = (0.3, 0.6, 0.9)
+#: Share of a smoothed point's spare clearance it may lie off the simplified path.
+_SIMPLIFY = 0.25
 
 
 @dataclass(frozen=True)
@@ -142,30 +145,48 @@ def plan_motion(
             required,
             resolution=scale / 2000.0,
             deviation_weights=weights,
+            settle=scale * 1e-4,
         )
 
-    candidates: list[tuple[FloatArray, str]] = []
-    if smooth and dims == 2 and path.shape[0] > 2:
-        spacing = max(path_length(path) / 200.0, scale / 500.0)
-        for fraction in _MARGINS:
-            budget.check("smoothing the path")
+    def spare_per_point(points: FloatArray) -> FloatArray:
+        spare = pieces(points) - required
+        return np.maximum(np.minimum(np.r_[spare, spare[-1]], np.r_[spare[0], spare]), 0.0)
 
-            def free_radius(points: FloatArray, keep: float = 1.0 - fraction) -> FloatArray:
-                spare = pieces(points) - required
-                per_point = np.minimum(np.r_[spare, spare[-1]], np.r_[spare[0], spare])
-                return np.maximum(per_point, 0.0) * keep
+    def candidates() -> Iterator[tuple[FloatArray, str]]:
+        """Smoothed paths (simplified for timing), widest margin first, then the searched one."""
+        if smooth and dims == 2 and path.shape[0] > 2:
+            spacing = max(path_length(path) / 200.0, scale / 500.0)
+            for fraction in _MARGINS:
+                budget.check("smoothing the path")
+                clock = time.perf_counter()
+                keep = 1.0 - fraction
 
-            smoothed = smooth_polyline(
-                path, free_radius, lambda p: pieces(p) >= required, max_spacing=spacing, margin=0.0
-            )
-            candidates.append((dedupe_points(smoothed.points), f"smoothed (margin {fraction:.0%})"))
-    elif dims == 3:
+                def free_radius(points: FloatArray, keep: float = keep) -> FloatArray:
+                    return spare_per_point(points) * keep
+
+                smoothed = smooth_polyline(
+                    path,
+                    free_radius,
+                    lambda p: pieces(p) >= required,
+                    max_spacing=spacing,
+                    margin=0.0,
+                )
+                dense = dedupe_points(smoothed.points)
+                # fewer waypoints for the timing: each dropped point within a quarter of
+                # its spare clearance of the new piece (the motion is proven below anyway)
+                points = simplify_polyline(dense, _SIMPLIFY * spare_per_point(dense))
+                timings["smooth"] = timings.get("smooth", 0.0) + time.perf_counter() - clock
+                if points.shape[0] < dense.shape[0]:
+                    kept = f"{points.shape[0]} of {dense.shape[0]} points kept"
+                    yield points, f"smoothed (margin {fraction:.0%}, {kept})"
+                yield dense, f"smoothed (margin {fraction:.0%})"
+        yield path, "searched path"
+
+    if dims == 3:
         notes.append("a turning robot's path is timed as searched (no smoothing in theta)")
-    candidates.append((path, "searched path"))
-    timings["smooth"] = time.perf_counter() - started - timings["path"]
 
     chosen: tuple[FloatArray, MotionResult, CheckResult, float, str] | None = None
-    for points, label in candidates:
+    for points, label in candidates():
         for timing, timed in (("time-optimal", _time_optimal), ("spline", time_polyline)):
             budget.check("timing the path")
             motion = timed(points, max_velocity, max_acceleration)

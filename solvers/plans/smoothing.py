@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from solvers.backends.qp import QuadraticProgram, solve_qp
 from solvers.errors import SolverFailed
 
-__all__ = ["SmoothingResult", "densify", "smooth_polyline"]
+__all__ = ["SmoothingResult", "densify", "simplify_polyline", "smooth_polyline"]
 
 FloatArray = NDArray[np.float64]
 
@@ -112,3 +112,50 @@ def smooth_polyline(
         if rounds == max_rounds - 1:
             radius[:] = 0.0  # last round: the original path itself, known to be free
     return SmoothingResult(original, max_rounds, n - 2, status)
+
+
+def simplify_polyline(points: FloatArray, tolerance: FloatArray) -> FloatArray:
+    """Fewer vertices: each dropped point lies within its ``tolerance`` [m] of the new piece.
+
+    Greedy from the start: a piece from kept vertex ``i`` reaches the farthest
+    ``j`` such that every point ``i < k < j`` is within ``tolerance[k]`` of the
+    segment ``points[i] points[j]``. Ends are kept exactly. Timing a smooth
+    path through far fewer waypoints costs far less; its clearance is proven
+    afterwards like any other.
+    """
+    pts = np.asarray(points, dtype=float)
+    n = pts.shape[0]
+    if n <= 2:
+        return pts
+    keep = [0]
+    i = 0
+    while i < n - 1:
+        lo, hi, step = i + 1, n - 1, 1  # lo: a verified end; gallop, then bisect
+        while lo < hi:
+            probe = min(hi, lo + step)
+            if not _within(pts, tolerance, i, probe):
+                hi = probe - 1
+                break
+            lo, step = probe, 2 * step
+        while lo < hi:
+            probe = (lo + hi + 1) // 2
+            if _within(pts, tolerance, i, probe):
+                lo = probe
+            else:
+                hi = probe - 1
+        keep.append(lo)
+        i = lo
+    return pts[keep]
+
+
+def _within(pts: FloatArray, tolerance: FloatArray, i: int, j: int) -> bool:
+    """Whether every point strictly between ``i`` and ``j`` is within its tolerance of ``i j``."""
+    if j <= i + 1:
+        return True
+    a, b = pts[i], pts[j]
+    inner = pts[i + 1 : j]
+    d = b - a
+    length2 = float(d @ d)
+    t = np.clip((inner - a) @ d / length2, 0.0, 1.0) if length2 > 0.0 else np.zeros(len(inner))
+    gap = np.linalg.norm(inner - (a + t[:, None] * d), axis=1)
+    return bool(np.all(gap <= tolerance[i + 1 : j]))

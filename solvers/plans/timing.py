@@ -84,6 +84,7 @@ def motion_clearance(
     deviation_weights: FloatArray,
     max_samples: int = 20_000,
     tolerance: float = 1e-9,
+    settle: float = 0.0,
 ) -> tuple[CheckResult, float]:
     """Guaranteed lower bound on the clearance along the whole motion.
 
@@ -94,25 +95,42 @@ def motion_clearance(
     error of a C2 function), and a robot point moves at most
     ``sum_j w_j |q_j - chord_j|`` for ``deviation_weights`` ``w`` (1 for x and
     y, the robot's reach for a heading); that bound is subtracted.
-    ``resolution`` [m] is the largest position step between samples.
+    ``resolution`` [m] is the largest position step between samples; the
+    first try takes 1/16 of those samples, and 4x more while the bound fails by
+    no more than the chords' deviation, or passes with a deviation above
+    ``settle`` [m] (0: the bound is always the one at ``resolution``).
     """
     peaks_v, _ = trajectory.max_abs(1)
     peaks_a, _ = trajectory.max_abs(2)
     weights = np.asarray(deviation_weights, dtype=float)
     k = weights.size
     speed_bound = float(np.sum(weights * peaks_v[:k]))
-    count = 2
+    bend = float(np.sum(weights * peaks_a[:k]))
+    finest = 2
     if speed_bound > 0.0:
-        count = max(2, math.ceil(trajectory.duration * speed_bound / resolution) + 1)
-    count = min(count, max_samples)
-    # uniform samples plus every breakpoint, so no chord straddles a knot
-    t = np.union1d(
-        np.linspace(trajectory.start_time, trajectory.end_time, count), trajectory.breakpoints
-    )
-    dt = float(np.max(np.diff(t)))
-    positions = trajectory.evaluate(t)[:, :k]
-    gaps = np.asarray(piece_clearance(positions), dtype=float)
-    deviation = float(np.sum(weights * peaks_a[:k])) * dt**2 / 8.0
+        finest = max(2, math.ceil(trajectory.duration * speed_bound / resolution) + 1)
+    finest = min(finest, max_samples)
+    # coarse first: a bound that passes is proven at any sampling; one that fails, but not
+    # by more than the chords' deviation, is refined (4x the samples) up to ``resolution``
+    count = min(finest, max(2, finest // 16))
+    while True:
+        # uniform samples plus every breakpoint, so no chord straddles a knot
+        t = np.union1d(
+            np.linspace(trajectory.start_time, trajectory.end_time, count),
+            trajectory.breakpoints,
+        )
+        dt = float(np.max(np.diff(t)))
+        positions = trajectory.evaluate(t)[:, :k]
+        gaps = np.asarray(piece_clearance(positions), dtype=float)
+        deviation = bend * dt**2 / 8.0
+        floor = required - tolerance * max(1.0, required)
+        passes = float(np.min(gaps)) - deviation >= floor
+        # the motion passes within ``deviation`` of each chord's nearest point: below the
+        # floor there, no finer sampling can prove it
+        hopeless = float(np.min(gaps)) + deviation < floor
+        if (passes and deviation <= settle) or hopeless or count >= finest:
+            break
+        count = min(finest, 4 * count)
     worst = int(np.argmin(gaps))
     bound = float(gaps[worst]) - deviation
     ok = math.isfinite(bound) and bound >= required - tolerance * max(1.0, required)

@@ -10,7 +10,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, box
 
-from solvers.plans import densify, motion_clearance, smooth_polyline, time_polyline
+from solvers.plans import (
+    densify,
+    motion_clearance,
+    simplify_polyline,
+    smooth_polyline,
+    time_polyline,
+)
 from solvers.trajectory import certify_motion
 
 WALL = box(4.0, 0.0, 6.0, 6.0)
@@ -93,3 +99,44 @@ def test_motion_clearance_is_a_lower_bound() -> None:
         deviation_weights=weights,
     )
     assert not failing.ok
+
+
+def _gap_to_piece(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    return float(LineString([a, b]).distance(Point(point)))
+
+
+def test_simplify_keeps_every_dropped_point_within_its_tolerance() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(30):
+        t = np.linspace(0.0, 1.0, int(rng.integers(3, 200)))
+        wiggle = rng.uniform(0.0, 2.0)
+        points = np.column_stack([10.0 * t, wiggle * np.sin(rng.uniform(1, 12) * t)])
+        tolerance = rng.uniform(0.0, 0.2, len(points))
+        kept = simplify_polyline(points, tolerance)
+        np.testing.assert_array_equal(kept[[0, -1]], points[[0, -1]])
+        index = [int(np.flatnonzero(np.all(points == k, axis=1))[0]) for k in kept]
+        assert index == sorted(index)
+        for i, j in itertools.pairwise(index):
+            for k in range(i + 1, j):
+                assert _gap_to_piece(points[k], points[i], points[j]) <= tolerance[k] + 1e-12
+    line = np.column_stack([np.linspace(0, 5, 50), np.zeros(50)])
+    assert len(simplify_polyline(line, np.full(50, 1e-9))) == 2
+    bent = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]])
+    assert len(simplify_polyline(bent, np.zeros(3))) == 3
+
+
+def test_motion_clearance_coarse_first_is_still_a_lower_bound() -> None:
+    motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
+    true_min = float(np.min(_free_radius(dense)))
+    for settle in (0.0, 1e-3, 1.0):
+        check, bound = motion_clearance(
+            motion.trajectory,
+            _piece_clearance,
+            0.5 * true_min,
+            resolution=0.05,
+            deviation_weights=np.ones(2),
+            settle=settle,
+        )
+        assert check.ok and bound <= true_min + 1e-12
+        assert bound >= true_min - max(settle, 1e-3)
