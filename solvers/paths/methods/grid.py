@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from solvers.errors import NoPath
-from solvers.paths._astar import Lattice, move_mask
+from solvers.paths._astar import Lattice, move_mask, prepared_lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
 from solvers.paths.raster import (
@@ -229,6 +229,10 @@ def _joints(
     k = cspace.slice_of(float(point[2])) if cspace.turning else 0
     joints: list[Joint] = []
     at_centre = lattice.centre(ci, cj) == (point[0], point[1]) and not lattice.blocked[k, ci, cj]
+    if at_centre and not cspace.turning:
+        # on the lattice already: the joining piece has length 0, and the dispatcher has
+        # checked the point's own clearance (>= problem.clearance, the robot's real shape)
+        return [((k, ci, cj), 0.0, [point, np.array([point[0], point[1]])])]
     reach = 0 if at_centre else 1  # a point at a free centre is on the lattice already
     for i in range(max(0, ci - reach), min(rows, ci + reach + 1)):
         for j in range(max(0, cj - reach), min(cols, cj + reach + 1)):
@@ -316,18 +320,25 @@ def _search(
     Raises :class:`NoPath` when the start's free region does not reach the goal.
     """
     diagonal = problem.connectivity == 8
-    moves = None
+    turn_cost = _turn_cost(problem, lattice.cspace)
+    ends = ([(node, c) for node, c, _ in starts], [(node, c) for node, c, _ in goals])
     if lattice.boundary is not None and lattice.parts is not None and lattice.boundary.any():
+        # freed boundary cells keep only their proven-clear moves: a private lattice
         base = move_mask(free, diagonal, problem.corner_cutting)[0]
         moves = clear_moves(
             lattice.parts, lattice.origin, lattice.resolution, free[0], lattice.boundary, base
         )[None]
-    search = Lattice(free, diagonal=diagonal, corner_cutting=problem.corner_cutting, moves=moves)
-    nodes, expanded, cost = search.search(
-        [(node, c) for node, c, _ in starts],
-        [(node, c) for node, c, _ in goals],
-        turn_cost=_turn_cost(problem, lattice.cspace),
-    )
+        search = Lattice(
+            free, diagonal=diagonal, corner_cutting=problem.corner_cutting, moves=moves
+        )
+        nodes, expanded, cost = search.search(*ends, turn_cost=turn_cost)
+        jump_points = search.jump_points
+    else:
+        with prepared_lattice(
+            free, diagonal=diagonal, corner_cutting=problem.corner_cutting
+        ) as prepared:
+            nodes, expanded, cost = prepared.search(*ends, turn_cost=turn_cost)
+            jump_points = prepared.jump_points
     if len(nodes) == 0:
         _, rows, cols = lattice.shape
         raise NoPath(
@@ -337,7 +348,7 @@ def _search(
             loc=("goal",),
             extras={"expanded": expanded},
         )
-    return nodes, expanded, cost, search.jump_points
+    return nodes, expanded, cost, jump_points
 
 
 def _trace(
