@@ -150,11 +150,17 @@ def plan_arm_request(request: ArmPlanRequest, max_samples: int) -> ArmPlanRespon
     certified = certify_motion(plan.motion, strict=request.strict, extra_checks=checks)
     body = body_fields(certified, "arm_sco", request.sample_rate, max_samples)
     diagnostics = body["diagnostics"]
-    diagnostics.formulation = (
-        "sequential convex optimization (TrajOpt-style: linearized FCL clearance, trust region, "
-        "l1 penalty), then time_optimal through the waypoints"
-    )
-    diagnostics.solver = "osqp + python-fcl + ompl (RRT-Connect seed)"
+    if plan.seed.endswith("(optimized)"):
+        diagnostics.formulation = (
+            "sequential convex optimization (TrajOpt-style: linearized FCL clearance, trust "
+            "region, l1 penalty), then time_optimal through the waypoints"
+        )
+    else:
+        diagnostics.formulation = (
+            "a polyline proven clear piece by piece (the straight line, or RRT-Connect with "
+            f"proven edges and shortcuts), then {plan.motion.formulation}"
+        )
+    diagnostics.solver = "compiled sphere bounds + python-fcl + osqp (SCO) + ompl (RRT-Connect)"
     diagnostics.iterations = plan.iterations
     diagnostics.timings.update(plan.timings)
     diagnostics.timings.update(

@@ -3,7 +3,7 @@
 from solvers.arm._certify import ClearanceProof, prove_clearance
 from solvers.arm._collision import CollisionModel, Contact
 from solvers.arm._model import ArmModel, LinkShape
-from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm
+from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm, polyline_proof, shortcut
 from solvers.arm._presets import ARM_PRESETS, arm_preset, preset_text
 from solvers.arm._scene import Scene
 from solvers.arm._scene import SceneObject as SceneItem
@@ -29,7 +29,9 @@ __all__ = [
     "disabled_pairs",
     "load_urdf",
     "plan_arm",
+    "polyline_proof",
     "pose_matrix",
     "preset_text",
     "prove_clearance",
+    "shortcut",
 ]

@@ -54,7 +54,14 @@ class ClearanceProof:
         return bool(self.lower_bound >= self.margin and self.self_lower_bound >= 0.0)
 
     def checks(self, describe: str) -> list[CheckResult]:
-        """The certificate lines: obstacles against the margin, links against zero."""
+        """The certificate lines: obstacles against the margin, links against zero.
+
+        ``tolerance = 0``: the proven bound already has FCL's tolerance taken
+        off, so ``ok`` is exactly ``bound >= required``; ``scale = max(1,
+        |required|)``; ``error = FCL_TOLERANCE``, how far each distance the bound
+        is built from may be from the exact one (subtracted, so the bound errs
+        low only).
+        """
         note = (
             f"proven lower bound along the whole motion ({self.samples} checked times: FCL "
             "distance less sum_i r_i |dq_i|)"
@@ -69,6 +76,9 @@ class ClearanceProof:
                 self.lower_bound >= self.margin,
                 t=self.t,
                 note=f"robot to obstacles: {note}; nearest: {describe}",
+                tolerance=0.0,
+                scale=max(1.0, abs(self.margin)),
+                error=FCL_TOLERANCE,
             ),
             CheckResult(
                 "clearance",
@@ -78,6 +88,9 @@ class ClearanceProof:
                 max(-self.self_lower_bound, 0.0),
                 self.self_lower_bound >= 0.0,
                 note=f"non-adjacent links not disabled by the SRDF: {note}",
+                tolerance=0.0,
+                scale=1.0,
+                error=FCL_TOLERANCE,
             ),
         ]
 
@@ -211,20 +224,12 @@ def _distances(
     configuration where a pair of another kind comes closer is measured by FCL.
     """
     todo = np.flatnonzero(~done)
-    poses = model.arm.shape_poses(q[todo])
-    bounds_env, bounds_self = model.batch_bounds(poses)
-    for bounds, exact, out, index in (
-        (bounds_env, model.env_exact, d_env, 0),
-        (bounds_self, model.self_exact, d_self, 1),
-    ):
-        if bounds.shape[1] == 0:
-            out[todo] = np.inf
-            continue
-        best = bounds[:, exact].min(axis=1) if exact.any() else np.full(todo.size, np.inf)
-        loose = ~exact
-        if loose.any():
-            for j in np.flatnonzero((bounds[:, loose] < best[:, None]).any(axis=1)):
-                found = model.split_nearest(poses[j], (bounds_env[j], bounds_self[j]))[index]
-                best[j] = np.inf if found is None else found.distance
+    minima = model.fast.minima(q[todo])
+    for exact, loose, out, index in ((0, 1, d_env, 0), (2, 3, d_self, 1)):
+        best = minima[:, exact].copy()
+        for j in np.flatnonzero(minima[:, loose] < best):
+            poses = model.arm.shape_poses(q[todo[j]])[0]
+            found = model.split_nearest(poses)[index]
+            best[j] = np.inf if found is None else found.distance
         out[todo] = best - FCL_TOLERANCE
     return d_env, d_self

@@ -1,11 +1,14 @@
-"""Compiled (numba) pass/fail clearance test of one configuration, for the sampling planner.
+"""Compiled (numba) clearance bounds: a pass/fail test and batched minima.
 
 The same lower bounds as :meth:`CollisionModel.batch_bounds` (bounding sphere of
 each robot shape against the closed-form signed distance of its centre to each
 obstacle, and sphere-sphere between links), with forward kinematics of the
-joint chain, in one loop that stops at the first pair below the threshold.
-It is the only implementation of this fast test; tests compare it with the
-numpy bounds (which the proof uses) on random configurations.
+joint chain. :func:`_clears` stops at the first pair below a threshold (the
+sampling planner's state test); :func:`_minima` gives, per configuration of a
+batch, the smallest bound over the exact pairs (a robot sphere against a
+sphere, box or cylinder, and sphere against sphere: the signed distance) and
+over the others (the proof measures those with FCL when they come closer).
+Tests compare both with the numpy bounds and with FCL on random configurations.
 """
 
 from __future__ import annotations
@@ -20,25 +23,22 @@ from solvers._numba import numba
 if TYPE_CHECKING:
     from solvers.arm._collision import CollisionModel
 
-__all__ = ["clears", "warm_up"]
+__all__ = ["FastCheck", "clears", "warm_up"]
 
 FloatArray = NDArray[np.float64]
 
 
 @numba.njit(cache=True)
-def _centres(
-    q: FloatArray,
-    origins: FloatArray,
-    axes: FloatArray,
-    prismatic: NDArray[np.bool_],
-    frame: NDArray[np.int64],
-    local: FloatArray,
+def _frames(
+    q: FloatArray, origins: FloatArray, axes: FloatArray, prismatic: NDArray[np.bool_]
 ) -> FloatArray:
+    """Every chain frame ``(dof + 1, 4, 4)`` of configuration ``q``."""
     dof = q.size
     frames = np.zeros((dof + 1, 4, 4))
     for i in range(4):
         frames[0, i, i] = 1.0
     motion = np.eye(4)
+    tmp = np.empty((4, 4))
     for i in range(dof):
         x, y, z = axes[i, 0], axes[i, 1], axes[i, 2]
         motion[:, :] = 0.0
@@ -61,7 +61,25 @@ def _centres(
             motion[2, 0] = z * x * t - y * s
             motion[2, 1] = z * y * t + x * s
             motion[2, 2] = c + z * z * t
-        frames[i + 1] = frames[i] @ origins[i] @ motion
+        # frames[i + 1] = frames[i] @ origins[i] @ motion, without temporaries
+        for r in range(4):
+            for c2 in range(4):
+                acc = 0.0
+                for m in range(4):
+                    acc += frames[i, r, m] * origins[i, m, c2]
+                tmp[r, c2] = acc
+        for r in range(4):
+            for c2 in range(4):
+                acc = 0.0
+                for m in range(4):
+                    acc += tmp[r, m] * motion[m, c2]
+                frames[i + 1, r, c2] = acc
+    return frames
+
+
+@numba.njit(cache=True)
+def _points(frames: FloatArray, frame: NDArray[np.int64], local: FloatArray) -> FloatArray:
+    """Points ``local[k]`` fixed to chain frame ``frame[k]``, in the base frame ``(K, 3)``."""
     out = np.empty((frame.size, 3))
     for k in range(frame.size):
         f = frames[frame[k]]
@@ -73,76 +91,291 @@ def _centres(
 
 
 @numba.njit(cache=True)
-def _clears(
-    q: FloatArray,
-    origins: FloatArray,
-    axes: FloatArray,
-    prismatic: NDArray[np.bool_],
-    frame: NDArray[np.int64],
-    local: FloatArray,
-    radius: FloatArray,
-    env_shape: NDArray[np.int64],
+def _env_bound(
+    k: int,
+    centre: FloatArray,
     env_kind: NDArray[np.int64],
     env_rot_t: FloatArray,
     env_origin: FloatArray,
     env_dims: FloatArray,
-    self_a: NDArray[np.int64],
-    self_b: NDArray[np.int64],
+) -> float:
+    """Signed distance (box, cylinder, sphere) or lower bound of a point to pair k's obstacle."""
+    g0 = centre[0] - env_origin[k, 0]
+    g1 = centre[1] - env_origin[k, 1]
+    g2 = centre[2] - env_origin[k, 2]
+    p0 = env_rot_t[k, 0, 0] * g0 + env_rot_t[k, 0, 1] * g1 + env_rot_t[k, 0, 2] * g2
+    p1 = env_rot_t[k, 1, 0] * g0 + env_rot_t[k, 1, 1] * g1 + env_rot_t[k, 1, 2] * g2
+    p2 = env_rot_t[k, 2, 0] * g0 + env_rot_t[k, 2, 1] * g1 + env_rot_t[k, 2, 2] * g2
+    kind = env_kind[k]
+    if kind == 0:  # box, half sizes
+        e0 = abs(p0) - env_dims[k, 0]
+        e1 = abs(p1) - env_dims[k, 1]
+        e2 = abs(p2) - env_dims[k, 2]
+        outside = max(e0, 0.0) ** 2 + max(e1, 0.0) ** 2 + max(e2, 0.0) ** 2
+        return float(np.sqrt(outside) + min(max(e0, max(e1, e2)), 0.0))
+    if kind == 1:  # cylinder: radius, half height
+        radial = np.sqrt(p0 * p0 + p1 * p1) - env_dims[k, 0]
+        axial = abs(p2) - env_dims[k, 1]
+        return float(
+            np.sqrt(max(radial, 0.0) ** 2 + max(axial, 0.0) ** 2) + min(max(radial, axial), 0.0)
+        )
+    # sphere (2) or bounding sphere (3): radius
+    return float(np.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - env_dims[k, 0])
+
+
+@numba.njit(cache=True)
+def _gap(a: FloatArray, b: FloatArray) -> float:
+    g0 = a[0] - b[0]
+    g1 = a[1] - b[1]
+    g2 = a[2] - b[2]
+    return float(np.sqrt(g0 * g0 + g1 * g1 + g2 * g2))
+
+
+@numba.njit(cache=True)
+def _scan(
+    q: FloatArray,
+    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
+    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    env: tuple[
+        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
+    ],
+    env_blocks: NDArray[np.int64],
+    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
+    own_blocks: NDArray[np.int64],
     self_allowance: float,
+    cap: float,
+    stop: float,
+) -> FloatArray:
+    """Smallest bounds of one configuration: exact env, other env, exact self, other self.
+
+    Shapes on one chain frame form a group inside one bounding sphere; a block
+    (one group against one obstacle, or two groups) whose group bound is at
+    least ``cap``, or at least what both columns hold already, is skipped (the
+    skipped bound joins the columns when it is below ``cap``'s side only: each
+    value returned is a lower bound of its column's minimum, exact when below
+    ``cap``). ``stop``: return as soon as a value falls below it.
+    """
+    origins, axes, prismatic = chain
+    frame, local, radius = shapes
+    gframe, glocal, gradius = groups
+    env_shape, env_kind, env_rot_t, env_origin, env_dims, env_exact = env
+    self_a, self_b, self_exact = own
+    frames = _frames(q, origins, axes, prismatic)
+    centres = _points(frames, frame, local)
+    gcentres = _points(frames, gframe, glocal)
+    out = np.full(4, np.inf)
+    for blk in range(env_blocks.shape[0]):
+        k0, k1, g = env_blocks[blk, 0], env_blocks[blk, 1], env_blocks[blk, 2]
+        gb = _env_bound(k0, gcentres[g], env_kind, env_rot_t, env_origin, env_dims) - gradius[g]
+        if gb >= cap:
+            out[0] = min(out[0], gb)
+            out[1] = min(out[1], gb)
+            continue
+        mix = env_blocks[blk, 3]
+        if (mix == 1 or gb >= out[0]) and (mix == 0 or gb >= out[1]):
+            continue
+        for k in range(k0, k1):
+            s = env_shape[k]
+            d = _env_bound(k, centres[s], env_kind, env_rot_t, env_origin, env_dims) - radius[s]
+            col = 0 if env_exact[k] else 1
+            if d < out[col]:
+                out[col] = d
+                if d < stop:
+                    return out
+    for blk in range(own_blocks.shape[0]):
+        k0, k1 = own_blocks[blk, 0], own_blocks[blk, 1]
+        ga, gb_ = own_blocks[blk, 2], own_blocks[blk, 3]
+        gb = _gap(gcentres[ga], gcentres[gb_]) - gradius[ga] - gradius[gb_] + self_allowance
+        if gb >= cap:
+            out[2] = min(out[2], gb)
+            out[3] = min(out[3], gb)
+            continue
+        mix = own_blocks[blk, 4]
+        if (mix == 1 or gb >= out[2]) and (mix == 0 or gb >= out[3]):
+            continue
+        for k in range(k0, k1):
+            a, b = self_a[k], self_b[k]
+            d = _gap(centres[a], centres[b]) - radius[a] - radius[b] + self_allowance
+            col = 2 if self_exact[k] else 3
+            if d < out[col]:
+                out[col] = d
+                if d < stop:
+                    return out
+    return out
+
+
+@numba.njit(cache=True)
+def _minima(
+    qs: FloatArray,
+    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
+    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    env: tuple[
+        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
+    ],
+    env_blocks: NDArray[np.int64],
+    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
+    own_blocks: NDArray[np.int64],
+    self_allowance: float,
+) -> FloatArray:
+    """:func:`_scan` without cap or stop (exact minima) for every row of ``qs``: ``(N, 4)``."""
+    out = np.empty((qs.shape[0], 4))
+    for n in range(qs.shape[0]):
+        out[n] = _scan(
+            qs[n],
+            chain,
+            shapes,
+            groups,
+            env,
+            env_blocks,
+            own,
+            own_blocks,
+            self_allowance,
+            np.inf,
+            -np.inf,
+        )
+    return out
+
+
+@numba.njit(cache=True)
+def _pair(
+    q: FloatArray,
+    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
+    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    env: tuple[
+        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
+    ],
+    env_blocks: NDArray[np.int64],
+    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
+    own_blocks: NDArray[np.int64],
+    self_allowance: float,
+    cap: float,
+    stop: float,
+) -> tuple[float, float]:
+    """Lower bounds of the environment and self clearance (exact below ``cap``)."""
+    m = _scan(q, chain, shapes, groups, env, env_blocks, own, own_blocks, self_allowance, cap, stop)
+    return min(m[0], m[1]), min(m[2], m[3])
+
+
+@numba.njit(cache=True)
+def _segment_clear(
+    a: FloatArray,
+    b: FloatArray,
+    lever: FloatArray,
     threshold: float,
+    sample_threshold: float,
+    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
+    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    env: tuple[
+        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
+    ],
+    env_blocks: NDArray[np.int64],
+    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
+    own_blocks: NDArray[np.int64],
+    self_allowance: float,
 ) -> bool:
-    centres = _centres(q, origins, axes, prismatic, frame, local)
-    for k in range(env_shape.size):
-        s = env_shape[k]
-        p = np.empty(3)
-        for r in range(3):
-            p[r] = 0.0
-            for j in range(3):
-                p[r] += env_rot_t[k, r, j] * (centres[s, j] - env_origin[k, j])
-        kind = env_kind[k]
-        if kind == 0:  # box, half sizes
-            outside = 0.0
-            inside = -1e300
-            for r in range(3):
-                e = abs(p[r]) - env_dims[k, r]
-                if e > 0.0:
-                    outside += e * e
-                inside = max(inside, e)
-            d = np.sqrt(outside) + min(inside, 0.0)
-        elif kind == 1:  # cylinder: radius, half height
-            radial = np.sqrt(p[0] * p[0] + p[1] * p[1]) - env_dims[k, 0]
-            axial = abs(p[2]) - env_dims[k, 1]
-            d = np.sqrt(max(radial, 0.0) ** 2 + max(axial, 0.0) ** 2) + min(max(radial, axial), 0.0)
-        else:  # sphere (2) or bounding sphere (3): radius
-            d = np.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - env_dims[k, 0]
-        if d - radius[s] < threshold:
+    """Prove the straight joint motion ``a -> b`` clears ``threshold``, or say it may not.
+
+    First the points at ``S <= 5 cm`` spacing in bit-reversed order (a collision
+    shows early), then intervals: ``[u, v]`` holds when
+    ``(d_u + d_v - S) / 2 >= threshold`` (environment; ``2 S`` for self pairs,
+    ``S = sum_i lever_i |b_i - a_i| (v - u)``, the sweep bound of the proof);
+    otherwise its midpoint is checked (below ``threshold``: not clear) and both
+    halves are tried. An interval shorter than ``1e-7`` that still fails is a failure.
+    The ``d`` are lower bounds (:func:`_scan`), so ``True`` is a proof. Every
+    point checked must clear ``sample_threshold >= threshold`` (a sampling
+    planner asks a little more of its points, so that few bisections prove the
+    pieces between them).
+    """
+    dof = a.size
+    total = 0.0
+    for i in range(dof):
+        total += lever[i] * abs(b[i] - a[i])
+    cap = threshold + total + 0.05
+    args = (chain, shapes, groups, env, env_blocks, own, own_blocks)
+    n = 1
+    while total / n > 0.05 and n < 4096:
+        n *= 2
+    env_d = np.empty(n + 1)
+    own_d = np.empty(n + 1)
+    q = np.empty(dof)
+    for step in range(n + 1):
+        # bit-reversed order of 0..n-1, then n
+        if step == n:
+            k = n
+        else:
+            k, rest, bit = 0, step, n >> 1
+            while bit > 0:
+                if rest & 1:
+                    k += bit
+                rest >>= 1
+                bit >>= 1
+        u = k / n
+        for i in range(dof):
+            q[i] = a[i] + u * (b[i] - a[i])
+        e, o = _pair(q, *args, self_allowance, cap, sample_threshold)
+        if e < sample_threshold or o < sample_threshold:
             return False
-    for k in range(self_a.size):
-        a, b = self_a[k], self_b[k]
-        g0 = centres[a, 0] - centres[b, 0]
-        g1 = centres[a, 1] - centres[b, 1]
-        g2 = centres[a, 2] - centres[b, 2]
-        if (
-            np.sqrt(g0 * g0 + g1 * g1 + g2 * g2) - radius[a] - radius[b] + self_allowance
-            < threshold
-        ):
-            return False
+        env_d[k] = e
+        own_d[k] = o
+    stack = np.empty((256, 6))
+    top = 0
+    for k in range(n):
+        stack[top] = (k / n, (k + 1) / n, env_d[k], env_d[k + 1], own_d[k], own_d[k + 1])
+        top += 1
+        while top > 0:
+            top -= 1
+            u, v, eu, ev, su, sv = stack[top]
+            sweep = total * (v - u)
+            if (eu + ev - sweep) / 2.0 >= threshold and (su + sv - 2.0 * sweep) / 2.0 >= threshold:
+                continue
+            if v - u < 1e-7 or top + 2 > stack.shape[0]:
+                return False
+            m = 0.5 * (u + v)
+            for i in range(dof):
+                q[i] = a[i] + m * (b[i] - a[i])
+            em, sm = _pair(q, *args, self_allowance, cap, sample_threshold)
+            if em < sample_threshold or sm < sample_threshold:
+                return False
+            stack[top] = (u, m, eu, em, su, sm)
+            stack[top + 1] = (m, v, em, ev, sm, sv)
+            top += 2
     return True
 
 
 class FastCheck:
-    """The compiled test bound to one collision model's arrays."""
+    """The compiled tests bound to one collision model's arrays."""
 
     def __init__(self, model: CollisionModel) -> None:
-        """Gather the chain, shapes and pair data of ``model`` (a :class:`CollisionModel`)."""
+        """Gather the chain, shapes, groups and pair blocks of ``model``."""
         arm = model.arm
         chain = arm.chain
-        self.origins = np.ascontiguousarray(chain.origins)
-        self.axes = np.ascontiguousarray(chain.axes)
-        self.prismatic = np.array(chain.prismatic, dtype=np.bool_)
-        self.frame = np.array([s.frame for s in arm.shapes], dtype=np.int64)
-        self.local = np.array([s.shape.pose[:3, 3] for s in arm.shapes])
-        self.radius = np.asarray(model.robot_radius, dtype=np.float64)
+        self.chain = (
+            np.ascontiguousarray(chain.origins, dtype=np.float64),
+            np.ascontiguousarray(chain.axes, dtype=np.float64),
+            np.array(chain.prismatic, dtype=np.bool_).reshape(-1),
+        )
+        frame = np.array([s.frame for s in arm.shapes], dtype=np.int64).reshape(-1)
+        local = np.array([s.shape.pose[:3, 3] for s in arm.shapes], dtype=np.float64)
+        radius = np.asarray(model.robot_radius, dtype=np.float64).reshape(-1)
+        self.shapes = (frame, local.reshape(-1, 3), radius)
+        # one group per chain frame: the bounding sphere of its shapes' bounding spheres
+        gframe = np.unique(frame)
+        group_of = np.searchsorted(gframe, frame)
+        glocal = np.zeros((gframe.size, 3))
+        gradius = np.zeros(gframe.size)
+        for g in range(gframe.size):
+            members = np.flatnonzero(group_of == g)
+            lo, hi = local[members].min(axis=0), local[members].max(axis=0)
+            glocal[g] = 0.5 * (lo + hi)
+            gradius[g] = float(
+                np.max(np.linalg.norm(local[members] - glocal[g], axis=1) + radius[members])
+            )
+            gradius[g] += 1e-12 * max(1.0, gradius[g])
+        self.groups = (gframe.astype(np.int64), glocal, gradius)
         pb = model.pair_bounds
         n = pb.count
         kind = np.full(n, 3, dtype=np.int64)
@@ -155,37 +388,102 @@ class FastCheck:
         dims[pb.cylinder, 1] = pb.cyl_half
         kind[pb.sphere] = 2
         dims[pb.sphere, 0] = pb.sph_radius
-        self.env_shape = np.asarray(model.env_shape, dtype=np.int64)
-        self.env_kind = kind
-        self.env_rot_t = np.ascontiguousarray(pb.rotation_t)
-        self.env_origin = np.ascontiguousarray(pb.origin)
-        self.env_dims = dims
-        self.self_a = np.asarray(model.self_a, dtype=np.int64)
-        self.self_b = np.asarray(model.self_b, dtype=np.int64)
+        env_shape = np.asarray(model.env_shape, dtype=np.int64).reshape(-1)
+        env_object = np.asarray(model.env_object, dtype=np.int64).reshape(-1)
+        order = np.lexsort((env_object, group_of[env_shape])) if n else np.zeros(0, np.int64)
+        self.env = (
+            env_shape[order],
+            kind[order],
+            np.ascontiguousarray(pb.rotation_t.reshape(-1, 3, 3)[order]),
+            np.ascontiguousarray(pb.origin.reshape(-1, 3)[order]),
+            np.ascontiguousarray(dims[order]),
+            np.asarray(model.env_exact, dtype=np.bool_).reshape(-1)[order],
+        )
+        self.env_blocks = _blocks(group_of[env_shape[order]], env_object[order], None, self.env[5])
+        self_a = np.asarray(model.self_a, dtype=np.int64).reshape(-1)
+        self_b = np.asarray(model.self_b, dtype=np.int64).reshape(-1)
+        ga, gb = group_of[self_a], group_of[self_b]
+        order = np.lexsort((gb, ga)) if self_a.size else np.zeros(0, np.int64)
+        self.own = (
+            self_a[order],
+            self_b[order],
+            np.asarray(model.self_exact, dtype=np.bool_).reshape(-1)[order],
+        )
+        self.own_blocks = _blocks(ga[order], gb[order], gb[order], self.own[2])
         self.self_allowance = float(model.self_allowance)
+        self.lever = np.ascontiguousarray(arm.lever, dtype=np.float64)
+
+    def _args(self) -> tuple[object, ...]:
+        return (
+            self.chain,
+            self.shapes,
+            self.groups,
+            self.env,
+            self.env_blocks,
+            self.own,
+            self.own_blocks,
+            self.self_allowance,
+        )
 
     def __call__(self, q: FloatArray, threshold: float) -> bool:
         """Tell whether every pair's lower bound at ``q`` is at least ``threshold`` [m]."""
+        t = float(threshold)
+        m = _scan(np.ascontiguousarray(q, dtype=np.float64), *self._args(), t, t)
+        return bool(m.min() >= t)
+
+    def minima(self, qs: FloatArray) -> FloatArray:
+        """Smallest pair bounds of each configuration of ``qs`` ``(N, dof)``: ``(N, 4)`` [m].
+
+        Columns: exact environment pairs (signed distance), other environment
+        pairs (a lower bound), exact self pairs, other self pairs (self pairs
+        with the self allowance added, as :meth:`CollisionModel.batch_bounds`).
+        """
+        qs = np.ascontiguousarray(np.atleast_2d(qs), dtype=np.float64)
+        return np.asarray(_minima(qs, *self._args()))
+
+    def segment(
+        self, a: FloatArray, b: FloatArray, threshold: float, sample_threshold: float | None = None
+    ) -> bool:
+        """Tell whether the straight motion ``a -> b`` is proven to clear ``threshold`` [m].
+
+        Uses the lower bounds only (exact for spheres against primitives), so a
+        ``True`` is a proof; a ``False`` may be a pessimist's (loose pairs).
+        ``sample_threshold`` (default ``threshold``): what every checked point clears.
+        """
+        args = self._args()
         return bool(
-            _clears(
-                np.ascontiguousarray(q, dtype=np.float64),
-                self.origins,
-                self.axes,
-                self.prismatic,
-                self.frame,
-                self.local,
-                self.radius,
-                self.env_shape,
-                self.env_kind,
-                self.env_rot_t,
-                self.env_origin,
-                self.env_dims,
-                self.self_a,
-                self.self_b,
-                self.self_allowance,
+            _segment_clear(
+                np.ascontiguousarray(a, dtype=np.float64),
+                np.ascontiguousarray(b, dtype=np.float64),
+                self.lever,
                 float(threshold),
+                float(threshold if sample_threshold is None else sample_threshold),
+                *args,
             )
         )
+
+
+def _blocks(
+    first: NDArray[np.int64],
+    second: NDArray[np.int64],
+    group_b: NDArray[np.int64] | None,
+    exact: NDArray[np.bool_],
+) -> NDArray[np.int64]:
+    """Runs of equal ``(first, second)`` in sorted pair lists.
+
+    Rows ``[start, end, group(, group_b), mix]``; ``mix``: 0 every pair exact,
+    1 none, 2 some.
+    """
+    width = 4 if group_b is None else 5
+    if first.size == 0:
+        return np.zeros((0, width), dtype=np.int64)
+    change = np.flatnonzero((np.diff(first) != 0) | (np.diff(second) != 0)) + 1
+    starts = np.concatenate([[0], change])
+    ends = np.concatenate([change, [first.size]])
+    counts = np.add.reduceat(exact.astype(np.int64), starts)
+    mix = np.where(counts == ends - starts, 0, np.where(counts == 0, 1, 2))
+    rows = [starts, ends, first[starts]] + ([] if group_b is None else [group_b[starts]]) + [mix]
+    return np.ascontiguousarray(np.stack(rows, axis=1), dtype=np.int64)
 
 
 def clears(model: CollisionModel, q: FloatArray, threshold: float) -> bool:
@@ -193,23 +491,34 @@ def clears(model: CollisionModel, q: FloatArray, threshold: float) -> bool:
     return FastCheck(model)(q, threshold)
 
 
-def warm_up() -> None:
-    """Compile (or load) the kernel on a one-joint chain with one box and one self pair."""
-    _clears(
-        np.zeros(1),
-        np.eye(4)[None].copy(),
-        np.array([[0.0, 0.0, 1.0]]),
-        np.zeros(1, dtype=np.bool_),
-        np.array([1, 1], dtype=np.int64),
-        np.zeros((2, 3)),
-        np.full(2, 0.1),
-        np.array([0], dtype=np.int64),
-        np.array([0], dtype=np.int64),
+def _warm_check() -> FastCheck:
+    """A :class:`FastCheck` of a one-joint chain with one box and one self pair."""
+    check = FastCheck.__new__(FastCheck)
+    check.chain = (np.eye(4)[None].copy(), np.array([[0.0, 0.0, 1.0]]), np.zeros(1, np.bool_))
+    check.shapes = (np.array([1, 1], np.int64), np.zeros((2, 3)), np.full(2, 0.1))
+    check.groups = (np.array([1], np.int64), np.zeros((1, 3)), np.full(1, 0.1))
+    check.env = (
+        np.array([0], np.int64),
+        np.array([0], np.int64),
         np.eye(3)[None].copy(),
         np.zeros((1, 3)),
         np.ones((1, 3)),
-        np.array([0], dtype=np.int64),
-        np.array([1], dtype=np.int64),
-        0.0,
-        0.0,
+        np.ones(1, np.bool_),
     )
+    check.env_blocks = np.array([[0, 1, 0, 0]], np.int64)
+    check.own = (np.array([0], np.int64), np.array([1], np.int64), np.ones(1, np.bool_))
+    check.own_blocks = np.array([[0, 1, 0, 0, 0]], np.int64)
+    check.self_allowance = 0.0
+    check.lever = np.ones(1)
+    return check
+
+
+def warm_up() -> None:
+    """Compile (or load) the kernels on a one-joint chain with one box and one self pair."""
+    check = _warm_check()
+    check(np.zeros(1), 0.0)
+    check.minima(np.zeros((1, 1)))
+    check.segment(np.zeros(1), np.full(1, 0.1), 0.0, 0.0)
+    from solvers.arm._tree import warm_up as warm_up_tree
+
+    warm_up_tree()

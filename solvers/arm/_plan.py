@@ -1,17 +1,22 @@
-"""Collision-free arm motion: seeds, sequential convex optimization, timing, proof.
+"""Collision-free arm motion: seeds, shortcuts, sequential convex optimization, timing, proof.
 
 1. Start and goal must clear ``margin`` (else :class:`StartInCollision` /
    :class:`GoalInCollision` naming the link, the object and the depth).
-2. Seeds in order: the straight line in joint space; two detours (the line's
-   midpoint pushed along fixed random directions); OMPL RRT-Connect with our
-   collision model. Each is optimized by :func:`optimize_path` to clear
-   ``margin + safety``; the first that does, and whose dense polyline check
-   passes, is timed.
-3. Timing: ``time_optimal`` through the waypoints (:func:`plan_trajectory`),
-   onto the velocity/acceleration (and jerk) limits.
-4. Proof: :func:`prove_clearance` on the returned polynomial; when its bound
-   misses ``margin`` the waypoints are densified (the timed spline hugs the
-   polyline closer) and the motion is timed and proven again.
+2. The straight line in joint space, when its polyline is proven clear
+   (:func:`polyline_proof`: the same bound as the certificate, on the
+   piecewise-linear path), is the answer's path.
+3. Otherwise OMPL RRT-Connect with our compiled collision test (restarted with
+   new seeds while the budget lasts), whose path is shortened by random
+   shortcuts that keep the polyline proven clear.
+4. Timing on a proven polyline: ``time_optimal`` rest to rest along each straight
+   piece (``sync = "phase"``: the motion stays on the line), so the timed
+   motion is the proven polyline itself; the proof is then run on the returned
+   polynomial, as for any answer.
+5. When no polyline is proven (a seed grazes an obstacle), the seeds (the RRT
+   path, the straight line, two detours) are repaired by :func:`optimize_path`
+   (sequential convex optimization) to clear ``margin + safety``, timed by
+   ``time_optimal`` through the waypoints (the smooth spline), proven, and
+   densified when the proof misses ``margin``.
 """
 
 from __future__ import annotations
@@ -28,10 +33,20 @@ from solvers.arm._certify import ClearanceProof, prove_clearance
 from solvers.arm._collision import CollisionModel
 from solvers.arm._rrt import rrt_connect
 from solvers.arm._sco import optimize_path
-from solvers.errors import GoalInCollision, NoPath, SolverTimeout, StartInCollision, WaypathError
-from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
+from solvers.arm._tree import tree_connect
+from solvers.certificate import Promises
+from solvers.errors import (
+    GoalInCollision,
+    NoPath,
+    SolverFailed,
+    SolverTimeout,
+    StartInCollision,
+    WaypathError,
+)
+from solvers.trajectory import MotionResult, PiecewisePolynomial, TrajectorySpec, plan_trajectory
+from solvers.trajectory.time_optimal import JointLimits, State, time_optimal_two_state
 
-__all__ = ["ArmPlan", "check_endpoint", "plan_arm"]
+__all__ = ["ArmPlan", "check_endpoint", "plan_arm", "polyline_proof", "shortcut"]
 
 FloatArray = NDArray[np.float64]
 
@@ -39,6 +54,14 @@ FloatArray = NDArray[np.float64]
 SAFETY = 0.01
 #: Joint-space spacing [rad] of optimizer waypoints.
 WAYPOINT_SPACING = 0.15
+#: Clearance [m] the sampling planner's states keep beyond the margin.
+RRT_INFLATION = 0.002
+#: Share of the remaining budget the compiled RRT-Connect may take before OMPL's turn.
+TREE_SHARE = 0.6
+#: Share of the remaining budget the shortcuts may take.
+SHORTCUT_SHARE = 0.3
+#: Proven clearance [m] a polyline keeps beyond the margin (room for rounding in the timing).
+POLYLINE_SLACK = 1e-5
 
 
 @dataclass
@@ -131,6 +154,119 @@ def _seeds(
     return out
 
 
+def polyline_proof(model: CollisionModel, path: FloatArray, margin: float) -> ClearanceProof:
+    """The clearance proof of the piecewise-linear joint path ``path`` (a unit of time a piece)."""
+    h = np.arange(path.shape[0], dtype=float)
+    coefficients = np.stack([path[:-1], np.diff(path, axis=0)], axis=2)
+    return prove_clearance(model, h, coefficients, margin)
+
+
+def _polyline_clear(model: CollisionModel, path: FloatArray, margin: float) -> bool:
+    """Every piece proven clear of ``margin + POLYLINE_SLACK`` by the compiled segment test."""
+    threshold = margin + POLYLINE_SLACK
+    return all(model.fast.segment(a, b, threshold) for a, b in itertools.pairwise(path))
+
+
+def shortcut(
+    model: CollisionModel,
+    path: FloatArray,
+    margin: float,
+    *,
+    deadline: float,
+    attempts: int = 40,
+    seed: int = 7,
+) -> FloatArray:
+    """Shorten a proven-clear polyline by random shortcuts whose pieces are proven clear.
+
+    First drop every vertex whose neighbours see each other (one pass), then try
+    ``attempts`` random chords between points on two pieces (OMPL's
+    ``shortcutPath`` idea); a chord is kept when it is proven clear and shorter.
+    """
+    rng = np.random.default_rng(seed)
+    path = np.array(path, dtype=float)
+    now = time.perf_counter()
+    deadline = min(deadline, now + SHORTCUT_SHARE * max(deadline - now, 0.0))
+    k = 1
+    while k < path.shape[0] - 1 and time.perf_counter() < deadline:
+        if _polyline_clear(model, path[[k - 1, k + 1]], margin):
+            path = np.delete(path, k, axis=0)
+        else:
+            k += 1
+    for _ in range(attempts):
+        if path.shape[0] < 3 or time.perf_counter() > deadline:
+            break
+        i, j = np.sort(rng.choice(path.shape[0] - 1, size=2, replace=False))
+        if j - i < 1:
+            continue
+        a = path[i] + rng.uniform() * (path[i + 1] - path[i])
+        b = path[j] + rng.uniform() * (path[j + 1] - path[j])
+        old = np.vstack([a, path[i + 1 : j + 1], b])
+        if _length(np.stack([a, b])) >= _length(old) - 1e-9:
+            continue
+        if _polyline_clear(model, np.stack([a, b]), margin):
+            path = np.vstack([path[: i + 1], a, b, path[j + 1 :]])
+            keep = [0] + [
+                m for m in range(1, path.shape[0]) if np.abs(path[m] - path[m - 1]).max() > 1e-9
+            ]
+            path = path[keep]
+    return path
+
+
+def _length(path: FloatArray) -> float:
+    return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+
+
+def _time_polyline(
+    path: FloatArray, limits: dict[str, FloatArray | None], lower: FloatArray, upper: FloatArray
+) -> MotionResult:
+    """Time-optimal rest to rest along each straight piece (phase-synchronized: on the line)."""
+    dof = path.shape[1]
+    jerk = limits.get("jerk")
+    joint_limits = JointLimits(
+        np.asarray(limits["velocity"], dtype=float),
+        np.asarray(limits["acceleration"], dtype=float),
+        np.full(dof, math.inf) if jerk is None else np.asarray(jerk, dtype=float),
+    )
+    t0 = 0.0
+    pieces = []
+    boundary = []
+    for a, b in itertools.pairwise(path):
+        piece = time_optimal_two_state(
+            State.at_rest(a), State.at_rest(b), joint_limits, sync="phase", t0=t0
+        )
+        if not piece.formulation.endswith("sync = phase"):
+            raise SolverFailed("a straight piece could not be timed along its line", loc=())
+        pieces.append(piece)
+        boundary += piece.promises.boundary
+        t0 = piece.trajectory.end_time
+    first = pieces[0].promises
+    promises = Promises(
+        boundary=boundary,
+        continuity_order=min(p.promises.continuity_order for p in pieces),
+        limits=first.limits,
+        position_bounds=(lower, upper),
+    )
+    return MotionResult(
+        trajectory=PiecewisePolynomial.concatenate([p.trajectory for p in pieces]),
+        promises=promises,
+        formulation=(
+            f"time-optimal rest to rest along each of {len(pieces)} straight joint-space "
+            f"piece(s), sync = phase ({pieces[0].formulation})"
+        ),
+        solver=pieces[0].solver,
+        timings={"solve": sum(p.timings.get("solve", 0.0) for p in pieces)},
+    )
+
+
+def _timeout(time_budget: float, tried: list[str]) -> SolverTimeout:
+    return SolverTimeout(
+        f"no certified motion within time_budget = {time_budget:g} s (tried: "
+        f"{'; '.join(tried) or 'nothing'})",
+        loc=("time_budget",),
+        extras={"tried": tried},
+    )
+
+
 def plan_arm(
     model: CollisionModel,
     start: FloatArray,
@@ -148,66 +284,149 @@ def plan_arm(
     )
     # the ends are fixed: aim between the margin and what the ends themselves clear
     target = min(margin + SAFETY, margin + 0.9 * (ends - margin))
-    tried: list[str] = []
-    timings: dict[str, float] = {}
-    iterations = 0
-    seeds = _seeds(start, goal, model)
-    stages: list[tuple[str, FloatArray | None, float]] = [
-        (seeds[0][0], seeds[0][1], 0.2),
-        ("rrt_connect", None, 0.85),
-        (seeds[1][0], seeds[1][1], 0.5),
-        (seeds[2][0], seeds[2][1], 1.0),
-    ]
-    for name, seed, share in stages:
-        now = time.perf_counter()
-        if now > deadline:
-            raise SolverTimeout(
-                f"no certified motion within time_budget = {time_budget:g} s (tried: "
-                f"{'; '.join(tried) or 'nothing'})",
-                loc=("time_budget",),
-                extras={"tried": tried},
-            )
-        stage_deadline = now + share * (deadline - now)
-        if seed is None:
-            loose = margin + 0.25 * (target - margin)  # narrow passages: the optimizer widens
-            rrt = rrt_connect(model, start, goal, loose, time_limit=0.7 * (stage_deadline - now))
-            timings["rrt_connect"] = rrt.seconds
-            if rrt.path is None:
-                tried.append(f"rrt_connect (no path in {rrt.seconds:.3g} s, {rrt.checks} checks)")
-                continue
-            seed = _resample(rrt.path, WAYPOINT_SPACING)
+    state = _Search(model, limits, margin, deadline, began)
+    line = np.stack([start, goal])
+    t0 = time.perf_counter()
+    if _polyline_clear(model, line, margin):
+        state.timings["straight_line"] = time.perf_counter() - t0
+        plan = state.finish_polyline("straight_line", line)
+        if plan is not None:
+            return plan
+    else:
+        state.timings["straight_line"] = time.perf_counter() - t0
+        state.tried.append("straight_line (not proven clear)")
+    repair: list[tuple[str, FloatArray]] = []
+    inflation = margin + min(RRT_INFLATION, 0.5 * (ends - margin))
+    lim = model.arm.robot.limits
+    now = time.perf_counter()
+    tree = tree_connect(
+        model.fast,
+        start,
+        goal,
+        lim.lower,
+        lim.upper,
+        margin + POLYLINE_SLACK,
+        inflation,
+        deadline=now + TREE_SHARE * (deadline - now),
+    )
+    state.timings["rrt_connect (compiled)"] = tree.seconds
+    if tree.path is not None:
         t0 = time.perf_counter()
-        if _dense_ok(model, seed, target) and name != "rrt_connect":
+        path = shortcut(model, tree.path, margin, deadline=deadline)
+        state.timings["shortcut"] = time.perf_counter() - t0
+        plan = state.finish_polyline("rrt_connect (compiled, proven edges)", path)
+        if plan is not None:
+            return plan
+    else:
+        state.tried.append(
+            f"rrt_connect (compiled; no path in {tree.seconds:.3g} s, {tree.nodes} nodes)"
+        )
+    now = time.perf_counter()
+    if now < deadline - 0.05 * time_budget:
+        name = "rrt_connect (OMPL)"
+        rrt = rrt_connect(
+            model, start, goal, inflation, time_limit=0.8 * (deadline - now), simplify=False
+        )
+        state.timings[name] = rrt.seconds
+        if rrt.path is None:
+            state.tried.append(f"{name} (no path in {rrt.seconds:.3g} s, {rrt.checks} checks)")
+        elif _polyline_clear(model, rrt.path, margin):
+            t0 = time.perf_counter()
+            path = shortcut(model, rrt.path, margin, deadline=deadline)
+            state.timings["shortcut"] = time.perf_counter() - t0
+            plan = state.finish_polyline(name, path)
+            if plan is not None:
+                return plan
+        else:
+            state.tried.append(f"{name} (its polyline is not proven clear: repair)")
+            repair.append((name, rrt.path))
+    seeds = _seeds(start, goal, model)
+    repair += [(n, sd) for n, sd in seeds]
+    for name, seed in repair:
+        if time.perf_counter() > deadline:
+            raise _timeout(time_budget, state.tried)
+        plan = state.repair(name, _resample(seed, WAYPOINT_SPACING), target)
+        if plan is not None:
+            return plan
+    if time.perf_counter() > deadline:
+        raise _timeout(time_budget, state.tried)
+    raise NoPath(
+        f"no collision-free motion found clearing margin = {margin:g} m; tried: "
+        f"{'; '.join(state.tried)}",
+        loc=("goal",),
+        extras={"tried": state.tried},
+    )
+
+
+class _Search:
+    """What one planning call has tried, its timings, and the two ways to finish."""
+
+    def __init__(
+        self,
+        model: CollisionModel,
+        limits: dict[str, FloatArray | None],
+        margin: float,
+        deadline: float,
+        began: float,
+    ) -> None:
+        self.model = model
+        self.limits = limits
+        self.margin = margin
+        self.deadline = deadline
+        self.began = began
+        self.tried: list[str] = []
+        self.timings: dict[str, float] = {}
+        self.iterations = 0
+
+    def _plan(self, name: str, found: tuple[MotionResult, FloatArray, ClearanceProof]) -> ArmPlan:
+        motion, waypoints, proof = found
+        self.tried.append(f"{name} (certified)")
+        self.timings["total"] = time.perf_counter() - self.began
+        return ArmPlan(motion, waypoints, proof, name, self.tried, self.timings, self.iterations)
+
+    def finish_polyline(self, name: str, path: FloatArray) -> ArmPlan | None:
+        """Time a proven polyline piece by piece and prove the timed motion."""
+        lim = self.model.arm.robot.limits
+        t0 = time.perf_counter()
+        try:
+            motion = _time_polyline(path, self.limits, lim.lower, lim.upper)
+        except WaypathError:
+            self.tried.append(f"{name} (timing failed)")
+            return None
+        t1 = time.perf_counter()
+        traj = motion.trajectory
+        proof = prove_clearance(self.model, traj.breakpoints, traj.coefficients, self.margin)
+        self.timings["time"] = self.timings.get("time", 0.0) + t1 - t0
+        self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t1
+        if not (proof.ok and _within_limits(traj, lim.lower, lim.upper)):
+            self.tried.append(f"{name} (timed motion not proven clear)")
+            return None
+        return self._plan(name, (motion, path, proof))
+
+    def repair(self, name: str, seed: FloatArray, target: float) -> ArmPlan | None:
+        """Optimize a seed by SCO, time it through its waypoints and prove it."""
+        model = self.model
+        t0 = time.perf_counter()
+        if _dense_ok(model, seed, target):
             path, clear = seed, True
         else:
-            result = optimize_path(model, seed, target, deadline=stage_deadline)
-            iterations += result.iterations
+            result = optimize_path(model, seed, target, deadline=self.deadline)
+            self.iterations += result.iterations
             path = result.path
-            clear = result.clear and _dense_ok(model, path, margin + (target - margin) / 2)
-            if not clear and name == "rrt_connect":
-                path, clear, name = seed, True, "rrt_connect (unsmoothed)"
-        timings[f"optimize {name}"] = time.perf_counter() - t0
-        if not clear:
-            tried.append(f"{name} (optimizer left a clearance violation)")
-            continue
-        plan = _timed_and_proven(model, path, limits, margin, deadline, timings)
-        if plan is None and name.startswith("rrt_connect") and path is not seed:
-            name, plan = (
-                "rrt_connect (unsmoothed)",
-                _timed_and_proven(model, seed, limits, margin, deadline, timings),
+            clear = result.clear and _dense_ok(
+                model, path, self.margin + (target - self.margin) / 2
             )
-        if plan is None:
-            tried.append(f"{name} (timed motion not proven clear)")
-            continue
-        motion, waypoints, proof = plan
-        tried.append(f"{name} (certified)")
-        timings["total"] = time.perf_counter() - began
-        return ArmPlan(motion, waypoints, proof, name, tried, timings, iterations)
-    raise NoPath(
-        f"no collision-free motion found clearing margin = {margin:g} m; tried: {'; '.join(tried)}",
-        loc=("goal",),
-        extras={"tried": tried},
-    )
+        self.timings[f"optimize {name}"] = time.perf_counter() - t0
+        if not clear:
+            self.tried.append(f"{name} (optimizer left a clearance violation)")
+            return None
+        found = _timed_and_proven(
+            model, path, self.limits, self.margin, self.deadline, self.timings
+        )
+        if found is None:
+            self.tried.append(f"{name} (optimized, timed motion not proven clear)")
+            return None
+        return self._plan(f"{name} (optimized)", found)
 
 
 def _timed_and_proven(
