@@ -295,7 +295,6 @@ def _segment_clear(
     for i in range(dof):
         total += lever[i] * abs(b[i] - a[i])
     cap = threshold + total + 0.05
-    args = (chain, shapes, groups, env, env_blocks, own, own_blocks)
     n = 1
     while total / n > 0.05 and n < 4096:
         n *= 2
@@ -316,7 +315,19 @@ def _segment_clear(
         u = k / n
         for i in range(dof):
             q[i] = a[i] + u * (b[i] - a[i])
-        e, o = _pair(q, *args, self_allowance, cap, sample_threshold)
+        e, o = _pair(
+            q,
+            chain,
+            shapes,
+            groups,
+            env,
+            env_blocks,
+            own,
+            own_blocks,
+            self_allowance,
+            cap,
+            sample_threshold,
+        )
         if e < sample_threshold or o < sample_threshold:
             return False
         env_d[k] = e
@@ -337,7 +348,19 @@ def _segment_clear(
             m = 0.5 * (u + v)
             for i in range(dof):
                 q[i] = a[i] + m * (b[i] - a[i])
-            em, sm = _pair(q, *args, self_allowance, cap, sample_threshold)
+            em, sm = _pair(
+                q,
+                chain,
+                shapes,
+                groups,
+                env,
+                env_blocks,
+                own,
+                own_blocks,
+                self_allowance,
+                cap,
+                sample_threshold,
+            )
             if em < sample_threshold or sm < sample_threshold:
                 return False
             stack[top] = (u, m, eu, em, su, sm)
@@ -413,8 +436,11 @@ class FastCheck:
         self.self_allowance = float(model.self_allowance)
         self.lever = np.ascontiguousarray(arm.lever, dtype=np.float64)
 
-    def _args(self) -> tuple[object, ...]:
-        return (
+    def __call__(self, q: FloatArray, threshold: float) -> bool:
+        """Tell whether every pair's lower bound at ``q`` is at least ``threshold`` [m]."""
+        t = float(threshold)
+        m = _scan(
+            np.ascontiguousarray(q, dtype=np.float64),
             self.chain,
             self.shapes,
             self.groups,
@@ -423,12 +449,9 @@ class FastCheck:
             self.own,
             self.own_blocks,
             self.self_allowance,
+            t,
+            t,
         )
-
-    def __call__(self, q: FloatArray, threshold: float) -> bool:
-        """Tell whether every pair's lower bound at ``q`` is at least ``threshold`` [m]."""
-        t = float(threshold)
-        m = _scan(np.ascontiguousarray(q, dtype=np.float64), *self._args(), t, t)
         return bool(m.min() >= t)
 
     def minima(self, qs: FloatArray) -> FloatArray:
@@ -439,7 +462,19 @@ class FastCheck:
         with the self allowance added, as :meth:`CollisionModel.batch_bounds`).
         """
         qs = np.ascontiguousarray(np.atleast_2d(qs), dtype=np.float64)
-        return np.asarray(_minima(qs, *self._args()))
+        return np.asarray(
+            _minima(
+                qs,
+                self.chain,
+                self.shapes,
+                self.groups,
+                self.env,
+                self.env_blocks,
+                self.own,
+                self.own_blocks,
+                self.self_allowance,
+            )
+        )
 
     def segment(
         self, a: FloatArray, b: FloatArray, threshold: float, sample_threshold: float | None = None
@@ -450,7 +485,6 @@ class FastCheck:
         ``True`` is a proof; a ``False`` may be a pessimist's (loose pairs).
         ``sample_threshold`` (default ``threshold``): what every checked point clears.
         """
-        args = self._args()
         return bool(
             _segment_clear(
                 np.ascontiguousarray(a, dtype=np.float64),
@@ -458,7 +492,14 @@ class FastCheck:
                 self.lever,
                 float(threshold),
                 float(threshold if sample_threshold is None else sample_threshold),
-                *args,
+                self.chain,
+                self.shapes,
+                self.groups,
+                self.env,
+                self.env_blocks,
+                self.own,
+                self.own_blocks,
+                self.self_allowance,
             )
         )
 

@@ -63,7 +63,15 @@ def _rounds(
     rounds: int,
     seed: int,
     lever: FloatArray,
-    args: tuple,  # type: ignore[type-arg]
+    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
+    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
+    env: tuple[
+        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
+    ],
+    env_blocks: NDArray[np.int64],
+    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
+    own_blocks: NDArray[np.int64],
     self_allowance: float,
 ) -> tuple[int, int, int]:
     """Up to ``rounds`` rounds; ``(status, node of tree 0, node of tree 1)``, status 1 = met.
@@ -84,7 +92,19 @@ def _rounds(
         near = _nearest(nodes[a], counts[a], sample)
         new, _ = _steer(nodes[a, near], sample, step)
         if not _segment_clear(
-            nodes[a, near], new, lever, threshold, sample_threshold, *args, self_allowance
+            nodes[a, near],
+            new,
+            lever,
+            threshold,
+            sample_threshold,
+            chain,
+            shapes,
+            groups,
+            env,
+            env_blocks,
+            own,
+            own_blocks,
+            self_allowance,
         ):
             continue
         added = counts[a]
@@ -96,7 +116,19 @@ def _rounds(
         while counts[b] < capacity:
             nxt, reached = _steer(nodes[b, other], new, step)
             if not _segment_clear(
-                nodes[b, other], nxt, lever, threshold, sample_threshold, *args, self_allowance
+                nodes[b, other],
+                nxt,
+                lever,
+                threshold,
+                sample_threshold,
+                chain,
+                shapes,
+                groups,
+                env,
+                env_blocks,
+                own,
+                own_blocks,
+                self_allowance,
             ):
                 break
             nodes[b, counts[b]] = nxt
@@ -149,7 +181,6 @@ def tree_connect(
     parents = np.zeros((2, capacity), dtype=np.int64)
     nodes[0, 0], nodes[1, 0] = start, goal
     counts = np.array([1, 1, 0], dtype=np.int64)
-    args = check._args()
     lo = np.ascontiguousarray(lower, dtype=np.float64)
     hi = np.ascontiguousarray(upper, dtype=np.float64)
     k = 0
@@ -166,8 +197,14 @@ def tree_connect(
             chunk,
             seed * 100003 + k,
             check.lever,
-            args[:-1],
-            float(args[-1]),
+            check.chain,
+            check.shapes,
+            check.groups,
+            check.env,
+            check.env_blocks,
+            check.own,
+            check.own_blocks,
+            check.self_allowance,
         )
         k += 1
         if status == 1:
@@ -193,6 +230,7 @@ def warm_up() -> None:
         np.full(1, 0.2),
         np.full(1, -1.0),
         np.ones(1),
+        -1.0,
         -1.0,
         deadline=time.perf_counter() + 60.0,
     )

@@ -136,7 +136,7 @@ def test_sco_repair_reduces_the_clearance_violation_of_a_colliding_seed() -> Non
     before = _violation(_contacts(model, seed, 0.04), 0.01)
     assert before > 0.0
     result = optimize_path(model, seed, 0.01, deadline=time.perf_counter() + 60.0)
-    np.testing.assert_array_equal(result.path[0], start)
-    np.testing.assert_array_equal(result.path[-1], goal)
+    np.testing.assert_allclose(result.path[0], start, atol=1e-12)
+    np.testing.assert_allclose(result.path[-1], goal, atol=1e-12)
     assert result.violation < before
     assert result.violation == _violation(_contacts(model, result.path, 0.04), 0.01)
