@@ -4,7 +4,14 @@ from solvers.arm._certify import ClearanceProof, prove_clearance
 from solvers.arm._collision import CollisionModel, Contact
 from solvers.arm._kernel import warm_up
 from solvers.arm._model import ArmModel, LinkShape
-from solvers.arm._plan import ArmPlan, check_endpoint, plan_arm, time_joint_path
+from solvers.arm._plan import (
+    ArmPlan,
+    check_endpoint,
+    plan_arm,
+    polyline_proof,
+    shortcut,
+    time_joint_path,
+)
 from solvers.arm._presets import ARM_PRESETS, arm_preset, preset_text
 from solvers.arm._rrt import rrt_connect
 from solvers.arm._scene import Scene
@@ -31,10 +38,12 @@ __all__ = [
     "disabled_pairs",
     "load_urdf",
     "plan_arm",
+    "polyline_proof",
     "pose_matrix",
     "preset_text",
     "prove_clearance",
     "rrt_connect",
+    "shortcut",
     "time_joint_path",
     "warm_up",
 ]
