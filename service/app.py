@@ -42,6 +42,7 @@ from service.routes import (
 )
 from service.settings import Settings, get_settings
 from service.stored import storage_lifespan
+from service.timing import TimingMiddleware
 
 __all__ = ["app", "create_app"]
 
@@ -122,6 +123,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             expose_headers=["X-Request-ID", "Retry-After"],
         )
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    app.add_middleware(TimingMiddleware)  # Server-Timing; outside metrics: its log sees `send`
     # outermost: every answer carries its id and the security headers
     app.add_middleware(RequestIdMiddleware, headers=SECURITY_HEADERS)
     app.include_router(health.router)

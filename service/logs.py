@@ -25,6 +25,7 @@ import structlog
 from starlette.types import Scope
 
 from service.request_id import current_request_id
+from service.timing import current_phases
 
 __all__ = ["configure_logging", "get_logger", "note_planner", "request_log"]
 
@@ -133,12 +134,18 @@ def request_log(scope: Scope) -> Iterator[Callable[[int], None]]:
             status=status,
             duration_ms=round((time.perf_counter() - start) * 1e3, 3),
             **{f"planner_{k}": v for k, v in note.items()},
+            **_phases_field(),
         )
 
     try:
         yield write
     finally:
         _planner_note.reset(token)
+
+
+def _phases_field() -> dict[str, Any]:
+    phases = current_phases()
+    return {"phases_ms": phases} if phases else {}
 
 
 _access = get_logger("waypath.access")

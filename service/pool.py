@@ -44,6 +44,7 @@ from starlette.concurrency import run_in_threadpool
 from service import worker
 from service.errors import Overloaded
 from service.logs import note_planner
+from service.timing import phase, record
 from solvers.errors import SolverTimeout, WaypathError
 
 __all__ = ["PlannerPool", "WorkerDied", "available_cores"]
@@ -239,7 +240,8 @@ class PlannerPool:
     @asynccontextmanager
     async def _slot(self) -> AsyncIterator[None]:
         """One admitted call: a slot taken (or 503 ``overloaded``), counted while it runs."""
-        await self._admit()
+        with phase("queue"):
+            await self._admit()
         self.running += 1
         try:
             yield
@@ -266,8 +268,10 @@ class PlannerPool:
         try:
             result: R = await self._wait(fn, args, kwargs, budget)
         except BaseException as exc:
+            record("plan", time.perf_counter() - started)
             note_planner(status=_status_of(exc), seconds=round(time.perf_counter() - started, 6))
             raise
+        record("plan", time.perf_counter() - started)
         note_planner(status="ok", seconds=round(time.perf_counter() - started, 6))
         return result
 

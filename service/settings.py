@@ -21,6 +21,8 @@ class Settings(BaseSettings):
     """Largest accepted request body [bytes]."""
     max_samples: int = 200_000
     """Most samples in one answer (``duration * sample_rate``)."""
+    max_answer_bytes: int = 32 * 1024 * 1024
+    """Largest answer [bytes of JSON, estimated before sampling at 25 bytes a number]; a 413."""
     planner_workers: int = 0
     """Planner processes, and planner calls running at once (0: the number of cores)."""
     worker_memory_mb: int = 4096

@@ -22,6 +22,7 @@ from fastapi import Depends, FastAPI, Query, Request
 from starlette.concurrency import run_in_threadpool
 
 from schemas.trajectories import TrajectoryBody
+from service.answers import plain_answer
 from service.auth import current_owner
 from service.settings import Settings
 from service.storage import Storage
@@ -90,7 +91,7 @@ def _save(
     key: str | None,
     keep: Mapping[str, Any] | None = None,
 ) -> BodyT:
-    body = answer.model_dump(mode="json")
+    body = plain_answer(answer)
     if keep:
         body.update(keep)
     size = len(json.dumps(body, separators=(",", ":")))

@@ -56,7 +56,8 @@ def body_fields(
 
     The samples are ``certified.samples`` (:func:`solvers.trajectory.solve`
     samples); for a solver that does not sample yet (Cartesian, track, plans)
-    they are taken here at ``sample_rate`` (none for 0).
+    they are taken here at ``sample_rate`` (none for 0). They stay numpy arrays
+    inside ``Samples``; :mod:`service.answers` writes them.
     """
     if certified.samples is None:
         certified = certified.sampled(sample_rate, max_samples)
@@ -65,12 +66,15 @@ def body_fields(
     s = certified.samples
     samples = None
     if s is not None:
-        samples = Samples(
-            t=s.t.tolist(),
-            position=s.position.tolist(),
-            velocity=s.velocity.tolist(),
-            acceleration=s.acceleration.tolist(),
-        )
+        # the sampler's arrays as they are (shapes len(t) x dof by construction): no copy into
+        # lists, no per-number validation; service.answers writes them (orjson)
+        arrays: dict[str, Any] = {
+            "t": s.t,
+            "position": s.position,
+            "velocity": s.velocity,
+            "acceleration": s.acceleration,
+        }
+        samples = Samples.model_construct(**arrays)
     coefficients = np.where(traj.coefficients == 0.0, 0.0, traj.coefficients)  # no -0.0
     return {
         "method": method,

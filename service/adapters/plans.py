@@ -9,6 +9,7 @@ from schemas.plans import PlanRequest, PlanResponse
 from schemas.trajectories import TrajectoryBody
 from service.adapters.motion import body_fields, verification_model
 from service.adapters.paths import to_problem
+from service.answers import sample_cap
 from service.settings import Settings
 from solvers.paths import path_length
 from solvers.plans import plan_motion
@@ -31,7 +32,7 @@ def plan_request(request: PlanRequest, settings: Settings) -> PlanResponse:
         CertifiedMotion(result.motion, result.certificate),
         "plan",
         request.sample_rate,
-        settings.max_samples,
+        sample_cap(settings),
     )
     trajectory = TrajectoryBody(**fields)
     motion = result.motion

@@ -4,21 +4,24 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Body, Request
+from fastapi import APIRouter, Body, Request, Response
 
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.paths import documented_examples, methods_description, plan_request
+from service.answers import answer_response
 from service.errors import PROBLEM_RESPONSES
+from service.timing import TimedRoute
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/v1", tags=["paths"])
+router = APIRouter(prefix="/v1", tags=["paths"], route_class=TimedRoute)
 
 
 @router.post(
     "/paths",
     summary="Plan a collision-free path in the plane",
+    response_model=PathResponse,
     description=methods_description(
         "Plan with the requested method; the path is checked again with the robot's real shape."
     ),
@@ -27,7 +30,8 @@ router = APIRouter(prefix="/v1", tags=["paths"])
 async def create_path(
     request: Request,
     body: Annotated[PathRequest, Body(openapi_examples=documented_examples(PATH_EXAMPLES))],
-) -> PathResponse:
+) -> Response:
     """Plan with the requested method; the path is checked again with the robot's real shape."""
     settings = request.app.state.settings
-    return await request.app.state.pool.run(plan_request, body, settings)
+    answer = await request.app.state.pool.run(plan_request, body, settings)
+    return await answer_response(answer)

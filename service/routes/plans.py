@@ -4,23 +4,26 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Body, Request
+from fastapi import APIRouter, Body, Request, Response
 
 from schemas.examples.plans import PLAN_EXAMPLES
 from schemas.plans import PlanRequest, PlanResponse
 from service.adapters.paths import documented_examples, methods_description
 from service.adapters.plans import plan_request
+from service.answers import answer_response
 from service.errors import PROBLEM_RESPONSES
 from service.stored import StoreQuery, keep_if_asked
+from service.timing import TimedRoute
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/v1", tags=["plans"])
+router = APIRouter(prefix="/v1", tags=["plans"], route_class=TimedRoute)
 
 
 @router.post(
     "/plans",
     summary="Plan a path, smooth it and time it",
+    response_model=PlanResponse,
     description=methods_description(
         "Search, smooth (QP), time onto the limits; the certificate covers the continuous motion."
     ),
@@ -30,7 +33,7 @@ async def create_plan(
     request: Request,
     body: Annotated[PlanRequest, Body(openapi_examples=documented_examples(PLAN_EXAMPLES))],
     store: StoreQuery = False,
-) -> PlanResponse:
+) -> Response:
     """Search, smooth (QP), time onto the limits; the certificate covers the continuous motion.
 
     With `?store=true` the timed `trajectory` is stored: its `id` (also `trajectory.id`) serves
@@ -38,7 +41,7 @@ async def create_plan(
     """
     settings = request.app.state.settings
     answer: PlanResponse = await request.app.state.pool.run(plan_request, body, settings)
-    if not store:
-        return answer
-    trajectory = await keep_if_asked(request, answer.trajectory, store)
-    return answer.model_copy(update={"trajectory": trajectory, "id": trajectory.id})
+    if store:
+        trajectory = await keep_if_asked(request, answer.trajectory, store)
+        answer = answer.model_copy(update={"trajectory": trajectory, "id": trajectory.id})
+    return await answer_response(answer)

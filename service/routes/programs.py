@@ -35,6 +35,7 @@ from service.adapters.programs import (
     record,
     replay,
 )
+from service.answers import answer_response, plain_answer, sample_cap
 from service.errors import NotFound
 from service.storage import ProgramRecord, Storage
 from service.stored import StorageDep, StoreQuery, keep_if_asked
@@ -130,6 +131,7 @@ def add_point(
 @router.post(
     "/{program_id}/replay",
     summary="Replay a program as a trajectory (the body of POST /v1/trajectories)",
+    response_model=TrajectoryResponse,
     responses={**RESPONSES, 503: {"model": Problem, "description": "Overloaded"}},
 )
 async def replay_program(
@@ -138,22 +140,23 @@ async def replay_program(
     storage: StorageDep,
     body: Annotated[ReplayRequest | None, Body(openapi_examples=REPLAY_EXAMPLES)] = None,
     store: StoreQuery = False,
-) -> TrajectoryResponse:
+) -> Response:
     """Plan through the taught points; durations come from the taught speeds.
 
     Without a body: `cubic` with heuristic via velocities, starting at t = 0.
     """
     program = await run_in_threadpool(_program, storage, program_id)
-    max_samples = request.app.state.settings.max_samples
+    max_samples = sample_cap(request.app.state.settings)
     options = body or ReplayRequest()
     answer = await request.app.state.pool.run(replay, program, options, max_samples)
-    return await keep_if_asked(request, answer, store)
+    return await answer_response(await keep_if_asked(request, answer, store))
 
 
 @router.post(
     "/{program_id}/recording",
     status_code=201,
     summary="Teach by demonstration: store a smooth motion through timestamped readings",
+    response_model=RecordingResponse,
     responses={**RESPONSES, 503: {"model": Problem, "description": "Overloaded"}},
 )
 async def record_program(
@@ -161,14 +164,14 @@ async def record_program(
     program_id: ProgramId,
     storage: StorageDep,
     body: Annotated[RecordingRequest, Body(openapi_examples=RECORDING_EXAMPLES)],
-) -> RecordingResponse:
+) -> Response:
     """A C2 cubic spline within `tolerance` of every reading, stored as a trajectory.
 
     The answer's `id` works with `GET /v1/trajectories/{id}`, its `/table` and
     its `/stream`, like any stored trajectory.
     """
     program = await run_in_threadpool(_program, storage, program_id)
-    max_samples = request.app.state.settings.max_samples
+    max_samples = sample_cap(request.app.state.settings)
     answer = await request.app.state.pool.run(record, program, body, max_samples)
-    new_id = await run_in_threadpool(storage.save_trajectory, answer.model_dump(mode="json"))
-    return answer.model_copy(update={"id": new_id})
+    new_id = await run_in_threadpool(storage.save_trajectory, plain_answer(answer))
+    return await answer_response(answer.model_copy(update={"id": new_id}), status_code=201)

@@ -20,6 +20,7 @@ from schemas.retarget import (
 from schemas.setpoints import MAX_SETPOINT_RATE, SetpointTable
 from schemas.trajectories import TrajectoryBody
 from service.adapters.retarget import limits_for, plan_retarget, plan_track_observation
+from service.answers import answer_response, plain_answer, sample_cap
 from service.errors import NotFound
 from service.retargets import board_of
 from service.setpoints import (
@@ -32,11 +33,12 @@ from service.setpoints import (
 from service.storage import Storage, StoredMotion
 from service.stored import StorageDep, get_storage
 from service.streaming import Switch, setpoint_events
+from service.timing import TimedRoute
 from solvers.errors import InvalidInput
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/v1/trajectories", tags=["stored trajectories"])
+router = APIRouter(prefix="/v1/trajectories", tags=["stored trajectories"], route_class=TimedRoute)
 
 TrajectoryId = Annotated[str, Path(description="the `id` of a stored answer", max_length=64)]
 Rate = Annotated[
@@ -166,7 +168,7 @@ AnswerT = TypeVar("AnswerT", RetargetResponse, TrackRetargetResponse)
 
 
 def _keep_retarget(storage: Storage, old_id: str, answer: AnswerT) -> AnswerT:
-    new_id = storage.save_trajectory(answer.model_dump(mode="json"))
+    new_id = storage.save_trajectory(plain_answer(answer))
     already = storage.link_retarget(old_id, new_id, answer.retargeted_from.at)
     if already is not None:
         raise InvalidInput(
@@ -202,6 +204,7 @@ async def _store_and_link(request: Request, old_id: str, answer: AnswerT) -> Ans
 @router.post(
     "/{trajectory_id}/retarget",
     summary="Retarget a stored (running) motion: same up to `at`, then time-optimal to a new goal",
+    response_model=RetargetResponse,
     responses=RESPONSES,
 )
 async def retarget_trajectory(
@@ -209,7 +212,7 @@ async def retarget_trajectory(
     trajectory_id: TrajectoryId,
     storage: StorageDep,
     body: Annotated[RetargetRequest, Body(openapi_examples=RETARGET_EXAMPLES)],
-) -> RetargetResponse:
+) -> Response:
     """A new stored trajectory (own `id`): the old one up to `at`, then the fastest motion.
 
     It starts from the old motion's exact state at `at` (position, velocity,
@@ -220,14 +223,15 @@ async def retarget_trajectory(
     limits = limits_for(body, old_body, trajectory_id)
     settings = request.app.state.settings
     answer = await request.app.state.pool.run(
-        plan_retarget, stored, body, limits, settings.max_samples
+        plan_retarget, stored, body, limits, sample_cap(settings)
     )
-    return await _store_and_link(request, trajectory_id, answer)
+    return await answer_response(await _store_and_link(request, trajectory_id, answer))
 
 
 @router.post(
     "/track/{trajectory_id}/observation",
     summary="The tracked part seen again: retarget a stored track answer to meet it",
+    response_model=TrackRetargetResponse,
     responses=RESPONSES,
 )
 async def observe_track(
@@ -235,7 +239,7 @@ async def observe_track(
     trajectory_id: TrajectoryId,
     storage: StorageDep,
     body: Annotated[TrackObservation, Body(openapi_examples=TRACK_OBSERVATION_EXAMPLES)],
-) -> TrackRetargetResponse:
+) -> Response:
     """A new stored answer: the old motion up to `t`, then a new meeting and tracking.
 
     The approach starts from the stored motion's exact state at `t` and meets
@@ -251,6 +255,6 @@ async def observe_track(
         )
     settings = request.app.state.settings
     answer = await request.app.state.pool.run(
-        plan_track_observation, stored, body, settings.max_samples, settings.solve_timeout
+        plan_track_observation, stored, body, sample_cap(settings), settings.solve_timeout
     )
-    return await _store_and_link(request, trajectory_id, answer)
+    return await answer_response(await _store_and_link(request, trajectory_id, answer))

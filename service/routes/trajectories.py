@@ -4,19 +4,21 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Body, Request
+from fastapi import APIRouter, Body, Request, Response
 
 from schemas.examples.trajectories import TRAJECTORY_EXAMPLES
 from schemas.trajectories import TrajectoryRequest, TrajectoryResponse
 from service.adapters.trajectories import plan_request
+from service.answers import answer_response, sample_cap
 from service.errors import PROBLEM_RESPONSES
 from service.method_docs import method_examples, method_table
 from service.stored import StoreQuery, keep_if_asked
+from service.timing import TimedRoute
 from solvers.trajectory import COMMON_FIELDS, TRAJECTORY_METHODS
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/v1", tags=["trajectories"])
+router = APIRouter(prefix="/v1", tags=["trajectories"], route_class=TimedRoute)
 
 #: The request body's OpenAPI: per-method fields and examples, from the registry.
 TRAJECTORY_BODY = Body(
@@ -28,16 +30,17 @@ TRAJECTORY_BODY = Body(
 @router.post(
     "/trajectories",
     summary="Plan a joint-space trajectory",
+    response_model=TrajectoryResponse,
     responses=PROBLEM_RESPONSES,
 )
 async def create_trajectory(
     request: Request,
     body: Annotated[TrajectoryRequest, TRAJECTORY_BODY],
     store: StoreQuery = False,
-) -> TrajectoryResponse:
+) -> Response:
     """Plan with the requested method; the answer's certificate is recomputed from it."""
     settings = request.app.state.settings
-    answer = await request.app.state.pool.run(plan_request, body, settings.max_samples)
+    answer = await request.app.state.pool.run(plan_request, body, sample_cap(settings))
     # the limits are kept with a stored answer: a retarget of it defaults to them
     keep = None if body.limits is None else {"limits": body.limits.model_dump(exclude_none=True)}
-    return await keep_if_asked(request, answer, store, keep)
+    return await answer_response(await keep_if_asked(request, answer, store, keep))

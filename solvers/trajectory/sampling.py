@@ -11,7 +11,39 @@ from numpy.typing import NDArray
 from solvers.errors import TooLarge
 from solvers.trajectory._ppoly import PiecewisePolynomial
 
-__all__ = ["Samples", "sample", "sample_times"]
+__all__ = [
+    "BYTES_PER_NUMBER",
+    "SampleCap",
+    "answer_bytes",
+    "sample",
+    "sample_count",
+    "sample_times",
+]
+
+#: Bytes of JSON one number of an answer may take: the longest shortest round-trip
+#: form of a double (``-2.2250738585072014e-308``, 24 characters) and its separator.
+BYTES_PER_NUMBER = 25
+
+
+class SampleCap(int):
+    """The most samples of one answer [count], with the most bytes of JSON of its numbers.
+
+    An ``int`` (every caller that caps samples takes one) that also carries
+    ``max_bytes``: :func:`sample` refuses, before evaluating anything, an answer
+    whose samples and coefficients would take more (:func:`answer_bytes`).
+    """
+
+    max_bytes: int | None
+
+    def __new__(cls, samples: int, max_bytes: int | None = None) -> SampleCap:
+        """``samples`` [count], ``max_bytes`` [bytes] (None: no byte cap)."""
+        cap = super().__new__(cls, samples)
+        cap.max_bytes = max_bytes
+        return cap
+
+    def __reduce__(self) -> tuple[type[SampleCap], tuple[int, int | None]]:
+        """Pickle as its two numbers (it crosses to the planner processes)."""
+        return (SampleCap, (int(self), self.max_bytes))
 
 
 @dataclass(frozen=True)
@@ -24,9 +56,24 @@ class Samples:
     acceleration: NDArray[np.float64]
 
 
+def sample_count(start: float, end: float, rate: float) -> int:
+    """An upper bound of the number of samples :func:`sample_times` gives (at most one over)."""
+    return math.floor((end - start) * rate * (1.0 + 1e-12)) + 2
+
+
+def answer_bytes(samples: int, dof: int, other_numbers: int = 0) -> int:
+    """Upper estimate of the JSON bytes of an answer's numbers [bytes].
+
+    ``samples`` rows of ``t`` and of position, velocity and acceleration per
+    joint (``1 + 3 dof`` numbers a row), plus ``other_numbers`` (breakpoints,
+    coefficients), each at most :data:`BYTES_PER_NUMBER` bytes.
+    """
+    return (samples * (1 + 3 * dof) + other_numbers) * BYTES_PER_NUMBER
+
+
 def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDArray[np.float64]:
     """``start + k / rate`` for every k with the time before ``end``, then ``end`` itself."""
-    count = math.floor((end - start) * rate * (1.0 + 1e-12)) + 2
+    count = sample_count(start, end, rate)
     if count > max_samples:
         raise TooLarge(
             f"sample_rate = {rate:g} Hz over {end - start:g} s gives {count} samples; "
@@ -41,7 +88,14 @@ def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDA
 
 
 def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Samples:
-    """Evaluate position, velocity and acceleration at the contract's sample times."""
+    """Evaluate position, velocity and acceleration at the contract's sample times.
+
+    A :class:`SampleCap` with ``max_bytes`` refuses (``TooLarge``, before any
+    evaluation) samples whose answer would take more bytes of JSON.
+    """
+    max_bytes = getattr(max_samples, "max_bytes", None)
+    if max_bytes is not None:
+        _refuse_over_bytes(trajectory, rate, max_bytes)
     t = sample_times(trajectory.start_time, trajectory.end_time, rate, max_samples)
     return Samples(
         t=t,
@@ -49,3 +103,18 @@ def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Sa
         velocity=trajectory.evaluate(t, 1),
         acceleration=trajectory.evaluate(t, 2),
     )
+
+
+def _refuse_over_bytes(trajectory: PiecewisePolynomial, rate: float, max_bytes: int) -> None:
+    count = sample_count(trajectory.start_time, trajectory.end_time, rate)
+    dof = trajectory.dof
+    estimate = answer_bytes(count, dof, trajectory.coefficients.size + trajectory.breakpoints.size)
+    if estimate > max_bytes:
+        raise TooLarge(
+            f"sample_rate = {rate:g} Hz over {trajectory.duration:g} s gives {count} samples of "
+            f"{dof} joints (t and 3 x {dof} numbers a sample): an answer of up to {estimate} bytes "
+            f"of JSON, over the cap of {max_bytes} bytes (max_answer_bytes); lower the rate, or "
+            "store the answer and read its /table or /stream",
+            loc=("sample_rate",),
+            extras={"limit": max_bytes, "estimate": estimate, "samples": count},
+        )
