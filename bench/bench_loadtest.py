@@ -53,9 +53,10 @@ def _port() -> int:
         return int(sock.getsockname()[1])
 
 
-def _start(app: str, folder: Path) -> tuple[subprocess.Popen[bytes], str]:
+def start_server(app: str, folder: Path, **env: str) -> tuple[subprocess.Popen[bytes], str]:
+    """Serve ``app`` with uvicorn on a free loopback port (``env``: extra variables)."""
     port = _port()
-    env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{folder}/load.sqlite3")
+    env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{folder}/load.sqlite3", **env)
     command = [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1", "--port", str(port)]
     command += ["--log-level", "warning", "--limit-concurrency", "256"]
     log = (folder / f"{app.split(':')[0]}.log").open("ab")
@@ -94,7 +95,8 @@ async def _client(
                 out["errors"] += 1
 
 
-async def _load(base: str, mix: list[Any], connections: int, duration: float) -> dict[str, Any]:
+async def load(base: str, mix: list[Any], connections: int, duration: float) -> dict[str, Any]:
+    """``connections`` clients sending ``mix`` back to back for ``duration`` s; their figures."""
     out: dict[str, Any] = {"latency": [], "errors": 0, "overloaded": 0}
     until = time.perf_counter() + duration
     await asyncio.gather(*(_client(base, mix, until, k, out) for k in range(connections)))
@@ -113,10 +115,10 @@ def main(quick: bool = False) -> str:
             ("bench._trivial_app:app", "trivial FastAPI", TRIVIAL_MIX),
             ("service.app:app", "waypath", SERVICE_MIX),
         ]:
-            proc, base = _start(app, folder)
+            proc, base = start_server(app, folder)
             try:
                 for connections in (16, 64):
-                    result = asyncio.run(_load(base, mix, connections, duration))
+                    result = asyncio.run(load(base, mix, connections, duration))
                     p50, p95, p99 = np.percentile(result["latency"], [50, 95, 99]) * 1e3
                     rows.append(
                         f"| {name} | {connections} | {result['rps']:.0f} | {p50:.1f} | "

@@ -90,13 +90,14 @@ def sample_times(start: float, end: float, rate: float, max_samples: int) -> NDA
 def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Samples:
     """Evaluate position, velocity and acceleration at the contract's sample times.
 
-    A :class:`SampleCap` with ``max_bytes`` refuses (``TooLarge``, before any
-    evaluation) samples whose answer would take more bytes of JSON.
+    A :class:`SampleCap` with ``max_bytes`` refuses (``TooLarge``, after the
+    sample count's own cap and before any evaluation) samples whose answer
+    would take more bytes of JSON.
     """
+    t = sample_times(trajectory.start_time, trajectory.end_time, rate, max_samples)
     max_bytes = getattr(max_samples, "max_bytes", None)
     if max_bytes is not None:
-        _refuse_over_bytes(trajectory, rate, max_bytes)
-    t = sample_times(trajectory.start_time, trajectory.end_time, rate, max_samples)
+        _refuse_over_bytes(trajectory, rate, t.size, max_bytes)
     return Samples(
         t=t,
         position=trajectory.evaluate(t, 0),
@@ -105,8 +106,9 @@ def sample(trajectory: PiecewisePolynomial, rate: float, max_samples: int) -> Sa
     )
 
 
-def _refuse_over_bytes(trajectory: PiecewisePolynomial, rate: float, max_bytes: int) -> None:
-    count = sample_count(trajectory.start_time, trajectory.end_time, rate)
+def _refuse_over_bytes(
+    trajectory: PiecewisePolynomial, rate: float, count: int, max_bytes: int
+) -> None:
     dof = trajectory.dof
     estimate = answer_bytes(count, dof, trajectory.coefficients.size + trajectory.breakpoints.size)
     if estimate > max_bytes:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import pickle
 
 import numpy as np
@@ -82,7 +83,7 @@ def test_the_byte_estimate_bounds_the_written_bytes() -> None:
 
 
 def test_the_byte_cap_refuses_before_sampling_naming_cap_and_estimate() -> None:
-    rows = int(np.floor(2.0 * 99999.0 * (1 + 1e-12))) + 2
+    rows = math.ceil(2.0 * 99999.0) + 1  # the k / rate before the end, and the end
     estimate = (rows * 49 + 16 * 4 + 2) * BYTES_PER_NUMBER
     with pytest.raises(TooLarge) as caught:
         _answer(16, 99999.0, SampleCap(10**6, estimate - 1))

@@ -75,7 +75,7 @@ def test_an_answer_over_the_byte_cap_is_a_413_naming_cap_and_estimate(http: http
     answer = http.post("/v1/trajectories", json=_cubic(16, 99999.0))
     assert answer.status_code == 413
     problem = answer.json()
-    rows = math.floor(99999.0 * (1 + 1e-12)) + 2
+    rows = math.ceil(1.0 * 99999.0) + 1  # the k / rate before the end, and the end
     estimate = (rows * (1 + 3 * 16) + 16 * 4 + 2) * BYTES_PER_NUMBER
     assert problem["type"] == "/problems/too-large"
     assert problem["limit"] == 32 * 1024 * 1024 and problem["estimate"] == estimate
