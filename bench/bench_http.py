@@ -130,19 +130,28 @@ def _inside(runs: int) -> list[str]:
     return rows
 
 
-def _same_bytes(base: str, folder: Path, connections: int, duration: float) -> list[str]:
+def _same_bytes(
+    base: str, folder: Path, connections: int, rounds: int, duration: float
+) -> list[str]:
+    """Cubic at ``connections`` against the trivial endpoint, alternating ``rounds`` times.
+
+    The two take turns (``duration`` s each a round) so that a change of the
+    machine's load during the run falls on both alike.
+    """
     answer = httpx.post(f"{base}/v1/trajectories", json=CUBIC, timeout=60)
     answer.raise_for_status()
     saved = folder / "cubic-answer.json"
     saved.write_bytes(answer.content)
-    ours = asyncio.run(
-        load(base, [(1.0, "POST", "/v1/trajectories", CUBIC)], connections, duration)
-    )
+    ours: dict[str, Any] = {"latency": [], "errors": 0, "rps": 0.0}
+    peer: dict[str, Any] = {"latency": [], "errors": 0, "rps": 0.0}
     proc, trivial = start_server("bench._trivial_app:app", folder, WAYPATH_BENCH_ANSWER=str(saved))
     try:
-        peer = asyncio.run(
-            load(trivial, [(1.0, "POST", "/v1/answer", CUBIC)], connections, duration)
-        )
+        for _ in range(rounds):
+            for out, url, path in ((ours, base, "/v1/trajectories"), (peer, trivial, "/v1/answer")):
+                got = asyncio.run(load(url, [(1.0, "POST", path, CUBIC)], connections, duration))
+                out["latency"] += got["latency"]
+                out["errors"] += got["errors"]
+                out["rps"] += got["rps"] / rounds
     finally:
         proc.terminate()
         proc.wait(timeout=30)
@@ -158,26 +167,27 @@ def _same_bytes(base: str, folder: Path, connections: int, duration: float) -> l
         unit="x",
     )
     return [
-        f"| target ({connections} connections, {duration:g} s, {len(answer.content)} bytes an "
-        "answer) | req/s | p50 ms | errors |",
-        "| --- | --- | --- | --- |",
-        f"| waypath `POST /v1/trajectories` cubic | {ours['rps']:.0f} | {ours_ms:.2f} | "
-        f"{ours['errors']} |",
-        f"| trivial FastAPI, same bytes | {peer['rps']:.0f} | {peer_ms:.2f} | {peer['errors']} |",
-        f"| ratio (target <= 1.5) | | {ratio:.2f}x | |",
+        f"| target ({connections} connections, {rounds} x {duration:g} s each, "
+        f"{len(answer.content)} bytes an answer) | req/s | p50 ms | answers | errors |",
+        "| --- | --- | --- | --- | --- |",
+        f"| waypath `POST /v1/trajectories` cubic | {ours['rps']:.1f} | {ours_ms:.2f} | "
+        f"{len(ours['latency'])} | {ours['errors']} |",
+        f"| trivial FastAPI, same bytes | {peer['rps']:.1f} | {peer_ms:.2f} | "
+        f"{len(peer['latency'])} | {peer['errors']} |",
+        f"| ratio (target <= 1.5) | | {ratio:.2f}x | | |",
     ]
 
 
 def main(quick: bool = False) -> str:
     """The three tables (Markdown)."""
     runs = 15 if quick else 60
-    duration = 5.0 if quick else 15.0
+    rounds, duration = (3, 4.0) if quick else (5, 6.0)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         proc, base = start_server("service.app:app", folder)
         try:
             phases = _breakdown(base, runs)
-            ratio = _same_bytes(base, folder, 16, duration)
+            ratio = _same_bytes(base, folder, 16, rounds, duration)
         finally:
             proc.terminate()
             proc.wait(timeout=30)
