@@ -34,7 +34,7 @@ from solvers.arm._collision import CollisionModel
 from solvers.arm._rrt import rrt_connect
 from solvers.arm._sco import optimize_path
 from solvers.arm._tree import tree_connect
-from solvers.certificate import Promises
+from solvers.certificate import BoundaryCondition, Promises
 from solvers.errors import (
     GoalInCollision,
     NoPath,
@@ -230,7 +230,7 @@ def _time_polyline(
     )
     t0 = 0.0
     pieces = []
-    boundary = []
+    boundary: list[BoundaryCondition] = []
     for a, b in itertools.pairwise(path):
         piece = time_optimal_two_state(
             State.at_rest(a), State.at_rest(b), joint_limits, sync="phase", t0=t0
