@@ -24,6 +24,19 @@ CAP_FRACTION = 1e-6
 
 
 @numba.njit(cache=True)
+def _over_power(x: float, dt: float, k: int) -> float:
+    """``x / dt**k`` for x >= 0 and dt > 0, +inf where ``dt**k`` underflows to 0.
+
+    A gap so short that its k-th power is below the smallest double makes the
+    scale unbounded (no cap from the request), never a division by zero.
+    """
+    power = dt**k
+    if power > 0.0:
+        return x / power
+    return np.inf if x > 0.0 else 0.0
+
+
+@numba.njit(cache=True)
 def scales_from_points(
     points: tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]],
     limits: tuple[NDArray[np.int64], NDArray[np.float64]],
@@ -76,7 +89,8 @@ def scales_from_points(
     if not np.isfinite(dt):
         dt = duration if duration > 0.0 else 1.0
     for d in range(1, orders):
-        out[d] = max(out[d], spread / dt**d)
+        out[d] = max(out[d], _over_power(spread, dt, d))
         for e in range(1, d):
-            out[d] = max(out[d], out[e] / dt ** (d - e))
+            out[d] = max(out[d], _over_power(out[e], dt, d - e))
     return out
+

@@ -159,3 +159,21 @@ def test_fast_quintics_are_certified() -> None:
             times=np.array([0.0, duration / 2, duration]),
         )
         assert certify_motion(plan_trajectory(spec), strict=False).certificate.ok
+
+
+def test_scales_of_promised_times_closer_than_a_power_underflows() -> None:
+    """Two promised times 1e-120 s apart: dt**3 underflows; the jerk scale is unbounded, no error."""
+    from solvers.certificate._scales import scales_from_points
+
+    points = (
+        np.array([0.0, 1e-120]),
+        np.array([0, 0], dtype=np.int64),
+        np.array([0, 0], dtype=np.int64),
+        np.array([0.0, 1.0]),
+    )
+    limits = (np.zeros(0, dtype=np.int64), np.zeros((0, 1)))
+    scales = scales_from_points(points, limits, 0.0, 4, 1e-120)
+    assert scales[0] == 1.0
+    assert scales[1] == pytest.approx(1e120, rel=1e-12)
+    assert scales[2] == pytest.approx(1e240, rel=1e-12)
+    assert scales[3] == math.inf
