@@ -162,7 +162,7 @@ def test_fast_quintics_are_certified() -> None:
 
 
 def test_scales_of_promised_times_closer_than_a_power_underflows() -> None:
-    """Two promised times 1e-120 s apart: dt**3 underflows; the jerk scale is unbounded, no error."""
+    """Promised times 1e-120 s apart: dt**3 underflows; the jerk scale is unbounded, no error."""
     from solvers.certificate._scales import scales_from_points
 
     points = (
