@@ -75,7 +75,7 @@ def line_move(
     along = [np.array([float(x @ u)]) for x in (start.velocity, goal.velocity)]
     accel = [np.array([float(x @ u)]) for x in (start.acceleration, goal.acceleration)]
     mode, duration = (kernel.SLOWEST, 0.0) if given is None else (kernel.GIVEN, given[1])
-    status, _, minimum, phases, counts = kernel.solve_states(
+    status, _, total, minimum, phases, counts = kernel.solve_states(
         np.zeros(1),
         np.array([length]),
         along[0],
@@ -92,7 +92,6 @@ def line_move(
         return f"the line needs at least {minimum[0]:.9g} s"
     if status != kernel.OK:
         return "no profile along the line meets the request"
-    total = float(minimum[0]) if given is None else duration
     dof = u.size
     joint_phases = np.repeat(phases, dof, axis=0)
     joint_phases[:, :, 1:] *= u[:, None, None]

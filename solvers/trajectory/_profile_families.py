@@ -84,15 +84,23 @@ def build(out: FloatArray, kind: int, x: float, cruise: float, par: FloatArray) 
 
 
 @_jit
+def _cruise_of(built: FloatArray, n: int, x: float, par: FloatArray) -> float:
+    """The cruise [s] at ``vc = x`` completing the distance after the ramps ``built``.
+
+    NaN when negative or none (``x = 0``).
+    """
+    if n < 0 or x == 0.0:
+        return math.nan
+    covered, _, _ = integrate(built, 0, n, 0.0, par[0], par[1])
+    cruise = (par[7] - covered) / x
+    return cruise if cruise >= -1e-12 * max(1.0, par[8]) else math.nan
+
+
+@_jit
 def cruise_time(x: float, par: FloatArray) -> float:
     """The cruise [s] at ``vc = x`` that completes the distance (NaN when negative or none)."""
     scratch = np.empty((MAX_PHASES, 3))
-    n = build(scratch, CRUISE, x, 0.0, par)
-    if n < 0 or x == 0.0:
-        return math.nan
-    covered, _, _ = integrate(scratch, 0, n, 0.0, par[0], par[1])
-    cruise = (par[7] - covered) / x
-    return cruise if cruise >= -1e-12 * max(1.0, par[8]) else math.nan
+    return _cruise_of(scratch, build(scratch, CRUISE, x, 0.0, par), x, par)
 
 
 @_jit
@@ -102,8 +110,8 @@ def residual(kind: int, x: float, par: FloatArray) -> float:
     n = build(scratch, kind, x, 0.0, par)
     if n < 0:
         return math.nan
-    if kind == EXCESS:
-        cruise = cruise_time(x, par)
+    if kind == EXCESS:  # the ramps just built, and the cruise that completes the distance
+        cruise = _cruise_of(scratch, n, x, par)
         if math.isnan(cruise):
             return math.nan
         return scratch[:n, 0].sum() + cruise - par[8]

@@ -36,6 +36,7 @@ from solvers.trajectory._profile_phases import fixed_time_from, minimum_time_fro
 from solvers.trajectory._profile_ramps import MAX_PHASES
 from solvers.trajectory._profile_stack import stack_states
 from solvers.trajectory._profile_sync import (
+    AT_LEAST,
     BLOCKED,
     GIVEN,
     NO_MOTION,
@@ -48,6 +49,7 @@ from solvers.trajectory._profile_sync import (
 )
 
 __all__ = [
+    "AT_LEAST",
     "BLOCKED",
     "GIVEN",
     "MAX_PHASES",
@@ -115,7 +117,7 @@ def solve_two_state(
     jmax: FloatArray,
     mode: int,
     duration: float,
-) -> tuple[int, int, FloatArray, FloatArray, NDArray[np.int64]]:
+) -> tuple[int, int, float, FloatArray, FloatArray, NDArray[np.int64]]:
     """:func:`solve_states` at zero end accelerations."""
     zero = np.zeros(start.size)
     return solve_states(start, goal, v0, vf, zero, zero, vmax, amax, jmax, mode, duration)
@@ -162,14 +164,14 @@ def plan_states(
     Returns ``(status, joint, minimum, breakpoints, coefficients)``; the last two
     are empty unless the status is ``OK``.
     """
-    status, joint, minimum, phases, counts = solve_states(
+    status, joint, common, minimum, phases, counts = solve_states(
         start, goal, v0, vf, a0, af, vmax, amax, jmax, mode, duration
     )
     if status != OK:
         return status, joint, minimum, np.zeros(0), np.zeros((0, start.size, 4))
     arrival = minimum.copy()
     if mode != NONE:
-        arrival[:] = minimum[joint] if mode == SLOWEST else duration
+        arrival[:] = common
     jerk_limited = not math.isinf(jmax[0])
     breaks, coefficients = stack_states(
         start, goal, v0, vf, a0, af, phases, counts, arrival, t0, jerk_limited
@@ -201,11 +203,11 @@ def warm_up() -> None:
     for jerk in (math.inf, 1.0):
         for velocity in (0.0, 0.5):
             v = np.full(1, velocity)
-            _, _, minimum, phases, counts = solve_two_state(
+            _, _, _, minimum, phases, counts = solve_two_state(
                 np.zeros(1), one, v, v, one, one, np.full(1, jerk), SLOWEST, 0.0
             )
             stack_phases(np.zeros(1), one, v, v, phases, counts, minimum, 0.0)
-            for mode in (NONE, SLOWEST, GIVEN):
+            for mode in (NONE, SLOWEST, GIVEN, AT_LEAST):
                 plan_two_state(np.zeros(1), one, v, v, one, one, np.full(1, jerk), mode, 10.0, 0.0)
                 plan_states(
                     np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), mode, 10.0, 0.0

@@ -31,7 +31,13 @@ from solvers.trajectory._profile_families import (
 from solvers.trajectory._profile_ramps import MAX_PHASES, brake, integrate, push, within_speed
 from solvers.trajectory._profile_roots import acceleration_grid, brentq, roots, speed_grid
 
-__all__ = ["GENTLE", "fixed_time_from", "minimum_time_from"]
+__all__ = [
+    "GENTLE",
+    "MAX_EXTREMAL",
+    "extremal_from",
+    "fixed_time_from",
+    "minimum_time_from",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -148,42 +154,78 @@ def _rest_to_rest_fastest(out: FloatArray, distance: float, par: FloatArray) -> 
     return build(out, CRUISE, peak, max(0.0, (distance - covered) / peak), par)
 
 
+#: at most this many distinct extremal profiles are kept per joint (Ruckig finds up to 5)
+MAX_EXTREMAL = 16
+
+
 @_jit
-def _keep(
-    best: FloatArray, best_n: int, best_time: float, trial: FloatArray, n: int, par: FloatArray
-) -> tuple[int, float]:
-    """``trial`` replaces ``best`` when it is valid, within the velocity limit and faster."""
-    if n < 0:
-        return best_n, best_time
+def _collect(
+    table: FloatArray,
+    counts: NDArray[np.int64],
+    durations: FloatArray,
+    k: int,
+    trial: FloatArray,
+    n: int,
+    par: FloatArray,
+) -> int:
+    """Insert ``trial`` (sorted by duration) when valid, within the velocity limit and new.
+
+    Two profiles whose durations agree to 1e-12 relative are one (the same
+    profile found through two families); returns the new count.
+    """
+    if n < 0 or k >= MAX_EXTREMAL:
+        return k
     covered, _, _ = integrate(trial, 0, n, 0.0, par[0], par[1])
     if abs(covered - par[7]) > 1e-12 * max(1.0, abs(par[7])):
-        return best_n, best_time
+        return k
     if not within_speed(trial, 0, n, par[0], par[4]):
-        return best_n, best_time
+        return k
     total = trial[:n, 0].sum()
-    if total < best_time:
-        best[:n] = trial[:n]
-        return n, total
-    return best_n, best_time
+    for i in range(k):
+        if abs(durations[i] - total) <= 1e-12 * max(1.0, total):
+            return k
+    pos = k
+    while pos > 0 and durations[pos - 1] > total:
+        durations[pos] = durations[pos - 1]
+        counts[pos] = counts[pos - 1]
+        table[pos] = table[pos - 1]
+        pos -= 1
+    durations[pos] = total
+    counts[pos] = n
+    table[pos] = 0.0
+    table[pos, :n] = trial[:n]
+    return k + 1
 
 
 @_jit
-def _fastest(out: FloatArray, par: FloatArray) -> int:
-    """The fastest member of every family (``par`` from :func:`params`); -1 when none."""
+def _extremal(
+    table: FloatArray, counts: NDArray[np.int64], durations: FloatArray, par: FloatArray
+) -> int:
+    """Every distinct valid member of the families that is extremal, fastest first.
+
+    Extremal: at a plateau ``+-vmax``, or at a root of a family's distance
+    residual (no cruise). The fastest is the minimum time; as in Ruckig's
+    ``Block``, the others bound the blocked intervals of durations (a joint
+    that cannot take a duration can take the next extremal one). ``par`` from
+    :func:`params`; returns the count.
+    """
     v0, a0, vf, af, vmax, j, distance = par[0], par[1], par[2], par[3], par[4], par[6], par[7]
-    if v0 == 0.0 and vf == 0.0 and a0 == 0.0 and af == 0.0:
-        return _rest_to_rest_fastest(out, distance, par)
-    best = np.zeros((MAX_PHASES, 3))
     trial = np.zeros((MAX_PHASES, 3))
-    best_n, best_time = -1, math.inf
+    if v0 == 0.0 and vf == 0.0 and a0 == 0.0 and af == 0.0:
+        n = _rest_to_rest_fastest(trial, distance, par)
+        durations[0], counts[0] = trial[:n, 0].sum(), n
+        table[0] = 0.0
+        table[0, :n] = trial[:n]
+        return 1
+    k = 0
     for vc in (vmax, -vmax):
         cruise = cruise_time(vc, par)
         if not math.isnan(cruise):
             n = build(trial, CRUISE, vc, max(cruise, 0.0), par)
-            best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
+            k = _collect(table, counts, durations, k, trial, n, par)
     for vc in roots(CRUISE, speed_grid(par, 8), par):
         n = build(trial, CRUISE, vc, 0.0, par)
-        best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
+        k = _collect(table, counts, durations, k, trial, n, par)
     if not math.isinf(j):
         grid = acceleration_grid(par, 16)
         for kind in (END_ARC, START_ARC):
@@ -191,10 +233,8 @@ def _fastest(out: FloatArray, par: FloatArray) -> int:
                 par[9] = sign
                 for x in roots(kind, grid, par):
                     n = build(trial, kind, x, 0.0, par)
-                    best_n, best_time = _keep(best, best_n, best_time, trial, n, par)
-    if best_n > 0:
-        out[:best_n] = best[:best_n]
-    return best_n
+                    k = _collect(table, counts, durations, k, trial, n, par)
+    return k
 
 
 @_jit
@@ -235,7 +275,28 @@ def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
         n = _solved(out, found[k], duration, par)
         if n >= 0 and within_speed(out, 0, n, v0, vmax):
             return n
-    return -1
+    return _standstill(out, duration, par)
+
+
+@_jit
+def _standstill(out: FloatArray, duration: float, par: FloatArray) -> int:
+    """The ``CRUISE`` member at ``vc = 0`` (a wait at rest) when its ramps cover the distance.
+
+    At rest the cruise covers nothing, so its length is free: when the ramps
+    ``(v0, a0) -> (0, 0) -> (vf, af)`` alone cover the distance (e.g. the goal
+    at rest exactly at the braking distance) every duration from their time on
+    is met by waiting. -1 otherwise.
+    """
+    n = build(out, CRUISE, 0.0, 0.0, par)
+    if n < 0:
+        return -1
+    covered, _, _ = integrate(out, 0, n, 0.0, par[0], par[1])
+    ramps = out[:n, 0].sum()
+    if abs(covered - par[7]) > 1e-12 * max(1.0, abs(par[7])) or ramps > duration:
+        return -1
+    if not within_speed(out, 0, n, par[0], par[4]):
+        return -1
+    return build(out, CRUISE, 0.0, duration - ramps, par)
 
 
 @_jit
@@ -256,6 +317,43 @@ def _after_brake(
 
 
 @_jit
+def extremal_from(
+    table: FloatArray,
+    counts: NDArray[np.int64],
+    durations: FloatArray,
+    start: float,
+    goal: float,
+    v0: float,
+    a0: float,
+    vf: float,
+    af: float,
+    vmax: float,
+    amax: float,
+    j: float,
+) -> int:
+    """The extremal motions ``(start, v0, a0) -> (goal, vf, af)``, fastest first; their count.
+
+    ``table`` (MAX_EXTREMAL, MAX_PHASES, 3), ``counts`` and ``durations``
+    (MAX_EXTREMAL,) receive each profile's phases (the brake included), phase
+    count and duration [s]. A start outside the limits is braked back within
+    them first. The goal state must be within them (the caller checks).
+    """
+    scratch = np.zeros((MAX_PHASES, 3))
+    n, p, v, a = _after_brake(scratch, start, v0, a0, vmax, amax, j)
+    par = params(v, a, vf, 0.0 if math.isinf(j) else af, vmax, amax, j, goal - p, 0.0, 1.0)
+    motions = np.zeros((MAX_EXTREMAL, MAX_PHASES, 3))
+    k = _extremal(motions, counts, durations, par)
+    braking = scratch[:n, 0].sum()
+    for i in range(k):
+        table[i] = 0.0
+        table[i, :n] = scratch[:n]
+        table[i, n : n + counts[i]] = motions[i, : counts[i]]
+        counts[i] += n
+        durations[i] += braking
+    return k
+
+
+@_jit
 def minimum_time_from(
     out: FloatArray,
     start: float,
@@ -273,10 +371,14 @@ def minimum_time_from(
     A start outside the limits is braked back within them first. The goal
     state must be within them (the caller checks).
     """
-    n, p, v, a = _after_brake(out, start, v0, a0, vmax, amax, j)
-    par = params(v, a, vf, 0.0 if math.isinf(j) else af, vmax, amax, j, goal - p, 0.0, 1.0)
-    m = _fastest(out[n:], par)
-    return -1 if m < 0 else n + m
+    table = np.zeros((MAX_EXTREMAL, MAX_PHASES, 3))
+    counts = np.zeros(MAX_EXTREMAL, dtype=np.int64)
+    durations = np.zeros(MAX_EXTREMAL)
+    k = extremal_from(table, counts, durations, start, goal, v0, a0, vf, af, vmax, amax, j)
+    if k == 0:
+        return -1
+    out[: counts[0]] = table[0, : counts[0]]
+    return int(counts[0])
 
 
 @_jit

@@ -245,17 +245,26 @@ def time_optimal_two_state(
             "start equals goal, there is no motion to time",
             loc=("waypoints", 1),
         )
-    if mode == kernel.SLOWEST:
-        total = float(minimum.max())  # the slowest joint (`joint` may be a blocked one)
-    if status == kernel.BLOCKED and given is None:  # a blocked duration: the next one that works
+    slowest = float(minimum.max())
+    if mode == kernel.SLOWEST and status == kernel.OK:
+        total = float(breaks[-1] - t0)
+        if total > slowest * (1.0 + 1e-12):
+            notes.append(
+                f"the slowest joint's minimum {slowest:.9g} s falls in a blocked interval of "
+                f"durations of some joint (its extremal profiles leave a gap, as Ruckig's "
+                f"blocks); all joints arrive at the interval's end {total:.9g} s"
+            )
+    elif mode == kernel.SLOWEST:
+        total = slowest
+    if status == kernel.BLOCKED and given is None:  # a family gap: the next duration that works
         later = move.next_common_duration(total)
         if later is not None:
             notes.append(
-                f"joint {joint} cannot arrive exactly at the slowest joint's minimum "
-                f"{total:.9g} s (a blocked duration: no profile of the families solved takes "
-                f"exactly it); all joints arrive at {later[0]:.9g} s instead"
+                f"joint {joint} cannot arrive exactly at {total:.9g} s (a blocked duration: no "
+                f"profile of the families solved takes exactly it); all joints arrive at "
+                f"{later[0]:.9g} s instead"
             )
-            total, (status, joint, _, phases, counts) = later
+            total, (status, joint, _, _, phases, counts) = later
             breaks, coefficients = move.stack(phases, counts, np.full(minimum.size, total), t0)
     if status == kernel.BLOCKED:
         extras: dict[str, object] = {
@@ -335,7 +344,7 @@ def _result(
     )
 
 
-Solved = tuple[int, int, FloatArray, FloatArray, NDArray[np.int64]]
+Solved = tuple[int, int, float, FloatArray, FloatArray, NDArray[np.int64]]
 Planned = tuple[int, int, FloatArray, FloatArray, FloatArray]
 
 
@@ -373,20 +382,25 @@ class _Move:
         )
 
     def next_common_duration(self, total: float) -> tuple[float, Solved] | None:
-        """The earliest duration after ``total`` (to 1e-9 relative) that every joint can meet.
+        """The earliest duration from ``total`` on that every joint can meet.
 
-        Scans ``total 1.01^k`` up to ten times ``total``, then bisects between the
-        last blocked and the first common duration.
+        First the blocked intervals of the joints' extremal profiles
+        (``AT_LEAST``); should a joint's fixed-time families still miss that
+        duration, a scan ``total 1.01^k`` up to ten times ``total``, then a
+        bisection between the last blocked and the first common duration.
         """
-        blocked = total
+        found = self.solve(kernel.AT_LEAST, total)
+        if found[0] == kernel.OK:
+            return found[2], found
+        blocked = trial = found[2]
         for k in range(1, 233):
-            trial = total * 1.01**k
+            trial = blocked * 1.01**k
             found = self.solve(kernel.GIVEN, trial)
             if found[0] == kernel.OK:
                 break
-            blocked = trial
         else:
             return None
+        blocked = trial / 1.01
         while trial - blocked > 1e-9 * trial:
             mid = 0.5 * (blocked + trial)
             attempt = self.solve(kernel.GIVEN, mid)

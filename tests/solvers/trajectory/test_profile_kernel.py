@@ -108,13 +108,14 @@ def test_stacked_cubic_is_the_integral_of_each_joints_phases(moves, jerk, mode, 
     )
     v0, vf = (np.zeros_like(start), np.zeros_like(start)) if rest else (r0 * vmax, rf * vmax)
     jmax = np.full(start.size, jerk)
-    status, joint, minimum, phases, counts = kernel.solve_two_state(
+    status, _, common, minimum, phases, counts = kernel.solve_two_state(
         start, goal, v0, vf, vmax, amax, jmax, mode, 0.0
     )
     if status != kernel.OK or minimum.max() < 1e-9:  # the planner refuses both
         assert status in (kernel.OK, kernel.BLOCKED, kernel.NO_MOTION)
         return
-    arrival = minimum if mode == kernel.NONE else np.full(start.size, minimum[joint])
+    assert common >= minimum.max() * (1.0 - 1e-12)  # a blocked interval's end, or the slowest
+    arrival = minimum if mode == kernel.NONE else np.full(start.size, common)
     breaks, coefficients = kernel.stack_phases(start, goal, v0, vf, phases, counts, arrival, t0)
     assert breaks[0] == t0 and breaks[-1] == pytest.approx(t0 + arrival.max(), abs=1e-12)
     assert np.all(np.diff(breaks) > 0)
@@ -138,15 +139,16 @@ def test_status_codes() -> None:
     one, zero = np.ones(2), np.zeros(2)
     inf = np.full(2, math.inf)
     goal = np.array([1.0, 2.0])
-    status, joint, minimum, *_ = kernel.solve_two_state(
+    status, joint, _, minimum, *_ = kernel.solve_two_state(
         zero, goal, zero, zero, one, one, inf, kernel.GIVEN, 1.0
     )
     assert (status, joint) == (kernel.TOO_SHORT, 1)
     np.testing.assert_allclose(minimum, [2.0, 3.0])  # triangle 2 sqrt(1); trapezoid 2 + 1
     status, *_ = kernel.solve_two_state(zero, zero, zero, zero, one, one, inf, kernel.SLOWEST, 0.0)
     assert status == kernel.NO_MOTION
-    # joint 1 (moving start and goal) cannot take any duration in [2.16, 6.70) s
-    status, joint, minimum, *_ = kernel.solve_two_state(
+    # joint 1 (moving start and goal) cannot take any duration in [2.16, 6.70) s: time sync
+    # (and AT_LEAST from inside the gap) answers the gap's end, a given duration in it is refused
+    blocked = (
         np.array([0.0, 0.9168169047908936]),
         np.array([1.160279139202693, -1.9271385436617872]),
         np.array([0.0, -1.5123351389245114]),
@@ -154,10 +156,13 @@ def test_status_codes() -> None:
         np.array([1.0, 2.9966269908789243]),
         np.array([1.0, 0.9476526996694408]),
         inf,
-        kernel.SLOWEST,
-        0.0,
     )
-    assert (status, joint) == (kernel.BLOCKED, 1) and 2.16 < minimum.max() < 6.70
+    status, _, common, minimum, *_ = kernel.solve_two_state(*blocked, kernel.SLOWEST, 0.0)
+    assert status == kernel.OK and 2.16 < minimum.max() < 6.70 < common
+    status, joint, *_ = kernel.solve_two_state(*blocked, kernel.GIVEN, 4.0)
+    assert (status, joint) == (kernel.BLOCKED, 1)
+    status, _, later, *_ = kernel.solve_two_state(*blocked, kernel.AT_LEAST, 4.0)
+    assert status == kernel.OK and later == common
     status, *_ = kernel.plan_two_state(
         zero, goal, zero, zero, one, one, inf, kernel.GIVEN, 1.0, 0.0
     )

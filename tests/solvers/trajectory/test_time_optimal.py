@@ -89,14 +89,14 @@ def test_blocked_synchronization_moves_to_the_next_common_duration() -> None:
     v, a = [1.0, 2.9966269908789243], [1.0, 0.9476526996694408]
     result = plan_trajectory(_spec(start, goal, v, a, velocities=velocities))
     traj = result.trajectory
-    assert any("blocked duration" in note for note in result.notes)
+    assert any("blocked interval" in note for note in result.notes), result.notes
     assert traj.duration > 6.7
     np.testing.assert_allclose(traj.evaluate([traj.end_time])[0], goal, atol=1e-8)
     np.testing.assert_allclose(traj.evaluate([traj.end_time], 1)[0], velocities[1], atol=1e-8)
     check_limits(result, {1: np.array(v), 2: np.array(a)})
     if importlib.util.find_spec("ruckig") is not None:
         theirs = _ruckig_duration(start, goal, velocities[0], velocities[1], v, a, None)
-        assert theirs * (1 - 1e-9) <= traj.duration <= theirs * (1 + 1e-3)
+        assert traj.duration == pytest.approx(theirs, rel=1e-9)
 
 
 def test_given_duration_too_short_names_joint_and_minimum() -> None:
@@ -175,7 +175,7 @@ def test_random_two_state_answers_hold_limits_and_end_states(case: dict) -> None
     dof = len(case["start"])
     velocities = np.zeros((2, dof)) if case["vel"] is None else case["vel"]
     minimum = result.extras["minimum_durations"]
-    if any("blocked duration" in note for note in result.notes):
+    if any("blocked" in note for note in result.notes):
         assert traj.duration > max(minimum)
     else:
         assert traj.duration == pytest.approx(max(minimum), rel=1e-12)

@@ -6,10 +6,10 @@ limits, one to three joints, jerk-limited. On every case Ruckig solves:
 
 - sync = none: every joint's minimum duration equals Ruckig's
   ``independent_min_durations`` to 1e-6 relative;
-- sync = time: the duration equals Ruckig's, except where our fixed-time
-  families have no profile of the slowest joint's duration (a "blocked
-  duration" note; then ours is later and the case is counted, see
-  docs/limits.md); ours is never shorter unless certified;
+- sync = time (and phase, which falls back to time for random states): the
+  duration equals Ruckig's to 1e-6 relative on every case, including those
+  where the slowest joint's minimum falls in another joint's blocked interval
+  of durations (then both answer the interval's end);
 - the certificate holds (limits exact from the polynomial, boundary states,
   continuity up to the acceleration) and the final state matches to 1e-9.
 """
@@ -140,18 +140,53 @@ def test_any_state_minimum_durations_equal_ruckig(case: dict) -> None:
 
 @settings(max_examples=40, deadline=None)
 @given(case=cases())
-def test_any_state_time_sync_equals_ruckig_or_says_blocked(case: dict) -> None:
+def test_any_state_time_sync_equals_ruckig(case: dict) -> None:
     theirs = _ruckig(case, "time")
     if theirs is None or not _reachable(case):
         return
     result = _check_answer(case, _spec(case, "time"), theirs)
     if result is None:
         return
-    ours = result.trajectory.duration
-    if any("blocked duration" in note for note in result.notes):
-        assert ours >= theirs.duration * (1.0 - 1e-6)  # later, never a false shorter one
-    else:
-        assert ours == pytest.approx(theirs.duration, rel=1e-6)
+    assert not any("blocked duration" in note for note in result.notes), result.notes
+    assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6)
+
+
+def _six_joint_cases(count: int, seed: int) -> list[dict]:
+    """Seeded six-joint states: starts up to 1.5 times the limits, reachable goals."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        v, a, j = rng.uniform(0.5, 3.0, 6), rng.uniform(0.5, 5.0, 6), rng.uniform(2.0, 20.0, 6)
+        vf, af = rng.uniform(-1.0, 1.0, 6) * v, rng.uniform(-0.5, 0.5, 6) * a
+        af = np.where(np.abs(vf - af * np.abs(af) / (2.0 * j)) <= v, af, 0.0)
+        out.append(
+            {
+                "p0": rng.uniform(-3.0, 3.0, 6).tolist(),
+                "pf": rng.uniform(-3.0, 3.0, 6).tolist(),
+                "v0": (rng.uniform(-1.5, 1.5, 6) * v).tolist(),
+                "a0": (rng.uniform(-1.5, 1.5, 6) * a).tolist(),
+                "vf": vf.tolist(),
+                "af": af.tolist(),
+                "v": v.tolist(),
+                "a": a.tolist(),
+                "j": j.tolist(),
+            }
+        )
+    return out
+
+
+@pytest.mark.parametrize("sync", ["time", "phase"])
+def test_six_joint_sync_equals_ruckig_on_every_seeded_case(sync: str) -> None:
+    blocked = 0  # cases where the common duration is a blocked interval's end
+    for case in _six_joint_cases(120, seed=7):
+        theirs = _ruckig(case, sync)
+        assert theirs is not None  # goals reachable, limits positive: Ruckig solves them all
+        result = _check_answer(case, _spec(case, sync), theirs)
+        assert result is not None
+        assert not any("blocked duration" in note for note in result.notes), result.notes
+        assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6)
+        blocked += any("blocked interval" in note for note in result.notes)
+    assert blocked > 0  # the suite reaches the case the blocked intervals are for
 
 
 @settings(max_examples=30, deadline=None)
@@ -271,7 +306,42 @@ def test_a_blocked_joint_that_is_not_the_slowest_moves_everyone_to_a_common_dura
     }
     result = _check_answer(case, _spec(case, "time"))
     theirs = _ruckig(case, "time")
-    assert result.trajectory.duration >= theirs.duration * (1.0 - 1e-6)
-    assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6) or any(
-        "blocked duration" in note for note in result.notes
-    )
+    assert result.trajectory.duration == pytest.approx(theirs.duration, rel=1e-6)
+
+
+def test_the_slowest_minimum_inside_a_blocked_interval_moves_all_to_its_end() -> None:
+    # joint 0 (own minimum 0.77 s) can take [0.77, 0.853] and [12.23, inf) s but not
+    # joint 3's minimum 7.32 s: Ruckig's synchronization answers 12.23 s, the interval's end
+    case = {
+        "p0": [1.9622569092083157, -0.2914723648490436],
+        "pf": [0.11479942590113179, 1.2225855314510534],
+        "v0": [-2.2552546922448755, -1.0550394002234278],
+        "a0": [-0.13110800706116243, -2.039255919132983],
+        "vf": [-2.3006384355473926, -0.5664693356463212],
+        "af": [0.251301310640812, 0.5044875955787838],
+        "v": [2.510471768798986, 1.144333408429447],
+        "a": [0.7085304210577229, 2.4065611752169387],
+        "j": [10.302523233581471, 2.7362995551925686],
+    }
+    result = _check_answer(case, _spec(case, "time"))
+    assert result.trajectory.duration == pytest.approx(12.230061340421004, rel=1e-9)
+    assert result.trajectory.duration == pytest.approx(_ruckig(case, "time").duration, rel=1e-9)
+    assert any("blocked interval" in note for note in result.notes), result.notes
+
+
+def test_a_goal_at_the_exact_braking_distance_waits_there() -> None:
+    # joint 0 cruising at its limit brakes to rest exactly at its goal in 0.9 s; joint 1
+    # needs 2.55 s: joint 0 stands still at the goal for the rest (the vc = 0 member)
+    case = {
+        "p0": [0.55, -0.30534062],
+        "pf": [1.0, 1.0],
+        "v0": [1.0, -0.43257639],
+        "a0": [0.0, 0.0],
+        "vf": [0.0, 0.0],
+        "af": [0.0, 0.0],
+        "v": [1.0, 1.0],
+        "a": [2.0, 2.0],
+        "j": [5.0, 5.0],
+    }
+    result = _check_answer(case, _spec(case, "time"))
+    assert result.trajectory.duration == pytest.approx(_ruckig(case, "time").duration, rel=1e-9)
