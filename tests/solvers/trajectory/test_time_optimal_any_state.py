@@ -345,3 +345,37 @@ def test_a_goal_at_the_exact_braking_distance_waits_there() -> None:
     }
     result = _check_answer(case, _spec(case, "time"))
     assert result.trajectory.duration == pytest.approx(_ruckig(case, "time").duration, rel=1e-9)
+
+
+def test_retarget_of_the_example_to_a_goal_at_its_braking_distance() -> None:
+    """RETARGET_ME retargeted at t = 1 to [1, 1]: was a 422 (no profile of that duration)."""
+    from schemas.examples.retarget import RETARGET_ME
+    from solvers.trajectory.retarget import retarget, state_at
+    from solvers.trajectory.time_optimal import JointLimits, State
+
+    limits = RETARGET_ME["limits"]
+    spec = TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.array(RETARGET_ME["waypoints"], dtype=float),
+        max_velocity=np.array(limits["velocity"], dtype=float),
+        max_acceleration=np.array(limits["acceleration"], dtype=float),
+        max_jerk=np.array(limits["jerk"], dtype=float),
+    )
+    old = plan_trajectory(spec).trajectory
+    joint_limits = JointLimits(spec.max_velocity, spec.max_acceleration, spec.max_jerk)
+    new = retarget(old, 1.0, State.at_rest(np.array([1.0, 1.0])), joint_limits)
+    assert certify_motion(new, strict=False).certificate.ok
+    p, v, a = state_at(old, 1.0)
+    case = {
+        "p0": p.tolist(),
+        "pf": [1.0, 1.0],
+        "v0": v.tolist(),
+        "a0": a.tolist(),
+        "vf": [0.0, 0.0],
+        "af": [0.0, 0.0],
+        "v": limits["velocity"],
+        "a": limits["acceleration"],
+        "j": limits["jerk"],
+    }
+    theirs = _ruckig(case, "time")
+    assert new.trajectory.end_time == pytest.approx(1.0 + theirs.duration, rel=1e-9)
