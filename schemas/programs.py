@@ -66,6 +66,11 @@ class PointCreate(StrictModel):
     speed: Speed | None = Field(
         default=None, description="speed of the move to this point (else the program's)"
     )
+    dwell: Duration | None = Field(
+        default=None,
+        description="when this point repeats the one before it: how long the robot waits "
+        "there [s] (else the replay's dwell)",
+    )
 
 
 class ProgramPoint(ResponseModel):
@@ -74,6 +79,9 @@ class ProgramPoint(ResponseModel):
     index: int = Field(description="0-based position in the program")
     positions: list[float]
     speed: float | None
+    dwell: float | None = Field(
+        default=None, description="its own dwell [s] where it repeats the point before it"
+    )
 
 
 class ProgramSummary(ResponseModel):
@@ -115,7 +123,7 @@ class ReplayRequest(StrictModel):
     dwell: Duration = Field(
         default=1.0,
         description="how long the robot waits [s] where a point was taught twice in a row "
-        "(each repetition is one dwell)",
+        "(each repetition is one dwell), unless the repeated point carries its own dwell",
     )
     via_velocities: Literal["heuristic", "continuous_acceleration"] = "heuristic"
     blend_acceleration: (

@@ -66,11 +66,16 @@ class TrajectoryRecord:
 
 @dataclass(frozen=True)
 class ProgramPointRecord:
-    """One taught point: joint positions [rad or m] and an optional speed [rad/s or m/s]."""
+    """One taught point: joint positions [rad or m], an optional speed [rad/s or m/s].
+
+    ``dwell`` [s]: where the point repeats the one before it, how long the robot
+    waits there (None: the replay's ``dwell``).
+    """
 
     index: int
     joints: list[float]
     speed: float | None
+    dwell: float | None = None
 
 
 @dataclass(frozen=True)
@@ -309,7 +314,12 @@ class Storage:
         """A program with its points, or None."""
         query = select(programs).where(programs.c.id == program_id)
         points = (
-            select(program_points.c.position, program_points.c.joints, program_points.c.speed)
+            select(
+                program_points.c.position,
+                program_points.c.joints,
+                program_points.c.speed,
+                program_points.c.dwell,
+            )
             .where(program_points.c.program_id == program_id)
             .order_by(program_points.c.position)
         )
@@ -334,9 +344,14 @@ class Storage:
         return total, [_program(row._mapping, []) for row in rows]
 
     def add_point(
-        self, program_id: str, joints: list[float], speed: float | None, max_points: int
+        self,
+        program_id: str,
+        joints: list[float],
+        speed: float | None,
+        max_points: int,
+        dwell: float | None = None,
     ) -> ProgramPointRecord | None:
-        """Append a point; None if the program is gone.
+        """Append a point (``dwell`` [s]: its own wait where it repeats); None if it is gone.
 
         Raises :class:`OverflowError` when the program already holds ``max_points``.
         """
@@ -357,9 +372,10 @@ class Storage:
                 "position": count,
                 "joints": json.dumps(joints),
                 "speed": speed,
+                "dwell": dwell,
             }
             conn.execute(insert(program_points), row)
-        return ProgramPointRecord(count, joints, speed)
+        return ProgramPointRecord(count, joints, speed, dwell)
 
     def delete_program(self, program_id: str) -> bool:
         """Delete a program and its points; False if there was none."""
@@ -417,7 +433,12 @@ def _program(row: Any, points: Sequence[Any]) -> ProgramRecord:
         speed=None if row["speed"] is None else float(row["speed"]),
         limits=None if row["limits"] is None else json.loads(row["limits"]),
         points=[
-            ProgramPointRecord(int(p[0]), json.loads(p[1]), None if p[2] is None else float(p[2]))
+            ProgramPointRecord(
+                int(p[0]),
+                json.loads(p[1]),
+                None if p[2] is None else float(p[2]),
+                None if p[3] is None else float(p[3]),
+            )
             for p in points
         ],
         owner=row["owner"],

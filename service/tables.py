@@ -67,6 +67,7 @@ program_points = Table(
     Column("position", Integer, primary_key=True),
     Column("joints", Text, nullable=False),
     Column("speed", Float, nullable=True),
+    Column("dwell", Float, nullable=True),
 )
 
 #: A navigation session's state, an opaque blob its owner (the navigation routes) encodes.

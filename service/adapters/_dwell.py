@@ -3,8 +3,9 @@
 The taught points are cut at every repetition into runs of distinct points.
 Each run of two or more points is planned like any replay (from rest to
 rest, as every replay starts and ends), starting where the previous piece
-ended; between runs the robot holds the repeated point for ``dwell``
-seconds: a constant segment. The pieces join with equal positions and zero
+ended; between runs the robot holds the repeated point for the repetition's
+own ``dwell`` (taught with the point), else the replay's ``dwell`` seconds:
+a constant segment. The pieces join with equal positions and zero
 velocities, so the whole replay promises continuity up to velocity (or less,
 if its method promises less) and the certificate checks the joined
 trajectory, the dwells' positions included, as one motion.
@@ -32,7 +33,7 @@ def has_dwell(program: ProgramRecord) -> bool:
 
 
 def _runs(points: list[ProgramPointRecord]) -> list[list[ProgramPointRecord]]:
-    """Runs of consecutive distinct points; one dwell separates two runs."""
+    """Runs of consecutive distinct points; one dwell (the next run's first point's) between."""
     runs = [[points[0]]]
     for point in points[1:]:
         if point.joints == runs[-1][-1].joints:
@@ -64,6 +65,7 @@ def join_with_dwells(
     t = request.start_time
     pieces: list[MotionResult] = []
     runs = _runs(program.points)
+    waits = [request.dwell if run[0].dwell is None else run[0].dwell for run in runs[1:]]
     for k, run in enumerate(runs):
         if len(run) >= 2:
             part = dataclasses.replace(program, points=run)
@@ -71,8 +73,8 @@ def join_with_dwells(
             pieces.append(motion)
             t = float(motion.trajectory.breakpoints[-1])
         if k < len(runs) - 1:
-            pieces.append(_hold(run[-1].joints, t, request.dwell))
-            t += request.dwell
+            pieces.append(_hold(run[-1].joints, t, waits[k]))
+            t += waits[k]
     order = max(p.trajectory.coefficients.shape[2] for p in pieces)
     coefficients = np.concatenate(
         [
@@ -92,13 +94,12 @@ def join_with_dwells(
         limits=dict(planned[0].promises.limits) if planned else {},
         feasibility=[f for p in planned for f in p.promises.feasibility],
     )
-    dwells = len(runs) - 1
     first = planned[0] if planned else pieces[0]
     return MotionResult(
         trajectory=PiecewisePolynomial(breakpoints, coefficients),
         promises=promises,
-        formulation=f"{first.formulation}; {dwells} dwell(s) of {request.dwell:g} s "
-        "(the repeated point held)",
+        formulation=f"{first.formulation}; {len(waits)} dwell(s) of "
+        f"{', '.join(f'{w:g}' for w in waits)} s (the repeated point held)",
         solver=first.solver,
         notes=[n for p in planned for n in p.notes],
     )

@@ -91,7 +91,9 @@ def check_point(program: ProgramRecord, point: PointCreate) -> None:
 
 def point_model(point: ProgramPointRecord) -> ProgramPoint:
     """A stored point on the wire."""
-    return ProgramPoint(index=point.index, positions=point.joints, speed=point.speed)
+    return ProgramPoint(
+        index=point.index, positions=point.joints, speed=point.speed, dwell=point.dwell
+    )
 
 
 def program_model(program: ProgramRecord) -> Program:

@@ -114,7 +114,9 @@ def add_point(
     """Append joint positions (and an optional speed for the move there) to the program."""
     check_point(_program(storage, program_id), body)
     try:
-        point = storage.add_point(program_id, body.positions, body.speed, MAX_WAYPOINTS)
+        point = storage.add_point(
+            program_id, body.positions, body.speed, MAX_WAYPOINTS, dwell=body.dwell
+        )
     except OverflowError:
         raise TooLarge(
             f"program {program_id!r} already holds {MAX_WAYPOINTS} points, the cap "

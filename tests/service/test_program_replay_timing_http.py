@@ -111,3 +111,46 @@ def _at(answer: dict[str, Any], time: float) -> list[float]:
         m = max(k for k in range(len(b) - 1) if b[k] <= time)
     tau = time - b[m]
     return [sum(c * tau**k for k, c in enumerate(row)) for row in answer["coefficients"][m]]
+
+
+def test_each_repeated_point_carries_its_own_dwell(http: httpx.Client) -> None:
+    """Two repetitions: one with its own dwell (0.4 s), one with the replay's (2 s)."""
+    program = http.post("/v1/programs", json={"name": "dwells", "dof": 2, "speed": 0.5}).json()
+    taught: list[dict[str, Any]] = [
+        {"positions": POINTS[0]},
+        {"positions": POINTS[1]},
+        {"positions": POINTS[1], "dwell": 0.4},
+        {"positions": POINTS[2]},
+        {"positions": POINTS[2]},
+        {"positions": POINTS[0]},
+    ]
+    for point in taught:
+        assert http.post(f"/v1/programs/{program['id']}/points", json=point).is_success
+    stored = http.get(f"/v1/programs/{program['id']}").json()
+    assert [p["dwell"] for p in stored["points"]] == [None, None, 0.4, None, None, None]
+    r = http.post(f"/v1/programs/{program['id']}/replay", json={"method": "cubic", "dwell": 2.0})
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["verification"]["ok"]
+    b = answer["breakpoints"]
+    held = [
+        (b[k], b[k + 1])
+        for k in range(len(b) - 1)
+        if np.allclose(_at(answer, b[k]), _at(answer, b[k + 1]), atol=0.0)
+        and all(abs(c) == 0.0 for row in answer["coefficients"][k] for c in row[1:])
+    ]
+    # the moves take max |dq| / 0.5: 2 s, 2 s, 3 s; the holds in between 0.4 s and 2 s
+    assert [round(t1 - t0, 12) for t0, t1 in held] == [0.4, 2.0]
+    assert held[0][0] == pytest.approx(2.0, abs=1e-12)
+    assert held[1][0] == pytest.approx(2.0 + 0.4 + 2.0, abs=1e-12)
+    assert b[-1] == pytest.approx(2.0 + 0.4 + 2.0 + 2.0 + 3.0, abs=1e-12)
+    assert "0.4, 2 s" in answer["diagnostics"]["formulation"]
+
+
+def test_a_point_dwell_is_a_duration(http: httpx.Client) -> None:
+    program = http.post("/v1/programs", json={"name": "bad", "dof": 2, "speed": 0.5}).json()
+    r = http.post(
+        f"/v1/programs/{program['id']}/points", json={"positions": POINTS[0], "dwell": -1.0}
+    )
+    assert r.status_code == 422
+    assert "dwell" in r.text

@@ -27,11 +27,11 @@ def test_create_get_list_delete(http: httpx.Client) -> None:
     assert program["points"] == []
     assert program["limits"] == {"velocity": [2.0, 2.0], "acceleration": None, "jerk": None}
     r = http.post(f"/v1/programs/{program['id']}/points", json={"positions": [0.1, 0.2]})
-    assert r.json() == {"index": 0, "positions": [0.1, 0.2], "speed": None}
+    assert r.json() == {"index": 0, "positions": [0.1, 0.2], "speed": None, "dwell": None}
     r = http.post(
         f"/v1/programs/{program['id']}/points", json={"positions": [0.3, 0.4], "speed": 1.5}
     )
-    assert r.json() == {"index": 1, "positions": [0.3, 0.4], "speed": 1.5}
+    assert r.json() == {"index": 1, "positions": [0.3, 0.4], "speed": 1.5, "dwell": None}
     got = http.get(f"/v1/programs/{program['id']}").json()
     assert [p["positions"] for p in got["points"]] == [[0.1, 0.2], [0.3, 0.4]]
     listing = http.get("/v1/programs", params={"limit": 500}).json()

@@ -54,11 +54,12 @@ def test_sqlite_urls() -> None:
 def test_migrations_reach_head_and_match_the_tables(database_url: str) -> None:
     storage = Storage(database_url)
     engine = make_engine(database_url)
-    assert current_revision(engine) == "0002"
+    assert current_revision(engine) == "0003"
     names = set(inspect(engine).get_table_names())
     assert {"trajectories", "programs", "program_points", "navigation_sessions"} <= names
     columns = {c["name"] for c in inspect(engine).get_columns("trajectories")}
     assert {"owner", "size_bytes", "idempotency_key"} <= columns
+    assert "dwell" in {c["name"] for c in inspect(engine).get_columns("program_points")}
     Storage(database_url).close()  # a second start finds the schema up to date
     engine.dispose()
     storage.close()
