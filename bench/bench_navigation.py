@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from solvers.navigation import UNKNOWN, DStarLite, KnownMap, move_counts
 from solvers.navigation.planners import astar_plan
 from solvers.navigation.sensor import sense
+from solvers.navigation.simulate import SimulationProblem, simulate
 from solvers.paths.world import occupancy_from_rows
 
 DATA = Path(
@@ -121,6 +122,7 @@ def _row(name: str, reach: float, dstar: Run, astar: Run, walk: int) -> str:
     d_exp, a_exp = float(np.mean(dstar.expansions[1:])), float(np.mean(astar.expansions[1:]))
     d_med, a_med = float(np.median(dstar.expansions[1:])), float(np.median(astar.expansions[1:]))
     d_t, a_t = float(np.median(dstar.times[1:])), float(np.median(astar.times[1:]))
+    d_mt, a_mt = float(np.mean(dstar.times[1:])), float(np.mean(astar.times[1:]))
     d_all, a_all = sum(dstar.expansions), sum(astar.expansions)
     d_tt, a_tt = sum(dstar.times), sum(astar.times)
     return (
@@ -128,6 +130,7 @@ def _row(name: str, reach: float, dstar: Run, astar: Run, walk: int) -> str:
         f"| {d_exp:.1f} | {a_exp:.1f} | **{a_exp / max(d_exp, 1e-9):.1f}x** "
         f"| {d_med:.0f} | {a_med:.0f} "
         f"| {d_t * 1e6:.0f} | {a_t * 1e6:.0f} | **{a_t / d_t:.1f}x** "
+        f"| {d_mt * 1e6:.0f} | {a_mt * 1e6:.0f} | {a_mt / d_mt:.1f}x "
         f"| {d_all} | {a_all} | {a_all / d_all:.1f}x "
         f"| {d_tt * 1e3:.0f} | {a_tt * 1e3:.0f} | {a_tt / d_tt:.1f}x |"
     )
@@ -140,8 +143,9 @@ def main(quick: bool = False) -> str:
     header = (
         "| map | range | steps | replans | A* lengths = D* Lite's | mean exp/replan D* Lite | A* "
         "| ratio | median exp/replan D* Lite | A* | median us/replan D* Lite | A* | ratio "
+        "| mean us/replan D* Lite | A* | ratio "
         "| loop exp D* Lite | A* | ratio | loop search ms D* Lite | A* | ratio |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     )
     lines = [header]
     DStarLite(np.ones((2, 2), dtype=bool), 0, 3).plan()  # compile outside the timers
@@ -155,7 +159,40 @@ def main(quick: bool = False) -> str:
                 dstar, events, walk = _dstar_loop(truth, start, goal, reach)
                 astar = _astar_replay(truth, goal, events)
                 lines.append(_row(name, reach, dstar, astar, len(walk) - 1))
-    return "\n".join(lines)
+    return "\n".join([*lines, "", *_simulate_table()])
+
+
+def _simulate_table() -> list[str]:
+    """The service's whole loop (``simulate``) on maze512: A* at every replan or sampled."""
+    truth, scen = _load("maze512-1-0.map")
+    row_s, col_s, row_g, col_g = scen[-1]
+    rows = [
+        "| simulate maze512, range 5 | replans | A* checks | loop s | D* Lite search s "
+        "| A* search s | certificate |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for label, every in (("compare (A* every replan)", 1), ("sampled A* (default)", 16)):
+        problem = SimulationProblem(
+            truth=truth,
+            resolution=1.0,
+            origin=(0.0, 0.0),
+            reach_cells=0.0,
+            start=(row_s, col_s),
+            goal=(row_g, col_g),
+            range_cells=5.0,
+            model="disc",
+            time_budget=3600.0,
+            oracle_every=every,
+        )
+        t0 = time.perf_counter()
+        result = simulate(problem)
+        loop = time.perf_counter() - t0
+        dstar, astar = result.stats
+        rows.append(
+            f"| {label} | {result.replans} | {astar.plans} | {loop:.1f} | {dstar.time:.1f} "
+            f"| {astar.time:.1f} | {'ok' if result.certificate.ok else 'FAILED'} |"
+        )
+    return rows
 
 
 if __name__ == "__main__":

@@ -41,7 +41,7 @@ from solvers.errors import InvalidInput, NoPath, TooLarge
 from solvers.navigation import UNKNOWN, KnownMap, Plan
 from solvers.navigation.known_map import BLOCKED, grid_states
 from solvers.navigation.session import NavigationSession as Session
-from solvers.navigation.simulate import PlannerStats, SimulationProblem, simulate
+from solvers.navigation.simulate import ORACLE_SAMPLE, PlannerStats, SimulationProblem, simulate
 
 __all__ = ["delete_session", "observe", "open_session", "show_session", "simulate_request"]
 
@@ -264,6 +264,7 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
         planner=body.planner,
         corner_cutting=body.corner_cutting,
         time_budget=budget,
+        oracle_every=1 if body.compare else ORACLE_SAMPLE,
     )
     t0 = time.perf_counter()
     result = simulate(problem)

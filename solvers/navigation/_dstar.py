@@ -243,20 +243,29 @@ def compute(free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, 
 
 
 @numba.njit(cache=True)
-def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting):  # type: ignore[no-untyped-def]  # pragma: no cover
+def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting, limit):  # type: ignore[no-untyped-def]  # pragma: no cover
     """Cells from ``start`` to ``goal`` by the first move minimising ``c + g`` (empty: none).
+
+    At most ``limit`` cells: a prefix that stops short of the goal when the
+    path is longer (extracting again from its last cell continues it exactly).
 
     Ties (within ``TIE`` of the smallest ``c + g``, far below the gap between
     two different lattice costs) go to the first move in the fixed order, so
     the path is a function of the known map alone.
     """
-    out = np.empty(rows * cols, dtype=np.int64)
-    if rhs[start] == np.inf:
-        return out[:0]
+    out = np.empty(min(rows * cols, 1024), dtype=np.int64)  # grown by doubling: a path is
+    if rhs[start] == np.inf:  # far shorter than the map, and a map-sized buffer per replan
+        return out[:0]  # costs more than the search
     out[0] = start
     count = 1
     here = start
     while here != goal and count < rows * cols:
+        if count == limit:
+            return out[:count]
+        if count == out.size:
+            grown = np.empty(min(rows * cols, 2 * out.size), dtype=np.int64)
+            grown[:count] = out
+            out = grown
         best = np.inf
         for m in range(8):
             c = _cost(free, rows, cols, corner_cutting, here, m)

@@ -69,8 +69,11 @@ def steps_check(
     )
 
 
-def length_check(excess: float, plans: int, planner: str, oracle: str) -> CheckResult:
-    """The largest ``length_excess`` of ``plans`` plans against the oracle's."""
+def length_check(
+    excess: float, plans: int, planner: str, oracle: str, of: int | None = None
+) -> CheckResult:
+    """The largest ``length_excess`` of ``plans`` plans (of ``of`` in all) against the oracle's."""
+    sample = "" if of is None or of == plans else f" (a sample of the {of} replans)"
     return CheckResult(
         kind="feasibility",
         quantity="plan length over the oracle's",
@@ -78,8 +81,8 @@ def length_check(excess: float, plans: int, planner: str, oracle: str) -> CheckR
         actual=excess,
         residual=excess,
         ok=excess == 0.0,
-        note=f"{plans} plans by {planner}, each as long as {oracle} from scratch on the map "
-        "known then (counts of straight and diagonal moves)",
+        note=f"{plans} plans by {planner}{sample}, each as long as {oracle} from scratch on "
+        "the map known then (counts of straight and diagonal moves)",
     )
 
 

@@ -115,9 +115,9 @@ class DStarLite:
         )  # fmt: skip
         return int(expanded)
 
-    def plan(self) -> Plan:
-        """The first plan (ComputeShortestPath from scratch)."""
-        return self.path(self._compute())
+    def plan(self, limit: int | None = None) -> Plan:
+        """The first plan (ComputeShortestPath from scratch); ``limit``: as in :meth:`path`."""
+        return self.path(self._compute(), limit)
 
     def update(self, changed: NDArray[np.int64], start: int | None = None) -> int:
         """Move the robot to ``start`` (if given), update ``changed`` cells, recompute.
@@ -153,17 +153,24 @@ class DStarLite:
             )
         return self._compute()
 
-    def repair(self, changed: NDArray[np.int64], start: int | None = None) -> Plan:
-        """:meth:`update`, then the repaired path."""
-        return self.path(self.update(changed, start))
+    def repair(
+        self, changed: NDArray[np.int64], start: int | None = None, limit: int | None = None
+    ) -> Plan:
+        """:meth:`update`, then the repaired path (``limit``: as in :meth:`path`)."""
+        return self.path(self.update(changed, start), limit)
 
-    def path(self, expanded: int = 0) -> Plan:
-        """The path from the robot to the goal on the current values (``expanded``: reported)."""
+    def path(self, expanded: int = 0, limit: int | None = None, start: int | None = None) -> Plan:
+        """The path from the robot (or ``start``) to the goal on the current values.
+
+        ``expanded``: reported; ``limit``: at most that many cells (a prefix
+        when the path is longer; :meth:`path` from its last cell continues it).
+        """
+        here = self.start if start is None else int(start)
         cells = _dstar.extract_path(
-            self.free, self.g, self.rhs, self.start, self.goal, self.rows, self.cols,
-            self.corner_cutting,
+            self.free, self.g, self.rhs, here, self.goal, self.rows, self.cols,
+            self.corner_cutting, self.rows * self.cols if limit is None else max(limit, 2),
         )  # fmt: skip
-        cost = float(self.rhs[self.start]) if len(cells) else math.inf
+        cost = float(self.rhs[here]) if len(cells) else math.inf
         return Plan(np.asarray(cells, dtype=np.int64), cost, expanded)
 
 

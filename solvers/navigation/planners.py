@@ -60,15 +60,22 @@ class DStarPlanner:
         self.corner_cutting = corner_cutting
         self.search: DStarLite | None = None
 
-    def replan(self, changed: NDArray[np.int64], robot: int) -> tuple[Plan, float]:
-        """Plan (first call) or repair; the plan and its time [s]."""
+    def replan(
+        self, changed: NDArray[np.int64], robot: int, prefix: int | None = None
+    ) -> tuple[Plan, float]:
+        """Plan (first call) or repair; the plan (its first ``prefix`` cells) and its time [s]."""
         t0 = time.perf_counter()
         if self.search is None:
             self.search = DStarLite(self.free, robot, self.goal, corner_cutting=self.corner_cutting)
-            plan = self.search.plan()
+            plan = self.search.plan(prefix)
         else:
-            plan = self.search.repair(changed, robot)
+            plan = self.search.repair(changed, robot, prefix)
         return plan, time.perf_counter() - t0
+
+    def extend(self, robot: int, prefix: int | None = None) -> Plan:
+        """The same plan on from ``robot`` (a cell of it), no search: the next prefix."""
+        assert self.search is not None
+        return self.search.path(0, prefix, start=robot)
 
 
 class AStarPlanner:
@@ -111,7 +118,13 @@ class AStarPlanner:
         self.lattice.flat_free.reshape(rows, cols)[i0:i1, j0:j1] = window
         return self.lattice
 
-    def replan(self, changed: NDArray[np.int64], robot: int) -> tuple[Plan, float]:
-        """Search again from the robot; the plan and the search time [s]."""
+    def replan(
+        self, changed: NDArray[np.int64], robot: int, prefix: int | None = None
+    ) -> tuple[Plan, float]:
+        """Search again from the robot; the (whole) plan and the search time [s]."""
         lattice = self._refresh(changed)
         return _search(lattice, robot, self.goal, self.free.shape[1])
+
+    def extend(self, robot: int, prefix: int | None = None) -> Plan:
+        """Never needed: A*'s plans are whole (a search from ``robot`` would repeat it)."""
+        raise AssertionError("A* plans are whole paths")

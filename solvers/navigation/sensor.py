@@ -52,20 +52,35 @@ def _rays(blocked, ri, rj, reach):  # type: ignore[no-untyped-def]  # pragma: no
     return seen
 
 
+@numba.njit(cache=True)
+def _seen(blocked, seen, ri, rj, reach, limit):  # type: ignore[no-untyped-def]  # pragma: no cover - jitted
+    """Flat cells within ``limit`` (squared range) of ``(ri, rj)`` and ``seen``: blocked, free."""
+    rows, cols = blocked.shape
+    side = 2 * reach + 1
+    hit = np.empty(side * side, dtype=np.int64)
+    clear = np.empty(side * side, dtype=np.int64)
+    nh = nc = 0
+    for i in range(max(0, ri - reach), min(rows, ri + reach + 1)):
+        for j in range(max(0, rj - reach), min(cols, rj + reach + 1)):
+            if (i - ri) ** 2 + (j - rj) ** 2 > limit or not seen[i - ri + reach, j - rj + reach]:
+                continue
+            if blocked[i, j]:
+                hit[nh] = i * cols + j
+                nh += 1
+            else:
+                clear[nc] = i * cols + j
+                nc += 1
+    return hit[:nh].copy(), clear[:nc].copy()
+
+
 def sense(
     blocked: NDArray[np.bool_], cell: tuple[int, int], range_cells: float, model: str
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Flat indices of the cells seen blocked and seen free from ``cell``."""
-    rows, cols = blocked.shape
+    """Flat indices of the cells seen blocked and seen free from ``cell`` (row-major order)."""
     reach = max(0, math.floor(range_cells + 1e-9))
     ri, rj = cell
-    i0, i1 = max(0, ri - reach), min(rows, ri + reach + 1)
-    j0, j1 = max(0, rj - reach), min(cols, rj + reach + 1)
-    ii, jj = np.mgrid[i0:i1, j0:j1]
-    mask = (ii - ri) ** 2 + (jj - rj) ** 2 <= range_cells**2 + 1e-9
     if model == "rays":
         seen = _rays(blocked, ri, rj, reach)
-        mask &= seen[i0 - ri + reach : i1 - ri + reach, j0 - rj + reach : j1 - rj + reach]
-    flat = (ii * cols + jj)[mask]
-    hit = blocked.reshape(-1)[flat]
-    return flat[hit].astype(np.int64), flat[~hit].astype(np.int64)
+    else:
+        seen = np.ones((2 * reach + 1, 2 * reach + 1), dtype=np.bool_)
+    return _seen(blocked, seen, ri, rj, reach, range_cells**2 + 1e-9)

@@ -4,11 +4,14 @@ The robot starts with every cell unknown, senses (:mod:`.sensor`), plans on
 what it knows (unknown cells free), takes one lattice step along the plan,
 senses again, and replans whenever its lattice changed, until it reaches
 the goal, the known map has no path, or (potential field) it is stuck.
-``dstar_lite`` and ``astar`` plans are cross-checked at every replan: the
-other planner runs in the same loop on the same known map from the same cell
-and is the oracle of the plan's length (compared exactly, as counts of
-straight and diagonal moves). The certificate also replays every step on the
-true lattice: both cells free and, for a diagonal, both side cells.
+``dstar_lite`` and ``astar`` plans are cross-checked: the other planner runs
+in the same loop on the same known map from the same cell and is the oracle
+of the plan's length (compared exactly, as counts of straight and diagonal
+moves), at every replan with ``oracle_every = 1`` (``compare``), else on a
+documented sample (:func:`oracle_due`: the first ``ORACLE_FIRST`` replans,
+then every ``oracle_every``-th), the oracle fed every change in between.
+The certificate also replays every step on the true lattice: both cells
+free and, for a diagonal, both side cells.
 """
 
 from __future__ import annotations
@@ -34,9 +37,28 @@ from solvers.navigation.planners import AStarPlanner, DStarPlanner, astar_plan
 from solvers.navigation.potential import PotentialStepper
 from solvers.navigation.sensor import sense
 
-__all__ = ["PlannerStats", "Simulation", "SimulationProblem", "simulate"]
+__all__ = [
+    "ORACLE_FIRST",
+    "ORACLE_SAMPLE",
+    "PlannerStats",
+    "Simulation",
+    "SimulationProblem",
+    "oracle_due",
+    "simulate",
+]
 
 PLANNERS = ("dstar_lite", "astar", "potential_field")
+
+#: without ``compare`` the oracle checks the first replans, then every ORACLE_SAMPLE-th
+ORACLE_FIRST, ORACLE_SAMPLE = 16, 16
+
+#: cells of a plan extracted when no oracle compares it (the robot walks few before a change)
+PREFIX = 64
+
+
+def oracle_due(replan: int, every: int) -> bool:
+    """Whether replan ``replan`` (0 = the first plan) is checked against the oracle."""
+    return every <= 1 or replan < ORACLE_FIRST or replan % every == 0
 
 
 @dataclass(frozen=True)
@@ -54,6 +76,7 @@ class SimulationProblem:
     planner: str = "dstar_lite"
     corner_cutting: bool = False
     time_budget: float = 20.0
+    oracle_every: int = ORACLE_SAMPLE  #: 1: the oracle at every replan (``compare``)
 
 
 @dataclass
@@ -150,19 +173,28 @@ def simulate(problem: SimulationProblem) -> Simulation:
     plan = None
     replans = -1
     status = "reached"
+    pending: list[NDArray[np.int64]] = []  # changes the oracle has not seen yet
     while robot != goal:
         _check_time(deadline)
         if plan is None or changed.size:
-            plan, elapsed = driver.replan(changed, robot)
+            due = oracle_due(replans + 1, problem.oracle_every)
+            plan, elapsed = driver.replan(changed, robot, None if due else PREFIX)
             stats[0].add(plan, elapsed)
-            check, elapsed = oracle.replan(changed, robot)
-            stats[1].add(check, elapsed)
-            worst_excess = max(worst_excess, length_excess(plan, check, cols, problem.resolution))
             replans += 1
+            pending.append(changed)
+            if due:
+                seen = np.unique(np.concatenate(pending)) if len(pending) > 1 else changed
+                check, elapsed = oracle.replan(seen, robot)
+                stats[1].add(check, elapsed)
+                pending = []
+                excess = length_excess(plan, check, cols, problem.resolution)
+                worst_excess = max(worst_excess, excess)
             step = 0
         if not plan.found:
             status = "no-path"
             break
+        if step + 1 == len(plan.cells):  # the end of a prefix, short of the goal: extend it
+            plan, step = driver.extend(robot, PREFIX), 0
         step += 1
         robot = int(plan.cells[step])
         travelled.append(robot)
@@ -172,7 +204,7 @@ def simulate(problem: SimulationProblem) -> Simulation:
         changed = known.observe(blocked, free)
     checks = [
         steps_check(truth_free, travelled, cols, problem.corner_cutting),
-        length_check(worst_excess, stats[0].plans, stats[0].name, stats[1].name),
+        length_check(worst_excess, stats[1].plans, stats[0].name, stats[1].name, stats[0].plans),
     ]
     if status == "reached":
         checks.append(goal_check(travelled, goal, cols, problem.resolution))
