@@ -95,7 +95,7 @@ def test_stored_answers_survive_a_restart(tmp_path: Path) -> None:
         assert again.json() == answer
         kept = client.get(f"/v1/programs/{program['id']}").json()
         assert kept["name"] == "kept"
-        assert kept["points"] == [{"index": 0, "positions": [0.25], "speed": 0.5}]
+        assert kept["points"] == [{"index": 0, "positions": [0.25], "speed": 0.5, "dwell": None}]
         table = client.get(f"/v1/trajectories/{answer['id']}/table", params={"rate": 10})
         assert table.json()["position"] == answer["samples"]["position"]
 
