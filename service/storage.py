@@ -66,11 +66,16 @@ class TrajectoryRecord:
 
 @dataclass(frozen=True)
 class ProgramPointRecord:
-    """One taught point: joint positions [rad or m] and an optional speed [rad/s or m/s]."""
+    """One taught point: joint positions [rad or m], an optional speed [rad/s or m/s].
+
+    ``dwell`` [s]: where the point repeats the one before it, how long the robot
+    waits there (None: the replay's ``dwell``).
+    """
 
     index: int
     joints: list[float]
     speed: float | None
+    dwell: float | None = None
 
 
 @dataclass(frozen=True)
@@ -331,7 +336,12 @@ class Storage:
         """A program with its points, or None."""
         query = select(programs).where(programs.c.id == program_id)
         points = (
-            select(program_points.c.position, program_points.c.joints, program_points.c.speed)
+            select(
+                program_points.c.position,
+                program_points.c.joints,
+                program_points.c.speed,
+                program_points.c.dwell,
+            )
             .where(program_points.c.program_id == program_id)
             .order_by(program_points.c.position)
         )
@@ -362,8 +372,9 @@ class Storage:
         speed: float | None,
         max_points: int,
         idempotency_key: str | None = None,
+        dwell: float | None = None,
     ) -> ProgramPointRecord | None:
-        """Append a point; None if the program is gone.
+        """Append a point (``dwell`` [s]: its own wait where it repeats); None if it is gone.
 
         Raises :class:`OverflowError` when the program already holds ``max_points``.
         A point recorded before with the same ``idempotency_key`` in this program
@@ -381,7 +392,7 @@ class Storage:
             if idempotency_key is not None:
                 columns = program_points.c
                 earlier = conn.execute(
-                    select(columns.position, columns.joints, columns.speed)
+                    select(columns.position, columns.joints, columns.speed, columns.dwell)
                     .where(columns.program_id == program_id)
                     .where(columns.idempotency_key == idempotency_key)
                 ).first()
@@ -396,9 +407,10 @@ class Storage:
                 "joints": json.dumps(joints),
                 "speed": speed,
                 "idempotency_key": idempotency_key,
+                "dwell": dwell,
             }
             conn.execute(insert(program_points), row)
-        return ProgramPointRecord(count, joints, speed)
+        return ProgramPointRecord(count, joints, speed, dwell)
 
     def delete_program(self, program_id: str) -> bool:
         """Delete a program and its points; False if there was none."""
@@ -448,9 +460,12 @@ class Storage:
 
 
 def _point(row: Sequence[Any]) -> ProgramPointRecord:
-    """A point from its ``(position, joints, speed)`` row."""
+    """A point from its ``(position, joints, speed, dwell)`` row."""
     return ProgramPointRecord(
-        int(row[0]), json.loads(row[1]), None if row[2] is None else float(row[2])
+        int(row[0]),
+        json.loads(row[1]),
+        None if row[2] is None else float(row[2]),
+        None if row[3] is None else float(row[3]),
     )
 
 

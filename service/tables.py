@@ -70,6 +70,7 @@ program_points = Table(
     Column("joints", Text, nullable=False),
     Column("speed", Float, nullable=True),
     Column("idempotency_key", String(256), nullable=True),
+    Column("dwell", Float, nullable=True),
     UniqueConstraint("program_id", "idempotency_key", name="uq_program_points_idempotency_key"),
 )
 

@@ -131,7 +131,12 @@ def add_point(
     check_point(_program(storage, program_id), body)
     try:
         point = storage.add_point(
-            program_id, body.positions, body.speed, MAX_WAYPOINTS, idempotency_key(request)
+            program_id,
+            body.positions,
+            body.speed,
+            MAX_WAYPOINTS,
+            idempotency_key(request),
+            dwell=body.dwell,
         )
     except OverflowError:
         raise TooLarge(
