@@ -23,6 +23,7 @@ from schemas.navigation import NavigationResponse, NavigationSession, Simulation
 from schemas.paths import PathResponse
 from schemas.plans import PlanResponse
 from schemas.plots import TrajectoryList
+from schemas.poses import RobotPosesResponse
 from schemas.programs import Program, ProgramList, ProgramPoint, RecordingResponse
 from schemas.retarget import RetargetResponse, TrackRetargetResponse
 from schemas.service import Health, SolverList
@@ -196,6 +197,11 @@ class calls:  # noqa: N801 - a namespace of builders, one per endpoint
     def robots() -> Call[RobotsResponse]:
         """``GET /v1/robots``."""
         return calls.get("/v1/robots", RobotsResponse)
+
+    @staticmethod
+    def robot_poses(body: Body) -> Call[RobotPosesResponse]:
+        """``POST /v1/robots/fk``: joint-frame origins and collision-shape poses."""
+        return calls.post("/v1/robots/fk", body, RobotPosesResponse)
 
     @staticmethod
     def navigation(body: Body) -> Call[NavigationResponse]:

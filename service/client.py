@@ -94,6 +94,7 @@ class _Endpoints:
     arm_plan = Endpoint(calls.arm_plan)
     scene_check = Endpoint(calls.scene_check)
     robots = Endpoint(calls.robots)
+    robot_poses = Endpoint(calls.robot_poses)
     navigation = Endpoint(calls.navigation)
     navigation_observations = Endpoint(calls.navigation_observations)
     navigation_session = Endpoint(calls.navigation_session)

@@ -4,10 +4,13 @@
   time per coordinate, the certificate's limits as shaded bands beyond them,
   breakpoints as dotted lines (up to 200), each limit check's worst point annotated.
 - :func:`path_figure`: the world (obstacles or occupancy), the grown C-space
-  obstacles of a disc robot, the method's decomposition (``debug``), the path,
-  the smoothed path of a plan, the clearance, a turning robot's outline.
-- :func:`arm_figure`: an arm drawn at its breakpoints (projected on x-y for a
-  planar arm, on x-z for a spatial one) and the hand's path.
+  obstacles of the robot (a disc, a rod or a rectangle at its heading; for a
+  turning rod or rectangle, slices at four headings), the method's
+  decomposition (``debug``), the path, the smoothed path of a plan, the
+  clearance, a turning robot's outline.
+- :func:`arm_figure`: an arm at its via poses and the hand's path: a planar arm
+  in its x-y plane; a spatial one in a 3-D projection, with its collision
+  shapes at the first and last pose and the scene's objects when it has them.
 
 Figures are built with the object API (no pyplot state), so drawing is safe in
 worker threads. Nothing in ``solvers/`` imports this module.
@@ -16,6 +19,7 @@ worker threads. Nothing in ``solvers/`` imports this module.
 from __future__ import annotations
 
 import io
+import itertools
 from collections.abc import Sequence
 from typing import Any, Literal
 
@@ -24,12 +28,18 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np
+import shapely
 from matplotlib import patches
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
-from shapely.geometry import Point, Polygon
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+from shapely import affinity
+from shapely.geometry import MultiPoint, Point, Polygon, box
+from shapely.geometry.base import BaseGeometry
+from shapely.ops import unary_union
 
+from solvers.arm import ArmModel, Scene, Shape
 from solvers.kinematics import Robot, frames
 from solvers.trajectory import PiecewisePolynomial
 
@@ -43,6 +53,12 @@ CURVE_SAMPLES = 400
 MAX_BREAKPOINT_LINES = 200
 #: robot outlines drawn along a turning robot's path
 OUTLINES = 12
+#: headings at which a turning rod's or rectangle's C-space obstacles are sliced [rad]
+SLICES = (0.0, np.pi / 4, np.pi / 2, 3 * np.pi / 4)
+#: most blocked cells whose grown obstacle is drawn (more: the grid alone)
+MAX_GROWN_CELLS = 20_000
+#: most mesh faces drawn per shape
+MAX_MESH_FACES = 5_000
 _RC: dict[str, Any] = {"svg.fonttype": "none", "svg.hashsalt": "waypath", "font.size": 8}
 
 
@@ -148,21 +164,111 @@ def _draw_occupancy(
     ax.imshow(grid, origin="lower", extent=extent, cmap="Greys", vmin=0, vmax=1.4, zorder=0)
 
 
-def _draw_world(ax: Axes, request: dict[str, Any], debug: dict[str, Any]) -> None:
+def _robot_body(robot: dict[str, Any], heading: float) -> BaseGeometry | None:
+    """A rod's (its two ends) or rectangle's corners at ``heading`` around its centre."""
+    length = float(robot.get("length", 0.0))
+    if robot.get("shape") not in ("rod", "rectangle") or length <= 0:
+        return None
+    width = float(robot.get("width", 0.0)) if robot.get("shape") == "rectangle" else 0.0
+    half = np.array([length, width]) / 2
+    corners = MultiPoint(half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]))
+    return affinity.rotate(corners, heading, origin=(0, 0), use_radians=True)
+
+
+def minkowski(obstacle: BaseGeometry, body: BaseGeometry) -> BaseGeometry:
+    """``obstacle + body`` for a convex, centrally symmetric ``body`` (so ``-body = body``).
+
+    The obstacle swept along its own boundary: ``A + B = A u U_e hull(e + B)`` over
+    the edges ``e`` of every ring of ``A`` (a connected ``B`` leaves no gap).
+    """
+    corners = shapely.get_coordinates(body)
+    polygons = getattr(obstacle, "geoms", [obstacle])
+    pieces: list[BaseGeometry] = [obstacle]
+    for polygon in polygons:
+        for ring in [polygon.exterior, *polygon.interiors]:
+            coords = np.asarray(ring.coords)
+            for a, b in itertools.pairwise(coords):
+                swept = np.concatenate([corners + a, corners + b])
+                pieces.append(MultiPoint(swept).convex_hull)
+    return unary_union([p for p in pieces if p.geom_type in ("Polygon", "MultiPolygon")])
+
+
+def _grown(
+    world: BaseGeometry, robot: dict[str, Any], heading: float, clearance: float
+) -> BaseGeometry | None:
+    """The C-space obstacle of ``world`` for the robot at ``heading`` (None: nothing to grow)."""
+    disc = (float(robot.get("radius", 0.0)) if robot.get("shape") == "circle" else 0.0) + clearance
+    body = _robot_body(robot, heading)
+    if body is None and disc <= 0:
+        return None
+    grown = world if body is None else minkowski(world, body)
+    return grown.buffer(disc, quad_segs=16) if disc > 0 else grown
+
+
+def _draw_rings(ax: Axes, geometry: BaseGeometry, **style: Any) -> None:
+    for polygon in getattr(geometry, "geoms", [geometry]):
+        if polygon.geom_type != "Polygon" or polygon.is_empty:
+            continue
+        for ring in [polygon.exterior, *polygon.interiors]:
+            xy = np.asarray(ring.coords)
+            ax.plot(xy[:, 0], xy[:, 1], **style)
+
+
+def _draw_grown(ax: Axes, request: dict[str, Any], world: BaseGeometry, turning: bool) -> None:
     robot = request.get("robot") or {}
-    grow = float(robot.get("radius", 0.0)) + float(request.get("clearance", 0.0))
+    clearance = float(request.get("clearance", 0.0))
+    turns = turning and _robot_body(robot, 0.0) is not None
+    headings = SLICES if turns else (float(robot.get("heading", 0.0)),)
+    for k, heading in enumerate(headings):
+        grown = _grown(world, robot, heading, clearance)
+        if grown is None:
+            return
+        label = f"C-obstacle at θ = {heading:.3g}" if turns else "C-space obstacle"
+        style: dict[str, Any] = {
+            "color": f"C{(k + 1) % 10}" if turns else "0.3",
+            "lw": 0.8,
+            "ls": "--",
+        }
+        _draw_rings(ax, grown, zorder=1, **style)
+        ax.plot([], [], label=label, **style)
+
+
+def _blocked_cells(rows: list[str], resolution: float, origin: Sequence[float]) -> BaseGeometry:
+    x0, y0 = float(origin[0]), float(origin[1])
+    cells = [
+        box(
+            x0 + j * resolution,
+            y0 + i * resolution,
+            x0 + (j + 1) * resolution,
+            y0 + (i + 1) * resolution,
+        )
+        for i, row in enumerate(rows)
+        for j, ch in enumerate(row)
+        if ch not in ".GS"
+    ]
+    return unary_union(cells) if len(cells) <= MAX_GROWN_CELLS else Polygon()
+
+
+def _draw_world(ax: Axes, request: dict[str, Any], debug: dict[str, Any], turning: bool) -> None:
+    solids = []
     for obstacle in request.get("obstacles") or []:
         polygon = _obstacle_polygon(obstacle)
         _fill(ax, polygon, color="0.45", zorder=1)
-        if robot.get("shape") == "circle" and grow > 0:
-            _fill(ax, polygon.buffer(grow), fill=False, ec="0.3", ls="--", lw=0.8, zorder=1)
+        solids.append(polygon)
     occupancy = request.get("occupancy")
     cells = debug.get("cells")
+    grid: tuple[list[str], float, Any] | None = None
     if isinstance(cells, dict) and "blocked" in cells:
-        _draw_occupancy(ax, cells["blocked"], float(cells["resolution"]), cells["origin"])
+        grid = (cells["blocked"], float(cells["resolution"]), cells["origin"])
     elif isinstance(occupancy, dict) and "rows" in occupancy:
-        origin = occupancy.get("origin", [0.0, 0.0])
-        _draw_occupancy(ax, occupancy["rows"], float(occupancy.get("resolution", 1.0)), origin)
+        resolution = float(occupancy.get("resolution", 1.0))
+        grid = (occupancy["rows"], resolution, occupancy.get("origin", [0.0, 0.0]))
+    if grid is not None:
+        _draw_occupancy(ax, *grid)
+        if isinstance(occupancy, dict) and "rows" in occupancy:  # the world, not a dilated grid
+            solids.append(_blocked_cells(occupancy["rows"], grid[1], grid[2]))
+    if solids:
+        _draw_grown(ax, request, unary_union(solids), turning)
     if request.get("bounds"):
         xmin, ymin, xmax, ymax = request["bounds"]
         ax.add_patch(patches.Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1))
@@ -232,9 +338,9 @@ def path_figure(answer: dict[str, Any], request: dict[str, Any] | None = None) -
     debug = answer.get("debug") or {}
     figure = Figure(figsize=(7, 7), layout="constrained")
     ax = figure.subplots()
-    _draw_world(ax, request, debug)
-    _draw_debug(ax, debug)
     path = np.asarray(answer["path"], dtype=float)
+    _draw_world(ax, request, debug, turning=path.shape[1] > 2)
+    _draw_debug(ax, debug)
     ax.plot(path[:, 0], path[:, 1], "-o", color="tab:red", ms=2, lw=1.5, label="path", zorder=5)
     if answer.get("smoothed_path"):
         smooth = np.asarray(answer["smoothed_path"], dtype=float)
@@ -256,25 +362,113 @@ def path_figure(answer: dict[str, Any], request: dict[str, Any] | None = None) -
     return figure
 
 
-def arm_figure(robot: Robot, breakpoints: Sequence[float], coefficients: Any) -> Figure:
-    """The arm at every breakpoint (fading in time) and the hand's path, in projection."""
+def _unit_surface(kind: str, shape: Shape) -> list[np.ndarray]:
+    """Quads (4 x 3 corners, in the shape's frame) approximating its surface."""
+    if kind == "box":
+        half = np.asarray(shape.size, dtype=float) / 2
+        signs = np.array(list(itertools.product((-1, 1), repeat=3)), dtype=float)
+        corners = signs * half
+        faces = [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4], [1, 3, 7, 5]]
+        return [corners[f] for f in faces]
+    if kind == "mesh":
+        vertices = np.asarray(shape.vertices, dtype=float)
+        return [vertices[f] for f in np.asarray(shape.faces)[:MAX_MESH_FACES]]
+    around = np.linspace(0, 2 * np.pi, 9)
+    if kind == "sphere":
+        polar = np.linspace(0, np.pi, 6)
+        u, v = np.meshgrid(around, polar)
+        grid = shape.radius * np.stack(
+            [np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], -1
+        )
+    else:  # cylinder or capsule: the cylinder part (a capsule's caps as its end discs)
+        z = np.array([-shape.height / 2, shape.height / 2])
+        u, zz = np.meshgrid(around, z)
+        grid = np.stack([shape.radius * np.cos(u), shape.radius * np.sin(u), zz], -1)
+    return [
+        np.array([grid[i, j], grid[i, j + 1], grid[i + 1, j + 1], grid[i + 1, j]])
+        for i in range(grid.shape[0] - 1)
+        for j in range(grid.shape[1] - 1)
+    ]
+
+
+def _draw_shapes(
+    ax: Any, shapes: Sequence[Shape], poses: np.ndarray, color: Any, label: str
+) -> np.ndarray:
+    """Draw the shapes at their poses; their surface points (for the axes' extent)."""
+    quads = []
+    for shape, pose in zip(shapes, poses, strict=True):
+        for quad in _unit_surface(shape.kind, shape):
+            quads.append(quad @ pose[:3, :3].T + pose[:3, 3])
+    if quads:
+        ax.add_collection3d(
+            Poly3DCollection(quads, facecolor=color, edgecolor=(0, 0, 0, 0.15), lw=0.2)
+        )
+        ax.plot([], [], [], color=color, lw=4, label=label)
+    return np.concatenate(quads) if quads else np.zeros((0, 3))
+
+
+def _equal_3d(ax: Any, points: np.ndarray) -> None:
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2, 0.1)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+
+
+def arm_figure(
+    robot: Robot,
+    breakpoints: Sequence[float],
+    coefficients: Any,
+    via: Sequence[Sequence[float]] | None = None,
+    arm: ArmModel | None = None,
+    scene: Scene | None = None,
+) -> Figure:
+    """The arm at its via poses (fading in time) and the hand's path.
+
+    ``via``: the joint waypoints (an arm plan's ``path``; default: the positions
+    at the breakpoints). A planar arm is drawn in its x-y plane; a spatial arm
+    in a 3-D projection, with ``arm``'s collision shapes at the first and the
+    last via pose and ``scene``'s objects.
+    """
     motion = PiecewisePolynomial(np.asarray(breakpoints, float), np.asarray(coefficients, float))
-    axes_pair = (0, 1) if robot.planar else (0, 2)
-    names = "xyz"
     times = _times(motion.breakpoints)
+    poses_q = np.asarray(via, float) if via else motion.evaluate(motion.breakpoints)
     hand = frames(robot, motion.evaluate(times))[:, -1, :3, 3]
-    poses = frames(robot, motion.evaluate(motion.breakpoints))[:, :, :3, 3]
+    joints = frames(robot, poses_q)[:, :, :3, 3]
     figure = Figure(figsize=(6, 6), layout="constrained")
-    ax = figure.subplots()
-    a, b = axes_pair
-    ax.plot(hand[:, a], hand[:, b], color="tab:red", lw=1.2, label="hand")
-    for k, joints in enumerate(poses):
-        shade = 0.25 + 0.75 * k / max(len(poses) - 1, 1)
-        ax.plot(joints[:, a], joints[:, b], "-o", color=(0.1, 0.3, 0.8, shade), ms=3, lw=2)
-    ax.set_aspect("equal")
-    ax.set_xlabel(f"{names[a]} [m]")
-    ax.set_ylabel(f"{names[b]} [m]")
-    ax.legend(loc="best", fontsize=7)
-    view = "x-y" if robot.planar else "x-z projection"
-    ax.set_title(f"{robot.name}: at each breakpoint ({view})")
+    shade = [0.25 + 0.75 * k / max(len(joints) - 1, 1) for k in range(len(joints))]
+    if robot.planar:
+        ax = figure.subplots()
+        ax.plot(hand[:, 0], hand[:, 1], color="tab:red", lw=1.2, label="hand")
+        for k, points in enumerate(joints):
+            ax.plot(points[:, 0], points[:, 1], "-o", color=(0.1, 0.3, 0.8, shade[k]), ms=3, lw=2)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.legend(loc="best", fontsize=7)
+        ax.set_title(f"{robot.name}: at each via pose (x-y)")
+        return figure
+    ax3: Any = figure.add_subplot(projection="3d")
+    ax3.plot(hand[:, 0], hand[:, 1], hand[:, 2], color="tab:red", lw=1.5, label="hand")
+    for k, points in enumerate(joints):
+        color = (0.1, 0.3, 0.8, shade[k])
+        ax3.plot(points[:, 0], points[:, 1], points[:, 2], "-o", color=color, ms=2, lw=1.5)
+    extent = [hand, joints.reshape(-1, 3)]
+    if arm is not None:
+        shapes = [s.shape for s in arm.shapes]
+        ends = arm.shape_poses(poses_q[[0, -1]])
+        extent.append(_draw_shapes(ax3, shapes, ends[0], (0.3, 0.6, 0.9, 0.25), "links at start"))
+        extent.append(_draw_shapes(ax3, shapes, ends[1], (0.1, 0.3, 0.8, 0.45), "links at goal"))
+    if scene is not None and scene.objects:
+        objects = [o.shape for o in scene.objects]
+        placed = np.stack([o.pose for o in objects])
+        extent.append(_draw_shapes(ax3, objects, placed, (0.6, 0.45, 0.3, 0.5), "scene"))
+    _equal_3d(ax3, np.concatenate(extent))
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    ax3.view_init(elev=25, azim=-60)
+    ax3.legend(loc="upper left", fontsize=7)
+    ax3.set_title(f"{robot.name}: at each via pose (3-D projection)")
     return figure

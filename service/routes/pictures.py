@@ -13,13 +13,16 @@ from starlette.concurrency import run_in_threadpool
 from schemas.paths import PathRequest, PathResponse
 from schemas.plans import PlanRequest, PlanResponse
 from schemas.plots import PLOT_EXAMPLES, PlotView
-from schemas.robots import RobotSpec
+from schemas.robots import PresetRobot, RobotSpec, UrdfRobot
+from schemas.scenes import SceneSpec
 from schemas.trajectories import TrajectoryBody
 from service import plots
-from service.adapters.robots import robot_from_spec
+from service.adapters.robots import arm_from_spec, robot_from_spec
 from service.adapters.ros import as_occupancy
+from service.adapters.scenes import scene_from_spec
 from service.errors import NotFound
 from service.stored import StorageDep
+from solvers.arm import ARM_PRESETS
 from solvers.errors import InvalidInput
 
 __all__ = ["router"]
@@ -30,6 +33,7 @@ MEDIA_TYPES = {"svg": "image/svg+xml", "png": "image/png"}
 _BINARY = {"schema": {"type": "string", "format": "binary"}}
 _IMAGE_CONTENT: dict[str, Any] = {"content": {media: _BINARY for media in MEDIA_TYPES.values()}}
 _ROBOT: TypeAdapter[Any] = TypeAdapter(RobotSpec)
+_SCENE: TypeAdapter[Any] = TypeAdapter(SceneSpec)
 TrajectoryId = Annotated[str, Path(description="the `id` of a stored answer", max_length=64)]
 
 
@@ -59,14 +63,34 @@ def _parse(model: type[BaseModel] | TypeAdapter[Any], value: Any, *where: str) -
 def _view_of(answer: dict[str, Any], view: PlotView) -> PlotView:
     if view != "auto":
         return view
-    if "path" in answer:
-        return "path"
-    if "coefficients" in answer:
+    if "coefficients" in answer:  # an arm plan's `path` is its joint waypoints
         robot = (answer.get("request") or {}).get("robot")
         return "arm" if isinstance(robot, dict) and "shape" not in robot else "trajectory"
+    if "path" in answer:
+        return "path"
     raise InvalidInput(
         "the body is not an answer: it has neither `coefficients` (a trajectory) nor `path`",
         loc=(),
+    )
+
+
+def _arm_figure(request: dict[str, Any], body: dict[str, Any]) -> Any:
+    """An arm answer drawn with its collision shapes and scene when the robot has a model."""
+    spec = _parse(_ROBOT, request.get("robot"), "request", "robot")
+    trajectory = _parse(TrajectoryBody, body)
+    has_model = isinstance(spec, UrdfRobot) or (
+        isinstance(spec, PresetRobot) and spec.preset in ARM_PRESETS
+    )
+    arm = arm_from_spec(spec) if has_model else None
+    robot = arm.robot if arm is not None else robot_from_spec(spec)
+    scene = None
+    if request.get("scene") is not None:
+        scene = scene_from_spec(_parse(_SCENE, request["scene"], "request", "scene"))
+    via = body.get("path")  # an arm plan's joint waypoints
+    if not (isinstance(via, list) and via and all(len(row) == robot.dof for row in via)):
+        via = None
+    return plots.arm_figure(
+        robot, trajectory.breakpoints, trajectory.coefficients, via=via, arm=arm, scene=scene
     )
 
 
@@ -78,12 +102,7 @@ def _draw(answer: dict[str, Any], view: PlotView, image_format: plots.ImageForma
         source = body.get("trajectory", body)  # a plan answer: its timed trajectory
         return _trajectory_image(_parse(TrajectoryBody, source), image_format)
     if chosen == "arm":
-        spec = _parse(_ROBOT, (request or {}).get("robot"), "request", "robot")
-        trajectory = _parse(TrajectoryBody, body)
-        figure = plots.arm_figure(
-            robot_from_spec(spec), trajectory.breakpoints, trajectory.coefficients
-        )
-        return plots.render(figure, image_format)
+        return plots.render(_arm_figure(request or {}, body), image_format)
     plan = "smoothed_path" in body
     parsed = _parse(PlanResponse if plan else PathResponse, body)
     world = (

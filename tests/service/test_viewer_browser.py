@@ -142,3 +142,115 @@ def test_docs_pages_render_offline(browser_page: Any, live_server: str) -> None:
     page.screenshot(path=str(ARTEFACTS / "redoc.png"))
     assert not errors, errors
     _local_only(hosts)
+
+
+def _slider_moves_the_picture(page: Page) -> None:
+    page.fill("#time", "0")
+    page.dispatch_event("#time", "input")
+    before = page.evaluate("() => document.getElementById('scene').toDataURL()")
+    page.fill("#time", "1000")
+    page.dispatch_event("#time", "input")
+    after = page.evaluate("() => document.getElementById('scene').toDataURL()")
+    assert before != after, "moving the time slider moves the picture"
+
+
+@pytest.mark.parametrize(
+    ("example", "robot"),
+    [
+        ("/v1/trajectories/cartesian — ur5e_line", "ur5e: 11 collision shapes"),
+        ("/v1/trajectories/cartesian — puma560_line", "puma560: joint frames"),
+        ("/v1/plans/arm — panda_over_a_table", "panda: 59 collision shapes"),
+    ],
+)
+def test_viewer_draws_3d_arms_from_their_collision_shapes(
+    browser_page: Any, live_server: str, example: str, robot: str
+) -> None:
+    page, errors, hosts = browser_page
+    errors.clear()
+    page.goto(f"{live_server}/viewer")
+    page.wait_for_function("() => document.querySelectorAll('#example option').length > 5")
+    with page.expect_response(lambda r: r.url.endswith("/v1/robots/fk")) as fk:
+        _send_example(page, example)
+    assert fk.value.status == 200
+    note = page.text_content("#scene-note") or ""
+    assert robot in note and "orthographic" in note, note
+    assert _canvas_drawn(page)
+    assert page.locator("#plots img").count() >= 2  # trajectory and arm
+    _slider_moves_the_picture(page)
+    # dragging turns the view
+    before = page.evaluate("() => document.getElementById('scene').toDataURL()")
+    box = page.locator("#scene").bounding_box()
+    assert box is not None
+    page.mouse.move(box["x"] + 200, box["y"] + 200)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 260, box["y"] + 220, steps=4)
+    page.mouse.up()
+    assert page.evaluate("() => document.getElementById('scene').toDataURL()") != before
+    name = example.rsplit("— ", 1)[1]
+    page.screenshot(path=str(ARTEFACTS / f"viewer-3d-{name}.png"), full_page=True)
+    assert not errors, errors
+    _local_only(hosts)
+
+
+def test_viewer_steps_through_scene_check_configurations(
+    browser_page: Any, live_server: str
+) -> None:
+    page, errors, hosts = browser_page
+    errors.clear()
+    page.goto(f"{live_server}/viewer")
+    page.wait_for_function("() => document.querySelectorAll('#example option').length > 5")
+    _send_example(page, "/v1/scenes/check — panda_configurations")
+    note = page.text_content("#scene-note") or ""
+    assert "1 scene objects" not in note and "2 scene objects" in note, note
+    assert "configuration" in (page.text_content("#clock") or "")
+    assert _canvas_drawn(page)
+    _slider_moves_the_picture(page)
+    page.screenshot(path=str(ARTEFACTS / "viewer-3d-scene-check.png"), full_page=True)
+    assert not errors, errors
+    _local_only(hosts)
+
+
+@pytest.mark.parametrize(
+    ("example", "words"),
+    [
+        ("/v1/navigation/simulate — dstar_lite_rays", ["Simulation (dstar_lite", "rays sensor"]),
+        ("/v1/navigation — partly_known_disc_robot", ["Navigation session", "known"]),
+    ],
+)
+def test_viewer_shows_navigation_answers(
+    browser_page: Any, live_server: str, example: str, words: list[str]
+) -> None:
+    page, errors, hosts = browser_page
+    errors.clear()
+    page.goto(f"{live_server}/viewer")
+    page.wait_for_function("() => document.querySelectorAll('#example option').length > 5")
+    _send_example(page, example)
+    note = page.text_content("#scene-note") or ""
+    assert all(w in note for w in words), note
+    assert _canvas_drawn(page)
+    _slider_moves_the_picture(page)
+    name = example.rsplit("— ", 1)[1]
+    page.screenshot(path=str(ARTEFACTS / f"viewer-navigation-{name}.png"), full_page=True)
+    assert not errors, errors
+    _local_only(hosts)
+
+
+def test_viewer_draws_grown_obstacles_of_a_turning_rod(browser_page: Any, live_server: str) -> None:
+    page, errors, hosts = browser_page
+    errors.clear()
+    page.goto(f"{live_server}/viewer")
+    page.wait_for_function("() => document.querySelectorAll('#example option').length > 5")
+    _send_example(page, "/v1/plans — grid_turning_rod")
+    assert "C-space obstacles at the robot's heading now" in (
+        page.text_content("#scene-note") or ""
+    )
+    grown = """() => { const c = document.getElementById('scene'), d = c.getContext('2d')
+        .getImageData(0, 0, c.width, c.height).data; let n = 0;
+        for (let i = 0; i < d.length; i += 4)
+          if (d[i] === 246 && d[i + 1] === 215 && d[i + 2] === 176) n++;
+        return n; }"""
+    assert page.evaluate(grown) > 100, "the light orange C-space obstacles are on the canvas"
+    _slider_moves_the_picture(page)
+    page.screenshot(path=str(ARTEFACTS / "viewer-grown-rod.png"), full_page=True)
+    assert not errors, errors
+    _local_only(hosts)

@@ -70,7 +70,7 @@ const Motion = (() => {
         ctx.fillRect(v.x(o[0] + j * r), v.y(o[1] + (i + 1) * r), r * v.s + 0.5, r * v.s + 0.5);
       }));
     } else if (occ && occ.info) {
-      const i = occ.info, o = i.origin.position, r = i.resolution, th = occ.threshold ?? 50;
+      const i = occ.info, o = i.origin.position, r = i.resolution, th = occ.threshold ?? 65;
       occ.data.forEach((d, k) => {
         if (d >= 0 && d < th) return;
         const col = k % i.width, row = Math.floor(k / i.width);
@@ -82,6 +82,74 @@ const Motion = (() => {
       const [x0, y0, x1, y1] = request.bounds;
       ctx.strokeStyle = "#000"; ctx.lineWidth = 1; poly(ctx, v, [[x0, y0], [x1, y0], [x1, y1], [x0, y1]], true); ctx.stroke();
     }
+  }
+
+  // The robot's body around its reference point at heading theta (a disc: null).
+  function body(robot, theta) {
+    if (robot.shape !== "rod" && robot.shape !== "rectangle") return null;
+    return boxCorners([0, 0], [robot.length, robot.shape === "rod" ? 0 : robot.width], theta);
+  }
+
+  function hull(points) { // Andrew's monotone chain
+    const p = points.slice().sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+    if (p.length < 3) return p;
+    const cross = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    const lo = [], up = [];
+    for (const q of p) { while (lo.length >= 2 && cross(lo[lo.length - 2], lo[lo.length - 1], q) <= 0) lo.pop(); lo.push(q); }
+    for (const q of p.reverse()) { while (up.length >= 2 && cross(up[up.length - 2], up[up.length - 1], q) <= 0) up.pop(); up.push(q); }
+    return lo.slice(0, -1).concat(up.slice(0, -1));
+  }
+
+  const sum = (pts, shape) => hull([].concat(...pts.map((p) => shape.map((b) => [p[0] + b[0], p[1] + b[1]]))));
+
+  // Convex pieces whose union, grown by `disc`, is the C-space obstacle of `outline` (the
+  // obstacle's vertices) for a robot body `shape` (symmetric, so -B = B): the obstacle swept
+  // along its own boundary (A + B = A u U_edges (e + B) for a connected B).
+  function grownPieces(outline, convex, shape) {
+    if (!shape) return [outline];
+    if (convex) return [sum(outline, shape)];
+    return [outline].concat(outline.map((p, i) => sum([p, outline[(i + 1) % outline.length]], shape)));
+  }
+
+  function obstacleOutlines(request) {
+    const out = [];
+    for (const ob of request.obstacles || []) {
+      if (ob.type === "circle") out.push({ pts: [ob.center], convex: true, radius: ob.radius });
+      else if (ob.type === "box") out.push({ pts: boxCorners(ob.center, ob.size, ob.angle), convex: true, radius: 0 });
+      else out.push({ pts: ob.vertices, convex: false, radius: 0 });
+    }
+    const occ = request.occupancy && (request.occupancy.rows || request.occupancy.info) ? Navigation.grid(request.occupancy) : null;
+    if (occ) {
+      const r = occ.resolution, o = occ.origin;
+      occ.rows.forEach((row, i) => [...row].forEach((ch, j) => {
+        if (".GS".includes(ch)) return;
+        const x = o[0] + j * r, y = o[1] + i * r;
+        out.push({ pts: [[x, y], [x + r, y], [x + r, y + r], [x, y + r]], convex: true, radius: 0 });
+      }));
+    }
+    return out;
+  }
+
+  const MAX_GROWN = 20000;
+
+  // The grown (C-space) obstacles at heading theta, drawn under the obstacles in light orange.
+  function drawGrown(ctx, v, request, outlines, theta) {
+    const robot = request.robot || {}, shape = body(robot, theta);
+    const disc = (robot.shape === "circle" ? robot.radius : 0) + (request.clearance || 0);
+    if ((!shape && disc <= 0) || outlines.length > MAX_GROWN) return false;
+    ctx.fillStyle = ctx.strokeStyle = "#f6d7b0"; ctx.lineJoin = "round";
+    for (const ob of outlines) {
+      for (const piece of grownPieces(ob.pts, ob.convex, shape)) {
+        const grow = disc + ob.radius; // a circle obstacle: its centre grown by its radius
+        if (piece.length === 1) {
+          ctx.beginPath(); ctx.arc(v.x(piece[0][0]), v.y(piece[0][1]), grow * v.s, 0, 2 * Math.PI); ctx.fill(); continue;
+        }
+        poly(ctx, v, piece, true); ctx.fill();
+        if (grow > 0) { ctx.lineWidth = 2 * grow * v.s; ctx.stroke(); }
+      }
+    }
+    ctx.lineJoin = "miter";
+    return true;
   }
 
   function drawLine(ctx, v, pts, color, width) {
@@ -101,27 +169,15 @@ const Motion = (() => {
     ctx.fillStyle = "#e67e00"; ctx.beginPath(); ctx.arc(v.x(pose[0]), v.y(pose[1]), 4, 0, 2 * Math.PI); ctx.fill();
   }
 
-  function armPoints(robot, q) { // planar links (x-y) or a standard DH chain (x-z projection)
+  function armPoints(robot, q) { // a planar arm's joints in its x-y plane
     const links = robot.links || PLANAR_PRESETS[robot.preset];
-    if (links) {
-      let x = 0, y = 0, a = 0; const pts = [[0, 0]];
-      links.forEach((l, i) => { a += q[i]; x += l * Math.cos(a); y += l * Math.sin(a); pts.push([x, y]); });
-      return pts;
-    }
-    let T = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]; const pts = [[0, 0]];
-    robot.dh.forEach((row, i) => {
-      const prism = row.joint === "prismatic", th = (prism ? 0 : q[i]) + (row.theta || 0);
-      const d = (row.d || 0) + (prism ? q[i] : 0), al = row.alpha || 0, a = row.a || 0;
-      const ct = Math.cos(th), st = Math.sin(th), ca = Math.cos(al), sa = Math.sin(al);
-      const L = [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d]];
-      T = T.map((r) => [0, 1, 2, 3].map((c) => r[0] * L[0][c] + r[1] * L[1][c] + r[2] * L[2][c] + (c === 3 ? r[3] : 0)));
-      pts.push([T[0][3], T[2][3]]);
-    });
+    let x = 0, y = 0, a = 0; const pts = [[0, 0]];
+    links.forEach((l, i) => { a += q[i]; x += l * Math.cos(a); y += l * Math.sin(a); pts.push([x, y]); });
     return pts;
   }
 
   function canDrawArm(robot) {
-    return !!robot && !robot.shape && !!(robot.links || PLANAR_PRESETS[robot.preset] || robot.dh);
+    return !!robot && !robot.shape && !!(robot.links || PLANAR_PRESETS[robot.preset]);
   }
 
   // A scene: {duration, label, note, draw(ctx, canvas, t)} for any answer we can show.
@@ -131,18 +187,24 @@ const Motion = (() => {
     const path = answer.path;
     if (path && path[0] && path[0].length <= 3 && !answer.coefficients) {
       const robot = request.robot || {}, box = bounds(request, answer);
-      const timed = !!answer.trajectory;
+      const timed = !!answer.trajectory, outlines = obstacleOutlines(request);
+      const grown = !!body(robot, 0) || robot.shape === "circle" || (request.clearance || 0) > 0;
+      const turning = path[0].length > 2;
       const t0 = timed ? traj.breakpoints[0] : 0, dur = timed ? traj.duration : path.length - 1;
       return {
         duration: dur, label: timed ? "t" : "path vertex",
-        note: timed ? "The robot follows the timed trajectory (x, y, theta)." :
-          "A path has no timing: the slider moves along its vertices.",
+        note: (timed ? "The robot follows the timed trajectory (x, y, theta)." :
+          "A path has no timing: the slider moves along its vertices.") +
+          (!grown ? "" : outlines.length > MAX_GROWN ? ` Too many obstacle cells (${outlines.length}) to draw the grown obstacles.` :
+            turning ? " Light orange: the C-space obstacles at the robot's heading now (a slice of the (x, y, theta) obstacles)." :
+              " Light orange: the C-space obstacles (the obstacles grown by the robot and the clearance)."),
         draw(ctx, canvas, t) {
           const v = view(canvas, box);
+          const pose = timed ? evaluate(traj.breakpoints, traj.coefficients, t0 + t) : pathPose(path, t);
+          drawGrown(ctx, v, request, outlines, pose.length > 2 ? pose[2] : robot.heading || 0);
           drawWorld(ctx, v, request);
           drawLine(ctx, v, path, "#c0392b", 1.5);
           drawLine(ctx, v, answer.smoothed_path, "#27ae60", 2);
-          const pose = timed ? evaluate(traj.breakpoints, traj.coefficients, t0 + t) : pathPose(path, t);
           drawRobot(ctx, v, robot, pose);
         },
       };
@@ -151,11 +213,9 @@ const Motion = (() => {
     const t0 = traj.breakpoints[0];
     if (canDrawArm(request.robot)) {
       const robot = request.robot, reach = 1.2 * armReach(robot, traj);
-      const planar = !robot.dh;
       return {
         duration: traj.duration, label: "t",
-        note: planar ? "Planar arm, x-y plane; the red line is the hand's path." :
-          "DH arm, x-z projection of its joint origins; the red line is the hand's path.",
+        note: "Planar arm, x-y plane; the red line is the hand's path.",
         draw(ctx, canvas, t) {
           const v = view(canvas, [-reach, -reach, reach, reach]);
           const hand = [];
@@ -204,5 +264,5 @@ const Motion = (() => {
     };
   }
 
-  return { evaluate, scene };
+  return { evaluate, scene, canDrawArm };
 })();

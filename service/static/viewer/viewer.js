@@ -2,7 +2,7 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
-const state = { examples: [], scene: null, playing: false, t: 0, last: 0, plotUrls: [] };
+const state = { examples: [], scene: null, playing: false, t: 0, last: 0, plotUrls: [], sessions: {} };
 
 function setStatus(text) { $("status").textContent = text; }
 
@@ -58,7 +58,8 @@ async function send() {
   setStatus(`${r.status} in ${(performance.now() - started).toFixed(0)} ms`);
   if (!r.ok) { showProblem(answer); document.body.dataset.state = "problem"; return; }
   showProblem(null);
-  await showAnswer(request, answer);
+  if (endpoint === "/v1/navigation" && answer.id) state.sessions[answer.id] = request;
+  await showAnswer(request, answer, endpoint);
   if ($("store").checked || endpoint.startsWith("/v1/programs")) refreshLists();
 }
 
@@ -74,10 +75,11 @@ async function showPlots(request, answer) {
   state.plotUrls.forEach((u) => URL.revokeObjectURL(u));
   state.plotUrls = [];
   const views = [];
-  if (answer.path) views.push("path");
+  const navigation = !!(answer.travelled || (answer.id && answer.position)); // no server plot
+  if (answer.path && !navigation && !answer.coefficients) views.push("path"); // an arm plan: joints
   if (answer.coefficients || answer.trajectory) views.push("trajectory");
   const robot = request && request.robot;
-  if (answer.coefficients && robot && !robot.shape && (robot.links || robot.dh || robot.preset)) views.push("arm");
+  if (answer.coefficients && robot && !robot.shape && (robot.links || robot.dh || robot.preset || robot.urdf)) views.push("arm");
   const holder = $("plots");
   holder.replaceChildren();
   for (const view of views) {
@@ -145,13 +147,24 @@ function play() {
   }
 }
 
-async function showAnswer(request, answer) {
+// The animation for an answer: navigation, a 3-D arm (geometry from /v1/robots/fk), or 2-D.
+async function sceneFor(request, answer, endpoint) {
+  const navigation = /^\/v1\/navigation(\/[^/]+\/observations)?$/.exec(endpoint || "");
+  if (navigation && answer.id && state.sessions[answer.id]) return Navigation.sessionScene(state.sessions[answer.id], answer);
+  if (answer.travelled && request && request.truth) return Navigation.simulationScene(request, answer);
+  if (request && Arm3D.wants(request.robot)) {
+    try { return await Arm3D.scene(request, answer); } catch (err) { showProblem(err.problem || { title: "3-D view failed", detail: String(err) }); return null; }
+  }
+  return Motion.scene(request, answer);
+}
+
+async function showAnswer(request, answer, endpoint) {
   $("answer").textContent = JSON.stringify(answer, null, 1).slice(0, 200000);
   showCertificate(answer.verification);
-  state.scene = Motion.scene(request, answer);
+  state.scene = await sceneFor(request, answer, endpoint);
   state.t = 0;
   $("scene-note").textContent = state.scene ? state.scene.note :
-    "This answer has no motion to animate (no path and no piecewise polynomial).";
+    "This answer has nothing to animate (no path, travelled cells or piecewise polynomial).";
   drawScene();
   await showPlots(request, answer);
   document.body.dataset.state = "shown"; // every plot is in place (the browser test waits for it)
@@ -194,6 +207,7 @@ async function refreshLists() {
 $("example").addEventListener("change", pickExample);
 $("send").addEventListener("click", () => send().catch((err) => showProblem({ title: "Request failed", detail: String(err) })));
 $("play").addEventListener("click", play);
+Arm3D.attach($("scene"), () => { if (state.scene && state.scene.threeD) drawScene(); });
 $("refresh").addEventListener("click", refreshLists);
 $("time").addEventListener("input", () => {
   if (!state.scene) return;
