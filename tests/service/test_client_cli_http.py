@@ -19,6 +19,7 @@ from schemas.examples.navigation import (
     SIMULATE_EXAMPLES,
 )
 from schemas.examples.plans import PLAN_EXAMPLES
+from schemas.examples.poses import FK_EXAMPLES
 from schemas.examples.programs import RECORDING_EXAMPLES
 from schemas.examples.retarget import (
     RETARGET_EXAMPLES,
@@ -28,6 +29,7 @@ from schemas.examples.retarget import (
 )
 from schemas.navigation import NavigationResponse, NavigationSession, SimulationResponse
 from schemas.plans import PlanResponse
+from schemas.poses import RobotPosesResponse
 from schemas.programs import RecordingResponse
 from schemas.retarget import RetargetResponse, TrackRetargetResponse
 from schemas.trajectories import TrajectoryResponse
@@ -140,6 +142,9 @@ def test_client_arm_plans_scene_checks_and_robots(live_server: str) -> None:
         with pytest.raises(WaypathProblem) as wrong_dof:
             client.scene_check(dict(configurations, configurations=[[0.0, 0.0]]))
         assert wrong_dof.value.status == 422 and wrong_dof.value.detail
+        poses = client.robot_poses(FK_EXAMPLES["panda_trajectory_samples"]["value"])
+        assert isinstance(poses, RobotPosesResponse) and len(poses.poses) == 5
+        assert len(poses.shapes) == 59 and len(poses.frames[0]) == panda.dof + 1
 
 
 def test_client_navigation_sessions_and_simulation(live_server: str) -> None:
