@@ -67,16 +67,6 @@ const Arm3D = (() => {
     return { s, depth: (p) => raw(p)[2], xy: (p) => { const r = raw(p); return [ox + (r[0] - lo[0]) * s, canvas.height - oy - (r[1] - lo[1]) * s]; } };
   }
 
-  function hull(points) { // Andrew's monotone chain on canvas points
-    const p = points.slice().sort((a, b) => a[0] - b[0] || a[1] - b[1]);
-    if (p.length < 3) return p;
-    const cross = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    const lower = [], upper = [];
-    for (const q of p) { while (lower.length >= 2 && cross(lower[lower.length - 2], lower[lower.length - 1], q) <= 0) lower.pop(); lower.push(q); }
-    for (const q of p.reverse()) { while (upper.length >= 2 && cross(upper[upper.length - 2], upper[upper.length - 1], q) <= 0) upper.pop(); upper.push(q); }
-    return lower.slice(0, -1).concat(upper.slice(0, -1));
-  }
-
   function paint(ctx, v, item) {
     ctx.fillStyle = item.color; ctx.strokeStyle = "rgba(0,0,0,0.45)"; ctx.lineWidth = 1;
     const pts = item.points.map((p) => v.xy(p));
@@ -86,7 +76,7 @@ const Arm3D = (() => {
       ctx.lineCap = "round"; ctx.strokeStyle = item.color; ctx.lineWidth = Math.max(2, 2 * item.radius * v.s);
       ctx.beginPath(); ctx.moveTo(...pts[0]); ctx.lineTo(...pts[1]); ctx.stroke(); ctx.lineCap = "butt";
     } else {
-      const h = hull(pts);
+      const h = Motion.hull(pts);
       ctx.beginPath(); h.forEach((p, i) => (i ? ctx.lineTo(...p) : ctx.moveTo(...p))); ctx.closePath(); ctx.fill(); ctx.stroke();
     }
   }

@@ -264,5 +264,5 @@ const Motion = (() => {
     };
   }
 
-  return { evaluate, scene, canDrawArm };
+  return { evaluate, scene, canDrawArm, hull };
 })();
