@@ -154,3 +154,37 @@ def test_refusals_name_the_field(http: httpx.Client) -> None:
         "body",
         "samples",
     ]
+
+
+URDF = """<robot name="swing">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="arm">
+    <collision>
+      <origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03" length="0.5"/></geometry>
+    </collision>
+  </link>
+  <joint name="hinge" type="revolute">
+    <parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" velocity="1" effort="1"/>
+  </joint>
+</robot>"""
+
+
+def test_a_urdf_robot_s_shapes_by_hand(http: httpx.Client) -> None:
+    q = 0.8
+    body = {"robot": {"urdf": URDF}, "configurations": [[q]]}
+    r = http.post("/v1/robots/fk", json=body)
+    assert r.status_code == 200, r.text[:300]
+    answer = r.json()
+    kinds = {s["id"]: s for s in answer["shapes"]}
+    assert kinds["base"]["kind"] == "box" and kinds["base"]["size"] == [0.2, 0.2, 0.1]
+    assert kinds["arm"]["kind"] == "cylinder"
+    assert kinds["arm"]["radius"] == 0.03 and kinds["arm"]["height"] == 0.5
+    poses = {s["id"]: _matrix(p) for s, p in zip(answer["shapes"], answer["poses"][0], strict=True)}
+    assert np.allclose(poses["base"], np.eye(4))
+    # the cylinder's centre: 0.25 m along the turned x axis, 0.3 m up; its axis along it
+    centre = [0.25 * math.cos(q), 0.25 * math.sin(q), 0.3]
+    assert np.allclose(poses["arm"][:3, 3], centre, atol=1e-12)
+    assert np.allclose(poses["arm"][:3, 2], [math.cos(q), math.sin(q), 0.0], atol=1e-12)
