@@ -93,4 +93,3 @@ def scales_from_points(
         for e in range(1, d):
             out[d] = max(out[d], _over_power(out[e], dt, d - e))
     return out
-
