@@ -173,8 +173,12 @@ def tree_connect(
     capacity: int = 20000,
     chunk: int = 200,
     seed: int = 1,
+    max_chunks: int | None = None,
 ) -> TreeResult:
-    """Grow the two trees until they meet, a tree is full, or ``deadline`` (perf_counter)."""
+    """Grow the two trees until they meet, a tree is full, or the time or chunks run out.
+
+    Stops at ``deadline`` (perf_counter) or after ``max_chunks`` chunks of ``chunk`` rounds.
+    """
     began = time.perf_counter()
     dof = start.size
     nodes = np.zeros((2, capacity, dof))
@@ -184,7 +188,7 @@ def tree_connect(
     lo = np.ascontiguousarray(lower, dtype=np.float64)
     hi = np.ascontiguousarray(upper, dtype=np.float64)
     k = 0
-    while time.perf_counter() < deadline:
+    while time.perf_counter() < deadline and (max_chunks is None or k < max_chunks):
         status, i, j = _rounds(
             nodes,
             parents,
@@ -233,4 +237,6 @@ def warm_up() -> None:
         -1.0,
         -1.0,
         deadline=time.perf_counter() + 60.0,
+        chunk=1,
+        max_chunks=1,  # one round compiles (or loads) the search; its ends collide, so no more
     )
