@@ -58,6 +58,7 @@ FIELD_METHODS: dict[str, tuple[str, ...]] = {
     "connectivity": ("grid",),
     "corner_cutting": ("grid",),
     "theta_slices": ("grid", "topological"),
+    "costs": ("grid",),
     "options": ("triangulation", "potential_field"),
 }
 
@@ -73,6 +74,8 @@ Configuration = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 Size = Annotated[float, Field(ge=1e-9, le=MAX_ABS_VALUE)]
 """A positive length [m], at least 1e-9 m (smaller ones vanish against the coordinates)."""
 Length = Annotated[float, Field(ge=0.0, le=MAX_ABS_VALUE)]
+#: A cell's traversal cost multiplier (1: a free cell's plain length).
+CellCost = Annotated[float, Field(ge=1.0, le=MAX_ABS_VALUE)]
 """A length [m], zero allowed."""
 Angle = Annotated[float, Field(ge=-1000.0, le=1000.0)]
 """An angle [rad], counter-clockwise from +x."""
@@ -194,6 +197,19 @@ class PathRequest(StrictModel):
         le=360,
         description="heading slices of a turning robot." + _read_by("theta_slices"),
     )
+    costs: list[Annotated[list[CellCost], Field(min_length=1, max_length=MAX_GRID_SIDE)]] | None = (
+        Field(
+            default=None,
+            max_length=MAX_GRID_SIDE,
+            description="per-cell traversal cost multipliers, one per occupancy cell, rows x cols "
+            "in the occupancy's order (row i, column j as in its rows; for a ROS OccupancyGrid "
+            "info.height rows of info.width), each finite and >= 1. A move from cell a to a "
+            "neighbour b costs its length times (costs[a] + costs[b]) / 2 and the path minimizes "
+            "the total (weighted A*, heuristic octile distance x the smallest cost: optimal); "
+            "the answer's cost is that total. Needs an occupancy grid, searched at its own "
+            "resolution." + _read_by("costs"),
+        )
+    )
     time_budget: float | None = Field(
         default=None, gt=0.0, le=600.0, description="wall-clock budget [s] (capped by the server)"
     )
@@ -234,6 +250,11 @@ class PathResponse(ResponseModel):
     )
     verification: Verification
     diagnostics: Diagnostics
+    cost: float | None = Field(
+        default=None,
+        description="total weighted cost of a grid path on per-cell costs [m x cost]: each "
+        "move's length times the mean cost of its two cells; null without costs",
+    )
     debug: dict[str, Any] | None = Field(
         default=None, description="the decomposition (cells, regions, graph edges) for drawing"
     )

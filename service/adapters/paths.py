@@ -13,6 +13,7 @@ from service.adapters.motion import verification_model
 from service.adapters.ros import as_occupancy
 from service.settings import Settings
 from solvers.budget import Budget
+from solvers.errors import InvalidInput
 from solvers.paths import (
     Obstacle,
     PathLimits,
@@ -55,6 +56,27 @@ def check_request_fields(request: PathRequest) -> None:
     """Refuse a field the request's method does not read (explicitly set, not null)."""
     given = {name for name in request.model_fields_set if getattr(request, name) is not None}
     check_fields(request.method, given, request.options)
+
+
+def _costs(request: PathRequest, shape: tuple[int, int] | None) -> np.ndarray | None:
+    """The per-cell costs as an array of the occupancy's shape (refused otherwise)."""
+    if request.costs is None:
+        return None
+    if shape is None:
+        raise InvalidInput(
+            "costs are per cell of an occupancy grid; give an occupancy, or leave costs out",
+            loc=("costs",),
+        )
+    rows, cols = shape
+    widths = sorted({len(row) for row in request.costs})
+    if len(request.costs) != rows or widths != [cols]:
+        got = f"{len(request.costs)} rows of " + " or ".join(str(w) for w in widths)
+        raise InvalidInput(
+            f"costs must have the occupancy's shape, {rows} rows of {cols}; got {got}",
+            loc=("costs",),
+            extras={"rows": rows, "cols": cols},
+        )
+    return np.asarray(request.costs, dtype=float)
 
 
 def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
@@ -107,6 +129,7 @@ def to_problem(request: PathRequest, settings: Settings) -> PathProblem:
         theta_slices=request.theta_slices,
         limits=limits,
         options=dict(request.options),
+        costs=_costs(request, None if occupancy is None else occupancy.shape),
     )
 
 
@@ -127,6 +150,7 @@ def to_response(result: PathResult) -> PathResponse:
             iterations=planned.iterations,
             notes=planned.notes,
         ),
+        cost=planned.cost,
         debug=planned.debug,
     )
 

@@ -4,7 +4,8 @@ Nodes are ``k * rows * cols + i * cols + j``: slice ``k`` (a heading of a
 turning robot, else the only one), row ``i``, column ``j``. Moves: the 4 or 8
 planar neighbours within a slice (cost 1 or sqrt 2 in cells), and for more
 than one slice the two neighbouring slices at the same cell (cost
-``turn_cost``, slices wrap around). Without corner cutting a diagonal move needs
+``turn_cost``, slices wrap around); per-cell ``weights`` multiply a planar
+move's cost by the mean weight of its two cells. Without corner cutting a diagonal move needs
 both side cells free. Several source nodes (each with a start cost) and
 target nodes (each with an exit cost to a virtual goal node) let a start or
 goal off the lattice join it by the best of its nearby cells. The heuristic
@@ -76,8 +77,11 @@ def _search(
     gj: int,
     slack: float,
     turn_cost: float,
+    weight: np.ndarray,
+    h_scale: float,
 ) -> tuple[np.ndarray, int, float]:  # pragma: no cover - jitted
     plane = rows * cols
+    weighted = len(weight) > 0  # per-cell costs (rows * cols), else every cell costs 1
     virtual = slices * plane  # the goal: reached from a target node at its target cost
     offsets = np.array([-cols, cols, -1, 1, -cols - 1, -cols + 1, cols - 1, cols + 1])
     di = np.array([-1, 1, 0, 0, -1, -1, 1, 1])
@@ -86,7 +90,7 @@ def _search(
     h_of = np.empty(len(sources))
     for s in range(len(sources)):
         rem = sources[s] % plane
-        h_of[s] = _octile(rem // cols - gi, rem % cols - gj, slack)
+        h_of[s] = h_scale * _octile(rem // cols - gi, rem % cols - gj, slack)
     keys, nodes, size = _seed(
         g, parent, seen, mark, generation, sources, source_cost, targets, h_of
     )
@@ -105,15 +109,18 @@ def _search(
         while bits:
             nxt = node + offsets[m]
             if bits & 1 and done[nxt] != generation:
-                ng = g[node] + cost[m]
-                h = _octile(i + di[m] - gi, j + dj[m] - gj, slack)
+                step = cost[m]
+                if weighted:
+                    step *= 0.5 * (weight[rem] + weight[rem + offsets[m]])
+                ng = g[node] + step
+                h = h_scale * _octile(i + di[m] - gi, j + dj[m] - gj, slack)
                 keys, nodes, size = _relax(
                     g, parent, seen, generation, node, nxt, ng, h, keys, nodes, size
                 )
             bits >>= 1
             m += 1
         if slices > 1:
-            h_here = _octile(i - gi, j - gj, slack)
+            h_here = h_scale * _octile(i - gi, j - gj, slack)
             for turn in (1, slices - 1):
                 nxt = ((k + turn) % slices) * plane + rem
                 if free[nxt] and done[nxt] != generation:
@@ -164,8 +171,12 @@ Node = tuple[int, int, int]
 class Lattice:
     """A prepared search lattice: free cells, move rules, and reusable work arrays.
 
-    ``free`` has shape ``(slices, rows, cols)``. With one slice, 8-connected
-    moves and no corner cutting, :meth:`search` runs jump point search
+    ``free`` has shape ``(slices, rows, cols)``; ``weights`` (``(rows, cols)``,
+    finite, > 0; default uniform 1) are per-cell cost multipliers: a planar move
+    from cell ``a`` to ``b`` costs its length times ``(w[a] + w[b]) / 2`` and the
+    heuristic is the octile distance times ``min(w)`` (admissible and consistent).
+    With one slice, 8-connected moves, no corner cutting and uniform costs,
+    :meth:`search` runs jump point search
     (:mod:`solvers.paths._jps`); otherwise A* over the precomputed move mask
     (:func:`move_mask`, or ``moves`` when the caller allows fewer moves than
     the free cells would: a move bit is then set only for a move known clear).
@@ -180,15 +191,31 @@ class Lattice:
         corner_cutting: bool = False,
         jump_points: bool | None = None,
         moves: NDArray[np.uint8] | None = None,
+        weights: NDArray[np.float64] | None = None,
     ) -> None:
         slices, rows, cols = free.shape
         if (slices * rows * cols) >= 2**31 - 2:
             raise ValueError("lattice too large for 32-bit node indices")
         self.shape = (int(slices), int(rows), int(cols))
+        self.weight = np.empty(0)
+        self.h_scale = 1.0
+        if weights is not None:
+            weights = np.asarray(weights, dtype=float)
+            if weights.shape != (rows, cols) or not np.all(np.isfinite(weights)):
+                raise ValueError(f"weights must be finite, of shape {(rows, cols)}")
+            if not weights.size or weights.min() <= 0.0:
+                raise ValueError("weights must be > 0")
+            self.weight = np.ascontiguousarray(weights.reshape(-1))
+            self.h_scale = float(weights.min())  # octile distance x the cheapest cell: admissible
+        uniform = weights is None
         if jump_points is None:
-            jump_points = slices == 1 and diagonal and not corner_cutting and moves is None
-        if jump_points and not (slices == 1 and diagonal and not corner_cutting):
-            raise ValueError("jump point search needs one slice, 8 moves and no corner cutting")
+            jump_points = (
+                slices == 1 and diagonal and not corner_cutting and moves is None and uniform
+            )
+        if jump_points and not (slices == 1 and diagonal and not corner_cutting and uniform):
+            raise ValueError(
+                "jump point search needs one slice, 8 moves, no corner cutting and uniform costs"
+            )
         self.jump_points = jump_points
         if jump_points:
             self.padded = np.zeros((rows + 2, cols + 2), dtype=np.uint8)
@@ -209,8 +236,9 @@ class Lattice:
     ) -> tuple[NDArray[np.int64], int, float]:
         """Cheapest path from any source (at its cost) to any target (paying its cost).
 
-        Costs are in cells. The heuristic aims at the first target, less the
-        farthest other target (octile distance), so it stays admissible.
+        Costs are in cells (times the cell weights, if any). The heuristic aims
+        at the first target, less the farthest other target (octile distance,
+        times the smallest weight), so it stays admissible.
         Returns the ``(N, 3)`` nodes ``(slice, row, col)`` from a source to a
         target (empty when there is none), the expanded count and the cost.
         """
@@ -248,6 +276,7 @@ class Lattice:
             self.flat_mask, self.flat_free, slices, rows, cols,
             w.g, w.parent, w.seen, w.done, w.mark, generation,
             src, src_cost, tgt, tgt_cost, gi, gj, slack, float(turn_cost),
+            self.weight, self.h_scale,
         )  # fmt: skip
         out = np.column_stack([nodes // plane, (nodes % plane) // cols, nodes % cols])
         return out.astype(np.int64), int(expanded), float(cost)
@@ -262,10 +291,15 @@ def astar(
     corner_cutting: bool = False,
     turn_cost: float = 1.0,
     jump_points: bool | None = None,
+    weights: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.int64], int, float]:
     """One search on a fresh :class:`Lattice` (see :meth:`Lattice.search`)."""
     lattice = Lattice(
-        free, diagonal=diagonal, corner_cutting=corner_cutting, jump_points=jump_points
+        free,
+        diagonal=diagonal,
+        corner_cutting=corner_cutting,
+        jump_points=jump_points,
+        weights=weights,
     )
     return lattice.search(sources, targets, turn_cost)
 
@@ -337,4 +371,6 @@ def warm_up() -> None:
     free = np.ones((2, 3, 3), dtype=bool)
     Lattice(free[:1]).search([((0, 0, 0), 0.0)], [((0, 2, 2), 0.0)])
     Lattice(free, jump_points=False).search([((0, 0, 0), 0.0)], [((1, 2, 2), 0.0)])
+    weights = np.ones((3, 3))
+    Lattice(free[:1], weights=weights).search([((0, 0, 0), 0.0)], [((0, 2, 2), 0.0)])
     _WARM.set()

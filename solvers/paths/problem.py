@@ -78,7 +78,8 @@ class PathProblem:
     robot (``x, y, theta`` [rad]); ``resolution`` [m] is the grid cell size
     (``None``: the method's default); ``clearance`` [m] the required gap
     between the robot and every obstacle; ``options`` carries method-specific
-    settings by name.
+    settings by name; ``costs`` (``(rows, cols)`` of the occupancy grid, finite,
+    >= 1; ``None``: uniform) are per-cell traversal cost multipliers (``grid`` only).
     """
 
     method: str
@@ -95,6 +96,7 @@ class PathProblem:
     theta_slices: int = 32
     limits: PathLimits = field(default_factory=PathLimits)
     options: Mapping[str, object] = field(default_factory=dict)
+    costs: NDArray[np.float64] | None = None
 
 
 @dataclass
@@ -103,7 +105,8 @@ class PlannedPath:
 
     ``path`` is ``(N, 2)`` or ``(N, 3)``, from ``start`` to ``goal`` exactly;
     ``debug`` holds the decomposition for drawing (cells, regions, edges) when
-    the request asked for it.
+    the request asked for it; ``cost`` the total weighted cost of a search on
+    per-cell costs (``None`` without them).
     """
 
     path: NDArray[np.float64]
@@ -114,6 +117,7 @@ class PlannedPath:
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
     debug: dict[str, object] | None = None
+    cost: float | None = None
 
 
 def path_budget(limits: PathLimits) -> Budget:

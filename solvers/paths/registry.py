@@ -56,7 +56,14 @@ PathMethod = Callable[["PathProblem", "ConfigurationSpace", "Budget"], "PlannedP
 PATH_METHODS: Registry[PathMethod] = Registry("path", "solvers.paths.methods")
 
 #: Request fields that only some methods read (with ``options.<name>`` for each setting).
-METHOD_FIELDS = ("resolution", "connectivity", "corner_cutting", "theta_slices", "options")
+METHOD_FIELDS = (
+    "resolution",
+    "connectivity",
+    "corner_cutting",
+    "theta_slices",
+    "costs",
+    "options",
+)
 
 #: Flag: plans a rod or rectangle in (x, y, theta) itself.
 TURNING_ROBOTS = "turning_robots"

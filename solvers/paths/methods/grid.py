@@ -26,6 +26,13 @@ slice a whole turn away (see :func:`lift_slices`). The
 search is A* with the octile heuristic ``(dx + dy) + (sqrt 2 - 2) min(dx, dy)``
 (admissible and consistent), compiled with numba (:mod:`solvers.paths._astar`).
 
+With per-cell ``costs`` (multipliers ``>= 1`` on the occupancy's own cells),
+a move from cell ``a`` to a neighbour ``b`` costs its length times
+``(cost[a] + cost[b]) / 2`` (a joining piece likewise, between the point's cell
+and the joined one) and the search minimizes the total: plain A* (jump point
+search assumes uniform costs) with the octile heuristic times the smallest
+cost, still admissible and consistent, so the total is the optimum.
+
 A start or goal off a cell centre joins the lattice by a straight piece to the
 centre of its own cell or of one of the 8 around it, whichever is clear with
 the robot's real shape (turning robots first turn in place to the slice
@@ -42,7 +49,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from solvers.errors import NoPath
+from solvers.errors import InvalidInput, NoPath
 from solvers.paths._astar import Lattice, move_mask, prepared_lattice
 from solvers.paths.cspace import ConfigurationSpace
 from solvers.paths.problem import Budget, PathProblem, PlannedPath, empty_motion
@@ -81,6 +88,7 @@ class GridLattice:
         cspace: ConfigurationSpace,
         boundary: NDArray[np.bool_] | None = None,
         parts: Parts | None = None,
+        costs: NDArray[np.float64] | None = None,
     ) -> None:
         self.blocked = blocked
         self.origin = origin
@@ -89,6 +97,8 @@ class GridLattice:
         #: free cells whose square meets a C-obstacle (their moves are checked one by one)
         self.boundary = boundary
         self.parts = parts
+        #: per-cell cost multipliers ``(rows, cols)``, ``None``: uniform
+        self.costs = costs
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -146,6 +156,28 @@ def dilate_occupancy(blocked: NDArray[np.bool_], reach_cells: float) -> NDArray[
 
 def build_lattice(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> GridLattice:
     """Rasterize the C-space at the problem's resolution (see the module docstring)."""
+    lattice = _rasterized(problem, cspace, budget)
+    if problem.costs is not None:
+        occupancy = problem.world.occupancy
+        own_grid = (
+            occupancy is not None
+            and lattice.resolution == occupancy.resolution
+            and lattice.origin == occupancy.origin
+            and lattice.shape[1:] == occupancy.shape == problem.costs.shape
+        )
+        if not own_grid:
+            raise InvalidInput(
+                f"costs are per cell of the occupancy grid: the search must run at the "
+                f"occupancy's own resolution, not {lattice.resolution:g} m; leave resolution "
+                "out or set it to the occupancy's",
+                loc=("costs",),
+                extras={"resolution": lattice.resolution},
+            )
+        lattice.costs = problem.costs
+    return lattice
+
+
+def _rasterized(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> GridLattice:
     world = problem.world
     r = _resolution(problem)
     occupancy = world.occupancy
@@ -240,6 +272,8 @@ def _joints(
                 continue
             cx, cy = lattice.centre(i, j)
             cost = math.dist((cx, cy), (point[0], point[1])) / r
+            if lattice.costs is not None:  # the piece from the point's cell to cell (i, j)
+                cost *= 0.5 * float(lattice.costs[ci, cj] + lattice.costs[i, j])
             if cspace.turning:
                 theta_k = _nearest_angle(float(point[2]), cspace.slice_theta(k))
                 turned = np.array([point[0], point[1], theta_k])
@@ -322,7 +356,14 @@ def _search(
     diagonal = problem.connectivity == 8
     turn_cost = _turn_cost(problem, lattice.cspace)
     ends = ([(node, c) for node, c, _ in starts], [(node, c) for node, c, _ in goals])
-    if lattice.boundary is not None and lattice.parts is not None and lattice.boundary.any():
+    if lattice.costs is not None:
+        # weighted A* (jump point search assumes uniform costs); never a shared lattice
+        search = Lattice(
+            free, diagonal=diagonal, corner_cutting=problem.corner_cutting, weights=lattice.costs
+        )
+        nodes, expanded, cost = search.search(*ends, turn_cost=turn_cost)
+        jump_points = False
+    elif lattice.boundary is not None and lattice.parts is not None and lattice.boundary.any():
         # freed boundary cells keep only their proven-clear moves: a private lattice
         base = move_mask(free, diagonal, problem.corner_cutting)[0]
         moves = clear_moves(
@@ -392,9 +433,10 @@ def _report(
     """The notes of the answer, and the cells for drawing when the request asked for them."""
     slices, rows, cols = lattice.shape
     r = lattice.resolution
+    what = "weighted cost" if lattice.costs is not None else "lattice cost"
     notes = [
         f"{rows} x {cols} cells of {r:g} m" + (f" x {slices} heading slices" if slices > 1 else ""),
-        f"lattice cost {cost * r:.12g} m (joining pieces included)",
+        f"{what} {cost * r:.12g} m (joining pieces included)",
     ]
     if lattice.cspace.turning:
         notes.append(f"sweep tolerance {sweep_tolerance(problem.world):.3g} m kept as margin")
@@ -417,13 +459,14 @@ def _report(
 
 @PATH_METHODS.register(
     "grid",
-    fields={"resolution", "connectivity", "corner_cutting", "theta_slices"},
+    fields={"resolution", "connectivity", "corner_cutting", "theta_slices", "costs"},
     flags={TURNING_ROBOTS, USES_RESOLUTION, GRID_OPTIONS, NUMBA_KERNELS},
     summary="A* / jump point search on an occupancy lattice, octile costs",
 )
 def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) -> PlannedPath:
     """Plan on the occupancy lattice (see the module docstring): one step per function."""
     if (empty := empty_motion(problem)) is not None:
+        empty.cost = 0.0 if problem.costs is not None else None
         return empty
     t0 = time.perf_counter()
     lattice = build_lattice(problem, cspace, budget)
@@ -436,15 +479,18 @@ def plan_grid(problem: PathProblem, cspace: ConfigurationSpace, budget: Budget) 
     t2 = time.perf_counter()
     path = _trace(problem, lattice, nodes, starts, goals)
     notes, debug = _report(problem, lattice, cost, expanded)
+    weighted = lattice.costs is not None
     return PlannedPath(
         path=path,
-        formulation=f"shortest path on a {problem.connectivity}-connected grid, octile costs, "
+        formulation=f"shortest path on a {problem.connectivity}-connected grid, "
+        + ("per-cell weighted octile costs, " if weighted else "octile costs, ")
         + ("corner cutting allowed" if problem.corner_cutting else "no corner cutting"),
         solver="waypath jump point search (numba)" if jump_points else "waypath A* (numba)",
         iterations=expanded,
         notes=notes,
         timings={"rasterize": t1 - t0, "search": t2 - t1},
         debug=debug,
+        cost=cost * lattice.resolution if weighted else None,
     )
 
 

@@ -31,8 +31,12 @@ def dijkstra_length(
     *,
     diagonal: bool = True,
     corner_cutting: bool = False,
+    costs: NDArray[np.float64] | None = None,
 ) -> float:
-    """Shortest octile length in cells from ``start`` to ``goal`` (``(row, col)``); inf if none."""
+    """Shortest octile length in cells from ``start`` to ``goal`` (``(row, col)``); inf if none.
+
+    With ``costs`` (per cell), a move's length is multiplied by the mean cost of its two cells.
+    """
     rows, cols = free.shape
     index = np.arange(rows * cols).reshape(rows, cols)
     heads, tails, weights = [], [], []
@@ -49,7 +53,7 @@ def dijkstra_length(
                     continue
                 heads.append(index[i, j])
                 tails.append(index[ni, nj])
-                weights.append(w)
+                weights.append(w if costs is None else w * (costs[i, j] + costs[ni, nj]) / 2)
     graph = coo_matrix((weights, (heads, tails)), shape=(rows * cols, rows * cols)).tocsr()
     dist = dijkstra(graph, indices=index[start])
     return float(dist[index[goal]])
