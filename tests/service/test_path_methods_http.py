@@ -26,6 +26,7 @@ FIELD_VALUES: dict[str, Any] = {
     "connectivity": 4,
     "corner_cutting": True,
     "theta_slices": 16,
+    "costs": [[1.0]],
 }
 
 

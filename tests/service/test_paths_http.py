@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PATH_METHODS
+from tests.solvers.paths.grid_oracles import dijkstra_length
 from tests.solvers.paths.movingai import read_map, read_scenarios, require_data
 
 pytestmark = pytest.mark.http
@@ -353,3 +354,62 @@ def test_a_passage_exactly_2r_wide_over_http(http: httpx.Client, method: str) ->
     walls = [shapely.box(4.0, -0.25, 6.0, 1.0), shapely.box(4.0, 3.0, 6.0, 4.25)]
     assert min(line.distance(w) for w in walls) == 1.0  # independent: exactly r, never less
     _problem(http.post("/v1/paths", json=request(2.0 - 1e-9)), 422, "no-path")
+
+
+def test_grid_costs_go_round_an_expensive_band(http: httpx.Client) -> None:
+    request = PATH_EXAMPLES["grid_costs"]["value"]
+    r = http.post("/v1/paths", json=request)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["verification"]["ok"] is True
+    costs = np.asarray(request["costs"])
+    free = np.ones(costs.shape, dtype=bool)
+    expected = dijkstra_length(free, (0, 0), (0, 9), costs=costs)
+    assert body["cost"] == pytest.approx(expected, rel=1e-9)
+    # every point of the path (sampled) stays out of the band's interior (x in 4..6, y < 8)
+    path = np.asarray(body["path"])
+    t = np.linspace(0.0, 1.0, 101)[:, None]
+    samples = np.vstack([a + t * (b - a) for a, b in zip(path[:-1], path[1:], strict=True)])
+    inside = (samples[:, 0] > 4.0) & (samples[:, 0] < 6.0) & (samples[:, 1] < 8.0)
+    assert not inside.any()
+    plain = http.post("/v1/paths", json={k: v for k, v in request.items() if k != "costs"})
+    assert plain.json()["cost"] is None and plain.json()["length"] == pytest.approx(9.0)
+    assert body["length"] > 9.0
+
+
+@pytest.mark.parametrize(
+    ("patch", "text"),
+    [
+        ({"method": "visibility"}, "not read by method 'visibility'"),
+        ({"costs": [[1.0] * 10] * 9}, "10 rows of 10"),
+        ({"costs": [[1.0] * 10] * 9 + [[1.0] * 9]}, "10 rows of 10"),
+        ({"costs": [[0.5] * 10] * 10}, "greater than or equal to 1"),
+        ({"resolution": 0.5}, "own resolution"),
+    ],
+)
+def test_grid_costs_refusals_name_the_field(
+    http: httpx.Client, patch: dict[str, Any], text: str
+) -> None:
+    request = {**PATH_EXAMPLES["grid_costs"]["value"], **patch}
+    body = _problem(http.post("/v1/paths", json=request), 422, "validation")
+    assert "costs" in body["errors"][0]["loc"], body
+    assert text in json.dumps(body), body
+
+
+def test_grid_costs_refusals_for_non_finite_and_without_occupancy(http: httpx.Client) -> None:
+    request = PATH_EXAMPLES["grid_costs"]["value"]
+    text = json.dumps(request).replace("10.0", "NaN", 1)
+    assert "NaN" in text
+    body = _problem(_raw(http, text), 422, "validation")
+    assert body["errors"][0]["loc"][:2] == ["body", "costs"]
+    bare = {**ROOM, "costs": [[1.0]]}
+    body = _problem(http.post("/v1/paths", json=bare), 422, "validation")
+    assert body["errors"][0]["loc"] == ["body", "costs"] and "occupancy" in body["detail"]
+
+
+def test_grid_costs_on_plans(http: httpx.Client) -> None:
+    request = {**PATH_EXAMPLES["grid_costs"]["value"], "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]}}
+    path = http.post("/v1/paths", json=PATH_EXAMPLES["grid_costs"]["value"]).json()["path"]
+    r = http.post("/v1/plans", json=request)
+    assert r.status_code == 200, r.text
+    assert np.allclose(r.json()["path"], path)
