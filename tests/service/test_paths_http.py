@@ -369,7 +369,7 @@ def test_grid_costs_go_round_an_expensive_band(http: httpx.Client) -> None:
     # every point of the path (sampled) stays out of the band's interior (x in 4..6, y < 8)
     path = np.asarray(body["path"])
     t = np.linspace(0.0, 1.0, 101)[:, None]
-    samples = np.vstack([a + t * (b - a) for a, b in zip(path[:-1], path[1:], strict=True)])
+    samples = np.vstack([a + t * (b - a) for a, b in itertools.pairwise(path)])
     inside = (samples[:, 0] > 4.0) & (samples[:, 0] < 6.0) & (samples[:, 1] < 8.0)
     assert not inside.any()
     plain = http.post("/v1/paths", json={k: v for k, v in request.items() if k != "costs"})
@@ -408,7 +408,8 @@ def test_grid_costs_refusals_for_non_finite_and_without_occupancy(http: httpx.Cl
 
 
 def test_grid_costs_on_plans(http: httpx.Client) -> None:
-    request = {**PATH_EXAMPLES["grid_costs"]["value"], "limits": {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]}}
+    limits = {"velocity": [1.0, 1.0], "acceleration": [1.0, 1.0]}
+    request = {**PATH_EXAMPLES["grid_costs"]["value"], "limits": limits}
     path = http.post("/v1/paths", json=PATH_EXAMPLES["grid_costs"]["value"]).json()["path"]
     r = http.post("/v1/plans", json=request)
     assert r.status_code == 200, r.text
