@@ -45,21 +45,6 @@ PATH_EXAMPLES: dict[str, dict[str, Any]] = {
             "goal": [2.5, 4.5],
         },
     },
-    "grid_costs": {
-        "summary": "grid: per-cell costs, the path goes round an expensive band",
-        "description": "Cells of cost 10 in columns 4 and 5 below row 8, the rest 1: weighted "
-        "A* crosses the band where it is cheap. `cost` is the total: each move's length times "
-        "the mean cost of its two cells.",
-        "value": {
-            "method": "grid",
-            "occupancy": {"rows": ["." * 10] * 10, "resolution": 1.0, "origin": [0.0, 0.0]},
-            "costs": [
-                [10.0 if i < 8 and j in (4, 5) else 1.0 for j in range(10)] for i in range(10)
-            ],
-            "start": [0.5, 0.5],
-            "goal": [9.5, 0.5],
-        },
-    },
     "grid_circle_robot": {
         "summary": "grid: disc robot among a polygon, a circle and a rotated box",
         "value": {
@@ -170,6 +155,21 @@ PATH_EXAMPLES: dict[str, dict[str, Any]] = {
             "robot": {"shape": "circle", "radius": 0.2},
             "start": [1.0, 5.0],
             "goal": [9.0, 5.0],
+        },
+    },
+    "grid_costs": {
+        "summary": "grid: per-cell costs, the path goes round an expensive band",
+        "description": "Cells of cost 10 in columns 4 and 5 below row 8, the rest 1: weighted "
+        "A* crosses the band where it is cheap. `cost` is the total: each move's length times "
+        "the mean cost of its two cells.",
+        "value": {
+            "method": "grid",
+            "occupancy": {"rows": ["." * 10] * 10, "resolution": 1.0, "origin": [0.0, 0.0]},
+            "costs": [
+                [10.0 if i < 8 and j in (4, 5) else 1.0 for j in range(10)] for i in range(10)
+            ],
+            "start": [0.5, 0.5],
+            "goal": [9.5, 0.5],
         },
     },
 }
