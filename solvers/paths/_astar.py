@@ -206,7 +206,11 @@ class Lattice:
             if not weights.size or weights.min() <= 0.0:
                 raise ValueError("weights must be > 0")
             self.weight = np.ascontiguousarray(weights.reshape(-1))
-            self.h_scale = float(weights.min())  # octile distance x the cheapest cell: admissible
+            # octile distance x the cheapest cell, admissible and consistent; scaled by
+            # (1 - 2^-29) so the heap's tie-break (1 + 2^-30) keeps the key below g + h:
+            # the total found is the optimum (no slack from tie-breaking, as there is no
+            # gap between real-valued costs for it to hide in)
+            self.h_scale = float(weights.min()) * (1.0 - 2.0**-29)
         uniform = weights is None
         if jump_points is None:
             jump_points = (

@@ -46,7 +46,7 @@ def test_weighted_astar_equals_dijkstra(seed: int) -> None:
         if math.isinf(expected):
             assert len(nodes) == 0 and math.isinf(cost)
             continue
-        assert cost == pytest.approx(expected, rel=1e-9, abs=1e-12)
+        assert cost == pytest.approx(expected, rel=1e-12, abs=1e-12)
         # the returned cells are a walk of allowed moves whose weighted cost is the answer
         cells = nodes[:, 1:]
         steps = np.diff(cells, axis=0)
@@ -57,7 +57,7 @@ def test_weighted_astar_equals_dijkstra(seed: int) -> None:
             * (costs[cells[:-1, 0], cells[:-1, 1]] + costs[cells[1:, 0], cells[1:, 1]])
             / 2
         )
-        assert float(walk.sum()) == pytest.approx(expected, rel=1e-9, abs=1e-12)
+        assert float(walk.sum()) == pytest.approx(expected, rel=1e-12, abs=1e-12)
 
 
 @pytest.mark.parametrize("seed", range(30, 40))
@@ -105,7 +105,7 @@ def test_the_grid_method_reports_the_weighted_optimum(seed: int) -> None:
     result = plan_path(problem)
     assert result.certificate.ok
     assert result.planned.cost is not None
-    assert result.planned.cost == pytest.approx(r * expected, rel=1e-9, abs=1e-12)
+    assert result.planned.cost == pytest.approx(r * expected, rel=1e-12, abs=1e-12)
     assert "A*" in result.planned.solver and "jump point" not in result.planned.solver
     assert_grid_path_clear(result.path, ~free, resolution=r)
 
