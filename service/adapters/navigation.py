@@ -149,7 +149,8 @@ def open_session(
     goal = known.cell_of((body.goal[0], body.goal[1]), ("goal",))
     meta = {"sensor": body.sensor.model_dump(), "created_at": now}
     t0 = time.perf_counter()
-    session, plan = Session.open(known, start, goal, body.corner_cutting, meta)
+    deadline = t0 + settings.solve_timeout
+    session, plan = Session.open(known, start, goal, body.corner_cutting, meta, deadline)
     elapsed = time.perf_counter() - t0
     session_id = uuid.uuid4().hex
     answer = _answer(session_id, session, plan, elapsed, kept=False)
@@ -179,7 +180,7 @@ def observe(
         if body.position is not None:
             position = known.cell_of((body.position[0], body.position[1]), ("position",))
         t0 = time.perf_counter()
-        plan = session.observe(blocked, free, position)
+        plan = session.observe(blocked, free, position, t0 + settings.solve_timeout)
         elapsed = time.perf_counter() - t0
         storage.put_navigation(session_id, session.to_bytes(), time.time())
         return _answer(session_id, session, plan, elapsed)
@@ -270,8 +271,11 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
     result = simulate(problem)
     stats = list(result.stats)
     if body.compare and body.planner == "potential_field":
+        left = max(budget - (time.perf_counter() - t0), 1e-9)  # one budget for both loops
         stats.append(
-            simulate(problem.__class__(**{**problem.__dict__, "planner": "astar"})).stats[0]
+            simulate(
+                problem.__class__(**{**problem.__dict__, "planner": "astar", "time_budget": left})
+            ).stats[0]
         )
     elapsed = time.perf_counter() - t0
     refuse_unless_ok(result.certificate, what="the navigation answer")

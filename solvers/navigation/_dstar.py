@@ -134,25 +134,28 @@ def _heap_remove(heap, k1, k2, pos, size, node):  # type: ignore[no-untyped-def]
 
 
 @numba.njit(cache=True, inline="always")
-def _cost(free, rows, cols, corner_cutting, u, m):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """Cost of move ``m`` from ``u`` (inf when not allowed)."""
-    i = u // cols + DI[m]
-    j = u % cols + DJ[m]
+def _cost(free, rows, cols, corner_cutting, u, ui, uj, m):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Cost of move ``m`` from ``u`` = ``(ui, uj)`` (inf when not allowed).
+
+    Cells travel with their row and column: the search divides by ``cols``
+    once per expansion, not once per move.
+    """
+    i = ui + DI[m]
+    j = uj + DJ[m]
     if i < 0 or i >= rows or j < 0 or j >= cols:
         return np.inf
-    if not free[u] or not free[i * cols + j]:
+    if not free[u] or not free[u + DI[m] * cols + DJ[m]]:
         return np.inf
-    side_blocked = not free[i * cols + u % cols] or not free[(u // cols) * cols + j]
-    if m >= 4 and not corner_cutting and side_blocked:
+    if m >= 4 and not corner_cutting and not (free[u + DI[m] * cols] and free[u + DJ[m]]):
         return np.inf
     return MOVE_COST[m]
 
 
 @numba.njit(cache=True)
-def _best_rhs(free, g, rows, cols, corner_cutting, u):  # type: ignore[no-untyped-def]  # pragma: no cover
+def _best_rhs(free, g, rows, cols, corner_cutting, u, ui, uj):  # type: ignore[no-untyped-def]  # pragma: no cover
     best = np.inf
     for m in range(8):
-        c = _cost(free, rows, cols, corner_cutting, u, m)
+        c = _cost(free, rows, cols, corner_cutting, u, ui, uj, m)
         if c < np.inf:
             v = u + DI[m] * cols + DJ[m]
             if c + g[v] < best:
@@ -160,11 +163,19 @@ def _best_rhs(free, g, rows, cols, corner_cutting, u):  # type: ignore[no-untype
     return best
 
 
+@numba.njit(cache=True, inline="always")
+def _octile_ij(ai, aj, bi, bj):  # type: ignore[no-untyped-def]  # pragma: no cover - jitted
+    di = abs(ai - bi)
+    dj = abs(aj - bj)
+    return (di + dj) + (SQRT2 - 2.0) * min(di, dj)
+
+
 @numba.njit(cache=True)
-def _update_vertex(g, rhs, heap, k1, k2, pos, size, u, start, km, cols):  # type: ignore[no-untyped-def]  # pragma: no cover
+def _update_vertex(g, rhs, heap, k1, k2, pos, size, u, ui, uj, si, sj, km):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """UpdateVertex of ``u`` = ``(ui, uj)``; the robot is at ``(si, sj)``."""
     if g[u] != rhs[u]:
         low = min(g[u], rhs[u])
-        return _heap_set(heap, k1, k2, pos, size, u, low + _octile(start, u, cols) + km, low)
+        return _heap_set(heap, k1, k2, pos, size, u, low + _octile_ij(si, sj, ui, uj) + km, low)
     if pos[u] >= 0:
         return _heap_remove(heap, k1, k2, pos, size, u)
     return size
@@ -185,6 +196,7 @@ def update_cells(  # type: ignore[no-untyped-def]
     free, g, rhs, heap, k1, k2, pos, size, changed, goal, start, km, rows, cols, corner_cutting
 ):  # pragma: no cover
     """Recompute ``rhs`` of every cell whose moves changed with the ``changed`` cells."""
+    si, sj = start // cols, start % cols
     for c in range(len(changed)):
         ci = changed[c] // cols
         cj = changed[c] % cols
@@ -192,24 +204,38 @@ def update_cells(  # type: ignore[no-untyped-def]
             for j in range(max(0, cj - 1), min(cols, cj + 2)):
                 u = i * cols + j
                 if u != goal:
-                    rhs[u] = _best_rhs(free, g, rows, cols, corner_cutting, u)
-                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, u, start, km, cols)
+                    rhs[u] = _best_rhs(free, g, rows, cols, corner_cutting, u, i, j)
+                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, u, i, j, si, sj, km)
     return size
 
 
 @numba.njit(cache=True)
-def compute(free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, corner_cutting):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """ComputeShortestPath (optimized version). Returns ``(heap size, expansions)``."""
+def compute(  # type: ignore[no-untyped-def]
+    free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, corner_cutting, work
+):  # pragma: no cover
+    """ComputeShortestPath (optimized version). Returns ``(heap size, expansions, done)``.
+
+    At most ``work`` queue pops (expansions and re-keyed entries): ``done`` is
+    False when it stopped there, with every value and the queue consistent, so
+    calling it again continues the same search (the caller checks its clock
+    between the chunks).
+    """
+    si, sj = start // cols, start % cols
     expanded = 0
+    pops = 0
     while size > 0:
+        if pops >= work:
+            return size, expanded, False
+        pops += 1
         low = min(g[start], rhs[start])
         s1 = low + km  # h(start, start) = 0
         top = heap[0]
         if not (_less(k1[0], k2[0], s1, low) or rhs[start] > g[start] + TIE):
             break
+        ti, tj = top // cols, top % cols
         old1, old2 = k1[0], k2[0]
         u_low = min(g[top], rhs[top])
-        new1 = u_low + _octile(start, top, cols) + km
+        new1 = u_low + _octile_ij(si, sj, ti, tj) + km
         if _less(old1, old2, new1, u_low):
             size = _heap_set(heap, k1, k2, pos, size, top, new1, u_low)
             continue
@@ -218,28 +244,30 @@ def compute(free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, 
             g[top] = rhs[top]
             size = _heap_remove(heap, k1, k2, pos, size, top)
             for m in range(8):
-                c = _cost(free, rows, cols, corner_cutting, top, m)
+                c = _cost(free, rows, cols, corner_cutting, top, ti, tj, m)
                 if c < np.inf:
                     s = top + DI[m] * cols + DJ[m]
                     if s != goal and c + g[top] < rhs[s]:
                         rhs[s] = c + g[top]
-                    size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, start, km, cols)
+                    size = _update_vertex(
+                        g, rhs, heap, k1, k2, pos, size, s, ti + DI[m], tj + DJ[m], si, sj, km
+                    )
         else:
             g_old = g[top]
             g[top] = np.inf
             for m in range(9):
                 if m == 8:
-                    s = top
+                    s, i, j = top, ti, tj
                     c = 0.0
                 else:
-                    c = _cost(free, rows, cols, corner_cutting, top, m)
+                    c = _cost(free, rows, cols, corner_cutting, top, ti, tj, m)
                     if c == np.inf:
                         continue
-                    s = top + DI[m] * cols + DJ[m]
+                    s, i, j = top + DI[m] * cols + DJ[m], ti + DI[m], tj + DJ[m]
                 if s != goal and (m == 8 or rhs[s] == c + g_old):
-                    rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s)
-                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, start, km, cols)
-    return size, expanded
+                    rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s, i, j)
+                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, i, j, si, sj, km)
+    return size, expanded, True
 
 
 @numba.njit(cache=True)
@@ -266,15 +294,16 @@ def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting, limit): 
             grown = np.empty(min(rows * cols, 2 * out.size), dtype=np.int64)
             grown[:count] = out
             out = grown
+        hi, hj = here // cols, here % cols
         best = np.inf
         for m in range(8):
-            c = _cost(free, rows, cols, corner_cutting, here, m)
+            c = _cost(free, rows, cols, corner_cutting, here, hi, hj, m)
             if c < np.inf:
                 best = min(best, c + g[here + DI[m] * cols + DJ[m]])
         if best == np.inf:
             return out[:0]
         for m in range(8):
-            c = _cost(free, rows, cols, corner_cutting, here, m)
+            c = _cost(free, rows, cols, corner_cutting, here, hi, hj, m)
             if c < np.inf:
                 v = here + DI[m] * cols + DJ[m]
                 if c + g[v] <= best + TIE:

@@ -13,13 +13,19 @@ between requests).
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.errors import SolverTimeout
 from solvers.navigation import _dstar
 
-__all__ = ["DStarLite", "Plan", "warm_up"]
+__all__ = ["CHUNK", "DStarLite", "Plan", "warm_up"]
+
+#: Queue pops of one compiled ComputeShortestPath call between two looks at the clock
+#: (a few milliseconds: the time budget is honoured within about that much).
+CHUNK = 20_000
 
 
 class Plan:
@@ -108,23 +114,41 @@ class DStarLite:
             "km": np.array([self.km]),
         }
 
-    def _compute(self) -> int:
-        self.size, expanded = _dstar.compute(
-            self.free, self.g, self.rhs, self.heap, self.k1, self.k2, self.pos, self.size,
-            self.goal, self.start, self.km, self.rows, self.cols, self.corner_cutting,
-        )  # fmt: skip
-        return int(expanded)
+    def _compute(self, deadline: float | None) -> int:
+        """ComputeShortestPath in chunks of :data:`CHUNK` pops, the clock checked between.
 
-    def plan(self, limit: int | None = None) -> Plan:
+        Past ``deadline`` (``time.perf_counter()`` seconds) it raises
+        :class:`SolverTimeout`; the state stays consistent (a later call
+        continues the search where it stopped).
+        """
+        total = 0
+        while True:
+            self.size, expanded, done = _dstar.compute(
+                self.free, self.g, self.rhs, self.heap, self.k1, self.k2, self.pos, self.size,
+                self.goal, self.start, self.km, self.rows, self.cols, self.corner_cutting, CHUNK,
+            )  # fmt: skip
+            total += int(expanded)
+            if done:
+                return total
+            if deadline is not None and time.perf_counter() > deadline:
+                raise SolverTimeout(
+                    f"D* Lite ran out of its time budget after {total} expansions",
+                    loc=("time_budget",),
+                )
+
+    def plan(self, limit: int | None = None, deadline: float | None = None) -> Plan:
         """The first plan (ComputeShortestPath from scratch); ``limit``: as in :meth:`path`."""
-        return self.path(self._compute(), limit)
+        return self.path(self._compute(deadline), limit)
 
-    def update(self, changed: NDArray[np.int64], start: int | None = None) -> int:
+    def update(
+        self, changed: NDArray[np.int64], start: int | None = None, deadline: float | None = None
+    ) -> int:
         """Move the robot to ``start`` (if given), update ``changed`` cells, recompute.
 
         This is the paper's replanning step; the robot then moves to the
         neighbour minimising ``c + g`` (:meth:`path` extracts the whole walk).
-        Returns the number of expansions.
+        Returns the number of expansions; past ``deadline`` (``time.perf_counter()``
+        seconds), :class:`SolverTimeout`.
         """
         if start is not None:
             self.start = int(start)
@@ -151,13 +175,17 @@ class DStarLite:
                     self.corner_cutting,
                 )
             )
-        return self._compute()
+        return self._compute(deadline)
 
     def repair(
-        self, changed: NDArray[np.int64], start: int | None = None, limit: int | None = None
+        self,
+        changed: NDArray[np.int64],
+        start: int | None = None,
+        limit: int | None = None,
+        deadline: float | None = None,
     ) -> Plan:
         """:meth:`update`, then the repaired path (``limit``: as in :meth:`path`)."""
-        return self.path(self.update(changed, start), limit)
+        return self.path(self.update(changed, start, deadline), limit)
 
     def path(self, expanded: int = 0, limit: int | None = None, start: int | None = None) -> Plan:
         """The path from the robot (or ``start``) to the goal on the current values.

@@ -12,11 +12,13 @@ lengths compare exactly as integer pairs.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers.errors import InvalidInput, TooLarge
+from solvers.navigation._step import observe_cells
 from solvers.paths.methods.grid import dilate_occupancy
 from solvers.paths.world import occupancy_from_rows
 
@@ -89,7 +91,7 @@ class KnownMap:
     """Cell states (``UNKNOWN``, ``FREE``, ``BLOCKED``) and the robot's reach [cells].
 
     ``free`` is the planning lattice under the freespace assumption (unknown
-    counts as free), kept up to date by :meth:`observe` window by window.
+    counts as free), kept up to date by :meth:`observe` cell by cell.
     """
 
     def __init__(
@@ -104,6 +106,37 @@ class KnownMap:
         self.origin = origin
         self.reach_cells = reach_cells
         self.free = ~dilate(state == BLOCKED, reach_cells)
+        rows, cols = state.shape
+        # the dilation's structuring element and walls (dilate_occupancy's, as offsets)
+        self.frozen = bool(reach_cells > max(rows, cols))  # all blocked, whatever is seen
+        if reach_cells <= 0.0 or self.frozen:
+            self.oi = self.oj = np.zeros(1, dtype=np.int64)
+        else:
+            k = math.ceil(reach_cells) + 1
+            gap = np.maximum(np.abs(np.arange(-k, k + 1)) - 1, 0)
+            oi, oj = np.nonzero(np.hypot(gap[:, None], gap[None, :]) < reach_cells)
+            self.oi, self.oj = (oi - k).astype(np.int64), (oj - k).astype(np.int64)
+        self.wall_i = np.minimum(np.arange(rows), np.arange(rows)[::-1]) < reach_cells
+        self.wall_j = np.minimum(np.arange(cols), np.arange(cols)[::-1]) < reach_cells
+        self._work: tuple[NDArray[np.int64], NDArray[np.bool_], NDArray[np.bool_]] | None = None
+
+    def kernel_args(self) -> tuple[Any, ...]:
+        """The arguments of :func:`._step.observe_cells` beyond the cells seen.
+
+        Flat states and lattice (views), the structuring element, the walls
+        and map-sized work arrays (changed, was, mark: made once, reused).
+        """
+        if self._work is None:
+            n = self.state.size
+            self._work = (
+                np.empty(n, dtype=np.int64),
+                np.empty(n, dtype=np.bool_),
+                np.zeros(n, dtype=np.bool_),
+            )
+        return (
+            self.state.reshape(-1), self.free.reshape(-1), self.oi, self.oj,
+            self.wall_i, self.wall_j, self.frozen, *self._work,
+        )  # fmt: skip
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -136,36 +169,18 @@ class KnownMap:
     def observe(self, blocked: NDArray[np.int64], free: NDArray[np.int64]) -> NDArray[np.int64]:
         """Record cells seen blocked and free (flat indices); return the changed lattice cells.
 
-        A cell reported both ways is blocked (the safe reading). Only the
-        window around cells that changed between blocked and not blocked is
-        dilated again: with a margin of the dilation's reach plus one cell, the
-        window's inner edges are too far to matter, and its edges on the map's
-        edge give the walls as the whole-map dilation does.
+        A cell reported both ways is blocked (the safe reading). The lattice is
+        updated around the cells that changed between blocked and not blocked
+        only (:func:`._step.observe_cells`, compiled); the changed cells come
+        in row-major order.
         """
-        flat = self.state.reshape(-1)
-        seen = np.concatenate([blocked, free]).astype(np.int64)
-        was_blocked = flat[seen] == BLOCKED
-        flat[free] = FREE
-        flat[blocked] = BLOCKED
-        flips = np.unique(seen[was_blocked != (flat[seen] == BLOCKED)])
-        if flips.size == 0:
-            return flips.astype(np.int64)
         rows, cols = self.shape
-        fi, fj = flips // cols, flips % cols
-        k = math.ceil(self.reach_cells) + 1
-        inner = (
-            max(0, int(fi.min()) - k), min(rows, int(fi.max()) + k + 1),
-            max(0, int(fj.min()) - k), min(cols, int(fj.max()) + k + 1),
+        cells = np.concatenate([free, blocked]).astype(np.int64)
+        flags = np.zeros(cells.size, dtype=np.bool_)
+        flags[free.size :] = True
+        state, lattice, oi, oj, wall_i, wall_j, frozen, changed, was, mark = self.kernel_args()
+        count = observe_cells(
+            state, lattice, rows, cols, cells, flags, oi, oj, wall_i, wall_j, frozen,
+            changed, was, mark,
         )  # fmt: skip
-        outer = (
-            max(0, inner[0] - k - 1), min(rows, inner[1] + k + 1),
-            max(0, inner[2] - k - 1), min(cols, inner[3] + k + 1),
-        )  # fmt: skip
-        window = self.state[outer[0] : outer[1], outer[2] : outer[3]] == BLOCKED
-        fresh = ~dilate(window, self.reach_cells)
-        a, b = inner[0] - outer[0], inner[2] - outer[2]
-        part = fresh[a : a + inner[1] - inner[0], b : b + inner[3] - inner[2]]
-        old = self.free[inner[0] : inner[1], inner[2] : inner[3]]
-        ci, cj = np.nonzero(part != old)
-        self.free[inner[0] : inner[1], inner[2] : inner[3]] = part
-        return ((ci + inner[0]) * cols + cj + inner[2]).astype(np.int64)
+        return np.array(changed[:count])

@@ -61,15 +61,22 @@ class DStarPlanner:
         self.search: DStarLite | None = None
 
     def replan(
-        self, changed: NDArray[np.int64], robot: int, prefix: int | None = None
+        self,
+        changed: NDArray[np.int64],
+        robot: int,
+        prefix: int | None = None,
+        deadline: float | None = None,
     ) -> tuple[Plan, float]:
-        """Plan (first call) or repair; the plan (its first ``prefix`` cells) and its time [s]."""
+        """Plan (first call) or repair; the plan (its first ``prefix`` cells) and its time [s].
+
+        Past ``deadline`` (``time.perf_counter()`` seconds): :class:`SolverTimeout`.
+        """
         t0 = time.perf_counter()
         if self.search is None:
             self.search = DStarLite(self.free, robot, self.goal, corner_cutting=self.corner_cutting)
-            plan = self.search.plan(prefix)
+            plan = self.search.plan(prefix, deadline)
         else:
-            plan = self.search.repair(changed, robot, prefix)
+            plan = self.search.repair(changed, robot, prefix, deadline)
         return plan, time.perf_counter() - t0
 
     def extend(self, robot: int, prefix: int | None = None) -> Plan:
@@ -119,9 +126,18 @@ class AStarPlanner:
         return self.lattice
 
     def replan(
-        self, changed: NDArray[np.int64], robot: int, prefix: int | None = None
+        self,
+        changed: NDArray[np.int64],
+        robot: int,
+        prefix: int | None = None,
+        deadline: float | None = None,
     ) -> tuple[Plan, float]:
-        """Search again from the robot; the (whole) plan and the search time [s]."""
+        """Search again from the robot; the (whole) plan and the search time [s].
+
+        One compiled search, not interrupted: the loop checks ``deadline``
+        between plans (a search from scratch on the largest map allowed takes
+        well under a second).
+        """
         lattice = self._refresh(changed)
         return _search(lattice, robot, self.goal, self.free.shape[1])
 

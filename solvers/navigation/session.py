@@ -49,8 +49,13 @@ class NavigationSession:
         goal: tuple[int, int],
         corner_cutting: bool,
         meta: dict[str, Any],
+        deadline: float | None = None,
     ) -> tuple[NavigationSession, Plan]:
-        """Check the start and goal cells on the known lattice and make the first plan."""
+        """Check the start and goal cells on the known lattice and make the first plan.
+
+        Past ``deadline`` (``time.perf_counter()`` seconds) the search stops
+        with :class:`solvers.errors.SolverTimeout`.
+        """
         cols = known.shape[1]
         for name, cell, error in (
             ("start", start, StartInCollision),
@@ -67,15 +72,21 @@ class NavigationSession:
             corner_cutting=corner_cutting,
         )  # fmt: skip
         session = cls(known, search, dict(meta, observations=0))
-        return session, search.plan()
+        return session, search.plan(deadline=deadline)
 
     def observe(
         self,
         blocked: NDArray[np.int64],
         free: NDArray[np.int64],
         position: tuple[int, int] | None,
+        deadline: float | None = None,
     ) -> Plan:
-        """Record the cells, move the robot, repair; the robot's cell must stay free."""
+        """Record the cells, move the robot, repair; the robot's cell must stay free.
+
+        Past ``deadline`` (``time.perf_counter()`` seconds) the repair stops
+        with :class:`solvers.errors.SolverTimeout` (this object is then not to
+        be stored: its map has the observation, its search only part of it).
+        """
         changed = self.known.observe(blocked, free)
         self.meta["observations"] = int(self.meta.get("observations", 0)) + 1
         cols = self.known.shape[1]
@@ -85,7 +96,7 @@ class NavigationSession:
                 f"the robot's cell {[robot // cols, robot % cols]} is blocked on the known map",
                 loc=("position",),
             )
-        return self.search.repair(changed, robot)
+        return self.search.repair(changed, robot, deadline=deadline)
 
     def path(self) -> Plan:
         """The current plan (no search)."""

@@ -30,12 +30,13 @@ from solvers.errors import (
     SolverTimeout,
     StartInCollision,
 )
+from solvers.navigation._step import look, walk
 from solvers.navigation.checks import goal_check, length_check, length_excess, steps_check
 from solvers.navigation.dstar_lite import Plan
 from solvers.navigation.known_map import UNKNOWN, KnownMap, dilate, move_counts, octile_length
 from solvers.navigation.planners import AStarPlanner, DStarPlanner, astar_plan
 from solvers.navigation.potential import PotentialStepper
-from solvers.navigation.sensor import sense
+from solvers.navigation.sensor import disc_offsets, sense
 
 __all__ = [
     "ORACLE_FIRST",
@@ -133,6 +134,7 @@ def simulate(problem: SimulationProblem) -> Simulation:
         raise InvalidInput(
             f"planner = {problem.planner!r} is not one of {PLANNERS}", loc=("planner",)
         )
+    deadline = time.perf_counter() + problem.time_budget
     truth_free, start, goal = _lattice(problem)
     _rows, cols = problem.truth.shape
     optimal, _ = astar_plan(
@@ -154,7 +156,6 @@ def simulate(problem: SimulationProblem) -> Simulation:
         problem.origin,
         problem.reach_cells,
     )
-    deadline = time.perf_counter() + problem.time_budget
     if problem.planner == "potential_field":
         return _reactive(problem, known, truth_free, start, goal, optimal, deadline)
     driver_type: type[DStarPlanner | AStarPlanner] = DStarPlanner
@@ -165,28 +166,37 @@ def simulate(problem: SimulationProblem) -> Simulation:
     oracle = oracle_type(known.free, goal, problem.corner_cutting)
     stats = [PlannerStats(driver.name), PlannerStats(oracle.name)]
     worst_excess = 0.0
-    robot = start
-    travelled = [robot]
-    changed = known.observe(
-        *sense(problem.truth, problem.start, problem.range_cells, problem.model)
-    )
+    # the compiled steps' arrays, made once (nothing is allocated per step)
+    truth = np.ascontiguousarray(problem.truth, dtype=np.bool_)
+    lattice = known.kernel_args()
+    changed = lattice[7]
+    si, sj = disc_offsets(problem.range_cells)
+    sensor = (si, sj, problem.model == "rays", np.empty_like(si), np.empty(len(si), dtype=bool))
+    pending = np.empty(truth.size, dtype=np.int64)  # changes the oracle has not seen yet
+    pending_mark = np.zeros(truth.size, dtype=np.bool_)
+    n_pending = 0
+    travelled = np.empty(4096, dtype=np.int64)
+    travelled[0] = robot = start
+    count = 1
+    n_changed = look(truth, start, lattice, sensor)
     plan = None
     replans = -1
     status = "reached"
-    pending: list[NDArray[np.int64]] = []  # changes the oracle has not seen yet
+    step = 0
     while robot != goal:
         _check_time(deadline)
-        if plan is None or changed.size:
+        if plan is None or n_changed:
             due = oracle_due(replans + 1, problem.oracle_every)
-            plan, elapsed = driver.replan(changed, robot, None if due else PREFIX)
+            plan, elapsed = driver.replan(
+                changed[:n_changed], robot, None if due else PREFIX, deadline
+            )
             stats[0].add(plan, elapsed)
             replans += 1
-            pending.append(changed)
             if due:
-                seen = np.unique(np.concatenate(pending)) if len(pending) > 1 else changed
-                check, elapsed = oracle.replan(seen, robot)
+                check, elapsed = oracle.replan(pending[:n_pending], robot, None, deadline)
                 stats[1].add(check, elapsed)
-                pending = []
+                pending_mark[pending[:n_pending]] = False
+                n_pending = 0
                 excess = length_excess(plan, check, cols, problem.resolution)
                 worst_excess = max(worst_excess, excess)
             step = 0
@@ -195,20 +205,21 @@ def simulate(problem: SimulationProblem) -> Simulation:
             break
         if step + 1 == len(plan.cells):  # the end of a prefix, short of the goal: extend it
             plan, step = driver.extend(robot, PREFIX), 0
-        step += 1
-        robot = int(plan.cells[step])
-        travelled.append(robot)
-        blocked, free = sense(
-            problem.truth, (robot // cols, robot % cols), problem.range_cells, problem.model
-        )
-        changed = known.observe(blocked, free)
+        if count == len(travelled):
+            travelled = np.concatenate([travelled, np.empty_like(travelled)])
+        step, count, n_changed, n_pending = walk(
+            truth, plan.cells, step, lattice, sensor, travelled, count,
+            (pending, pending_mark, n_pending), goal,
+        )  # fmt: skip
+        robot = int(travelled[count - 1])
+    walked = travelled[:count].tolist()
     checks = [
-        steps_check(truth_free, travelled, cols, problem.corner_cutting),
+        steps_check(truth_free, walked, cols, problem.corner_cutting),
         length_check(worst_excess, stats[1].plans, stats[0].name, stats[1].name, stats[0].plans),
     ]
     if status == "reached":
-        checks.append(goal_check(travelled, goal, cols, problem.resolution))
-    return _result(problem, known, status, travelled, optimal, max(replans, 0), stats, checks)
+        checks.append(goal_check(walked, goal, cols, problem.resolution))
+    return _result(problem, known, status, walked, optimal, max(replans, 0), stats, checks)
 
 
 def _check_time(deadline: float) -> None:

@@ -128,9 +128,19 @@ def test_sessions_survive_a_restart_and_are_capped(tmp_path: Path) -> None:
         assert shown["path"] == before["path"] and shown["known"][4].startswith("@" * 9)
         r = c.post(f"/v1/navigation/{sid}/observations", json={"free": [[9.5, 4.5]]})
         assert r.status_code == 200 and r.json()["length"] == pytest.approx(before["length"])
-    with running_server(db, log, WAYPATH_NAVIGATION_IDLE_TIMEOUT="0.2") as base:
+    budget = {"WAYPATH_NAVIGATION_IDLE_TIMEOUT": "0.2", "WAYPATH_SOLVE_TIMEOUT": "0.05"}
+    with running_server(db, log, **budget) as base:
         time.sleep(0.3)
         assert httpx.get(f"{base}/v1/navigation/{sid}", timeout=60).status_code == 404
+        # the first plan keeps to solve_timeout: the start is walled in, so D* Lite (from the
+        # goal) would expand every other cell of the 700 x 700 map before its no-path answer
+        rows = ["." * 700] * 700
+        rows[0], rows[1] = ".@" + "." * 698, "@@" + "." * 698
+        body = {"occupancy": {"rows": rows}, "start": [0.5, 0.5], "goal": [699.5, 699.5],
+                "sensor": {"range": 2.0}}  # fmt: skip
+        r = httpx.post(f"{base}/v1/navigation", json=body, timeout=60)
+        assert r.status_code == 422 and r.json()["type"] == "/problems/solver-timeout", r.text
+        assert "D* Lite ran out of its time budget" in r.json()["detail"]
 
 
 def test_simulate_reaches_the_goal_with_optimal_plans(http: httpx.Client) -> None:
@@ -153,6 +163,20 @@ def test_simulate_reaches_the_goal_with_optimal_plans(http: httpx.Client) -> Non
     body["planner"] = "astar"
     r = http.post("/v1/navigation/simulate", json=body)
     assert r.status_code == 200 and r.json()["verification"]["ok"]
+
+
+def test_simulate_keeps_to_its_time_budget(http: httpx.Client) -> None:
+    """maze512 discovered with A* at every replan is seconds of work: 0.3 s stops it."""
+    require_data()
+    body = {"truth": {"rows": read_map("maze512-1-0.map")}, "start": [481.5, 6.5],
+            "goal": [24.5, 511.5], "sensor": {"range": 5.0}, "compare": True,
+            "time_budget": 0.3}  # fmt: skip
+    r = http.post("/v1/navigation/simulate", json=body)
+    assert r.status_code == 422 and r.json()["type"] == "/problems/solver-timeout", r.text
+    # the next request is served as usual
+    small = {"truth": {"rows": MAZE}, "start": [0.5, 0.5], "goal": [4.5, 4.5],
+             "sensor": {"range": 3.0}}  # fmt: skip
+    assert http.post("/v1/navigation/simulate", json=small).status_code == 200
 
 
 def test_simulate_disc_robot_and_errors(http: httpx.Client) -> None:
