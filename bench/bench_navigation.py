@@ -2,17 +2,27 @@
 
 On every Moving AI map in ``../shared/data/movingai`` (``MOVINGAI_DIR``
 overrides), unknown at the start, with a disc sensor of range 5 and 20 cells,
-for the map's longest scenarios: the robot senses, plans on what it knows
-(unknown cells free), takes one step along D* Lite's path and replans when
-its lattice changed. The same sequence of observations is replayed with A*
-from scratch (``solvers.paths._astar``, plain A*, its move mask built outside
-the timer): both plan on identical known maps from identical cells, so the
-travelled path is one and the same, and every A* plan must be exactly as long
-as the D* Lite plan of that moment (counts of straight and diagonal moves).
+for the map's longest scenario: the service's own loop
+(:func:`solvers.navigation.simulate.simulate`) senses, plans on what it knows
+(unknown cells free), takes one step along D* Lite's path and replans when its
+lattice changed. A* from scratch (plain A*, the numba kernel of ``/v1/paths``,
+its move mask refreshed outside the timer) is the loop's oracle: it plans at
+the same moments, on the same known map, from the same cell, so the travelled
+path is one and the same, and the certificate checks that each of its plans is
+exactly as long as D* Lite's (counts of straight and diagonal moves).
 
-Columns: replans; expansions per replan (mean and median, the first plan
-excluded); search time per replan (median [us]); whole loop (every plan, the
-first included): expansions and search time; ratios A* / D* Lite.
+A* runs at a sample of the replans: the first 16, then every k-th, with k
+chosen so that about :data:`SAMPLE` replans are compared (k = 1, every
+replan, on every map but the 1-cell maze); every one of them is checked for
+length. D* Lite's per-replan columns are over all its replans (exact); A*'s
+over the systematic sample (replans ``k, 2k, ...``; all of them when k = 1):
+D* Lite's expansions per replan are heavy-tailed (a few repairs of thousands),
+so a sample of its own would misstate its mean (every 7th maze replan: 139
+against 80.6 over all). Times: A*'s search with its whole path; D* Lite's repair
+with the first ``STEER`` cells of its path (the robot's next steps; the whole
+path that A* is compared with is extracted after its clock stopped). The
+whole-loop columns of A* are its first plan plus its per-replan mean times
+the replans (marked ``~``, an estimate, where k > 1).
 
 PythonRobotics' D* Lite is not a peer here: PythonRobotics is not published
 on PyPI (it is a repository of scripts), so it cannot be installed with pip.
@@ -20,18 +30,22 @@ on PyPI (it is a repository of scripts), so it cannot be installed with pip.
 
 from __future__ import annotations
 
+import math
 import os
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.navigation import UNKNOWN, DStarLite, KnownMap, move_counts
-from solvers.navigation.planners import astar_plan
-from solvers.navigation.sensor import sense
-from solvers.navigation.simulate import SimulationProblem, simulate
+from solvers.navigation.simulate import (
+    ORACLE_FIRST,
+    ORACLE_SAMPLE,
+    Simulation,
+    SimulationProblem,
+    oracle_due,
+    simulate,
+)
 from solvers.paths.world import occupancy_from_rows
 
 DATA = Path(
@@ -41,15 +55,9 @@ DATA = Path(
 )
 MAPS = ["arena2.map", "maze512-1-0.map", "random512-10-0.map", "8room_000.map", "Berlin_0_512.map"]
 RANGES = (5.0, 20.0)
-
-
-@dataclass
-class Run:
-    """One planner over one loop: expansions and search times [s] per plan."""
-
-    expansions: list[int] = field(default_factory=list)
-    times: list[float] = field(default_factory=list)
-    counts: list[tuple[int, int]] = field(default_factory=list)
+#: replans compared with A* per row (about; more when the first 16 already exceed it)
+SAMPLE = 1000
+QUICK_SAMPLE = 150
 
 
 def _load(name: str) -> tuple[NDArray[np.bool_], list[tuple[int, int, int, int]]]:
@@ -64,105 +72,91 @@ def _load(name: str) -> tuple[NDArray[np.bool_], list[tuple[int, int, int, int]]
     return blocked, scen
 
 
-def _counts(cells: NDArray[np.int64], cols: int) -> tuple[int, int]:
-    return move_counts(np.column_stack([cells // cols, cells % cols]))
+def _problem(
+    truth: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], reach: float,
+    every: int,
+) -> SimulationProblem:  # fmt: skip
+    return SimulationProblem(
+        truth=truth, resolution=1.0, origin=(0.0, 0.0), reach_cells=0.0, start=start, goal=goal,
+        range_cells=reach, model="disc", time_budget=3600.0, oracle_every=every,
+    )  # fmt: skip
 
 
-def _dstar_loop(
-    truth: NDArray[np.bool_], start: int, goal: int, reach: float
-) -> tuple[Run, list[tuple[NDArray[np.int64], NDArray[np.int64], int, bool]], list[int]]:
-    """The D* Lite loop; the observations (blocked, free, robot, replanned) and the walk."""
-    cols = truth.shape[1]
-    known = KnownMap(np.full(truth.shape, UNKNOWN, dtype=np.uint8), 1.0, (0.0, 0.0), 0.0)
-    run, events, walk = Run(), [], [start]
-    robot = start
-    search = DStarLite(known.free, start, goal)
-    plan = None
-    while robot != goal:
-        blocked, free = sense(truth, divmod(robot, cols), reach, "disc")
-        changed = known.observe(blocked, free)
-        replan = plan is None or changed.size > 0
-        events.append((blocked, free, robot, replan))
-        if replan:
-            t0 = time.perf_counter()
-            expanded = search.update(changed, robot)
-            run.times.append(time.perf_counter() - t0)
-            plan = search.path(expanded)
-            run.expansions.append(expanded)
-            run.counts.append(_counts(plan.cells, cols))
-            step = 0
-        assert plan is not None and plan.found, "the true map has a path"
-        step += 1
-        robot = int(plan.cells[step])
-        walk.append(robot)
-    return run, events, walk
+def _sampled(result: Simulation, every: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A*'s expansions and times at the replans of the systematic sample.
+
+    Replans ``r >= 1`` with ``r % every == 0`` (every replan when ``every`` is 1):
+    the first 16 replans, which the oracle also checks, are left out of the
+    per-replan figures when sampling, as they are early and larger than most.
+    """
+    astar = result.stats[1]
+    due = [r for r in range(result.stats[0].plans) if oracle_due(r, every)]
+    assert len(due) == astar.plans
+    keep = [k for k, r in enumerate(due) if r >= 1 and r % every == 0]
+    return np.array(astar.expansions_per_plan, dtype=float)[keep], np.array(astar.times)[keep]
 
 
-def _astar_replay(
-    truth: NDArray[np.bool_],
-    goal: int,
-    events: list[tuple[NDArray[np.int64], NDArray[np.int64], int, bool]],
-) -> Run:
-    """A* from scratch at the same moments, on the same known maps."""
-    cols = truth.shape[1]
-    known = KnownMap(np.full(truth.shape, UNKNOWN, dtype=np.uint8), 1.0, (0.0, 0.0), 0.0)
-    run = Run()
-    for blocked, free, robot, replan in events:
-        known.observe(blocked, free)
-        if replan:
-            plan, elapsed = astar_plan(known.free, robot, goal)
-            run.times.append(elapsed)
-            run.expansions.append(plan.expansions)
-            run.counts.append(_counts(plan.cells, cols))
-    return run
-
-
-def _row(name: str, reach: float, dstar: Run, astar: Run, walk: int) -> str:
-    same = "yes" if dstar.counts == astar.counts else "NO"
-    d_exp, a_exp = float(np.mean(dstar.expansions[1:])), float(np.mean(astar.expansions[1:]))
-    d_med, a_med = float(np.median(dstar.expansions[1:])), float(np.median(astar.expansions[1:]))
-    d_t, a_t = float(np.median(dstar.times[1:])), float(np.median(astar.times[1:]))
-    d_mt, a_mt = float(np.mean(dstar.times[1:])), float(np.mean(astar.times[1:]))
-    d_all, a_all = sum(dstar.expansions), sum(astar.expansions)
-    d_tt, a_tt = sum(dstar.times), sum(astar.times)
+def _row(name: str, reach: float, result: Simulation, every: int) -> str:
+    dstar, astar = result.stats
+    d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)  # every replan, exact
+    d_t = np.array(dstar.times[1:])
+    a_e, a_t = _sampled(result, every)
+    same = "yes" if result.certificate.ok else "NO"
+    d_exp, a_exp = float(np.mean(d_e)), float(np.mean(a_e))
+    d_med, a_med = float(np.median(d_e)), float(np.median(a_e))
+    d_mt, a_mt = float(np.median(d_t)), float(np.median(a_t))
+    d_at, a_at = float(np.mean(d_t)), float(np.mean(a_t))
+    # the whole loop: D* Lite measured; A* its first plan plus its mean replan x the replans
+    replans = dstar.plans - 1
+    a_all = astar.expansions_per_plan[0] + a_exp * replans
+    a_tt = astar.times[0] + a_at * replans
+    est = "" if every <= 1 else "~"
     return (
-        f"| {name} | {reach:g} | {walk} | {len(dstar.expansions) - 1} | {same} "
+        f"| {name} | {reach:g} | {len(result.travelled_cells) - 1} | {replans} "
+        f"| {astar.plans - 1} ({len(a_e)}) | {same} "
         f"| {d_exp:.1f} | {a_exp:.1f} | **{a_exp / max(d_exp, 1e-9):.1f}x** "
         f"| {d_med:.0f} | {a_med:.0f} "
-        f"| {d_t * 1e6:.0f} | {a_t * 1e6:.0f} | **{a_t / d_t:.1f}x** "
-        f"| {d_mt * 1e6:.0f} | {a_mt * 1e6:.0f} | {a_mt / d_mt:.1f}x "
-        f"| {d_all} | {a_all} | {a_all / d_all:.1f}x "
-        f"| {d_tt * 1e3:.0f} | {a_tt * 1e3:.0f} | {a_tt / d_tt:.1f}x |"
+        f"| {d_mt * 1e6:.0f} | {a_mt * 1e6:.0f} | **{a_mt / d_mt:.1f}x** "
+        f"| {d_at * 1e6:.0f} | {a_at * 1e6:.0f} | {a_at / d_at:.1f}x "
+        f"| {dstar.expansions} | {est}{a_all:.0f} | {est}{a_all / dstar.expansions:.1f}x "
+        f"| {dstar.time * 1e3:.0f} | {est}{a_tt * 1e3:.0f} | {est}{a_tt / dstar.time:.1f}x |"
     )
 
 
 def main(quick: bool = False) -> str:
-    """Run the loops and return the Markdown table."""
+    """Run the loops and return the Markdown tables."""
     if not DATA.is_dir():
         return f"(Moving AI data folder {DATA} is absent)"
+    began = time.perf_counter()
     header = (
-        "| map | range | steps | replans | A* lengths = D* Lite's | mean exp/replan D* Lite | A* "
-        "| ratio | median exp/replan D* Lite | A* | median us/replan D* Lite | A* | ratio "
-        "| mean us/replan D* Lite | A* | ratio "
+        "| map | range | steps | replans | A* replans (sample) | A* lengths = D* Lite's "
+        "| mean exp/replan D* Lite | A* | ratio | median exp/replan D* Lite | A* "
+        "| median us/replan D* Lite | A* | ratio | mean us/replan D* Lite | A* | ratio "
         "| loop exp D* Lite | A* | ratio | loop search ms D* Lite | A* | ratio |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     )
     lines = [header]
-    DStarLite(np.ones((2, 2), dtype=bool), 0, 3).plan()  # compile outside the timers
-    astar_plan(np.ones((2, 2), dtype=bool), 0, 3)
-    for name in MAPS[:2] if quick else MAPS:
+    sample = QUICK_SAMPLE if quick else SAMPLE
+    tiny = np.zeros((3, 3), dtype=bool)
+    simulate(_problem(tiny, (0, 0), (2, 2), 2.0, 1))  # compile outside the timers
+    rows = [(m, r) for m in MAPS for r in RANGES]
+    if quick:
+        rows = [("arena2.map", 5.0), ("arena2.map", 20.0), ("maze512-1-0.map", 5.0)]
+    for name, reach in rows:
         truth, scen = _load(name)
-        cols = truth.shape[1]
-        for row_s, col_s, row_g, col_g in scen[-1:]:  # the longest scenario of the file
-            start, goal = row_s * cols + col_s, row_g * cols + col_g
-            for reach in RANGES:
-                dstar, events, walk = _dstar_loop(truth, start, goal, reach)
-                astar = _astar_replay(truth, goal, events)
-                lines.append(_row(name, reach, dstar, astar, len(walk) - 1))
-    return "\n".join([*lines, "", *_simulate_table()])
+        row_s, col_s, row_g, col_g = scen[-1]  # the longest scenario of the file
+        start, goal = (row_s, col_s), (row_g, col_g)
+        # D* Lite alone first (A* at the first replans only): how many replans there are
+        replans = simulate(_problem(truth, start, goal, reach, 10**9)).replans
+        every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
+        result = simulate(_problem(truth, start, goal, reach, every))
+        lines.append(_row(name, reach, result, every))
+    lines += ["", *_simulate_table(quick)]
+    lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
+    return "\n".join(lines)
 
 
-def _simulate_table() -> list[str]:
+def _simulate_table(quick: bool = False) -> list[str]:
     """The service's whole loop (``simulate``) on maze512: A* at every replan or sampled."""
     truth, scen = _load("maze512-1-0.map")
     row_s, col_s, row_g, col_g = scen[-1]
@@ -171,19 +165,9 @@ def _simulate_table() -> list[str]:
         "| A* search s | certificate |",
         "|---|---|---|---|---|---|---|",
     ]
-    for label, every in (("compare (A* every replan)", 1), ("sampled A* (default)", 16)):
-        problem = SimulationProblem(
-            truth=truth,
-            resolution=1.0,
-            origin=(0.0, 0.0),
-            reach_cells=0.0,
-            start=(row_s, col_s),
-            goal=(row_g, col_g),
-            range_cells=5.0,
-            model="disc",
-            time_budget=3600.0,
-            oracle_every=every,
-        )
+    modes = [("compare (A* every replan)", 1), ("sampled A* (default)", ORACLE_SAMPLE)]
+    for label, every in modes[1:] if quick else modes:
+        problem = _problem(truth, (row_s, col_s), (row_g, col_g), 5.0, every)
         t0 = time.perf_counter()
         result = simulate(problem)
         loop = time.perf_counter() - t0

@@ -32,7 +32,16 @@ import numpy as np
 
 from solvers._numba import numba
 
-__all__ = ["DI", "DJ", "MOVE_COST", "compute", "extract_path", "initialize", "update_cells"]
+__all__ = [
+    "DI",
+    "DJ",
+    "MOVE_COST",
+    "compute",
+    "extract_path",
+    "initialize",
+    "repair",
+    "update_cells",
+]
 
 SQRT2 = math.sqrt(2.0)
 #: Move ``m``: row step, column step, cost [cells] (the order of ``_astar.move_mask``).
@@ -281,12 +290,14 @@ def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting, limit): 
     two different lattice costs) go to the first move in the fixed order, so
     the path is a function of the known map alone.
     """
-    out = np.empty(min(rows * cols, 1024), dtype=np.int64)  # grown by doubling: a path is
+    out = np.empty(min(rows * cols, limit, 1024), dtype=np.int64)  # grown by doubling: a path is
     if rhs[start] == np.inf:  # far shorter than the map, and a map-sized buffer per replan
         return out[:0]  # costs more than the search
     out[0] = start
     count = 1
     here = start
+    hi, hj = start // cols, start % cols
+    value = np.empty(8)  # c + g of each move from here
     while here != goal and count < rows * cols:
         if count == limit:
             return out[:count]
@@ -294,23 +305,46 @@ def extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting, limit): 
             grown = np.empty(min(rows * cols, 2 * out.size), dtype=np.int64)
             grown[:count] = out
             out = grown
-        hi, hj = here // cols, here % cols
         best = np.inf
         for m in range(8):
-            c = _cost(free, rows, cols, corner_cutting, here, hi, hj, m)
-            if c < np.inf:
-                best = min(best, c + g[here + DI[m] * cols + DJ[m]])
+            value[m] = _cost(free, rows, cols, corner_cutting, here, hi, hj, m)
+            if value[m] < np.inf:
+                value[m] += g[here + DI[m] * cols + DJ[m]]
+                best = min(best, value[m])
         if best == np.inf:
             return out[:0]
         for m in range(8):
-            c = _cost(free, rows, cols, corner_cutting, here, hi, hj, m)
-            if c < np.inf:
-                v = here + DI[m] * cols + DJ[m]
-                if c + g[v] <= best + TIE:
-                    here = v
-                    break
+            if value[m] <= best + TIE:
+                here += DI[m] * cols + DJ[m]
+                hi += DI[m]
+                hj += DJ[m]
+                break
         out[count] = here
         count += 1
     if here != goal:
         return out[:0]
     return out[:count]
+
+
+@numba.njit(cache=True)
+def repair(  # type: ignore[no-untyped-def]
+    free, g, rhs, heap, k1, k2, pos, size, changed, goal, start, km, rows, cols, corner_cutting,
+    work, limit,
+):  # pragma: no cover - jitted  # fmt: skip
+    """One repair in one call: ``(size, expansions, done, cells)``.
+
+    :func:`update_cells`, :func:`compute` (at most ``work`` pops) and, when it
+    is done, :func:`extract_path` (``limit`` cells).
+    """
+    if len(changed):
+        size = update_cells(
+            free, g, rhs, heap, k1, k2, pos, size, changed, goal, start, km, rows, cols,
+            corner_cutting,
+        )  # fmt: skip
+    size, expanded, done = compute(
+        free, g, rhs, heap, k1, k2, pos, size, goal, start, km, rows, cols, corner_cutting, work
+    )
+    if not done:
+        return size, expanded, False, np.empty(0, dtype=np.int64)
+    cells = extract_path(free, g, rhs, start, goal, rows, cols, corner_cutting, limit)
+    return size, expanded, True, cells

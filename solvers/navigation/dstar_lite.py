@@ -140,6 +140,14 @@ class DStarLite:
         """The first plan (ComputeShortestPath from scratch); ``limit``: as in :meth:`path`."""
         return self.path(self._compute(deadline), limit)
 
+    def _move(self, start: int | None) -> None:
+        """The robot at ``start`` (if given): ``km`` grows by the heuristic from the last start."""
+        if start is not None:
+            self.start = int(start)
+        if self.start != self.last:
+            self.km += octile_cells(self.last, self.start, self.cols)
+            self.last = self.start
+
     def update(
         self, changed: NDArray[np.int64], start: int | None = None, deadline: float | None = None
     ) -> int:
@@ -150,31 +158,15 @@ class DStarLite:
         Returns the number of expansions; past ``deadline`` (``time.perf_counter()``
         seconds), :class:`SolverTimeout`.
         """
-        if start is not None:
-            self.start = int(start)
-        if self.start != self.last:
-            self.km += octile_cells(self.last, self.start, self.cols)
-            self.last = self.start
+        self._move(start)
         if changed.size:
             self.size = int(
                 _dstar.update_cells(
-                    self.free,
-                    self.g,
-                    self.rhs,
-                    self.heap,
-                    self.k1,
-                    self.k2,
-                    self.pos,
-                    self.size,
-                    changed.astype(np.int64),
-                    self.goal,
-                    self.start,
-                    self.km,
-                    self.rows,
-                    self.cols,
-                    self.corner_cutting,
+                    self.free, self.g, self.rhs, self.heap, self.k1, self.k2, self.pos,
+                    self.size, changed.astype(np.int64), self.goal, self.start, self.km,
+                    self.rows, self.cols, self.corner_cutting,
                 )
-            )
+            )  # fmt: skip
         return self._compute(deadline)
 
     def repair(
@@ -184,8 +176,30 @@ class DStarLite:
         limit: int | None = None,
         deadline: float | None = None,
     ) -> Plan:
-        """:meth:`update`, then the repaired path (``limit``: as in :meth:`path`)."""
-        return self.path(self.update(changed, start, deadline), limit)
+        """:meth:`update`, then the repaired path (``limit``: as in :meth:`path`).
+
+        One compiled call when the repair fits one chunk of :data:`CHUNK` pops
+        (the usual case); otherwise the search goes on chunk by chunk as in
+        :meth:`update`.
+        """
+        self._move(start)
+        self.size, expanded, done, cells = _dstar.repair(
+            self.free, self.g, self.rhs, self.heap, self.k1, self.k2, self.pos, self.size,
+            changed.astype(np.int64, copy=False), self.goal, self.start, self.km, self.rows,
+            self.cols, self.corner_cutting, CHUNK, self._limit(limit),
+        )  # fmt: skip
+        if not done:
+            if deadline is not None and time.perf_counter() > deadline:
+                raise SolverTimeout(
+                    f"D* Lite ran out of its time budget after {expanded} expansions",
+                    loc=("time_budget",),
+                )
+            return self.path(int(expanded) + self._compute(deadline), limit)
+        cost = float(self.rhs[self.start]) if len(cells) else math.inf
+        return Plan(cells, cost, int(expanded))
+
+    def _limit(self, limit: int | None) -> int:
+        return self.rows * self.cols if limit is None else max(limit, 2)
 
     def path(self, expanded: int = 0, limit: int | None = None, start: int | None = None) -> Plan:
         """The path from the robot (or ``start``) to the goal on the current values.
@@ -196,15 +210,20 @@ class DStarLite:
         here = self.start if start is None else int(start)
         cells = _dstar.extract_path(
             self.free, self.g, self.rhs, here, self.goal, self.rows, self.cols,
-            self.corner_cutting, self.rows * self.cols if limit is None else max(limit, 2),
+            self.corner_cutting, self._limit(limit),
         )  # fmt: skip
         cost = float(self.rhs[here]) if len(cells) else math.inf
         return Plan(np.asarray(cells, dtype=np.int64), cost, expanded)
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) D* Lite and the ray sensor on a 3 x 3 lattice."""
+    """Compile (or load from numba's cache) D* Lite, the sensors and the loop's steps.
+
+    A 3 x 3 lattice: a plan, an update, a repair, a path, both sensors; then a
+    whole simulated loop on 5 x 5 cells (also with a disc robot: the dilation).
+    """
     from solvers.navigation.sensor import sense
+    from solvers.navigation.simulate import SimulationProblem, simulate
 
     free = np.ones((3, 3), dtype=np.bool_)
     search = DStarLite(free, 0, 8)
@@ -212,4 +231,13 @@ def warm_up() -> None:
     free[1, 1] = False
     search.update(np.array([4], dtype=np.int64), start=1)
     search.path(0)
+    free[1, 1] = True
+    search.repair(np.array([4], dtype=np.int64), start=1, limit=2)
     sense(~free, (0, 0), 2.0, "rays")
+    for model, reach in (("disc", 0.0), ("rays", 0.2)):
+        simulate(
+            SimulationProblem(
+                truth=np.zeros((5, 5), dtype=np.bool_), resolution=1.0, origin=(0.0, 0.0),
+                reach_cells=reach, start=(2, 1), goal=(2, 3), range_cells=4.0, model=model,
+            )
+        )  # fmt: skip

@@ -20,7 +20,11 @@ from numpy.typing import NDArray
 from solvers.navigation.dstar_lite import DStarLite, Plan
 from solvers.paths import Lattice, move_mask
 
-__all__ = ["AStarPlanner", "DStarPlanner", "astar_plan"]
+__all__ = ["STEER", "AStarPlanner", "DStarPlanner", "astar_plan"]
+
+#: Cells of D* Lite's path extracted within its timer: the robot's next steps (it rarely
+#: walks further before the next change; then the path is extended, also timed).
+STEER = 16
 
 
 def astar_plan(
@@ -69,15 +73,23 @@ class DStarPlanner:
     ) -> tuple[Plan, float]:
         """Plan (first call) or repair; the plan (its first ``prefix`` cells) and its time [s].
 
-        Past ``deadline`` (``time.perf_counter()`` seconds): :class:`SolverTimeout`.
+        The time is of the search and of the first :data:`STEER` cells of the
+        path (what the robot walks on next); a longer ``prefix`` (``None``: the
+        whole path, for an oracle to compare) is extracted after the clock
+        stopped. Past ``deadline`` (``time.perf_counter()`` seconds):
+        :class:`SolverTimeout`.
         """
+        steer = STEER if prefix is None else min(prefix, STEER)
         t0 = time.perf_counter()
         if self.search is None:
             self.search = DStarLite(self.free, robot, self.goal, corner_cutting=self.corner_cutting)
-            plan = self.search.plan(prefix, deadline)
+            plan = self.search.plan(steer, deadline)
         else:
-            plan = self.search.repair(changed, robot, prefix, deadline)
-        return plan, time.perf_counter() - t0
+            plan = self.search.repair(changed, robot, steer, deadline)
+        elapsed = time.perf_counter() - t0
+        if plan.found and (prefix is None or prefix > steer) and len(plan.cells) == steer:
+            plan = self.search.path(plan.expansions, prefix)
+        return plan, elapsed
 
     def extend(self, robot: int, prefix: int | None = None) -> Plan:
         """The same plan on from ``robot`` (a cell of it), no search: the next prefix."""

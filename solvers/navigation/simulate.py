@@ -34,7 +34,7 @@ from solvers.navigation._step import look, walk
 from solvers.navigation.checks import goal_check, length_check, length_excess, steps_check
 from solvers.navigation.dstar_lite import Plan
 from solvers.navigation.known_map import UNKNOWN, KnownMap, dilate, move_counts, octile_length
-from solvers.navigation.planners import AStarPlanner, DStarPlanner, astar_plan
+from solvers.navigation.planners import STEER, AStarPlanner, DStarPlanner, astar_plan
 from solvers.navigation.potential import PotentialStepper
 from solvers.navigation.sensor import disc_offsets, sense
 
@@ -54,7 +54,7 @@ PLANNERS = ("dstar_lite", "astar", "potential_field")
 ORACLE_FIRST, ORACLE_SAMPLE = 16, 16
 
 #: cells of a plan extracted when no oracle compares it (the robot walks few before a change)
-PREFIX = 64
+PREFIX = STEER
 
 
 def oracle_due(replan: int, every: int) -> bool:
@@ -204,7 +204,9 @@ def simulate(problem: SimulationProblem) -> Simulation:
             status = "no-path"
             break
         if step + 1 == len(plan.cells):  # the end of a prefix, short of the goal: extend it
+            t0 = time.perf_counter()
             plan, step = driver.extend(robot, PREFIX), 0
+            stats[0].time += time.perf_counter() - t0  # the planner's time, not a plan
         if count == len(travelled):
             travelled = np.concatenate([travelled, np.empty_like(travelled)])
         step, count, n_changed, n_pending = walk(

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from solvers.navigation import BLOCKED, UNKNOWN, DStarLite, KnownMap, dilate, move_counts
+from solvers.navigation import BLOCKED, FREE, UNKNOWN, DStarLite, KnownMap, dilate, move_counts
 from solvers.navigation.planners import astar_plan
 from solvers.navigation.sensor import sense
 from solvers.paths.world import occupancy_from_rows
@@ -80,20 +80,29 @@ def test_state_round_trip_continues_the_search() -> None:
     assert np.array_equal(a.cells, b.cells) and a.expansions == b.expansions
 
 
-@pytest.mark.parametrize("reach", [0.0, 0.7, 2.3])
-def test_window_dilation_equals_whole_map(reach: float) -> None:
-    """The known map's windowed lattice update equals dilating the whole map again."""
+@pytest.mark.parametrize("reach", [0.0, 0.3, 0.7, 2.3, 7.5, 60.0])
+def test_incremental_dilation_equals_whole_map(reach: float) -> None:
+    """The known map's cell-by-cell lattice update equals dilating the whole map again.
+
+    Cells turn blocked and free again (both ways), some reported both ways in
+    one observation; the changed cells are exactly those that differ, in
+    row-major order. 60 cells is wider than the map: everything stays blocked.
+    """
     rng = np.random.default_rng(3)
-    state = np.full((40, 50), UNKNOWN, dtype=np.uint8)
+    state = rng.choice(
+        np.array([UNKNOWN, FREE, BLOCKED], dtype=np.uint8), (40, 50), p=[0.6, 0.3, 0.1]
+    )
     known = KnownMap(state, 1.0, (0.0, 0.0), reach)
-    for _ in range(20):
-        blocked = rng.integers(0, state.size, 5)
-        free = rng.integers(0, state.size, 5)
+    assert np.array_equal(known.free, ~dilate(known.state == BLOCKED, reach))
+    for _ in range(40):
+        blocked = rng.integers(0, state.size, int(rng.integers(0, 6)))
+        free = np.concatenate([rng.integers(0, state.size, 4), blocked[:1]])
         before = known.free.copy()
         changed = known.observe(blocked.astype(np.int64), free.astype(np.int64))
+        assert (known.state.reshape(-1)[blocked] == BLOCKED).all()
         whole = ~dilate(known.state == BLOCKED, reach)
         assert np.array_equal(known.free, whole)
-        assert set(changed.tolist()) == set(np.flatnonzero(before != whole).tolist())
+        assert changed.tolist() == np.flatnonzero(before != whole).tolist()
 
 
 def test_rays_stop_at_the_first_blocked_cell() -> None:
