@@ -64,6 +64,20 @@ def test_repair_past_its_deadline_stops() -> None:
     assert _counts(plan.cells) == _counts(oracle.cells)
 
 
+def test_repair_larger_than_a_chunk_continues_to_the_optimum() -> None:
+    """Without a deadline, a repair of several chunks goes on to A*'s length."""
+    free = np.ones((N, N), dtype=np.bool_)
+    start, goal = 0, (N - 1) * N
+    search = DStarLite(free, start, goal)
+    search.plan()
+    free[N // 2, : N - 2] = False
+    changed = np.arange(N // 2 * N, N // 2 * N + N - 2, dtype=np.int64)
+    plan = search.repair(changed, start)
+    assert plan.expansions > 2 * CHUNK
+    oracle, _ = astar_plan(free, start, goal)
+    assert _counts(plan.cells) == _counts(oracle.cells)
+
+
 def test_session_open_and_observe_keep_to_the_deadline() -> None:
     state = np.full((N, N), UNKNOWN, dtype=np.uint8)
     known = KnownMap(state, 1.0, (0.0, 0.0), 0.0)
