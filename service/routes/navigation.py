@@ -39,7 +39,8 @@ RESPONSES: dict[int | str, dict[str, object]] = {
     413: {"model": Problem, "description": "A cap was exceeded (cells, sessions)"},
     422: {
         "model": Problem,
-        "description": "Invalid input, start or goal blocked, no path on the known map",
+        "description": "Invalid input, start or goal blocked, no path on the known map, "
+        "or the time budget (`time_budget`, else `solve_timeout`) ran out: `solver-timeout`",
     },
     503: {"model": Problem, "description": "Overloaded"},
 }
