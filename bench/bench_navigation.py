@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from bench._report import target
 from solvers.navigation.simulate import (
     ORACLE_FIRST,
     ORACLE_SAMPLE,
@@ -111,6 +112,11 @@ def _row(name: str, reach: float, result: Simulation, every: int) -> str:
     a_all = astar.expansions_per_plan[0] + a_exp * replans
     a_tt = astar.times[0] + a_at * replans
     est = "" if every <= 1 else "~"
+    what = f"D* Lite vs A* from scratch per replan, {name} range {reach:g}"
+    target("navigation", f"{what}: mean expansions ratio", value=a_exp / max(d_exp, 1e-9),
+           limit=10.0, unit="x", better="higher")  # fmt: skip
+    target("navigation", f"{what}: median time ratio", value=a_mt / d_mt, limit=5.0,
+           unit="x", better="higher")  # fmt: skip
     return (
         f"| {name} | {reach:g} | {len(result.travelled_cells) - 1} | {replans} "
         f"| {astar.plans - 1} ({len(a_e)}) | {same} "
@@ -172,6 +178,9 @@ def _simulate_table(quick: bool = False) -> list[str]:
         result = simulate(problem)
         loop = time.perf_counter() - t0
         dstar, astar = result.stats
+        if every == ORACLE_SAMPLE:
+            target("navigation", "simulate maze512 range 5 (default sampling): whole loop",
+                   value=loop, limit=20.0, unit="s")  # fmt: skip
         rows.append(
             f"| {label} | {result.replans} | {astar.plans} | {loop:.1f} | {dstar.time:.1f} "
             f"| {astar.time:.1f} | {'ok' if result.certificate.ok else 'FAILED'} |"
