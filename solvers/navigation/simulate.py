@@ -12,6 +12,11 @@ documented sample (:func:`oracle_due`: the first ``ORACLE_FIRST`` replans,
 then every ``oracle_every``-th), the oracle fed every change in between.
 The certificate also replays every step on the true lattice: both cells
 free and, for a diagonal, both side cells.
+
+The steps between two replans (move, sense, update the known map) are one
+compiled call (:func:`._step.walk`) into arrays made once per simulation, so
+the Python side runs once per replan; the time budget is checked at every
+replan and, within a long search, between D* Lite's chunks.
 """
 
 from __future__ import annotations
