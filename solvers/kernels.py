@@ -16,6 +16,7 @@ from collections.abc import Callable
 from solvers.arm import warm_up as warm_up_arm
 from solvers.navigation.dstar_lite import warm_up as warm_up_navigation
 from solvers.paths import warm_up as warm_up_paths
+from solvers.trajectory._path_timing import warm_up as warm_up_path_timing
 from solvers.trajectory.compiled import warm_up as warm_up_profiles
 
 __all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
@@ -23,6 +24,7 @@ __all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
 #: The compile steps in order, named (``waypath serve`` prints a progress line per step).
 WARM_UP_STEPS = (
     ("time-optimal profiles", warm_up_profiles),
+    ("path timing (TOPP-RA passes)", warm_up_path_timing),
     ("grid searches (A*, JPS)", warm_up_paths),
     ("arm clearance check", warm_up_arm),
     ("navigation (D* Lite, ray sensor)", warm_up_navigation),

@@ -34,6 +34,7 @@ from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import simplify_polyline, smooth_polyline
 from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
+from solvers.trajectory._path_timing import warm_up as warm_up_timing
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["PlanResult", "plan_motion"]
@@ -122,6 +123,7 @@ def plan_motion(
                 f"({'x, y, theta' if dims == 3 else 'x, y'})",
                 loc=("limits", name),
             )
+    warm_up_timing()  # a cold numba compile of the timing passes is not the request's time
     budget = start_budget(problem)
     found = plan_path(problem, budget)
     timings = {"path": time.perf_counter() - started}

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
+from solvers._numba import numba
 from solvers.certificate import BoundaryCondition, Promises, ViaPoint
 from solvers.errors import Infeasible, InvalidInput, SolverFailed
 from solvers.trajectory._bernstein import bernstein_matrix
@@ -38,7 +39,7 @@ from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.result import MotionResult
 
-__all__ = ["geometric_path", "path_grid", "time_optimal_path"]
+__all__ = ["geometric_path", "path_grid", "time_optimal_path", "warm_up"]
 
 FloatArray = NDArray[np.float64]
 
@@ -132,95 +133,161 @@ def _normalized(
     return alpha, beta, bound
 
 
+_jit = numba.njit(cache=True, error_model="numpy")
+
+#: status of :func:`_reachability`: done, or no admissible path acceleration at a grid point
+_DONE, _STUCK = 0, 1
+
+
+@_jit
 def _u_interval(
     alpha: FloatArray, beta: FloatArray, bound: FloatArray, b: float
-) -> tuple[float, float]:
+) -> tuple[float, float]:  # pragma: no cover - compiled
     """Admissible path accelerations ``u`` at ``b`` from rows ``alpha b + beta u <= bound``."""
-    slack = bound - alpha * b
-    pos, neg = beta > 0, beta < 0
-    upper = float(np.min(slack[pos] / beta[pos])) if pos.any() else math.inf
-    lower = float(np.max(slack[neg] / beta[neg])) if neg.any() else -math.inf
+    upper = math.inf
+    lower = -math.inf
+    for r in range(alpha.size):
+        if beta[r] > 0.0:
+            upper = min(upper, (bound[r] - alpha[r] * b) / beta[r])
+        elif beta[r] < 0.0:
+            lower = max(lower, (bound[r] - alpha[r] * b) / beta[r])
     return lower, upper
 
 
-def _largest_b(
-    alpha: FloatArray, beta: FloatArray, bound: FloatArray, delta: float, reach: float
-) -> float:
-    """Largest b s.t. the rows, ``b >= 0`` and ``0 <= b + 2 delta u <= reach`` (a 2-variable LP).
-
-    The optimum is a crossing of an upper and a lower bound on ``u`` (or a row
-    without ``u``); every candidate is verified by its row residuals.
-    """
-    scale = math.hypot(1.0, 2.0 * delta)
-    a = np.concatenate([alpha, [1.0 / scale, -1.0 / scale]])
-    bt = np.concatenate([beta, [2.0 * delta / scale, -2.0 * delta / scale]])
-    c = np.concatenate([bound, [reach / scale, 0.0]])
-    fixed = bt == 0.0
-    capped = fixed & (a > 0.0)
-    cap = float(np.min(c[capped] / a[capped])) if capped.any() else math.inf
-    found = _descend(a, bt, c, min(cap, 1e12))
-    if found is not None:
-        return found
-    return _enumerate(a, bt, c, cap)
-
-
-def _feasible_u(a: FloatArray, bt: FloatArray, c: FloatArray, b: float) -> float | None:
-    """A ``u`` that meets every row at ``b`` to 1e-12 (rows have unit norm), or None."""
+@_jit
+def _feasible(a: FloatArray, bt: FloatArray, c: FloatArray, b: float) -> bool:  # pragma: no cover
+    """Whether a ``u`` meets every row at ``b`` to 1e-12 (rows have unit norm)."""
     lower, upper = _u_interval(a, bt, c, b)
     u = upper if math.isfinite(upper) else lower
-    if math.isfinite(u) and np.max(a * b + bt * u - c) <= 1e-12:
-        return u
-    return None
+    if not math.isfinite(u):
+        return False
+    worst = -math.inf
+    for r in range(a.size):
+        worst = max(worst, a[r] * b + bt[r] * u - c[r])
+    return worst <= 1e-12
 
 
-def _descend(a: FloatArray, bt: FloatArray, c: FloatArray, start: float) -> float | None:
-    """Newton steps on the concave gap ``min upper(b) - max lower(b)`` from above.
+@_jit
+def _descend(
+    a: FloatArray, bt: FloatArray, c: FloatArray, start: float
+) -> float:  # pragma: no cover
+    """Newton steps on the concave gap ``min upper(b) - max lower(b)`` from above (-1: none).
 
     Each step moves ``b`` to the crossing of the active upper and lower rows;
     the tangent of a concave function lies above it, so the steps decrease
     monotonically to the largest feasible ``b`` (finitely many pieces).
     """
-    pos, neg = bt > 0.0, bt < 0.0
     b = start
     for _ in range(60):
         if b < 0.0:
-            return None
-        if _feasible_u(a, bt, c, b) is not None:
+            return -1.0
+        if _feasible(a, bt, c, b):
             return b
-        slack = c - a * b
-        i = int(np.flatnonzero(pos)[np.argmin(slack[pos] / bt[pos])])
-        j = int(np.flatnonzero(neg)[np.argmax(slack[neg] / bt[neg])])
+        i, j = -1, -1
+        upper, lower = math.inf, -math.inf
+        for r in range(a.size):
+            if bt[r] > 0.0:
+                ratio = (c[r] - a[r] * b) / bt[r]
+                if i < 0 or ratio < upper:
+                    i, upper = r, ratio
+            elif bt[r] < 0.0:
+                ratio = (c[r] - a[r] * b) / bt[r]
+                if j < 0 or ratio > lower:
+                    j, lower = r, ratio
+        if i < 0 or j < 0:
+            return -1.0
         det = a[i] * bt[j] - a[j] * bt[i]
         if det == 0.0:
-            return None
+            return -1.0
         step = (c[i] * bt[j] - c[j] * bt[i]) / det
         if not step < b:
-            return None
+            return -1.0
         b = step
-    return None
+    return -1.0
 
 
-def _enumerate(a: FloatArray, bt: FloatArray, c: FloatArray, cap: float) -> float:
-    """Fallback: every crossing of an upper and a lower row, verified by residuals."""
-    pos, neg = np.flatnonzero(bt > 0.0), np.flatnonzero(bt < 0.0)
-    ci, cj = c[pos][:, None], c[neg][None, :]
-    ai, aj = a[pos][:, None], a[neg][None, :]
-    bi, bj = bt[pos][:, None], bt[neg][None, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cross = (ci * bj - cj * bi) / (ai * bj - aj * bi)
-    candidates = np.unique(cross[np.isfinite(cross) & (cross >= 0.0) & (cross <= cap)])
-    if math.isfinite(cap):
-        candidates = np.append(candidates, cap)
-    candidates = np.append(candidates, 0.0)
-    slack = c[None, :] - a[None, :] * candidates[:, None]  # (candidates, rows)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = slack / bt[None, :]
-    upper = np.min(np.where(bt > 0.0, ratio, np.inf), axis=1)
-    lower = np.max(np.where(bt < 0.0, ratio, -np.inf), axis=1)
-    u = np.where(np.isfinite(upper), upper, lower)
-    residual = np.max(a[None, :] * candidates[:, None] + bt[None, :] * u[:, None] - c, axis=1)
-    feasible = candidates[np.isfinite(u) & (residual <= 1e-12)]
-    return float(np.max(feasible)) if feasible.size else 0.0
+@_jit
+def _enumerate(
+    a: FloatArray, bt: FloatArray, c: FloatArray, cap: float
+) -> float:  # pragma: no cover
+    """Fallback: every crossing of an upper and a lower row, ``cap``, 0; verified by residuals."""
+    best = 0.0
+    if math.isfinite(cap) and _feasible(a, bt, c, cap):
+        best = cap
+    for i in range(a.size):
+        if not bt[i] > 0.0:
+            continue
+        for j in range(a.size):
+            if not bt[j] < 0.0:
+                continue
+            cross = (c[i] * bt[j] - c[j] * bt[i]) / (a[i] * bt[j] - a[j] * bt[i])
+            fits = math.isfinite(cross) and 0.0 <= cross <= cap and cross > best
+            if fits and _feasible(a, bt, c, cross):
+                best = cross
+    return best
+
+
+@_jit
+def _largest_b(
+    alpha: FloatArray, beta: FloatArray, bound: FloatArray, delta: float, reach: float
+) -> float:  # pragma: no cover - compiled
+    """Largest b s.t. the rows, ``b >= 0`` and ``0 <= b + 2 delta u <= reach`` (a 2-variable LP).
+
+    The optimum is a crossing of an upper and a lower bound on ``u`` (or a row
+    without ``u``); every candidate is verified by its row residuals.
+    """
+    n = alpha.size
+    scale = math.hypot(1.0, 2.0 * delta)
+    a = np.empty(n + 2)
+    bt = np.empty(n + 2)
+    c = np.empty(n + 2)
+    a[:n], bt[:n], c[:n] = alpha, beta, bound
+    a[n], bt[n], c[n] = 1.0 / scale, 2.0 * delta / scale, reach / scale
+    a[n + 1], bt[n + 1], c[n + 1] = -1.0 / scale, -2.0 * delta / scale, 0.0
+    cap = math.inf
+    for r in range(n + 2):
+        if bt[r] == 0.0 and a[r] > 0.0:
+            cap = min(cap, c[r] / a[r])
+    found = _descend(a, bt, c, min(cap, 1e12))
+    if found >= 0.0:
+        return found
+    return _enumerate(a, bt, c, cap)
+
+
+@_jit
+def _reachability(
+    alpha: FloatArray, beta: FloatArray, bound: FloatArray, delta: FloatArray
+) -> tuple[FloatArray, FloatArray, int, int, float, float]:  # pragma: no cover - compiled
+    """TOPP-RA: backward pass (largest controllable ``b``), forward pass (largest ``u``).
+
+    Returns ``b`` at the grid points, ``u`` per interval, a status, and on
+    :data:`_STUCK` the grid point and its empty interval ``[lower, upper]``.
+    """
+    k = delta.size
+    reach = np.zeros(k + 1)
+    for i in range(k - 1, -1, -1):
+        top = _largest_b(alpha[i], beta[i], bound[i], delta[i], reach[i + 1])
+        reach[i] = top * (1.0 - 1e-10)
+    b = np.zeros(k + 1)
+    u = np.zeros(k)
+    for i in range(k):
+        lower, upper = _u_interval(alpha[i], beta[i], bound[i], b[i])
+        lower = max(lower, -b[i] / (2.0 * delta[i]))
+        upper = min(upper, (reach[i + 1] - b[i]) / (2.0 * delta[i]))
+        if i == k - 1:
+            upper = -b[i] / (2.0 * delta[i])
+        if upper < lower - 1e-9 * (1.0 + abs(lower)):
+            return b, u, _STUCK, i, lower, upper
+        u[i] = upper
+        b[i + 1] = 0.0 if i == k - 1 else max(0.0, b[i] + 2.0 * delta[i] * u[i])
+    return b, u, _DONE, -1, 0.0, 0.0
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the reachability passes."""
+    _reachability(
+        np.array([[1.0, -1.0, 0.0]]), np.array([[1.0, -1.0, 0.5]]), np.ones((1, 3)), np.ones(1)
+    )
 
 
 def time_optimal_path(
@@ -247,25 +314,14 @@ def time_optimal_path(
     alpha, beta, bound = _constraints(spline, ss, grid, limits)
     delta = np.diff(grid)
     k = delta.size
-    reach = np.zeros(k + 1)
-    for i in range(k - 1, -1, -1):
-        top = _largest_b(alpha[i], beta[i], bound[i], float(delta[i]), float(reach[i + 1]))
-        reach[i] = top * (1.0 - 1e-10)
-    b = np.zeros(k + 1)
-    u = np.zeros(k)
-    for i in range(k):
-        lower, upper = _u_interval(alpha[i], beta[i], bound[i], float(b[i]))
-        lower = max(lower, -b[i] / (2.0 * delta[i]))
-        upper = min(upper, (reach[i + 1] - b[i]) / (2.0 * delta[i]))
-        if i == k - 1:
-            upper = -b[i] / (2.0 * delta[i])
-        if upper < lower - 1e-9 * (1.0 + abs(lower)):
-            raise SolverFailed(
-                f"path timing: no admissible path acceleration at grid point {i} "
-                f"(interval [{lower:.6g}, {upper:.6g}])"
-            )
-        u[i] = upper
-        b[i + 1] = 0.0 if i == k - 1 else max(0.0, b[i] + 2.0 * delta[i] * u[i])
+    b, u, status, stuck, lower, upper = _reachability(
+        np.ascontiguousarray(alpha), np.ascontiguousarray(beta), np.ascontiguousarray(bound), delta
+    )
+    if status == _STUCK:
+        raise SolverFailed(
+            f"path timing: no admissible path acceleration at grid point {stuck} "
+            f"(interval [{lower:.6g}, {upper:.6g}])"
+        )
     speed = np.sqrt(b)
     with np.errstate(divide="ignore"):
         dt = 2.0 * delta / (speed[:-1] + speed[1:])
