@@ -95,6 +95,31 @@ class PlanarDistances:
             which[lo : lo + chunk][closer] = self._circle_pos[arg][closer]
         return best, [int(w) for w in which]
 
+    def closest_within(self, shapes: NDArray[np.object_], limit: float) -> tuple[int, float] | None:
+        """The shape nearest to an obstacle among those closer than ``limit`` [m], or None.
+
+        Returns its index and its exact distance (an overlap counts as 0, an
+        upper bound of the signed distance: no penetration depth is computed).
+        Cheap where most shapes are far: one STRtree ``dwithin`` query.
+        """
+        best, where = math.inf, -1
+        if self._polygons and limit > 0.0:
+            q, t = self._tree.query(shapes, predicate="dwithin", distance=limit)
+            if q.size:
+                regions = np.asarray([o.region for o in self._polygons], dtype=object)
+                dist = shapely.distance(shapes[q], regions[t])
+                i = int(np.argmin(dist))
+                best, where = float(dist[i]), int(q[i])
+        if self._circles and len(shapes):
+            gaps = np.maximum(
+                shapely.distance(shapes[:, None], self._centers[None, :]) - self._radii[None, :],
+                0.0,
+            ).min(axis=1)
+            i = int(np.argmin(gaps))
+            if gaps[i] < best:
+                best, where = float(gaps[i]), i
+        return (where, best) if best < limit else None
+
     def _penetration(self, shape: BaseGeometry) -> tuple[float, int]:
         """Depth [m] by which ``shape`` enters a polygon obstacle (0: it only touches)."""
         deepest, hit = 0.0, -1

@@ -112,6 +112,10 @@ def _pieces(
     if len(path) == 1:
         theta = float(path[0, 2]) if turning else None
         return [robot.footprint(path[0, 0], path[0, 1], theta)], np.zeros(1, int), np.zeros(1)
+    # turning pieces: their sub-step configurations, footprints built in one call at the end
+    sweeps: list[NDArray[np.float64]] = []
+    swept_owner: list[int] = []
+    swept_slack: list[float] = []
     for k in range(len(path) - 1):
         a, b = path[k], path[k + 1]
         dtheta = float(b[2] - a[2]) if turning else 0.0
@@ -130,19 +134,22 @@ def _pieces(
             continue
         motion = math.hypot(b[0] - a[0], b[1] - a[1]) + robot.reach * abs(dtheta)
         steps = max(1, math.ceil(motion / (2.0 * eps)))
-        if len(shapes) + steps > MAX_SWEEP_SAMPLES:
+        if len(shapes) + len(swept_owner) + steps > MAX_SWEEP_SAMPLES:
             raise TooLarge(
                 f"checking the turning path needs more than {MAX_SWEEP_SAMPLES} sweep samples "
                 f"(max_sweep_samples) at sweep tolerance {eps:.3g} m",
                 loc=("path",),
                 extras={"limit": MAX_SWEEP_SAMPLES},
             )
-        for s in np.linspace(0.0, 1.0, steps + 1):
-            q = a + s * (b - a)
-            shapes.append(robot.footprint(q[0], q[1], float(q[2])))
-            owner.append(k)
-            slack.append(motion / (2.0 * steps))
-    return shapes, np.asarray(owner, dtype=np.int64), np.asarray(slack)
+        s = np.linspace(0.0, 1.0, steps + 1)[:, None]
+        sweeps.append(a + s * (b - a))
+        swept_owner.extend([k] * (steps + 1))
+        swept_slack.extend([motion / (2.0 * steps)] * (steps + 1))
+    if sweeps:
+        q = np.vstack(sweeps)
+        shapes.extend(robot.footprints(q[:, 0], q[:, 1], q[:, 2]).tolist())
+    owners = np.asarray(owner + swept_owner, dtype=np.int64)
+    return shapes, owners, np.asarray(slack + swept_slack)
 
 
 #: Pieces the FCL cross-check re-measures (the nearest by shapely), besides any too close.

@@ -205,6 +205,33 @@ class Robot:
         corners = [(-half, -hw), (half, -hw), (half, hw), (-half, hw)]
         return Polygon([(x + c * u - s * v, y + s * u + c * v) for u, v in corners])
 
+    def footprints(
+        self, x: NDArray[np.float64], y: NDArray[np.float64], theta: NDArray[np.float64] | None
+    ) -> NDArray[np.object_]:
+        """:meth:`footprint` at many configurations at once (shapely's vectorized constructors)."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if self.shape in ("point", "circle"):
+            return np.asarray(shapely.points(np.stack([x, y], axis=-1)), dtype=object)
+        heading = np.full(x.shape, self.heading) if theta is None else np.asarray(theta, float)
+        c, s = np.cos(heading), np.sin(heading)
+        half = self.length / 2
+        if self.shape == "rod":
+            ends = np.stack(
+                [
+                    np.stack([x - c * half, y - s * half], axis=-1),
+                    np.stack([x + c * half, y + s * half], axis=-1),
+                ],
+                axis=1,
+            )
+            return np.asarray(shapely.linestrings(ends), dtype=object)
+        hw = self.width / 2
+        corners = [(-half, -hw), (half, -hw), (half, hw), (-half, hw)]
+        ring = np.stack(
+            [np.stack([x + c * u - s * v, y + s * u + c * v], axis=-1) for u, v in corners],
+            axis=1,
+        )
+        return np.asarray(shapely.polygons(ring), dtype=object)
+
     @property
     def inflation(self) -> float:
         """Distance [m] by which :meth:`footprint` must be grown to be the real shape."""

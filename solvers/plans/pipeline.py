@@ -32,7 +32,7 @@ from solvers.errors import InvalidInput, VerificationFailed
 from solvers.paths import PathProblem, PathResult, path_length, plan_path, start_budget
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import simplify_polyline, smooth_polyline
-from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
+from solvers.plans.timing import REFUTED, dedupe_points, motion_clearance, time_polyline
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 from solvers.trajectory._path_timing import warm_up as warm_up_timing
 from solvers.trajectory.polynomial import cubic
@@ -140,7 +140,18 @@ def plan_motion(
     def pieces(points: FloatArray) -> FloatArray:
         return segment_clearances(points, world, robot)
 
-    def attempt(points: FloatArray, motion: MotionResult) -> tuple[CheckResult, float]:
+    def too_close(positions: FloatArray, floor: float) -> tuple[int, float] | None:
+        """A sampled configuration keeping less than ``floor`` (exact distances), or None."""
+        theta = positions[:, 2] if dims == 3 else None
+        shapes = robot.footprints(positions[:, 0], positions[:, 1], theta)
+        hit = world.distances.closest_within(shapes, floor + robot.inflation)
+        if hit is None or not hit[1] - robot.inflation < floor:
+            return None
+        return hit[0], hit[1] - robot.inflation
+
+    def attempt(
+        points: FloatArray, motion: MotionResult, refute: bool
+    ) -> tuple[CheckResult, float]:
         return motion_clearance(
             motion.trajectory,
             pieces,
@@ -148,6 +159,7 @@ def plan_motion(
             resolution=scale / 2000.0,
             deviation_weights=weights,
             settle=scale * 1e-4,
+            refute=too_close if refute else None,
         )
 
     def spare_per_point(points: FloatArray) -> FloatArray:
@@ -192,18 +204,20 @@ def plan_motion(
         for timing, timed in (("time-optimal", _time_optimal), ("spline", time_polyline)):
             budget.check("timing the path")
             motion = timed(points, max_velocity, max_acceleration)
-            check, bound = attempt(points, motion)
+            check, bound = attempt(points, motion, True)
             if check.ok:
                 chosen = (points, motion, check, bound, f"{label}, {timing}")
                 break
             notes.append(
-                f"{label}, {timing}: clearance bound {bound:.6g} m below {required:g} m; next"
+                f"{label}, {timing}: clearance "
+                f"{'at most' if (check.note or '').startswith(REFUTED) else 'bound'} "
+                f"{bound:.6g} m below {required:g} m; next"
             )
         if chosen is not None:
             break
     if chosen is None:
         motion = _stop_and_go(path, max_velocity, max_acceleration)
-        check, bound = attempt(path, motion)
+        check, bound = attempt(path, motion, False)
         chosen = (path, motion, check, bound, "searched path, stop-and-go")
     points, motion, check, bound, label = chosen
     notes.append(f"timed: {label}")

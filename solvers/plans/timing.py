@@ -28,9 +28,12 @@ from solvers.errors import InvalidInput
 from solvers.trajectory import MotionResult, PiecewisePolynomial
 from solvers.trajectory.polynomial import cubic
 
-__all__ = ["dedupe_points", "motion_clearance", "time_polyline"]
+__all__ = ["REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
 
 FloatArray = NDArray[np.float64]
+
+#: How the note of a check refuted by one configuration of the motion begins.
+REFUTED = "the motion passes a configuration"
 
 
 def dedupe_points(points: FloatArray) -> FloatArray:
@@ -85,6 +88,7 @@ def motion_clearance(
     max_samples: int = 20_000,
     tolerance: float = 1e-9,
     settle: float = 0.0,
+    refute: Callable[[FloatArray, float], tuple[int, float] | None] | None = None,
 ) -> tuple[CheckResult, float]:
     """Guaranteed lower bound on the clearance along the whole motion.
 
@@ -99,6 +103,13 @@ def motion_clearance(
     first try takes 1/16 of those samples, and 4x more while the bound fails by
     no more than the chords' deviation, or passes with a deviation above
     ``settle`` [m] (0: the bound is always the one at ``resolution``).
+
+    ``refute(positions, floor)``, when given, is asked first about the sampled
+    configurations themselves: an index and the exact clearance of one that
+    keeps less than ``floor``, or None. The motion passes through that
+    configuration, so no bound can reach the requirement: the check fails
+    at once (``actual`` is that configuration's clearance, an upper bound of
+    the motion's smallest), without the swept chords.
     """
     peaks_v, _ = trajectory.max_abs(1)
     peaks_a, _ = trajectory.max_abs(2)
@@ -121,9 +132,13 @@ def motion_clearance(
         )
         dt = float(np.max(np.diff(t)))
         positions = trajectory.evaluate(t)[:, :k]
+        floor = required - tolerance * max(1.0, required)
+        hit = refute(positions, floor) if refute is not None else None
+        if hit is not None:
+            return _refuted(required, tolerance, float(t[hit[0]]), hit[1])
+        refute = None  # the samples of a finer round include these
         gaps = np.asarray(piece_clearance(positions), dtype=float)
         deviation = bend * dt**2 / 8.0
-        floor = required - tolerance * max(1.0, required)
         passes = float(np.min(gaps)) - deviation >= floor
         # the motion passes within ``deviation`` of each chord's nearest point: below the
         # floor there, no finer sampling can prove it
@@ -133,19 +148,40 @@ def motion_clearance(
         count = min(finest, 4 * count)
     worst = int(np.argmin(gaps))
     bound = float(gaps[worst]) - deviation
-    ok = math.isfinite(bound) and bound >= required - tolerance * max(1.0, required)
-    check = CheckResult(
+    note = (
+        f"proven lower bound over the continuous motion: smallest clearance of the "
+        f"{t.size - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
+        f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m"
+    )
+    return _clearance_check(required, tolerance, bound, float(t[worst]), note), bound
+
+
+def _refuted(
+    required: float, tolerance: float, at: float, clearance: float
+) -> tuple[CheckResult, float]:
+    """The failed check of a motion that passes a configuration keeping only ``clearance``."""
+    note = (
+        f"{REFUTED} (sampled at t = {at:.6g} s) that keeps only {clearance:.6g} m (exact "
+        "distance; an overlap counts as 0): its smallest clearance is at most that"
+    )
+    check = _clearance_check(required, tolerance, clearance, at, note)
+    return replace(check, ok=False), clearance
+
+
+def _clearance_check(
+    required: float, tolerance: float, actual: float, at: float, note: str
+) -> CheckResult:
+    """The ``clearance`` check of a motion: ``actual`` against ``required`` within tolerance."""
+    ok = math.isfinite(actual) and actual >= required - tolerance * max(1.0, required)
+    return CheckResult(
         kind="clearance",
         quantity="distance",
         expected=required,
-        actual=bound,
-        residual=max(0.0, required - bound),
+        actual=actual,
+        residual=max(0.0, required - actual),
         ok=ok,
-        t=float(t[worst]),
-        note=f"proven lower bound over the continuous motion: smallest clearance of the "
-        f"{t.size - 1} swept chords between samples ({gaps[worst]:.6g} m) minus the largest "
-        f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m",
+        t=at,
+        note=note,
         tolerance=tolerance * max(1.0, required),
         scale=max(1.0, required),
     )
-    return check, bound

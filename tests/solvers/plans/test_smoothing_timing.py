@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -17,7 +18,10 @@ from solvers.plans import (
     smooth_polyline,
     time_polyline,
 )
+from solvers.plans.timing import REFUTED
 from solvers.trajectory import certify_motion
+
+Refute = Callable[[np.ndarray, float], tuple[int, float] | None]
 
 WALL = box(4.0, 0.0, 6.0, 6.0)
 PATH = np.array([[1.0, 1.0], [3.5, 6.5], [6.5, 6.5], [9.0, 1.0]])
@@ -125,7 +129,15 @@ def test_simplify_keeps_every_dropped_point_within_its_tolerance() -> None:
     assert len(simplify_polyline(bent, np.zeros(3))) == 3
 
 
-def test_motion_clearance_coarse_first_is_still_a_lower_bound() -> None:
+def _refute_by_wall(positions: np.ndarray, floor: float) -> tuple[int, float] | None:
+    gaps = _free_radius(positions)
+    i = int(np.argmin(gaps))
+    return (i, float(gaps[i])) if gaps[i] < floor else None
+
+
+@pytest.mark.parametrize("refute", [None, _refute_by_wall])
+def test_motion_clearance_coarse_first_is_still_a_lower_bound(refute: Refute | None) -> None:
+    # a requirement the motion meets is never refuted: the proof runs as without ``refute``
     motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
     dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
     true_min = float(np.min(_free_radius(dense)))
@@ -137,6 +149,25 @@ def test_motion_clearance_coarse_first_is_still_a_lower_bound() -> None:
             resolution=0.05,
             deviation_weights=np.ones(2),
             settle=settle,
+            refute=refute,
         )
         assert check.ok and bound <= true_min + 1e-12
         assert bound >= true_min - max(settle, 1e-3)
+
+
+def test_motion_clearance_refuted_by_a_configuration_the_motion_passes() -> None:
+    motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
+    true_min = float(np.min(_free_radius(dense)))
+    failing, at_most = motion_clearance(
+        motion.trajectory,
+        _piece_clearance,
+        true_min + 0.05,
+        resolution=0.05,
+        deviation_weights=np.ones(2),
+        refute=_refute_by_wall,
+    )
+    assert not failing.ok and (failing.note or "").startswith(REFUTED)
+    assert at_most >= true_min - 1e-12  # a configuration's clearance: never below the truth
+    assert at_most < true_min + 0.05
+    assert failing.actual == at_most and failing.t is not None
