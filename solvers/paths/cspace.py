@@ -57,6 +57,7 @@ from functools import cached_property
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
@@ -80,11 +81,33 @@ __all__ = [
 ]
 
 
+def _convex_ring(geometry: BaseGeometry) -> NDArray[np.float64] | None:
+    """The exterior ring of a convex polygon without holes (every turn left or straight)."""
+    if not isinstance(geometry, Polygon) or geometry.interiors:
+        return None
+    ring = np.asarray(geometry.exterior.coords)[:-1]
+    if len(ring) < 3:
+        return None
+    edges = np.roll(ring, -1, axis=0) - ring
+    turns = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
+    if np.all(turns >= 0.0) or np.all(turns <= 0.0):
+        return ring
+    return None
+
+
 def minkowski_segment(geometry: BaseGeometry, half: tuple[float, float]) -> BaseGeometry:
-    """Minkowski sum of a polygonal ``geometry`` with the segment ``[-half, half]``."""
+    """Minkowski sum of a polygonal ``geometry`` with the segment ``[-half, half]``.
+
+    A convex polygon's sum is the convex hull of its two translates (one
+    GEOS call); any other goes through the union below.
+    """
     ax, ay = half
     if (ax == 0.0 and ay == 0.0) or geometry.is_empty:
         return geometry
+    convex = _convex_ring(geometry)
+    if convex is not None:
+        shift = np.array([ax, ay])
+        return shapely.convex_hull(shapely.multipoints(np.vstack([convex + shift, convex - shift])))
     rings: list[np.ndarray] = []
     for poly in getattr(geometry, "geoms", [geometry]):
         if not isinstance(poly, Polygon):

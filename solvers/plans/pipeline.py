@@ -34,7 +34,9 @@ from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import simplify_polyline, smooth_polyline
 from solvers.plans.timing import REFUTED, dedupe_points, motion_clearance, time_polyline
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
+from solvers.trajectory._path_timing import DEFAULT_INTERVALS, time_optimal_path
 from solvers.trajectory._path_timing import warm_up as warm_up_timing
+from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["PlanResult", "plan_motion"]
@@ -45,6 +47,8 @@ FloatArray = NDArray[np.float64]
 _MARGINS = (0.3, 0.6, 0.9)
 #: Share of a smoothed point's spare clearance it may lie off the simplified path.
 _SIMPLIFY = 0.25
+#: Grid intervals of the time-optimal timing through many points (about; see ``_time_optimal``).
+_TIMING_INTERVALS = 1024
 
 
 @dataclass(frozen=True)
@@ -90,7 +94,20 @@ def _stop_and_go(
 def _time_optimal(
     points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
 ) -> MotionResult:
-    """The engine's time-optimal parameterization through the points (exact limits)."""
+    """The engine's time-optimal parameterization through the points (exact limits).
+
+    Through three or more points the path grid has ``32`` intervals per piece
+    up to 8 points, then fewer (at least 4) so that it stays near
+    :data:`_TIMING_INTERVALS`: the geometric path (the spline) is the same,
+    only the timing is a little less tight, and the limits hold exactly as ever.
+    """
+    if points.shape[0] >= 3:
+        limits = [
+            Limits1D(float(v), float(a))
+            for v, a in zip(max_velocity, max_acceleration, strict=True)
+        ]
+        per_piece = min(DEFAULT_INTERVALS, _TIMING_INTERVALS // (points.shape[0] - 1))
+        return time_optimal_path(points, limits, intervals=max(4, per_piece))
     spec = TrajectorySpec(
         method="time_optimal",
         waypoints=points,

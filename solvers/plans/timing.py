@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from solvers.certificate import CheckResult
 from solvers.errors import InvalidInput
 from solvers.trajectory import MotionResult, PiecewisePolynomial
+from solvers.trajectory._bernstein import bernstein_matrix
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
@@ -111,10 +112,21 @@ def motion_clearance(
     at once (``actual`` is that configuration's clearance, an upper bound of
     the motion's smallest), without the swept chords.
     """
-    peaks_v, _ = trajectory.max_abs(1)
-    peaks_a, _ = trajectory.max_abs(2)
     weights = np.asarray(deviation_weights, dtype=float)
     k = weights.size
+    floor = required - tolerance * max(1.0, required)
+    straight = _along_pieces(trajectory, piece_clearance, weights, settle)
+    if straight is not None and straight[0] >= floor:
+        bound, at, off = straight
+        note = (
+            f"proven lower bound over the continuous motion: each of its "
+            f"{trajectory.segments} segments stays within {off:.3g} m of one straight piece "
+            "(the range of its path parameter from Bernstein coefficients), whose swept "
+            "clearance is exact; the smallest, less that distance"
+        )
+        return _clearance_check(required, tolerance, bound, at, note), bound
+    peaks_v, _ = trajectory.max_abs(1)
+    peaks_a, _ = trajectory.max_abs(2)
     speed_bound = float(np.sum(weights * peaks_v[:k]))
     bend = float(np.sum(weights * peaks_a[:k]))
     finest = 2
@@ -132,7 +144,6 @@ def motion_clearance(
         )
         dt = float(np.max(np.diff(t)))
         positions = trajectory.evaluate(t)[:, :k]
-        floor = required - tolerance * max(1.0, required)
         hit = refute(positions, floor) if refute is not None else None
         if hit is not None:
             return _refuted(required, tolerance, float(t[hit[0]]), hit[1])
@@ -154,6 +165,53 @@ def motion_clearance(
         f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m"
     )
     return _clearance_check(required, tolerance, bound, float(t[worst]), note), bound
+
+
+def _along_pieces(
+    trajectory: PiecewisePolynomial,
+    piece_clearance: Callable[[FloatArray], FloatArray],
+    weights: FloatArray,
+    settle: float,
+) -> tuple[float, float, float] | None:
+    """A lower bound for a motion whose every segment runs along one straight piece, or None.
+
+    Segment ``m`` is ``q(tau) = q_0 + sigma(tau) d + e(tau)`` with ``d`` its
+    displacement, ``sigma_p = c_p . d / |d|^2`` and ``e`` the rest; then
+    ``|e_j(tau)| <= sum_p |e_pj| h^p`` and ``sigma`` stays between its least and
+    largest Bernstein coefficients on ``[0, h]``. So the motion keeps within
+    ``E_m = sum_j w_j sum_p |e_pj| h^p`` (plus 1e-12 of ``sum_j w_j |d_j|`` for
+    rounding) of the straight piece from ``q_0 + sigma_min d`` to
+    ``q_0 + sigma_max d``, and its clearance is at least that piece's swept
+    clearance less ``E_m``. None when some ``E_m`` exceeds ``settle`` (a curved
+    motion: the sampled bound applies). Returns the bound, a time of the
+    weakest segment and the largest ``E_m``.
+    """
+    c = trajectory.coefficients[:, : weights.size, :]  # (M, k, n)
+    h = np.diff(trajectory.breakpoints)
+    n = c.shape[2]
+    if n < 2 or settle <= 0.0:
+        return None
+    scaled = c * (h[:, None, None] ** np.arange(n))  # powers of s = tau / h on [0, 1]
+    d = scaled[:, :, 1:].sum(axis=2)  # (M, k)
+    dd = np.einsum("mj,mj->m", d, d)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sigma = np.where(dd[:, None] > 0.0, np.einsum("mjp,mj->mp", scaled, d) / dd[:, None], 0.0)
+    sigma[:, 0] = 0.0
+    rest = scaled.copy()
+    rest[:, :, 1:] -= sigma[:, None, 1:] * d[:, :, None]
+    off = np.abs(rest[:, :, 1:]).sum(axis=2) @ weights + 1e-12 * (np.abs(d) @ weights)
+    if float(np.max(off)) > settle:
+        return None
+    hull = sigma @ bernstein_matrix(n - 1).T  # Bernstein coefficients of sigma on [0, 1]
+    lo, hi = hull.min(axis=1), hull.max(axis=1)
+    q0 = c[:, :, 0]
+    ends = np.empty((2 * len(h), weights.size))
+    ends[0::2] = q0 + lo[:, None] * d
+    ends[1::2] = q0 + hi[:, None] * d
+    # the odd pieces join one segment's piece to the next: measured too, never used
+    gaps = np.asarray(piece_clearance(ends), dtype=float)[0::2] - off
+    worst = int(np.argmin(gaps))
+    return float(gaps[worst]), float(trajectory.breakpoints[worst]), float(np.max(off))
 
 
 def _refuted(

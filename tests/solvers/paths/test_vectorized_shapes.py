@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 import shapely
+import shapely.affinity
 
 from solvers.paths import Robot, World, box_obstacle, circle_obstacle
+from solvers.paths.cspace import minkowski_segment
 
 ROBOTS = [
     Robot("point"),
@@ -49,3 +53,34 @@ def test_closest_within_matches_exact_distances() -> None:
         index, distance = hit
         assert distance == pytest.approx(float(exact.min()), abs=1e-12)
         assert exact[index] == pytest.approx(distance, abs=1e-12)
+
+
+def _union_sum(polygon: shapely.Polygon, half: tuple[float, float]) -> shapely.Geometry:
+    """P + S as the union of both translates and every edge swept along the segment."""
+    ring = np.asarray(polygon.exterior.coords)
+    shift = np.asarray(half)
+    quads = [
+        shapely.Polygon([p - shift, q - shift, q + shift, p + shift])
+        for p, q in itertools.pairwise(ring)
+    ]
+    moved = [
+        shapely.affinity.translate(polygon, *half),
+        shapely.affinity.translate(polygon, *-shift),
+    ]
+    return shapely.union_all(moved + [q for q in quads if q.area > 0.0])
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_minkowski_segment_of_a_convex_polygon_is_the_hull_of_its_translates(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    points = shapely.multipoints(rng.uniform(-2.0, 2.0, (int(rng.integers(3, 12)), 2)))
+    convex = shapely.convex_hull(points)
+    half = (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)))
+    ours = minkowski_segment(convex, half)
+    exact = _union_sum(convex, half)
+    assert ours.symmetric_difference(exact).area <= 1e-9 * exact.area
+    # a non-convex polygon (an L) takes the union path and is not its hull
+    ell = shapely.Polygon([(0, 0), (3, 0), (3, 1), (1, 1), (1, 3), (0, 3)])
+    summed = minkowski_segment(ell, (0.2, 0.1))
+    assert summed.symmetric_difference(_union_sum(ell, (0.2, 0.1))).area <= 1e-12
+    assert summed.area < summed.convex_hull.area

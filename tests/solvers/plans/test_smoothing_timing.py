@@ -11,6 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, box
 
+from solvers.certificate import CheckResult
 from solvers.plans import (
     densify,
     motion_clearance,
@@ -18,8 +19,9 @@ from solvers.plans import (
     smooth_polyline,
     time_polyline,
 )
+from solvers.plans.pipeline import _stop_and_go
 from solvers.plans.timing import REFUTED
-from solvers.trajectory import certify_motion
+from solvers.trajectory import PiecewisePolynomial, certify_motion
 
 Refute = Callable[[np.ndarray, float], tuple[int, float] | None]
 
@@ -159,15 +161,66 @@ def test_motion_clearance_refuted_by_a_configuration_the_motion_passes() -> None
     motion = time_polyline(densify(PATH, 0.5), np.array([1.0, 1.0]), np.array([2.0, 2.0]))
     dense = motion.trajectory.evaluate(np.linspace(0, motion.trajectory.duration, 40001))
     true_min = float(np.min(_free_radius(dense)))
-    failing, at_most = motion_clearance(
-        motion.trajectory,
-        _piece_clearance,
-        true_min + 0.05,
-        resolution=0.05,
-        deviation_weights=np.ones(2),
-        refute=_refute_by_wall,
-    )
+    failing, at_most = _prove(motion.trajectory, true_min + 0.05, 0.0, _refute_by_wall)
     assert not failing.ok and (failing.note or "").startswith(REFUTED)
     assert at_most >= true_min - 1e-12  # a configuration's clearance: never below the truth
     assert at_most < true_min + 0.05
     assert failing.actual == at_most and failing.t is not None
+
+
+def _prove(
+    trajectory: PiecewisePolynomial,
+    required: float,
+    settle: float = 1e-3,
+    refute: Refute | None = None,
+) -> tuple[CheckResult, float]:
+    """``motion_clearance`` against the wall, 5 cm steps, weights 1."""
+    return motion_clearance(
+        trajectory,
+        _piece_clearance,
+        required,
+        resolution=0.05,
+        deviation_weights=np.ones(2),
+        settle=settle,
+        refute=refute,
+    )
+
+
+def _dense_truth(trajectory: PiecewisePolynomial) -> float:
+    dense = trajectory.evaluate(np.linspace(trajectory.start_time, trajectory.end_time, 40001))
+    return float(np.min(_free_radius(dense)))
+
+
+def test_motion_along_straight_pieces_is_proven_by_the_pieces() -> None:
+    motion = _stop_and_go(PATH, np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    truth = _dense_truth(motion.trajectory)
+    pieces = float(np.min(_piece_clearance(PATH)))
+    check, bound = _prove(motion.trajectory, 0.5 * truth)
+    assert check.ok and "straight piece" in (check.note or "")
+    assert bound <= truth + 1e-12
+    assert bound == pytest.approx(pieces, abs=1e-9)  # the motion stays on the path
+
+
+def test_a_straight_segment_that_overshoots_its_end_is_bounded_beyond_it() -> None:
+    # one segment along y = 3 towards the wall (x >= 4): sigma(s) = 3 s - 2 s^2 peaks at 9/8
+    start, stop = np.array([0.0, 3.0]), np.array([2.4, 3.0])
+    d = stop - start
+    coefficients = np.zeros((1, 2, 3))
+    coefficients[0, :, 0] = start
+    coefficients[0, :, 1] = 3.0 * d
+    coefficients[0, :, 2] = -2.0 * d
+    trajectory = PiecewisePolynomial(np.array([0.0, 1.0]), coefficients)
+    truth = _dense_truth(trajectory)
+    assert truth == pytest.approx(4.0 - 1.125 * 2.4, abs=1e-6)  # closer than the end's 1.6 m
+    check, bound = _prove(trajectory, 0.2)
+    assert check.ok and "straight piece" in (check.note or "")
+    # the Bernstein hull of sigma is [0, 1.5]: the piece reaches x = 3.6, below the truth
+    assert bound <= truth + 1e-12
+    assert bound == pytest.approx(4.0 - 1.5 * 2.4, abs=1e-9)
+
+
+def test_a_curved_motion_is_not_taken_for_straight_pieces() -> None:
+    motion = time_polyline(PATH, np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    check, bound = _prove(motion.trajectory, 0.0)
+    assert "swept chords" in (check.note or "")
+    assert bound <= _dense_truth(motion.trajectory) + 1e-12
