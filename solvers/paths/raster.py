@@ -63,6 +63,7 @@ class Parts:
         kept = [p for p in parts if not p.is_empty]
         self.parts = np.empty(len(kept), dtype=object)
         self.parts[:] = kept
+        shapely.prepare(self.parts)  # exact predicates, faster over the many squares
         self.tree = shapely.STRtree(self.parts)
         self.bounds = shapely.bounds(self.parts).reshape(-1, 4)
         box_area = (self.bounds[:, 2] - self.bounds[:, 0]) * (self.bounds[:, 3] - self.bounds[:, 1])
