@@ -1,8 +1,9 @@
 """``/v1/plans`` examples in process: every named OpenAPI example, planned and certified.
 
 Each example body (``schemas/examples/plans.py``) goes through the service's
-request model and adapter (``PlanRequest``, ``to_problem``) and then
-:func:`solvers.plans.plan_motion`, as a request would, without HTTP. One
+request model and adapter (``PlanRequest``, ``plan_request``: ``to_problem``,
+:func:`solvers.plans.plan_motion` and the answer's model with its sampled
+trajectory), as a request would, without HTTP. One
 warm-up run per example (numba kernels, caches of the process), then the
 median of several runs; the target is at most 300 ms per example with the
 certificate ok and the proven clearance at least the requested one.
@@ -14,31 +15,21 @@ import math
 import statistics
 import time
 
-import numpy as np
-
 from bench._report import target
 from schemas.examples.plans import PLAN_EXAMPLES
-from schemas.plans import PlanRequest
-from service.adapters.paths import to_problem
+from schemas.plans import PlanRequest, PlanResponse
+from service.adapters.plans import plan_request
 from service.settings import Settings
-from solvers.plans import PlanResult, plan_motion
 
 #: Target [ms] per example, in process.
 TARGET_MS = 300.0
 
 
-def _plan(body: dict[str, object], settings: Settings) -> tuple[float, PlanResult]:
+def _plan(body: dict[str, object], settings: Settings) -> tuple[float, PlanResponse]:
     request = PlanRequest.model_validate(body)
     began = time.perf_counter()
-    problem = to_problem(request, settings)
-    result = plan_motion(
-        problem,
-        np.asarray(request.limits.velocity, dtype=float),
-        np.asarray(request.limits.acceleration, dtype=float),
-        smooth=request.smooth,
-        strict=request.strict,
-    )
-    return time.perf_counter() - began, result
+    answer = plan_request(request, settings)
+    return time.perf_counter() - began, answer
 
 
 def main(quick: bool) -> str:
@@ -60,9 +51,9 @@ def main(quick: bool) -> str:
             results.append(result)
         result = results[-1]
         required = float(PlanRequest.model_validate(body).clearance)
-        ok = all(r.certificate.ok and r.min_clearance >= required - 1e-9 for r in results)
+        ok = all(r.verification.ok and r.min_clearance >= required - 1e-9 for r in results)
         median = statistics.median(seconds) * 1e3
-        timed_as = result.notes[-1].removeprefix("timed: ")
+        timed_as = (result.diagnostics.notes or ["?"])[-1].removeprefix("timed: ")
         rows.append(
             f"| {name} | {median:.0f} | {min(seconds) * 1e3:.0f} | {timed_as} "
             f"| {result.min_clearance:.6g} | {required:g} | {'ok' if ok else 'FAILED'} |"
