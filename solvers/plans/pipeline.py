@@ -32,7 +32,13 @@ from solvers.errors import InvalidInput, VerificationFailed
 from solvers.paths import PathProblem, PathResult, path_length, plan_path, start_budget
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import simplify_polyline, smooth_polyline
-from solvers.plans.timing import REFUTED, dedupe_points, motion_clearance, time_polyline
+from solvers.plans.timing import (
+    CLEARANCE_TOLERANCE,
+    REFUTED,
+    dedupe_points,
+    motion_clearance,
+    time_polyline,
+)
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
 from solvers.trajectory._path_timing import DEFAULT_INTERVALS, time_optimal_path
 from solvers.trajectory._path_timing import warm_up as warm_up_timing
@@ -149,6 +155,8 @@ def plan_motion(
     if dims == 3:
         weights[2] = robot.reach
     scale = max(world.bounds[2] - world.bounds[0], world.bounds[3] - world.bounds[1])
+    # a piece is free for the smoothing where the clearance check would accept it
+    floor = required - CLEARANCE_TOLERANCE * max(1.0, required)
     path = dedupe_points(found.path)
     notes: list[str] = []
     if path.shape[0] < 2:
@@ -198,7 +206,7 @@ def plan_motion(
                 smoothed = smooth_polyline(
                     path,
                     free_radius,
-                    lambda p: pieces(p) >= required,
+                    lambda p: pieces(p) >= floor,
                     max_spacing=spacing,
                     margin=0.0,
                 )

@@ -10,9 +10,11 @@ towards the original path::
 where ``r_i`` is the free radius at ``p^0_i`` (its distance to the nearest
 configuration-space obstacle, less a margin), so every smoothed point stays in
 free space. The straight pieces between smoothed points are then checked; where
-one is not free, the radii of its two ends are halved and the QP solved again
-(at radius 0 a point is pinned to the original, collision-free path), so the
-loop ends with a free polyline after a bounded number of rounds.
+one is not free, the radii of its two ends are halved and the QP solved again;
+a point halved three times is pinned to the original, collision-free path
+(radius 0: a piece that touches an obstacle tangentially stays not free for
+any smaller radius of a neighbour), so the loop ends with a free polyline after
+a bounded number of rounds.
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ from solvers.errors import SolverFailed
 __all__ = ["SmoothingResult", "densify", "simplify_polyline", "smooth_polyline"]
 
 FloatArray = NDArray[np.float64]
+
+#: Halvings of a point's radius after which it is pinned to the original path.
+_PIN_AFTER = 3
 
 
 @dataclass(frozen=True)
@@ -92,6 +97,7 @@ def smooth_polyline(
         return SmoothingResult(original, 0, 0, "nothing to smooth")
     radius = np.maximum(np.asarray(free_radius(original), dtype=float) - margin, 0.0)
     radius[[0, -1]] = 0.0
+    halved = np.zeros(n, dtype=np.int64)
     status = "not solved"
     for rounds in range(1, max_rounds + 1):
         result = solve_qp(_qp(original, radius, weight), time_limit=time_limit, eps=1e-7)
@@ -106,9 +112,10 @@ def smooth_polyline(
         bad = np.flatnonzero(~np.asarray(pieces_free(points), dtype=bool))
         if bad.size == 0:
             return SmoothingResult(points, rounds, int(np.sum(radius == 0.0)) - 2, status)
-        for i in bad:
-            radius[i] *= 0.5
-            radius[i + 1] *= 0.5
+        ends = np.union1d(bad, bad + 1)
+        halved[ends] += 1
+        radius[ends] *= 0.5
+        radius[halved >= _PIN_AFTER] = 0.0  # halved thrice and still not free: pin it
         if rounds == max_rounds - 1:
             radius[:] = 0.0  # last round: the original path itself, known to be free
     return SmoothingResult(original, max_rounds, n - 2, status)

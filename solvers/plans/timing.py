@@ -29,10 +29,12 @@ from solvers.trajectory import MotionResult, PiecewisePolynomial
 from solvers.trajectory._bernstein import bernstein_matrix
 from solvers.trajectory.polynomial import cubic
 
-__all__ = ["REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
+__all__ = ["CLEARANCE_TOLERANCE", "REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
 
 FloatArray = NDArray[np.float64]
 
+#: Relative tolerance of the clearance check (of ``max(1, required)``).
+CLEARANCE_TOLERANCE = 1e-9
 #: How the note of a check refuted by one configuration of the motion begins.
 REFUTED = "the motion passes a configuration"
 
@@ -87,7 +89,7 @@ def motion_clearance(
     resolution: float,
     deviation_weights: FloatArray,
     max_samples: int = 20_000,
-    tolerance: float = 1e-9,
+    tolerance: float = CLEARANCE_TOLERANCE,
     settle: float = 0.0,
     refute: Callable[[FloatArray, float], tuple[int, float] | None] | None = None,
 ) -> tuple[CheckResult, float]:

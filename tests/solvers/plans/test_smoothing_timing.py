@@ -62,6 +62,24 @@ def test_smoothing_is_shorter_free_and_keeps_the_ends() -> None:
     assert LineString(pts).distance(WALL) >= CLEARANCE - 1e-9
 
 
+def test_smoothing_pins_only_the_ends_of_a_piece_that_no_smaller_move_frees() -> None:
+    dense = densify(PATH, 0.5)
+    stuck = len(dense) // 2  # piece ``stuck`` is free only where both ends stay put
+
+    def pieces_free(points: np.ndarray) -> np.ndarray:
+        free = _pieces_free(points)
+        moved = np.any(points[stuck : stuck + 2] != dense[stuck : stuck + 2])
+        free[stuck] = free[stuck] and not moved
+        return free
+
+    result = smooth_polyline(PATH, _free_radius, pieces_free, max_spacing=0.5, margin=CLEARANCE)
+    assert result.rounds <= 5  # three halvings, then pinned (not all 12 rounds)
+    np.testing.assert_array_equal(result.points[stuck : stuck + 2], dense[stuck : stuck + 2])
+    assert result.pinned < len(dense) - 2  # the rest is still smoothed
+    assert _length(result.points) < _length(PATH)
+    assert LineString(result.points).distance(WALL) >= CLEARANCE - 1e-9
+
+
 def test_smoothing_falls_back_to_a_free_path_when_every_move_collides() -> None:
     result = smooth_polyline(
         PATH,
