@@ -23,10 +23,11 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.certificate import CheckResult
+from solvers.certificate import BoundaryCondition, CheckResult, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory import MotionResult, PiecewisePolynomial
 from solvers.trajectory._bernstein import bernstein_matrix
+from solvers.trajectory._path_timing import stretched
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["CLEARANCE_TOLERANCE", "REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
@@ -67,13 +68,21 @@ def time_polyline(
         float(np.max(peak_v / max_velocity)), float(np.sqrt(np.max(peak_a / max_acceleration)))
     )
     stretch *= 1.0 + 1e-9
-    timed = cubic(pts, times * stretch, None, "continuous_acceleration")
+    # the same spline over times * stretch, in closed form: q(t / stretch)
+    boundary = [
+        BoundaryCondition(b.time * stretch, b.joint, b.derivative, b.value / stretch**b.derivative)
+        for b in first.promises.boundary
+    ]
+    vias = [ViaPoint(v.time * stretch, v.joint, v.value) for v in first.promises.vias]
     promises = replace(
-        timed.promises,
+        first.promises,
+        boundary=boundary,
+        vias=vias,
         limits={1: np.asarray(max_velocity, dtype=float), 2: np.asarray(max_acceleration, float)},
     )
     return replace(
-        timed,
+        first,
+        trajectory=stretched(first.trajectory, stretch),
         promises=promises,
         formulation="C2 cubic spline through the smoothed path, chord-length times stretched "
         f"exactly onto the limits (factor {stretch:.6g})",
@@ -107,8 +116,9 @@ def motion_clearance(
     no more than the chords' deviation, or passes with a deviation above
     ``settle`` [m] (0: the bound is always the one at ``resolution``).
 
-    ``refute(positions, floor)``, when given, is asked first about the sampled
-    configurations themselves: an index and the exact clearance of one that
+    ``refute(positions, floor)``, when given, is asked first (and again in every
+    finer round) about the sampled configurations themselves: an index and
+    the exact clearance of one that
     keeps less than ``floor``, or None. The motion passes through that
     configuration, so no bound can reach the requirement: the check fails
     at once (``actual`` is that configuration's clearance, an upper bound of
@@ -117,16 +127,6 @@ def motion_clearance(
     weights = np.asarray(deviation_weights, dtype=float)
     k = weights.size
     floor = required - tolerance * max(1.0, required)
-    straight = _along_pieces(trajectory, piece_clearance, weights, settle)
-    if straight is not None and straight[0] >= floor:
-        bound, at, off = straight
-        note = (
-            f"proven lower bound over the continuous motion: each of its "
-            f"{trajectory.segments} segments stays within {off:.3g} m of one straight piece "
-            "(the range of its path parameter from Bernstein coefficients), whose swept "
-            "clearance is exact; the smallest, less that distance"
-        )
-        return _clearance_check(required, tolerance, bound, at, note), bound
     peaks_v, _ = trajectory.max_abs(1)
     peaks_a, _ = trajectory.max_abs(2)
     speed_bound = float(np.sum(weights * peaks_v[:k]))
@@ -138,18 +138,22 @@ def motion_clearance(
     # coarse first: a bound that passes is proven at any sampling; one that fails, but not
     # by more than the chords' deviation, is refined (4x the samples) up to ``resolution``
     count = min(finest, max(2, finest // 16))
-    while True:
-        # uniform samples plus every breakpoint, so no chord straddles a knot
-        t = np.union1d(
-            np.linspace(trajectory.start_time, trajectory.end_time, count),
-            trajectory.breakpoints,
+    t, positions = _samples(trajectory, count, k)
+    hit = refute(positions, floor) if refute is not None else None
+    if hit is not None:
+        return _refuted(required, tolerance, float(t[hit[0]]), hit[1])
+    straight = _along_pieces(trajectory, piece_clearance, weights, settle)
+    if straight is not None and straight[0] >= floor:
+        bound, at, off = straight
+        note = (
+            f"proven lower bound over the continuous motion: each of its "
+            f"{trajectory.segments} segments stays within {off:.3g} m of one straight piece "
+            "(the range of its path parameter from Bernstein coefficients), whose swept "
+            "clearance is exact; the smallest, less that distance"
         )
+        return _clearance_check(required, tolerance, bound, at, note), bound
+    while True:
         dt = float(np.max(np.diff(t)))
-        positions = trajectory.evaluate(t)[:, :k]
-        hit = refute(positions, floor) if refute is not None else None
-        if hit is not None:
-            return _refuted(required, tolerance, float(t[hit[0]]), hit[1])
-        refute = None  # the samples of a finer round include these
         gaps = np.asarray(piece_clearance(positions), dtype=float)
         deviation = bend * dt**2 / 8.0
         passes = float(np.min(gaps)) - deviation >= floor
@@ -159,6 +163,10 @@ def motion_clearance(
         if (passes and deviation <= settle) or hopeless or count >= finest:
             break
         count = min(finest, 4 * count)
+        t, positions = _samples(trajectory, count, k)
+        hit = refute(positions, floor) if refute is not None else None
+        if hit is not None:
+            return _refuted(required, tolerance, float(t[hit[0]]), hit[1])
     worst = int(np.argmin(gaps))
     bound = float(gaps[worst]) - deviation
     note = (
@@ -167,6 +175,14 @@ def motion_clearance(
         f"deviation from a chord, max|q''| dt^2 / 8 = {deviation:.3g} m"
     )
     return _clearance_check(required, tolerance, bound, float(t[worst]), note), bound
+
+
+def _samples(trajectory: PiecewisePolynomial, count: int, k: int) -> tuple[FloatArray, FloatArray]:
+    """``count`` uniform sample times plus every breakpoint (no chord straddles a knot)."""
+    t = np.union1d(
+        np.linspace(trajectory.start_time, trajectory.end_time, count), trajectory.breakpoints
+    )
+    return t, trajectory.evaluate(t)[:, :k]
 
 
 def _along_pieces(

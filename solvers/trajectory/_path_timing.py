@@ -39,7 +39,7 @@ from solvers.trajectory._ppoly import PiecewisePolynomial
 from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.result import MotionResult
 
-__all__ = ["geometric_path", "path_grid", "time_optimal_path", "warm_up"]
+__all__ = ["geometric_path", "path_grid", "stretched", "time_optimal_path", "warm_up"]
 
 FloatArray = NDArray[np.float64]
 
@@ -374,11 +374,19 @@ def _slowed(
             loc=("times",),
             extras={"joint": joint, "minimum_duration": minimum},
         )
-    factor = duration / minimum
-    powers = factor ** -np.arange(fastest.order)
-    breakpoints = start + (fastest.breakpoints - fastest.start_time) * factor
-    breakpoints[-1] = start + duration
-    return PiecewisePolynomial(breakpoints, fastest.coefficients * powers)
+    slowed = stretched(fastest, duration / minimum, start)
+    slowed.breakpoints[-1] = start + duration
+    return slowed
+
+
+def stretched(
+    trajectory: PiecewisePolynomial, factor: float, start: float | None = None
+) -> PiecewisePolynomial:
+    """``q(t / factor)`` from ``start`` (default: its own): derivative k scales by 1/factor^k."""
+    begin = trajectory.start_time if start is None else start
+    powers = factor ** -np.arange(trajectory.order)
+    breakpoints = begin + (trajectory.breakpoints - trajectory.start_time) * factor
+    return PiecewisePolynomial(breakpoints, trajectory.coefficients * powers)
 
 
 def _compose(
