@@ -146,6 +146,13 @@ def plan_motion(
                 f"({'x, y, theta' if dims == 3 else 'x, y'})",
                 loc=("limits", name),
             )
+        bad = np.flatnonzero(~(np.isfinite(values) & (values > 0.0)))
+        if bad.size:
+            i = int(bad[0])
+            raise InvalidInput(
+                f"limits.{name}[{i}] = {values[i]!r}: a limit must be finite and positive",
+                loc=("limits", name, i),
+            )
     warm_up_timing()  # a cold numba compile of the timing passes is not the request's time
     budget = start_budget(problem)
     found = plan_path(problem, budget)
