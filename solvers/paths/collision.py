@@ -53,7 +53,9 @@ class PlanarDistances:
         self._circle_pos = np.array(
             [i for i, o in enumerate(self.obstacles) if o.kind == "circle"], dtype=int
         )
-        self._tree = shapely.STRtree([o.region for o in self._polygons])
+        self._regions = np.empty(len(self._polygons), dtype=object)
+        self._regions[:] = [o.region for o in self._polygons]
+        self._tree = shapely.STRtree(self._regions)
         self._centers = shapely.points(
             np.array([o.center for o in self._circles], dtype=float).reshape(-1, 2)
         )
@@ -106,8 +108,7 @@ class PlanarDistances:
         if self._polygons and limit > 0.0:
             q, t = self._tree.query(shapes, predicate="dwithin", distance=limit)
             if q.size:
-                regions = np.asarray([o.region for o in self._polygons], dtype=object)
-                dist = shapely.distance(shapes[q], regions[t])
+                dist = shapely.distance(shapes[q], self._regions[t])
                 i = int(np.argmin(dist))
                 best, where = float(dist[i]), int(q[i])
         if self._circles and len(shapes):

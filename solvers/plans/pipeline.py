@@ -103,7 +103,7 @@ def _time_optimal(
     """The engine's time-optimal parameterization through the points (exact limits).
 
     Through three or more points the path grid has ``32`` intervals per piece
-    up to 8 points, then fewer (at least 4) so that it stays near
+    up to 33 points, then fewer (at least 4) so that it stays near
     :data:`_TIMING_INTERVALS`: the geometric path (the spline) is the same,
     only the timing is a little less tight, and the limits hold exactly as ever.
     """
@@ -172,12 +172,12 @@ def plan_motion(
     def pieces(points: FloatArray) -> FloatArray:
         return segment_clearances(points, world, robot)
 
-    def too_close(positions: FloatArray, floor: float) -> tuple[int, float] | None:
-        """A sampled configuration keeping less than ``floor`` (exact distances), or None."""
+    def too_close(positions: FloatArray, below: float) -> tuple[int, float] | None:
+        """A sampled configuration keeping less than ``below`` (exact distances), or None."""
         theta = positions[:, 2] if dims == 3 else None
         shapes = robot.footprints(positions[:, 0], positions[:, 1], theta)
-        hit = world.distances.closest_within(shapes, floor + robot.inflation)
-        if hit is None or not hit[1] - robot.inflation < floor:
+        hit = world.distances.closest_within(shapes, below + robot.inflation)
+        if hit is None or not hit[1] - robot.inflation < below:
             return None
         return hit[0], hit[1] - robot.inflation
 
