@@ -32,8 +32,17 @@ from solvers.errors import InvalidInput, VerificationFailed
 from solvers.paths import PathProblem, PathResult, path_length, plan_path, start_budget
 from solvers.paths.verify import segment_clearances
 from solvers.plans.smoothing import simplify_polyline, smooth_polyline
-from solvers.plans.timing import dedupe_points, motion_clearance, time_polyline
+from solvers.plans.timing import (
+    CLEARANCE_TOLERANCE,
+    REFUTED,
+    dedupe_points,
+    motion_clearance,
+    time_polyline,
+)
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
+from solvers.trajectory._path_timing import DEFAULT_INTERVALS, time_optimal_path
+from solvers.trajectory._path_timing import warm_up as warm_up_timing
+from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["PlanResult", "plan_motion"]
@@ -44,6 +53,8 @@ FloatArray = NDArray[np.float64]
 _MARGINS = (0.3, 0.6, 0.9)
 #: Share of a smoothed point's spare clearance it may lie off the simplified path.
 _SIMPLIFY = 0.25
+#: Grid intervals of the time-optimal timing through many points (about; see ``_time_optimal``).
+_TIMING_INTERVALS = 1024
 
 
 @dataclass(frozen=True)
@@ -89,7 +100,20 @@ def _stop_and_go(
 def _time_optimal(
     points: FloatArray, max_velocity: FloatArray, max_acceleration: FloatArray
 ) -> MotionResult:
-    """The engine's time-optimal parameterization through the points (exact limits)."""
+    """The engine's time-optimal parameterization through the points (exact limits).
+
+    Through three or more points the path grid has ``32`` intervals per piece
+    up to 33 points, then fewer (at least 4) so that it stays near
+    :data:`_TIMING_INTERVALS`: the geometric path (the spline) is the same,
+    only the timing is a little less tight, and the limits hold exactly as ever.
+    """
+    if points.shape[0] >= 3:
+        limits = [
+            Limits1D(float(v), float(a))
+            for v, a in zip(max_velocity, max_acceleration, strict=True)
+        ]
+        per_piece = min(DEFAULT_INTERVALS, _TIMING_INTERVALS // (points.shape[0] - 1))
+        return time_optimal_path(points, limits, intervals=max(4, per_piece))
     spec = TrajectorySpec(
         method="time_optimal",
         waypoints=points,
@@ -122,6 +146,14 @@ def plan_motion(
                 f"({'x, y, theta' if dims == 3 else 'x, y'})",
                 loc=("limits", name),
             )
+        bad = np.flatnonzero(~(np.isfinite(values) & (values > 0.0)))
+        if bad.size:
+            i = int(bad[0])
+            raise InvalidInput(
+                f"limits.{name}[{i}] = {values[i]!r}: a limit must be finite and positive",
+                loc=("limits", name, i),
+            )
+    warm_up_timing()  # a cold numba compile of the timing passes is not the request's time
     budget = start_budget(problem)
     found = plan_path(problem, budget)
     timings = {"path": time.perf_counter() - started}
@@ -130,6 +162,8 @@ def plan_motion(
     if dims == 3:
         weights[2] = robot.reach
     scale = max(world.bounds[2] - world.bounds[0], world.bounds[3] - world.bounds[1])
+    # a piece is free for the smoothing where the clearance check would accept it
+    floor = required - CLEARANCE_TOLERANCE * max(1.0, required)
     path = dedupe_points(found.path)
     notes: list[str] = []
     if path.shape[0] < 2:
@@ -138,7 +172,18 @@ def plan_motion(
     def pieces(points: FloatArray) -> FloatArray:
         return segment_clearances(points, world, robot)
 
-    def attempt(points: FloatArray, motion: MotionResult) -> tuple[CheckResult, float]:
+    def too_close(positions: FloatArray, below: float) -> tuple[int, float] | None:
+        """A sampled configuration keeping less than ``below`` (exact distances), or None."""
+        theta = positions[:, 2] if dims == 3 else None
+        shapes = robot.footprints(positions[:, 0], positions[:, 1], theta)
+        hit = world.distances.closest_within(shapes, below + robot.inflation)
+        if hit is None or not hit[1] - robot.inflation < below:
+            return None
+        return hit[0], hit[1] - robot.inflation
+
+    def attempt(
+        points: FloatArray, motion: MotionResult, refute: bool
+    ) -> tuple[CheckResult, float]:
         return motion_clearance(
             motion.trajectory,
             pieces,
@@ -146,6 +191,7 @@ def plan_motion(
             resolution=scale / 2000.0,
             deviation_weights=weights,
             settle=scale * 1e-4,
+            refute=too_close if refute else None,
         )
 
     def spare_per_point(points: FloatArray) -> FloatArray:
@@ -167,7 +213,7 @@ def plan_motion(
                 smoothed = smooth_polyline(
                     path,
                     free_radius,
-                    lambda p: pieces(p) >= required,
+                    lambda p: pieces(p) >= floor,
                     max_spacing=spacing,
                     margin=0.0,
                 )
@@ -190,18 +236,20 @@ def plan_motion(
         for timing, timed in (("time-optimal", _time_optimal), ("spline", time_polyline)):
             budget.check("timing the path")
             motion = timed(points, max_velocity, max_acceleration)
-            check, bound = attempt(points, motion)
+            check, bound = attempt(points, motion, True)
             if check.ok:
                 chosen = (points, motion, check, bound, f"{label}, {timing}")
                 break
             notes.append(
-                f"{label}, {timing}: clearance bound {bound:.6g} m below {required:g} m; next"
+                f"{label}, {timing}: clearance "
+                f"{'at most' if (check.note or '').startswith(REFUTED) else 'bound'} "
+                f"{bound:.6g} m below {required:g} m; next"
             )
         if chosen is not None:
             break
     if chosen is None:
         motion = _stop_and_go(path, max_velocity, max_acceleration)
-        check, bound = attempt(path, motion)
+        check, bound = attempt(path, motion, False)
         chosen = (path, motion, check, bound, "searched path, stop-and-go")
     points, motion, check, bound, label = chosen
     notes.append(f"timed: {label}")
