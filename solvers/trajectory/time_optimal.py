@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from solvers.budget import Budget
 from solvers.certificate import BoundaryCondition, Promises
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory import _profile_kernel as kernel
@@ -94,7 +95,11 @@ def time_optimal_from_spec(spec: TrajectorySpec) -> MotionResult:
         _refuse_nonzero(
             "accelerations", accelerations, "time_optimal through waypoints starts and ends at rest"
         )
+        if spec.budget is not None:
+            spec.budget.check("time_optimal through waypoints")
         result = time_optimal_path(spec.waypoints, limits.per_joint(), given=given)
+        if spec.budget is not None:
+            spec.budget.check("time_optimal through waypoints (path timing)")
         if given is not None:
             result.notes.append(
                 "times/durations: only the total duration is used; the via times follow from "
@@ -115,6 +120,7 @@ def time_optimal_from_spec(spec: TrajectorySpec) -> MotionResult:
         limits,
         spec.sync,
         given,
+        budget=spec.budget,
     )
 
 
@@ -186,12 +192,15 @@ def time_optimal_two_state(
     sync: str = "time",
     given: tuple[float, float] | None = None,
     t0: float = 0.0,
+    budget: Budget | None = None,
 ) -> MotionResult:
     """Per-joint time-optimal profiles ``start -> goal``, synchronized by ``sync``.
 
     The motion starts at ``t0`` [s]; ``given = (t_0, duration)`` [s] asks for
     exactly that duration from ``t_0`` (all joints arrive together); it is
-    refused when shorter than the slowest joint's minimum.
+    refused when shorter than the slowest joint's minimum. ``budget`` is
+    checked after the kernel and before every further kernel call (the search
+    for a later common duration), raising ``SolverTimeout`` once spent.
     """
     clock = time.perf_counter()
     if sync not in ("time", "phase", "none"):
@@ -219,13 +228,14 @@ def time_optimal_two_state(
                 notes,
                 None,
             )
-    move = _Move(limits, start, goal)
+    move = _Move(limits, start, goal, budget)
     if given is not None:
         mode, total = kernel.GIVEN, given[1]
     else:
         mode, total = (kernel.NONE if sync == "none" else kernel.SLOWEST), 0.0
     t0 = t0 if given is None else given[0]
     status, joint, minimum, breaks, coefficients = move.plan(mode, total, t0)
+    move.check("time_optimal: the joints' profiles")
     if status == kernel.NO_PROFILE:
         raise Infeasible(
             f"joint {joint}: no time-optimal profile reaches the goal state within the limits",
@@ -355,6 +365,12 @@ class _Move:
     limits: JointLimits
     start: State
     goal: State
+    budget: Budget | None = None
+
+    def check(self, phase: str) -> None:
+        """Raise ``SolverTimeout`` when the request's budget is spent."""
+        if self.budget is not None:
+            self.budget.check(phase)
 
     def _states(
         self,
@@ -367,6 +383,7 @@ class _Move:
 
     def solve(self, mode: int, duration: float) -> Solved:
         """The kernel's ``(status, joint, minimum, phases, counts)`` for ``mode``."""
+        self.check("time_optimal: the search for a common duration")
         return kernel.solve_states(*self._states(), *self._limit_arrays(), mode, duration)
 
     def plan(self, mode: int, duration: float, t0: float) -> Planned:

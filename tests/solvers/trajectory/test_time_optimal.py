@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import importlib.util
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from solvers.errors import Infeasible, InvalidInput
+from solvers.budget import Budget
+from solvers.errors import Infeasible, InvalidInput, SolverTimeout
 from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory._profiles import Limits1D, fixed_time_profile, minimum_time_profile
+from solvers.trajectory.time_optimal import JointLimits, State, _Move
 from tests.solvers.trajectory._limits_checks import check_limits
 
 
@@ -366,3 +369,54 @@ def test_path_with_a_given_duration_is_slowed_uniformly_or_refused() -> None:
         plan_trajectory(_path_spec(waypoints, v, a, durations=np.full(3, fastest.duration / 4)))
     assert err.value.extras["minimum_duration"] == pytest.approx(fastest.duration, rel=1e-12)
     assert f"joint {err.value.extras['joint']}" in err.value.detail
+
+
+class _CountingBudget(Budget):
+    """A budget spent after ``calls`` checks (a deterministic clock for the test)."""
+
+    def __init__(self, calls: int) -> None:
+        super().__init__(3600.0)
+        self.calls = calls
+        self.phases: list[str] = []
+
+    def check(self, phase: str) -> None:
+        self.phases.append(phase)
+        if len(self.phases) > self.calls:
+            self.deadline = self.started - 1.0  # spent from now on
+        super().check(phase)
+
+
+def test_time_budget_spent_stops_two_state_with_solver_timeout() -> None:
+    spec = _spec([0.0, 0.0], [1.0, -2.0], j=[1.0, 1.0])
+    assert plan_trajectory(spec).trajectory.duration > 0.0  # the same request within budget
+    budget = Budget(0.0)
+    with pytest.raises(SolverTimeout) as caught:
+        plan_trajectory(replace(spec, budget=budget))
+    assert caught.value.loc == ("time_budget",)
+    assert "time_optimal" in str(caught.value)
+
+
+def test_time_budget_checked_before_each_search_step() -> None:
+    ones = np.ones(2)
+    start = State(np.zeros(2), np.array([0.5, -0.2]), np.array([0.3, 0.0]))
+    goal = State(np.array([1.0, 2.0]), np.zeros(2), np.zeros(2))
+    limits = JointLimits(ones, ones, ones)
+    budget = _CountingBudget(calls=0)
+    move = _Move(limits, start, goal, budget)
+    with pytest.raises(SolverTimeout):
+        move.next_common_duration(10.0)
+    assert budget.phases == ["time_optimal: the search for a common duration"]
+    unbounded = _Move(limits, start, goal).next_common_duration(10.0)
+    assert unbounded is not None and unbounded[0] >= 10.0
+
+
+def test_time_budget_spent_stops_path_timing() -> None:
+    spec = TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.array([[0.0], [1.0], [0.5]]),
+        max_velocity=np.ones(1),
+        max_acceleration=np.ones(1),
+        budget=Budget(0.0),
+    )
+    with pytest.raises(SolverTimeout):
+        plan_trajectory(spec)
