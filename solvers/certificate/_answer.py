@@ -101,7 +101,7 @@ class Answer:
                 duration,
             ]
         )
-        self.scales, self.values, planes, summaries, limits = tables.survey(
+        self.scales, self.values, planes, summaries, limits, flags = tables.survey(
             self.t,
             self.c,
             *points,
@@ -112,6 +112,7 @@ class Answer:
         )
         self.caps = CAP_FRACTION * self.scales
         self.limit_rows = dict(zip(limit_orders, limits, strict=True))
+        self.limit_flags = dict(zip(limit_orders, flags.tolist(), strict=True))
         self._jumps = {d: (planes[d], summaries[d]) for d in range(jump_orders)}
         # orders whose knots need no exact look: refined already (one look at every plane)
         marked: list[bool] = np.any(planes[:, 7], axis=(1, 2)).tolist()

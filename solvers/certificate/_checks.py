@@ -11,14 +11,16 @@ from __future__ import annotations
 import itertools
 import math
 import operator
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import overload
 
 __all__ = [
     "DEFAULT_TOLERANCE",
     "UNIT_ROUNDOFF",
     "Certificate",
     "CheckResult",
+    "Lines",
     "combine",
     "finite_or_nan",
 ]
@@ -54,29 +56,116 @@ class CheckResult:
     error: float | None = None
 
 
-@dataclass(frozen=True)
-class Certificate:
-    """All checks of one answer; ``ok`` only if every check is ok.
+_OK = operator.attrgetter("ok")
 
-    ``tolerance`` is the base relative tolerance; each check carries its own.
+
+class Lines(Sequence[CheckResult]):
+    """The lines of one kind of check: decided now, the line objects built on first access.
+
+    Every number and decision of these lines is already computed (in the
+    compiled tables) when a ``Lines`` is made; what waits is only packing them
+    into :class:`CheckResult` objects, which costs more than computing them and
+    is needed only when the certificate is read line by line (written on the
+    wire, or a failure described). ``ok`` is ``all(line.ok for line in lines)``:
+    the maker computes it from the same columns ``build`` packs.
     """
 
-    ok: bool
-    tolerance: float
-    checks: tuple[CheckResult, ...]
+    __slots__ = ("_build", "_lines", "ok")
+
+    def __init__(self, ok: bool, build: Callable[[], list[CheckResult]]) -> None:
+        self.ok = ok
+        self._build: Callable[[], list[CheckResult]] | None = build
+        self._lines: list[CheckResult] = []
+
+    def lines(self) -> list[CheckResult]:
+        """The line objects (built once)."""
+        if self._build is not None:
+            self._lines = self._build()
+            self._build = None
+        return self._lines
+
+    def __len__(self) -> int:
+        return len(self.lines())
+
+    @overload
+    def __getitem__(self, index: int) -> CheckResult: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[CheckResult]: ...
+
+    def __getitem__(self, index: int | slice) -> CheckResult | list[CheckResult]:
+        return self.lines()[index]
+
+    def __iter__(self) -> Iterator[CheckResult]:
+        return iter(self.lines())
+
+
+def _group_ok(group: Sequence[CheckResult]) -> bool:
+    return group.ok if isinstance(group, Lines) else all(map(_OK, group))
+
+
+class Certificate:
+    """All checks of one answer; ``ok`` only if every check is ok. Treat it as immutable.
+
+    ``tolerance`` is the base relative tolerance; each check carries its own.
+    ``checks`` is a tuple of lines; groups given as :class:`Lines` (by
+    :func:`combine`) are packed into line objects on the first access, their
+    ``ok`` decided already. A certificate pickles with its lines.
+    """
+
+    __slots__ = ("_checks", "_groups", "ok", "tolerance")
+
+    def __init__(self, ok: bool, tolerance: float, checks: Sequence[CheckResult] = ()) -> None:
+        self.ok = ok
+        self.tolerance = tolerance
+        self._checks: tuple[CheckResult, ...] | None = tuple(checks)
+        self._groups: tuple[Sequence[CheckResult], ...] = ()
+
+    @classmethod
+    def deferred(
+        cls, ok: bool, tolerance: float, groups: tuple[Sequence[CheckResult], ...]
+    ) -> Certificate:
+        """A certificate whose lines are ``groups`` chained, built on first access."""
+        certificate = cls(ok, tolerance)
+        certificate._checks = None
+        certificate._groups = groups
+        return certificate
+
+    @property
+    def checks(self) -> tuple[CheckResult, ...]:
+        """Every line, in the order of the groups."""
+        if self._checks is None:
+            self._checks = tuple(itertools.chain.from_iterable(self._groups))
+            self._groups = ()
+        return self._checks
+
+    @property
+    def groups(self) -> tuple[Sequence[CheckResult], ...]:
+        """The lines as groups (unbuilt :class:`Lines` stay unbuilt), for :func:`combine`."""
+        return (self._checks,) if self._checks is not None else self._groups
 
     def failures(self) -> list[CheckResult]:
         """The checks that failed."""
         return [c for c in self.checks if not c.ok]
 
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Certificate):
+            return NotImplemented
+        return (self.ok, self.tolerance, self.checks) == (other.ok, other.tolerance, other.checks)
 
-_OK = operator.attrgetter("ok")
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"Certificate(ok={self.ok!r}, tolerance={self.tolerance!r}, checks={self.checks!r})"
+
+    def __reduce__(self) -> tuple[type[Certificate], tuple[bool, float, tuple[CheckResult, ...]]]:
+        return (Certificate, (self.ok, self.tolerance, self.checks))
 
 
 def combine(tolerance: float, *groups: Sequence[CheckResult]) -> Certificate:
-    """Build a certificate from groups of checks."""
-    checks = tuple(itertools.chain.from_iterable(groups))
-    return Certificate(ok=all(map(_OK, checks)), tolerance=tolerance, checks=checks)
+    """Build a certificate from groups of checks (a :class:`Lines` group stays unbuilt)."""
+    ok = all(map(_group_ok, groups))
+    return Certificate.deferred(ok, tolerance, groups)
 
 
 def finite_or_nan(x: float) -> float:

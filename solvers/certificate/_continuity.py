@@ -10,10 +10,12 @@ is reported as a second, failing check.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from functools import partial
 from itertools import repeat
 
 from solvers.certificate._answer import Answer
-from solvers.certificate._checks import CheckResult
+from solvers.certificate._checks import CheckResult, Lines
 from solvers.certificate._promises import Promises
 from solvers.certificate._values import join_notes
 
@@ -46,39 +48,53 @@ def _line(answer: Answer, d: int, j: int, m: int, error: float, note: str) -> Ch
     )
 
 
-def continuity_checks(answer: Answer, order: int) -> list[CheckResult]:
+def _measured(
+    quantity: str, columns: list[list[float]], times: list[float], note: str
+) -> list[CheckResult]:
+    """One line per joint as measured (every knot within its tolerance, none capped)."""
+    n = len(columns[0])
+    at = [int(k) + 1 for k in columns[0]]
+    return list(
+        map(
+            CheckResult, repeat("continuity", n), repeat(quantity, n), repeat(0.0, n),
+            columns[4], columns[4], map(bool, columns[5]), range(n), [times[k] for k in at],
+            at, repeat(note, n), columns[6], columns[7], columns[1],
+        )
+    )  # fmt: skip
+
+
+def continuity_checks(answer: Answer, order: int) -> Sequence[CheckResult]:
     """Derivatives 0..``order`` continuous at every interior breakpoint, per joint."""
     knots = answer.t.size - 2
-    checks: list[CheckResult] = []
     if knots <= 0:
-        return checks
+        return []
     note = _LARGEST.format(knots)
     times = answer.t.tolist()
+    parts: list[Callable[[], list[CheckResult]]] = []
+    ok = True
     for d in range(order + 1):
         _, summary = answer.jumps(d)
         quantity = Promises.quantity(d)
         columns = summary[:9].tolist()  # knot, error, all ok, beyond, gap, ok, tol, scale, capped
         if all(columns[2]) and not any(columns[8]):  # common: one line per joint as measured
-            n = len(columns[0])
-            at = [int(k) + 1 for k in columns[0]]
-            checks += map(
-                CheckResult, repeat("continuity", n), repeat(quantity, n), repeat(0.0, n),
-                columns[4], columns[4], map(bool, columns[5]), range(n), [times[k] for k in at],
-                at, repeat(note, n), columns[6], columns[7], columns[1],
-            )  # fmt: skip
+            ok = ok and all(columns[5])
+            parts.append(partial(_measured, quantity, columns, times, note))
             continue
+        checks: list[CheckResult] = []
         rows = zip(*columns, strict=True)
-        for j, (m, err, all_ok, beyond, gap, ok, tol, scale, capped) in enumerate(rows):
+        for j, (m, err, all_ok, beyond, gap, line_ok, tol, scale, capped) in enumerate(rows):
             m = int(m)
             if capped:
                 line = _line(answer, d, j, m, err, note)
             else:
                 line = CheckResult(
-                    "continuity", quantity, 0.0, gap, gap, bool(ok), j, times[m + 1], m + 1,
+                    "continuity", quantity, 0.0, gap, gap, bool(line_ok), j, times[m + 1], m + 1,
                     note, tol, scale, err,
                 )  # fmt: skip
             checks.append(line)
-            if ok and not all_ok:
+            if line_ok and not all_ok:
                 k = int(beyond)
                 checks.append(_line(answer, d, j, k, float(answer.jumps(d)[0][1, k, j]), _BEYOND))
-    return checks
+        ok = ok and all(c.ok for c in checks)
+        parts.append(partial(list, checks))
+    return Lines(ok, lambda: [line for part in parts for line in part()])

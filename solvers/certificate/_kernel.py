@@ -223,20 +223,22 @@ def extrema(
             if n <= 0:
                 n = 1
                 a[0] = 0.0
-            power = 1.0
-            for i in range(n):
-                b[i] = a[i] * power
-                power *= h
-            count = _stationary(b, n, inner, work)
+            count = 0
+            if n >= 3:  # a linear or constant piece has no stationary point inside
+                power = 1.0
+                for i in range(n):
+                    b[i] = a[i] * power
+                    power *= h
+                count = _stationary(b, n, inner, work)
             for i in range(count + 2):
                 tau = 0.0 if i == 0 else (h if i == 1 else inner[i - 2] * h)
-                v, _ = _horner(a, n, tau)
+                v, s = _horner(a, n, tau)
+                if i == 1:  # the terms' size at the segment's end bounds it everywhere
+                    size[j] = max(size[j], s)
                 if not np.isfinite(v):
                     v = np.inf
                 if v > hi_v[j]:
                     hi_v[j], hi_m[j], hi_tau[j] = v, m, tau
                 if v < lo_v[j]:
                     lo_v[j], lo_m[j], lo_tau[j] = v, m, tau
-            _, s = _horner(a, n, h)
-            size[j] = max(size[j], s)
     return hi_v, hi_m, hi_tau, lo_v, lo_m, lo_tau, size

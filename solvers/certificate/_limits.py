@@ -9,15 +9,16 @@ extremum whatever the rounding. A value near the edge is re-evaluated exactly.
 from __future__ import annotations
 
 import math
-import operator
+from collections.abc import Sequence
 from dataclasses import replace
+from functools import partial
 from itertools import repeat
 
 import numpy as np
 from numpy.typing import NDArray
 
 from solvers.certificate._answer import Answer
-from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult, finite_or_nan
+from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult, Lines, finite_or_nan
 from solvers.certificate._promises import Promises
 
 __all__ = ["limit_checks", "position_bound_checks"]
@@ -58,27 +59,34 @@ def _discontinuity(answer: Answer, joint: int, below: int) -> CheckResult | None
 _NOTE = "max |value| over the whole motion; residual: how far actual + error exceeds the limit"
 
 
-def limit_checks(answer: Answer, d: int, limit: NDArray[np.float64]) -> list[CheckResult]:
+def _measured(
+    quantity: str, limit: NDArray[np.float64], rows: NDArray[np.float64]
+) -> list[CheckResult]:
+    """One line per joint as measured (every joint limited, nothing jumps, no exact look)."""
+    peaks, times, _, _, errors, tols, scales, _, over, ok = rows.tolist()
+    n = len(peaks)
+    return list(
+        map(
+            CheckResult, repeat("limit", n), repeat(quantity, n), limit.tolist(), peaks, over,
+            map(bool, ok), range(n), times, repeat(None, n), repeat(_NOTE, n), tols, scales,
+            errors,
+        )
+    )  # fmt: skip
+
+
+def limit_checks(answer: Answer, d: int, limit: NDArray[np.float64]) -> Sequence[CheckResult]:
     """``max |q_j^(d)| <= limit_j`` for every joint with a finite limit."""
     rows = answer.limit_rows[d]
-    peaks, times, segments, taus, errors, tols, scales, near = rows.tolist()
-    bounds = limit.tolist()
+    measured, all_ok = answer.limit_flags[d]
     quantity = Promises.quantity(d)
+    if measured:  # the common case (the survey's flag): every line as measured
+        return Lines(bool(all_ok), partial(_measured, quantity, limit, rows))
+    peaks, times, segments, taus, errors, tols, scales, near, _, _ = rows.tolist()
+    bounds = limit.tolist()
     smooth = True
     if answer.t.size > 2 and d > 0:
         smooth = all(answer.continuous(e) for e in range(d))
     finite = [math.isfinite(b) for b in bounds]
-    if smooth and not any(near) and all(finite) and all(map(math.isfinite, peaks)):
-        # the common case: every joint limited, nothing jumps, no exact evaluation needed
-        over = [max(0.0, p + e - b) for p, e, b in zip(peaks, errors, bounds, strict=True)]
-        n = len(bounds)
-        return list(
-            map(
-                CheckResult, repeat("limit", n), repeat(quantity, n), bounds, peaks, over,
-                map(operator.le, over, tols), range(n), times, repeat(None, n),
-                repeat(_NOTE, n), tols, scales, errors,
-            )
-        )  # fmt: skip
     smooth_joint = [True] * limit.size
     if not smooth:
         planes = [answer.jumps(e)[1][2] for e in range(d)]

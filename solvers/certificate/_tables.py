@@ -162,15 +162,17 @@ def limit_table(
     limit: NDArray[np.float64],
     rule: tuple[float, float],
 ) -> NDArray[np.float64]:
-    """Rows (peak, time, segment, tau, error, tolerance, scale, near) per joint.
+    """Rows (peak, time, segment, tau, error, tolerance, scale, near, excess, ok) per joint.
 
     ``rule``: base tolerance and the extremum error factor. ``near``: the float
-    bound cannot decide ``ok`` (the caller evaluates that extremum exactly).
+    bound cannot decide ``ok`` (the caller evaluates that extremum exactly);
+    ``excess = max(0, peak + error - limit)`` and ``ok = excess <= tolerance``
+    as measured (final unless ``near`` or a lower derivative jumps).
     """
     base, factor = rule
     hi, hi_m, hi_tau, lo, lo_m, lo_tau, size = extrema(t, c, d)
     dof = limit.size
-    out = np.zeros((8, dof))
+    out = np.zeros((10, dof))
     for j in range(dof):
         upper = hi[j] >= -lo[j]
         peak = hi[j] if upper else -lo[j]
@@ -183,6 +185,9 @@ def limit_table(
         out[4, j], out[5, j], out[6, j] = error, tol, scale
         near = np.isfinite(peak) and abs(peak + error - limit[j] - tol) <= 2.0 * error
         out[7, j] = 1.0 if near else 0.0
+        excess = max(0.0, peak + error - limit[j])
+        out[8, j] = excess
+        out[9, j] = 1.0 if excess <= tol else 0.0
     return out
 
 
@@ -204,6 +209,7 @@ def survey(
     NDArray[np.float64],
     NDArray[np.float64],
     NDArray[np.float64],
+    NDArray[np.float64],
 ]:
     """Every table of one answer in one call: scales, values, jump planes and summaries, limits.
 
@@ -214,7 +220,11 @@ def survey(
     the motion's duration; ``jump_orders``: derivatives 0 .. jump_orders - 1 get
     jump planes; ``limit_orders``, ``bounds``: the orders with limits and the
     limits (L, dof). Returns the request's scales ``R_d``, the value table, the
-    jump planes and summaries and the limit tables.
+    jump planes and summaries, the limit tables and per limit order
+    ``(measured, all ok)``: ``measured`` = 1 when its lines stand as measured
+    (every joint's limit and peak finite, no peak near the edge, and no lower
+    derivative with a knot beyond its tolerance or marked for an exact look),
+    ``all ok`` = every joint's ``ok`` row.
     """
     base, factor, extremum, precision = rule[0], rule[1], rule[2], rule[3]
     points = (times, joints, orders, expected)
@@ -228,7 +238,22 @@ def survey(
         cap = caps[min(d, caps.size - 1)]
         planes[d] = jump_table(t, c, d, (base, factor, precision, cap))
         summaries[d] = jump_summary(planes[d])
-    tables = np.zeros((limit_orders.size, 8, dof))
+    tables = np.zeros((limit_orders.size, 10, dof))
+    flags = np.zeros((limit_orders.size, 2))
     for i in range(limit_orders.size):
-        tables[i] = limit_table(t, c, limit_orders[i], bounds[i], (base, extremum))
-    return scales, values, planes, summaries, tables
+        d = limit_orders[i]
+        table = limit_table(t, c, d, bounds[i], (base, extremum))
+        tables[i] = table
+        measured = True
+        for j in range(dof):
+            if not (np.isfinite(bounds[i, j]) and np.isfinite(table[0, j])) or table[7, j]:
+                measured = False
+        if segments > 1:
+            for e in range(min(d, jump_orders)):
+                for m in range(segments - 1):
+                    for j in range(dof):
+                        if planes[e, 2, m, j] == 0.0 or planes[e, 7, m, j] != 0.0:
+                            measured = False
+        flags[i, 0] = 1.0 if measured else 0.0
+        flags[i, 1] = 1.0 if np.all(table[9] == 1.0) else 0.0
+    return scales, values, planes, summaries, tables, flags

@@ -15,7 +15,7 @@ from itertools import repeat
 import numpy as np
 
 from solvers.certificate._answer import Answer
-from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult
+from solvers.certificate._checks import UNIT_ROUNDOFF, CheckResult, Lines
 from solvers.certificate._promises import (
     QUANTITIES,
     BoundaryCondition,
@@ -53,23 +53,33 @@ def _refine(answer: Answer, row: list[float], where: tuple[int, int, int, float]
     return None
 
 
-def _value_checks(
+def _value_lines(
     answer: Answer, kind: str, rows: slice, notes: list[str | None] | None
 ) -> list[CheckResult]:
+    """Every line as measured (no exact look, no cap): one map over the table's columns."""
     times, joints, orders, expected = (col[rows].tolist() for col in answer.points)
+    names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
+    value, residual, tol, scale, error, _, _, ok, _, _ = answer.values[:, rows].tolist()
+    n = len(times)
+    return list(
+        map(
+            CheckResult, repeat(kind, n), names, expected, value, residual, map(bool, ok),
+            joints, times, repeat(None, n), repeat(None, n) if notes is None else notes,
+            tol, scale, error,
+        )
+    )  # fmt: skip
+
+
+def _value_checks(
+    answer: Answer, kind: str, rows: slice, notes: list[str | None] | None
+) -> Sequence[CheckResult]:
     table = answer.values[:, rows]
     refine = table[9].any()
-    names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
     if not refine and not table[6].any():  # the common case: every line as measured
-        value, residual, tol, scale, error, _, _, ok, _, _ = table.tolist()
-        n = len(times)
-        return list(
-            map(
-                CheckResult, repeat(kind, n), names, expected, value, residual, map(bool, ok),
-                joints, times, repeat(None, n), repeat(None, n) if notes is None else notes,
-                tol, scale, error,
-            )
-        )  # fmt: skip
+        ok = bool(table[7].all())
+        return Lines(ok, lambda: _value_lines(answer, kind, rows, notes))
+    times, joints, orders, expected = (col[rows].tolist() for col in answer.points)
+    names = [QUANTITIES[d] if d < len(QUANTITIES) else Promises.quantity(d) for d in orders]
     checks = []
     for i, row in enumerate(zip(*table.tolist(), strict=True)):
         value, residual, tol, scale, error, segment, capped, ok, _, again = row
@@ -103,7 +113,7 @@ def _value_checks(
     return checks
 
 
-def boundary_checks(answer: Answer, boundary: Sequence[BoundaryCondition]) -> list[CheckResult]:
+def boundary_checks(answer: Answer, boundary: Sequence[BoundaryCondition]) -> Sequence[CheckResult]:
     """Every condition the request set at a time: ``q_j^(d)(t) == value``."""
     if not boundary:
         return []
@@ -111,7 +121,7 @@ def boundary_checks(answer: Answer, boundary: Sequence[BoundaryCondition]) -> li
     return _value_checks(answer, "boundary", slice(0, len(boundary)), notes)
 
 
-def via_checks(answer: Answer, vias: list[ViaPoint]) -> list[CheckResult]:
+def via_checks(answer: Answer, vias: list[ViaPoint]) -> Sequence[CheckResult]:
     """Every waypoint the motion must pass: ``q_j(t) == value``."""
     if not vias:
         return []

@@ -66,5 +66,5 @@ def certify_motion(
     traj = motion.trajectory
     certificate = certify(traj.breakpoints, traj.coefficients, motion.promises, tolerance)
     if extra_checks:
-        certificate = combine(tolerance, certificate.checks, extra_checks)
+        certificate = combine(tolerance, *certificate.groups, extra_checks)
     return CertifiedMotion(motion, refuse_unless_ok(certificate, strict=strict))

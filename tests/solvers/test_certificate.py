@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from solvers.certificate import (
     ViaPoint,
     certify,
 )
+from solvers.certificate._checks import Lines
 
 # q(t) = t^2 on [0, 1], then 1 + 2 (t - 1) on [1, 2]: C1, not C2; |v| <= 2, |a| <= 2.
 BREAKS = np.array([0.0, 1.0, 2.0])
@@ -177,3 +179,56 @@ def test_scales_of_promised_times_closer_than_a_power_underflows() -> None:
     assert scales[1] == pytest.approx(1e120, rel=1e-12)
     assert scales[2] == pytest.approx(1e240, rel=1e-12)
     assert scales[3] == math.inf
+
+
+def _random_answer(
+    rng: np.random.Generator, broken: bool
+) -> tuple[np.ndarray, np.ndarray, Promises]:
+    """A random C2 cubic spline per joint, its true promises, or a few of them false."""
+    segments, dof = int(rng.integers(1, 6)), int(rng.integers(1, 4))
+    t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.2, 1.0, segments))])
+    c = rng.normal(size=(segments, dof, 4))
+    for m in range(1, segments):  # make value, slope and curvature continuous
+        h = t[m] - t[m - 1]
+        prev = c[m - 1]
+        c[m, :, 0] = prev[:, 0] + prev[:, 1] * h + prev[:, 2] * h**2 + prev[:, 3] * h**3
+        c[m, :, 1] = prev[:, 1] + 2 * prev[:, 2] * h + 3 * prev[:, 3] * h**2
+        c[m, :, 2] = prev[:, 2] + 3 * prev[:, 3] * h
+    if broken and segments > 1 and rng.random() < 0.5:
+        c[int(rng.integers(1, segments)), int(rng.integers(dof)), int(rng.integers(3))] += 0.1
+    end = t[-1] - t[-2]
+    last = c[-1]
+    boundary = []
+    for j in range(dof):
+        boundary += [BoundaryCondition(0.0, j, 0, float(c[0, j, 0]))]
+        goal = last[j, 0] + last[j, 1] * end + last[j, 2] * end**2 + last[j, 3] * end**3
+        boundary += [BoundaryCondition(float(t[-1]), j, 0, float(goal))]
+    if broken and rng.random() < 0.5:
+        boundary[int(rng.integers(len(boundary)))] = boundary[0]._replace(value=1e3)
+    # limits a little above or (broken) below the true peaks
+    fine = np.linspace(0.0, t[-1], 2001)
+    seg = np.minimum(np.searchsorted(t, fine, side="right") - 1, segments - 1)
+    tau = fine - t[seg]
+    peaks = {}
+    for d in (1, 2):
+        k = np.arange(d, 4)
+        factor = np.array([math.perm(int(i), d) for i in k])
+        values = np.einsum("sjk,sk->sj", c[seg][:, :, d:] * factor, tau[:, None] ** (k - d))
+        peaks[d] = np.abs(values).max(axis=0)
+    scale = 0.5 if broken and rng.random() < 0.5 else 1.5
+    limits = {d: peaks[d] * scale for d in (1, 2)}
+    return t, c, Promises(boundary=boundary, continuity_order=2, limits=limits)
+
+
+@given(st.integers(0, 2**32 - 1), st.booleans())
+def test_deferred_lines_decide_ok_as_the_lines_do(seed: int, broken: bool) -> None:
+    # the certificate decides ok before any line object exists; the lines built later agree
+    t, c, promises = _random_answer(np.random.default_rng(seed), broken)
+    cert = certify(t, c, promises)
+    decided = cert.ok
+    for group in cert.groups:
+        if isinstance(group, Lines):
+            assert group.ok == all(line.ok for line in group)
+    assert decided == all(line.ok for line in cert.checks)
+    again = pickle.loads(pickle.dumps(cert))
+    assert again == cert and again.checks == cert.checks and again.ok == decided
