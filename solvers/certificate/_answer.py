@@ -75,33 +75,34 @@ class Answer:
         self.k = self.c.shape[2]
         self.factor = kernel.bound_factor(self.k)
         limit_orders = sorted(promises.limits)
-        top = max([self.k, *(d + 1 for d in limit_orders)])
+        top = max(self.k, limit_orders[-1] + 1) if limit_orders else self.k
         self.budget = EXACT_BUDGET
         self.boundary_count = len(promises.boundary)
         points = _points(promises)
         self.points = points
         jump_orders = max(promises.continuity_order + 1, max(limit_orders, default=0))
         dof = self.c.shape[1]
-        bounds = np.array([promises.limits[d] for d in limit_orders], dtype=float)
-        bounds = bounds.reshape(len(limit_orders), dof)
+        bounds = np.empty((len(limit_orders), dof))
+        for i, d in enumerate(limit_orders):
+            bounds[i] = promises.limits[d]
         positions = 0.0
         if promises.position_bounds is not None:
             both = np.abs(np.concatenate(promises.position_bounds))
             positions = float(np.max(both[np.isfinite(both)], initial=0.0))
         duration = float(self.t[-1] - self.t[0])
         rule = np.array(
-            [
+            (
                 self.base,
                 self.factor,
-                kernel.bound_factor(self.k, extremum=True),
+                kernel.bound_factor(self.k, True),
                 PRECISION,
                 CAP_FRACTION,
                 positions,
                 top,
                 duration,
-            ]
+            )
         )
-        self.scales, self.values, planes, summaries, limits, flags = tables.survey(
+        self.scales, self.values, planes, summaries, limits, flags, jump_flags = tables.survey(
             self.t,
             self.c,
             *points,
@@ -110,13 +111,14 @@ class Answer:
             np.array(limit_orders, dtype=np.int64),
             bounds,
         )
-        self.caps = CAP_FRACTION * self.scales
         self.limit_rows = dict(zip(limit_orders, limits, strict=True))
         self.limit_flags = dict(zip(limit_orders, flags.tolist(), strict=True))
         self._jumps = {d: (planes[d], summaries[d]) for d in range(jump_orders)}
-        # orders whose knots need no exact look: refined already (one look at every plane)
-        marked: list[bool] = np.any(planes[:, 7], axis=(1, 2)).tolist()
-        self._refined: set[int] = {d for d in range(jump_orders) if not marked[d]}
+        # orders whose knots need no exact look: refined already (the survey looked at every plane)
+        marks = jump_flags.tolist()
+        self._refined: set[int] = {d for d in range(jump_orders) if not marks[d][0]}
+        #: orders whose continuity lines stand as measured (every knot ok, none capped or marked)
+        self.measured_jumps: set[int] = {d for d in range(jump_orders) if marks[d][1]}
         self._continuous: dict[int, bool] = {}
         self._extrema: dict[
             int, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
@@ -164,7 +166,7 @@ class Answer:
         knot left undecided by a spent budget counts as failing.
         """
         if d not in self._jumps:
-            rule = (self.base, self.factor, PRECISION, float(self.caps[min(d, self.caps.size - 1)]))
+            rule = (self.base, self.factor, PRECISION, CAP_FRACTION * self.scale_of(d))
             planes = tables.jump_table(self.t, self.c, d, rule)
             self._jumps[d] = (planes, tables.jump_summary(planes))
         planes, summary = self._jumps[d]

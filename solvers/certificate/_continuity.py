@@ -14,6 +14,9 @@ from collections.abc import Callable, Sequence
 from functools import partial
 from itertools import repeat
 
+import numpy as np
+from numpy.typing import NDArray
+
 from solvers.certificate._answer import Answer
 from solvers.certificate._checks import CheckResult, Lines
 from solvers.certificate._promises import Promises
@@ -49,9 +52,10 @@ def _line(answer: Answer, d: int, j: int, m: int, error: float, note: str) -> Ch
 
 
 def _measured(
-    quantity: str, columns: list[list[float]], times: list[float], note: str
+    quantity: str, summary: NDArray[np.float64], times: list[float], note: str
 ) -> list[CheckResult]:
     """One line per joint as measured (every knot within its tolerance, none capped)."""
+    columns = summary[:9].tolist()  # knot, error, all ok, beyond, gap, ok, tol, scale, capped
     n = len(columns[0])
     at = [int(k) + 1 for k in columns[0]]
     return list(
@@ -75,10 +79,13 @@ def continuity_checks(answer: Answer, order: int) -> Sequence[CheckResult]:
     for d in range(order + 1):
         _, summary = answer.jumps(d)
         quantity = Promises.quantity(d)
+        if d in answer.measured_jumps:  # common (the survey's flag): one line per joint, every ok
+            parts.append(partial(_measured, quantity, summary, times, note))
+            continue
         columns = summary[:9].tolist()  # knot, error, all ok, beyond, gap, ok, tol, scale, capped
-        if all(columns[2]) and not any(columns[8]):  # common: one line per joint as measured
+        if all(columns[2]) and not any(columns[8]):  # after an exact look: as measured
             ok = ok and all(columns[5])
-            parts.append(partial(_measured, quantity, columns, times, note))
+            parts.append(partial(_measured, quantity, summary, times, note))
             continue
         checks: list[CheckResult] = []
         rows = zip(*columns, strict=True)

@@ -14,6 +14,8 @@ the exact point, ``S = sum_k |a_k| |tau|^k`` its terms' size (Horner's
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -23,6 +25,7 @@ from solvers.certificate._checks import UNIT_ROUNDOFF
 __all__ = ["bound_factor", "evaluate", "extrema", "jumps"]
 
 
+@functools.cache
 def bound_factor(k: int, extremum: bool = False) -> float:
     """The factor of ``S`` in the error bound of a value of a K-coefficient polynomial.
 
@@ -224,7 +227,15 @@ def extrema(
                 n = 1
                 a[0] = 0.0
             count = 0
-            if n >= 3:  # a linear or constant piece has no stationary point inside
+            if n == 3:  # a quadratic: its one stationary point, as _stationary computes it
+                slope = a[1] * h
+                curve = a[2] * (h * h) * 2.0
+                if curve != 0.0:
+                    root = -slope / curve
+                    if 0.0 < root < 1.0:
+                        inner[0] = root
+                        count = 1
+            elif n > 3:  # a linear or constant piece has no stationary point inside
                 power = 1.0
                 for i in range(n):
                     b[i] = a[i] * power

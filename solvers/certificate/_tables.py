@@ -210,6 +210,7 @@ def survey(
     NDArray[np.float64],
     NDArray[np.float64],
     NDArray[np.float64],
+    NDArray[np.float64],
 ]:
     """Every table of one answer in one call: scales, values, jump planes and summaries, limits.
 
@@ -224,7 +225,10 @@ def survey(
     ``(measured, all ok)``: ``measured`` = 1 when its lines stand as measured
     (every joint's limit and peak finite, no peak near the edge, and no lower
     derivative with a knot beyond its tolerance or marked for an exact look),
-    ``all ok`` = every joint's ``ok`` row.
+    ``all ok`` = every joint's ``ok`` row; and per jump order ``(marked,
+    measured)``: ``marked`` = 1 when a knot is marked for an exact look,
+    ``measured`` = 1 when none is and every knot of every joint is within its
+    tolerance with no reported knot capped (its lines stand as measured).
     """
     base, factor, extremum, precision = rule[0], rule[1], rule[2], rule[3]
     points = (times, joints, orders, expected)
@@ -234,10 +238,22 @@ def survey(
     segments, dof = c.shape[0], c.shape[1]
     planes = np.zeros((jump_orders, 8, max(segments - 1, 0), dof))
     summaries = np.zeros((jump_orders, 10, dof))
+    jump_flags = np.zeros((jump_orders, 2))
     for d in range(jump_orders):
         cap = caps[min(d, caps.size - 1)]
         planes[d] = jump_table(t, c, d, (base, factor, precision, cap))
         summaries[d] = jump_summary(planes[d])
+        marked = False
+        for m in range(segments - 1):
+            for j in range(dof):
+                if planes[d, 7, m, j] != 0.0:
+                    marked = True
+        measured = not marked
+        for j in range(dof):
+            if summaries[d, 2, j] == 0.0 or summaries[d, 8, j] != 0.0:
+                measured = False
+        jump_flags[d, 0] = 1.0 if marked else 0.0
+        jump_flags[d, 1] = 1.0 if measured else 0.0
     tables = np.zeros((limit_orders.size, 10, dof))
     flags = np.zeros((limit_orders.size, 2))
     for i in range(limit_orders.size):
@@ -256,4 +272,4 @@ def survey(
                             measured = False
         flags[i, 0] = 1.0 if measured else 0.0
         flags[i, 1] = 1.0 if np.all(table[9] == 1.0) else 0.0
-    return scales, values, planes, summaries, tables, flags
+    return scales, values, planes, summaries, tables, flags, jump_flags

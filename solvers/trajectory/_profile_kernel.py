@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from solvers._numba import numba
 from solvers.trajectory._profile_phases import fixed_time_from, minimum_time_from
-from solvers.trajectory._profile_ramps import MAX_PHASES
+from solvers.trajectory._profile_ramps import MAX_PHASES, brake, peak_speed
 from solvers.trajectory._profile_stack import stack_states
 from solvers.trajectory._profile_sync import (
     AT_LEAST,
@@ -60,9 +60,11 @@ __all__ = [
     "SLOWEST",
     "TOO_SHORT",
     "fixed_time_phases",
+    "goal_over",
     "minimum_time_phases",
     "plan_states",
     "plan_two_state",
+    "promise_columns",
     "solve_states",
     "solve_two_state",
     "stack_phases",
@@ -197,6 +199,89 @@ def plan_two_state(
     return plan_states(start, goal, v0, vf, zero, zero, vmax, amax, jmax, mode, duration, t0)
 
 
+@_jit
+def goal_over(
+    vf: FloatArray, af: FloatArray, vmax: FloatArray, amax: FloatArray, jmax: FloatArray
+) -> tuple[int, int]:
+    """The first goal value beyond its limit (1e-12 relative): ``(kind, joint)``, else (-1, -1).
+
+    Kinds: 0 the velocity, 1 the acceleration, 2 the velocity before the last jerk
+    arc ``v - a |a| / (2 jerk)`` (beyond ``vmax``: only reachable through it).
+    In that order of kinds, then joints (NaN is never beyond).
+    """
+    slack = 1.0 + 1e-12
+    for kind in range(3):
+        for q in range(vf.size):
+            if kind == 0:
+                over = abs(vf[q]) > vmax[q] * slack
+            elif kind == 1:
+                over = abs(af[q]) > amax[q] * slack
+            else:
+                coming = vf[q] - af[q] * abs(af[q]) / (2.0 * jmax[q])
+                over = abs(coming) > vmax[q] * slack
+            if over:
+                return kind, q
+    return -1, -1
+
+
+@_jit
+def promise_columns(
+    start: FloatArray,
+    goal: FloatArray,
+    v0: FloatArray,
+    vf: FloatArray,
+    a0: FloatArray,
+    af: FloatArray,
+    vmax: FloatArray,
+    amax: FloatArray,
+    jmax: FloatArray,
+    arrival: FloatArray,
+    t0: float,
+    orders: int,
+) -> tuple[
+    FloatArray, NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, FloatArray
+]:
+    """A two-state motion's boundary promises as columns, and the limits to promise.
+
+    Columns ``(times, joints, orders, values)``, joint by joint, for each order
+    ``d < orders`` the start at ``t0`` and the goal at ``t0 + arrival``, all
+    copied from the request. Then the velocity and acceleration bounds: the
+    limits, except for a joint whose start needs a brake (outside its limits or
+    heading out of them), whose bound is the largest of the limit, its start
+    and the brake's own peak (velocity, times ``1 + 1e-12``) and of the limit
+    and its start (acceleration); such a joint is one where a bound differs
+    from its limit, or the brake's phase count is non-zero (``braked``, 0/1).
+    """
+    dof = start.size
+    size = 2 * orders * dof
+    times = np.empty(size)
+    joints = np.empty(size, dtype=np.int64)
+    derivs = np.empty(size, dtype=np.int64)
+    values = np.empty(size)
+    i = 0
+    for q in range(dof):
+        for d in range(orders):
+            first = start[q] if d == 0 else (v0[q] if d == 1 else a0[q])
+            last = goal[q] if d == 0 else (vf[q] if d == 1 else af[q])
+            times[i], joints[i], derivs[i], values[i] = t0, q, d, first
+            times[i + 1], joints[i + 1], derivs[i + 1] = t0 + arrival[q], q, d
+            values[i + 1] = last
+            i += 2
+    vbound = vmax.copy()
+    abound = amax.copy()
+    braked = np.zeros(dof)
+    table = np.zeros((MAX_PHASES, 3))
+    for q in range(dof):
+        count = brake(table, v0[q], a0[q], vmax[q], amax[q], jmax[q])
+        if count == 0:
+            continue
+        braked[q] = 1.0
+        peak = max(abs(v0[q]), peak_speed(table, 0, count, v0[q]))
+        vbound[q] = max(vmax[q], peak * (1.0 + 1e-12))
+        abound[q] = max(amax[q], abs(a0[q]))
+    return times, joints, derivs, values, vbound, abound, braked
+
+
 def warm_up() -> None:
     """Compile (or load from numba's cache) the kernels with the types the planner uses."""
     one = np.ones(1)
@@ -212,3 +297,5 @@ def warm_up() -> None:
                 plan_states(
                     np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), mode, 10.0, 0.0
                 )
+            goal_over(v, v, one, one, np.full(1, jerk))
+            promise_columns(np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), one, 0.0, 3)

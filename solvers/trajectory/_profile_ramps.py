@@ -72,10 +72,12 @@ def _peak(dv: float, a_s: float, a_e: float, amax: float, j: float) -> tuple[flo
     """
     x = j * dv + 0.5 * (a_s * a_s + a_e * a_e)
     lowest = max(a_s, a_e)
-    slack = 1e-12 * max(amax, abs(lowest))
+    r = math.sqrt(max(x, 0.0))
+    # rounding slack on the scale of the accelerations at hand (not of amax: a ramp whose
+    # peak is far below 1e-12 amax, e.g. a 1e-45 m move, must not be rounded to no ramp)
+    slack = 1e-12 * max(r, abs(lowest))
     if x < -1e-12 * (j * abs(dv) + 0.5 * (a_s * a_s + a_e * a_e)):
         return math.nan, math.nan
-    r = math.sqrt(max(x, 0.0))
     if -r >= lowest - slack:
         p = max(-r, lowest)
     elif r >= lowest - slack:

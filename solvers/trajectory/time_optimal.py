@@ -26,13 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.budget import Budget
-from solvers.certificate import BoundaryCondition, Promises
+from solvers.certificate import BoundaryTable, Promises
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory import _profile_kernel as kernel
 from solvers.trajectory._path_timing import time_optimal_path
 from solvers.trajectory._phase import line_move
 from solvers.trajectory._ppoly import PiecewisePolynomial
-from solvers.trajectory._profile_ramps import brake, peak_speed
 from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.result import MotionResult
 from solvers.trajectory.spec import TrajectorySpec
@@ -160,29 +159,32 @@ class JointLimits:
         ]
 
 
+_GOAL_KINDS = (
+    ("velocities", "limits.velocity"),
+    ("accelerations", "limits.acceleration"),
+    (
+        "accelerations",
+        "limits.velocity (the velocity before the last jerk arc, v - a|a| / (2 jerk))",
+    ),
+)
+
+
 def _check_goal(goal: State, limits: JointLimits) -> None:
     """A goal state outside the limits (or one only reachable through them) is infeasible."""
     vmax, amax, jmax = limits.velocity, limits.acceleration, limits.jerk
-    coming = goal.velocity - goal.acceleration * np.abs(goal.acceleration) / (2.0 * jmax)
-    for name, values, bound, what in (
-        ("velocities", goal.velocity, vmax, "limits.velocity"),
-        ("accelerations", goal.acceleration, amax, "limits.acceleration"),
-        (
-            "accelerations",
-            coming,
-            vmax,
-            "limits.velocity (the velocity before the last jerk arc, v - a|a| / (2 jerk))",
-        ),
-    ):
-        over = np.abs(values) > bound * (1.0 + 1e-12)
-        if over.any():
-            j = int(np.argmax(over))
-            raise Infeasible(
-                f"joint {j}: the goal {name}[1][{j}] cannot be reached within {what}[{j}] = "
-                f"{bound[j]:g} (value {values[j]:g})",
-                loc=(name, 1, j),
-                extras={"joint": j, "value": float(values[j]), "limit": float(bound[j])},
-            )
+    kind, j = kernel.goal_over(goal.velocity, goal.acceleration, vmax, amax, jmax)
+    if kind < 0:
+        return
+    name, what = _GOAL_KINDS[kind]
+    bound = float((vmax, amax, vmax)[kind][j])
+    vf, af = float(goal.velocity[j]), float(goal.acceleration[j])
+    value = (vf, af, vf - af * abs(af) / (2.0 * float(jmax[j])))[kind]
+    raise Infeasible(
+        f"joint {j}: the goal {name}[1][{j}] cannot be reached within {what}[{j}] = "
+        f"{bound:g} (value {value:g})",
+        loc=(name, 1, j),
+        extras={"joint": j, "value": value, "limit": bound},
+    )
 
 
 def time_optimal_two_state(
@@ -428,6 +430,27 @@ class _Move:
         return trial, found
 
 
+def _columns(
+    start: State, goal: State, arrival: FloatArray, t0: float, limits: JointLimits, orders: int
+) -> tuple[
+    FloatArray, NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, FloatArray
+]:
+    return kernel.promise_columns(
+        start.position,
+        goal.position,
+        start.velocity,
+        goal.velocity,
+        start.acceleration,
+        goal.acceleration,
+        limits.velocity,
+        limits.acceleration,
+        limits.jerk,
+        np.ascontiguousarray(arrival, dtype=float),
+        float(t0),
+        orders,
+    )
+
+
 def braked_bounds(start: State, limits: JointLimits) -> tuple[FloatArray, FloatArray, list[int]]:
     """Velocity and acceleration bounds to promise, and the joints that start outside the limits.
 
@@ -435,20 +458,10 @@ def braked_bounds(start: State, limits: JointLimits) -> tuple[FloatArray, FloatA
     first; over the brake its velocity may still exceed the limit: its bound is
     the largest of the limit, the start and the brake's own peak.
     """
-    vbound, abound = limits.velocity.copy(), limits.acceleration.copy()
-    braked: list[int] = []
-    table = np.zeros((kernel.MAX_PHASES, 3))
-    for j in range(start.position.size):
-        v0, a0 = float(start.velocity[j]), float(start.acceleration[j])
-        vmax, amax, jmax = float(vbound[j]), float(abound[j]), float(limits.jerk[j])
-        count = brake(table, v0, a0, vmax, amax, jmax)
-        if count == 0:
-            continue
-        braked.append(j)
-        peak = max(abs(v0), peak_speed(table, 0, count, v0))
-        vbound[j] = max(vmax, peak * (1.0 + 1e-12))
-        abound[j] = max(amax, abs(a0))
-    return vbound, abound, braked
+    *_, vbound, abound, braked = _columns(
+        start, start, np.zeros(start.position.size), 0.0, limits, 0
+    )
+    return vbound, abound, np.flatnonzero(braked).tolist()
 
 
 def _promises(
@@ -456,25 +469,19 @@ def _promises(
 ) -> tuple[Promises, list[int]]:
     """Boundary states from the request at each joint's arrival time, and the limits.
 
-    End accelerations are promised only for jerk-limited profiles.
+    End accelerations are promised only for jerk-limited profiles. The
+    conditions are one :class:`BoundaryTable` of columns, joint by joint: for
+    each order, the start at ``t0`` and the goal at the joint's arrival
+    (``kernel.promise_columns``, which also brakes the starts for the bounds).
     """
     jerk_limited = limits.jerk_limited
-    bc = BoundaryCondition
-    ends = (t0 + arrival).tolist()
-    boundary: list[BoundaryCondition] = []
     count = 3 if jerk_limited else 2  # without a jerk limit the acceleration steps at the ends
-    for j, t in enumerate(ends):
-        for d, (s, g) in enumerate(
-            (
-                (start.position, goal.position),
-                (start.velocity, goal.velocity),
-                (start.acceleration, goal.acceleration),
-            )[:count]
-        ):
-            boundary += (bc(t0, j, d, float(s[j])), bc(t, j, d, float(g[j])))
-    vbound, abound, braked = braked_bounds(start, limits)
+    times, joints, orders, values, vbound, abound, braked = _columns(
+        start, goal, arrival, t0, limits, count
+    )
+    boundary = BoundaryTable(times, joints, orders, values, [None] * times.size)
     bounds = {1: vbound, 2: abound}
     if jerk_limited:
         bounds[3] = limits.jerk
     promises = Promises(boundary=boundary, continuity_order=2 if jerk_limited else 1, limits=bounds)
-    return promises, braked
+    return promises, np.flatnonzero(braked).tolist()
