@@ -28,6 +28,7 @@ from collections.abc import Callable
 import numpy as np
 
 from bench._report import target
+from solvers.errors import WaypathError
 from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory.compiled import geometric_path
 
@@ -41,6 +42,21 @@ def _median_time(fn: Callable[[], object], repeats: int) -> float:
         fn()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def _alternating(
+    first: Callable[[], object], second: Callable[[], object], repeats: int
+) -> tuple[float, float]:
+    """Median times of ``first`` and ``second`` called in alternation (the same load on both)."""
+    one, two = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        first()
+        middle = time.perf_counter()
+        second()
+        one.append(middle - start)
+        two.append(time.perf_counter() - middle)
+    return statistics.median(one), statistics.median(two)
 
 
 def _moves(count: int, seed: int = 0) -> list[dict[str, np.ndarray]]:
@@ -133,12 +149,18 @@ def _ruckig_table(quick: bool) -> list[str]:
     rows = [
         "| profile | moves | max rel. duration diff vs ruckig | ruckig [us] | "
         "ours: trajectory [us] | ratio | ours: planner [us] | ratio | "
-        "ours: planner + certificate [us] | ratio |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "ours: planner + certificate [us] | ratio | certificate / planner |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for jerk in (False, True):
         diffs: list[float] = []
-        times: dict[str, list[float]] = {"ruckig": [], "kernel": [], "planner": [], "cert": []}
+        times: dict[str, list[float]] = {
+            "ruckig": [],
+            "kernel": [],
+            "planner": [],
+            "cert": [],
+            "certificate": [],
+        }
         for move in moves:
             spec = _ours(move, jerk)
             call = _ruckig_call(move, jerk)
@@ -150,10 +172,15 @@ def _ruckig_table(quick: bool) -> list[str]:
             diffs.append(abs(ours - theirs) / theirs)
             times["ruckig"].append(_median_time(call, repeats))
             times["kernel"].append(_median_time(kernel_call, repeats))
-            times["planner"].append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
-            times["cert"].append(
-                _median_time(lambda spec=spec: certify_motion(plan_trajectory(spec)), repeats)
+            motion = plan_trajectory(spec)
+            planner, certificate = _alternating(
+                lambda spec=spec: plan_trajectory(spec),  # type: ignore[misc]
+                lambda motion=motion: certify_motion(motion),  # type: ignore[misc]
+                repeats,
             )
+            times["planner"].append(planner)
+            times["cert"].append(planner + certificate)
+            times["certificate"].append(certificate)
         us = {k: statistics.median(v) * 1e6 for k, v in times.items()}
         r = us["ruckig"]
         name = "double-S (v, a, j)" if jerk else "trapezoid (v, a)"
@@ -164,17 +191,14 @@ def _ruckig_table(quick: bool) -> list[str]:
             limit=10.0,
             unit="x",
         )
-        target(
-            "limits",
-            f"{name}: certificate / planner",
-            value=(us["cert"] - us["planner"]) / us["planner"],
-            limit=1.0,
-            unit="x",
+        share = statistics.median(
+            c / p for c, p in zip(times["certificate"], times["planner"], strict=True)
         )
+        target("limits", f"{name}: certificate / planner", value=share, limit=1.0, unit="x")
         rows.append(
             f"| {name} | {len(moves)} | {max(diffs):.2e} | {r:.2f} | {us['kernel']:.2f} | "
             f"{us['kernel'] / r:.1f}x | {us['planner']:.1f} | {us['planner'] / r:.0f}x | "
-            f"{us['cert']:.0f} | {us['cert'] / r:.0f}x |"
+            f"{us['cert']:.0f} | {us['cert'] / r:.0f}x | {share:.2f}x |"
         )
     rtb_ratio, rtb_t, ours_t = [], [], []
     for move in moves:
@@ -323,20 +347,35 @@ def _any_state_calls(
     return theirs, lambda: kernel.plan_states(*args, code, 0.0, 0.0)
 
 
+def _any_state_spec(move: dict[str, np.ndarray], mode: str) -> TrajectorySpec:
+    """The same move as a planner request (what ``/v1/trajectories`` hands the planner)."""
+    return TrajectorySpec(
+        method="time_optimal",
+        waypoints=np.vstack([move["start"], move["goal"]]),
+        velocities=np.vstack([move["v0"], move["vf"]]),
+        accelerations=np.vstack([move["a0"], move["af"]]),
+        max_velocity=move["v"],
+        max_acceleration=move["a"],
+        max_jerk=move["j"],
+        sync=mode,
+    )
+
+
 def _any_state_table(quick: bool) -> list[str]:
     """Our profiles from any state against ruckig's (durations, time per trajectory)."""
     moves = _any_state_moves(20 if quick else 200)
     repeats = 5 if quick else 15
     rows = [
         "| sync | moves ruckig solves | equal to 1e-6 | max rel. diff (equal ones) | ours later "
-        "(blocked) | ruckig [us] | ours: trajectory [us] | ratio |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "(blocked) | ruckig [us] | ours: trajectory [us] | ratio | ours: planner [us] | ratio |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for mode in ("none", "time"):
-        solved = equal = later = 0
+        solved = equal = later = refused = 0
         worst = 0.0
         t_theirs: list[float] = []
         t_ours: list[float] = []
+        t_planner: list[float] = []
         for move in moves:
             theirs, ours = _any_state_calls(move, mode)
             trajectory = theirs()
@@ -355,12 +394,27 @@ def _any_state_table(quick: bool) -> list[str]:
                 worst = max(worst, diff)
             else:
                 later += 1
+            spec = _any_state_spec(move, mode)
             t_theirs.append(_median_time(theirs, repeats))
             t_ours.append(_median_time(ours, repeats))
+            try:
+                plan_trajectory(spec)
+            except WaypathError:  # refused (e.g. sync none: an early joint's tail too fast)
+                refused += 1
+                continue
+            t_planner.append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
         r, o = statistics.median(t_theirs) * 1e6, statistics.median(t_ours) * 1e6
+        p = statistics.median(t_planner) * 1e6
+        target(
+            "limits",
+            f"any state, sync {mode}: planner / ruckig calculate",
+            value=p / r,
+            limit=10.0,
+            unit="x",
+        )
         rows.append(
             f"| {mode} | {solved} | {equal} | {worst:.2e} | {later} | {r:.2f} | {o:.1f} | "
-            f"{o / r:.0f}x |"
+            f"{o / r:.0f}x | {p:.1f} ({refused} refused) | {p / r:.0f}x |"
         )
     return rows
 

@@ -88,13 +88,15 @@ def jump_table(
     segments, dof, k = c.shape
     a = np.zeros(k)
     out = np.zeros((8, max(segments - 1, 0), dof))
+    fact = 1.0  # d!, as _derivative forms it (the tau^0 coefficient of the d-th derivative)
+    for i in range(d):
+        fact *= d - i
     for m in range(segments - 1):
         h = t[m + 1] - t[m]
         for j in range(dof):
             n = _derivative(c, m, j, d, a)
             left, size = _horner(a, n, h)
-            n = _derivative(c, m + 1, j, d, a)
-            right = a[0] if n > 0 else 0.0
+            right = c[m + 1, j, d] * fact if n > 0 else 0.0
             gap = abs(left - right)
             scale = max(1.0, size, abs(left), abs(right))
             tol = min(base * scale, cap)
