@@ -125,6 +125,10 @@ def jump_summary(planes: NDArray[np.float64]) -> NDArray[np.float64]:
     """
     knots, dof = planes.shape[1], planes.shape[2]
     out = np.zeros((10, dof))
+    if knots == 0:  # no interior knot: nothing jumps (and no plane to read)
+        out[2] = 1.0
+        out[3] = -1.0
+        return out
     for j in range(dof):
         worst, best = 0, -1.0
         ratio_at, ratio = -1, -1.0
