@@ -130,7 +130,7 @@ class PiecewisePolynomial:
         finite = math.isfinite(total) or (np.isfinite(b).all() and np.isfinite(c).all())
         if not finite:
             raise ValueError("breakpoints and coefficients must be finite")
-        if (b[1:] <= b[:-1]).any():
+        if not (b[1] > b[0] if b.size == 2 else bool((b[1:] > b[:-1]).all())):
             raise ValueError("breakpoints must be strictly increasing")
         object.__setattr__(self, "breakpoints", b)
         object.__setattr__(self, "coefficients", c)
