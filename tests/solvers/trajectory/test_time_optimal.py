@@ -420,3 +420,13 @@ def test_time_budget_spent_stops_path_timing() -> None:
     )
     with pytest.raises(SolverTimeout):
         plan_trajectory(spec)
+
+
+@pytest.mark.parametrize("distance", [2.9e-50, 1e-45, 1e-40])
+def test_tiny_jerk_limited_move_keeps_its_jerk_phases(distance: float) -> None:
+    # a ramp peak far below 1e-12 of amax was rounded to no ramp: one piece, jerk 3x its limit
+    spec = _spec([0.0, 0.0], [1.0, distance], j=[1.0, 1.0], sync="none")
+    result = plan_trajectory(spec)
+    minimum = result.extras["minimum_durations"]
+    assert minimum[1] == pytest.approx((32.0 * distance) ** (1.0 / 3.0), rel=1e-12)
+    check_limits(result, {d: np.ones(2) for d in (1, 2, 3)})
