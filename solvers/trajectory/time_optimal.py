@@ -25,13 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from solvers.certificate import BoundaryCondition, Promises
+from solvers.budget import Budget
+from solvers.certificate import BoundaryTable, Promises
 from solvers.errors import Infeasible, InvalidInput
 from solvers.trajectory import _profile_kernel as kernel
 from solvers.trajectory._path_timing import time_optimal_path
 from solvers.trajectory._phase import line_move
 from solvers.trajectory._ppoly import PiecewisePolynomial
-from solvers.trajectory._profile_ramps import brake, peak_speed
 from solvers.trajectory._profiles import Limits1D
 from solvers.trajectory.result import MotionResult
 from solvers.trajectory.spec import TrajectorySpec
@@ -94,7 +94,11 @@ def time_optimal_from_spec(spec: TrajectorySpec) -> MotionResult:
         _refuse_nonzero(
             "accelerations", accelerations, "time_optimal through waypoints starts and ends at rest"
         )
+        if spec.budget is not None:
+            spec.budget.check("time_optimal through waypoints")
         result = time_optimal_path(spec.waypoints, limits.per_joint(), given=given)
+        if spec.budget is not None:
+            spec.budget.check("time_optimal through waypoints (path timing)")
         if given is not None:
             result.notes.append(
                 "times/durations: only the total duration is used; the via times follow from "
@@ -115,6 +119,7 @@ def time_optimal_from_spec(spec: TrajectorySpec) -> MotionResult:
         limits,
         spec.sync,
         given,
+        budget=spec.budget,
     )
 
 
@@ -154,29 +159,32 @@ class JointLimits:
         ]
 
 
+_GOAL_KINDS = (
+    ("velocities", "limits.velocity"),
+    ("accelerations", "limits.acceleration"),
+    (
+        "accelerations",
+        "limits.velocity (the velocity before the last jerk arc, v - a|a| / (2 jerk))",
+    ),
+)
+
+
 def _check_goal(goal: State, limits: JointLimits) -> None:
     """A goal state outside the limits (or one only reachable through them) is infeasible."""
     vmax, amax, jmax = limits.velocity, limits.acceleration, limits.jerk
-    coming = goal.velocity - goal.acceleration * np.abs(goal.acceleration) / (2.0 * jmax)
-    for name, values, bound, what in (
-        ("velocities", goal.velocity, vmax, "limits.velocity"),
-        ("accelerations", goal.acceleration, amax, "limits.acceleration"),
-        (
-            "accelerations",
-            coming,
-            vmax,
-            "limits.velocity (the velocity before the last jerk arc, v - a|a| / (2 jerk))",
-        ),
-    ):
-        over = np.abs(values) > bound * (1.0 + 1e-12)
-        if over.any():
-            j = int(np.argmax(over))
-            raise Infeasible(
-                f"joint {j}: the goal {name}[1][{j}] cannot be reached within {what}[{j}] = "
-                f"{bound[j]:g} (value {values[j]:g})",
-                loc=(name, 1, j),
-                extras={"joint": j, "value": float(values[j]), "limit": float(bound[j])},
-            )
+    kind, j = kernel.goal_over(goal.velocity, goal.acceleration, vmax, amax, jmax)
+    if kind < 0:
+        return
+    name, what = _GOAL_KINDS[kind]
+    bound = float((vmax, amax, vmax)[kind][j])
+    vf, af = float(goal.velocity[j]), float(goal.acceleration[j])
+    value = (vf, af, vf - af * abs(af) / (2.0 * float(jmax[j])))[kind]
+    raise Infeasible(
+        f"joint {j}: the goal {name}[1][{j}] cannot be reached within {what}[{j}] = "
+        f"{bound:g} (value {value:g})",
+        loc=(name, 1, j),
+        extras={"joint": j, "value": value, "limit": bound},
+    )
 
 
 def time_optimal_two_state(
@@ -186,12 +194,15 @@ def time_optimal_two_state(
     sync: str = "time",
     given: tuple[float, float] | None = None,
     t0: float = 0.0,
+    budget: Budget | None = None,
 ) -> MotionResult:
     """Per-joint time-optimal profiles ``start -> goal``, synchronized by ``sync``.
 
     The motion starts at ``t0`` [s]; ``given = (t_0, duration)`` [s] asks for
     exactly that duration from ``t_0`` (all joints arrive together); it is
-    refused when shorter than the slowest joint's minimum.
+    refused when shorter than the slowest joint's minimum. ``budget`` is
+    checked after the kernel and before every further kernel call (the search
+    for a later common duration), raising ``SolverTimeout`` once spent.
     """
     clock = time.perf_counter()
     if sync not in ("time", "phase", "none"):
@@ -219,13 +230,14 @@ def time_optimal_two_state(
                 notes,
                 None,
             )
-    move = _Move(limits, start, goal)
+    move = _Move(limits, start, goal, budget)
     if given is not None:
         mode, total = kernel.GIVEN, given[1]
     else:
         mode, total = (kernel.NONE if sync == "none" else kernel.SLOWEST), 0.0
     t0 = t0 if given is None else given[0]
     status, joint, minimum, breaks, coefficients = move.plan(mode, total, t0)
+    move.check("time_optimal: the joints' profiles")
     if status == kernel.NO_PROFILE:
         raise Infeasible(
             f"joint {joint}: no time-optimal profile reaches the goal state within the limits",
@@ -355,6 +367,12 @@ class _Move:
     limits: JointLimits
     start: State
     goal: State
+    budget: Budget | None = None
+
+    def check(self, phase: str) -> None:
+        """Raise ``SolverTimeout`` when the request's budget is spent."""
+        if self.budget is not None:
+            self.budget.check(phase)
 
     def _states(
         self,
@@ -367,6 +385,7 @@ class _Move:
 
     def solve(self, mode: int, duration: float) -> Solved:
         """The kernel's ``(status, joint, minimum, phases, counts)`` for ``mode``."""
+        self.check("time_optimal: the search for a common duration")
         return kernel.solve_states(*self._states(), *self._limit_arrays(), mode, duration)
 
     def plan(self, mode: int, duration: float, t0: float) -> Planned:
@@ -411,6 +430,27 @@ class _Move:
         return trial, found
 
 
+def _columns(
+    start: State, goal: State, arrival: FloatArray, t0: float, limits: JointLimits, orders: int
+) -> tuple[
+    FloatArray, NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, FloatArray
+]:
+    return kernel.promise_columns(
+        start.position,
+        goal.position,
+        start.velocity,
+        goal.velocity,
+        start.acceleration,
+        goal.acceleration,
+        limits.velocity,
+        limits.acceleration,
+        limits.jerk,
+        np.ascontiguousarray(arrival, dtype=float),
+        float(t0),
+        orders,
+    )
+
+
 def braked_bounds(start: State, limits: JointLimits) -> tuple[FloatArray, FloatArray, list[int]]:
     """Velocity and acceleration bounds to promise, and the joints that start outside the limits.
 
@@ -418,20 +458,10 @@ def braked_bounds(start: State, limits: JointLimits) -> tuple[FloatArray, FloatA
     first; over the brake its velocity may still exceed the limit: its bound is
     the largest of the limit, the start and the brake's own peak.
     """
-    vbound, abound = limits.velocity.copy(), limits.acceleration.copy()
-    braked: list[int] = []
-    table = np.zeros((kernel.MAX_PHASES, 3))
-    for j in range(start.position.size):
-        v0, a0 = float(start.velocity[j]), float(start.acceleration[j])
-        vmax, amax, jmax = float(vbound[j]), float(abound[j]), float(limits.jerk[j])
-        count = brake(table, v0, a0, vmax, amax, jmax)
-        if count == 0:
-            continue
-        braked.append(j)
-        peak = max(abs(v0), peak_speed(table, 0, count, v0))
-        vbound[j] = max(vmax, peak * (1.0 + 1e-12))
-        abound[j] = max(amax, abs(a0))
-    return vbound, abound, braked
+    *_, vbound, abound, braked = _columns(
+        start, start, np.zeros(start.position.size), 0.0, limits, 0
+    )
+    return vbound, abound, np.flatnonzero(braked).tolist()
 
 
 def _promises(
@@ -439,25 +469,19 @@ def _promises(
 ) -> tuple[Promises, list[int]]:
     """Boundary states from the request at each joint's arrival time, and the limits.
 
-    End accelerations are promised only for jerk-limited profiles.
+    End accelerations are promised only for jerk-limited profiles. The
+    conditions are one :class:`BoundaryTable` of columns, joint by joint: for
+    each order, the start at ``t0`` and the goal at the joint's arrival
+    (``kernel.promise_columns``, which also brakes the starts for the bounds).
     """
     jerk_limited = limits.jerk_limited
-    bc = BoundaryCondition
-    ends = (t0 + arrival).tolist()
-    boundary: list[BoundaryCondition] = []
     count = 3 if jerk_limited else 2  # without a jerk limit the acceleration steps at the ends
-    for j, t in enumerate(ends):
-        for d, (s, g) in enumerate(
-            (
-                (start.position, goal.position),
-                (start.velocity, goal.velocity),
-                (start.acceleration, goal.acceleration),
-            )[:count]
-        ):
-            boundary += (bc(t0, j, d, float(s[j])), bc(t, j, d, float(g[j])))
-    vbound, abound, braked = braked_bounds(start, limits)
+    times, joints, orders, values, vbound, abound, braked = _columns(
+        start, goal, arrival, t0, limits, count
+    )
+    boundary = BoundaryTable(times, joints, orders, values, [None] * times.size)
     bounds = {1: vbound, 2: abound}
     if jerk_limited:
         bounds[3] = limits.jerk
     promises = Promises(boundary=boundary, continuity_order=2 if jerk_limited else 1, limits=bounds)
-    return promises, braked
+    return promises, np.flatnonzero(braked).tolist()
