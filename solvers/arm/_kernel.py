@@ -144,16 +144,20 @@ def _scan(
     own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
     own_blocks: NDArray[np.int64],
     self_allowance: float,
-    cap: float,
+    layout: tuple[NDArray[np.int64], NDArray[np.int64], int, int],
+    cap: FloatArray,
     stop: float,
 ) -> FloatArray:
-    """Smallest bounds of one configuration: exact env, other env, exact self, other self.
+    """Smallest bounds of one configuration, one value per column of ``layout``.
 
-    Shapes on one chain frame form a group inside one bounding sphere; a block
-    (one group against one obstacle, or two groups) whose group bound is at
-    least ``cap``, or at least what both columns hold already, is skipped (the
-    skipped bound joins the columns when it is below ``cap``'s side only: each
-    value returned is a lower bound of its column's minimum, exact when below
+    ``layout = (env_col, self_col, loose, columns)``: block ``k`` of the
+    environment (one group against one obstacle) feeds column ``env_col[k]``
+    with its exact pairs and ``env_col[k] + loose`` with the others; self
+    blocks (two groups) likewise through ``self_col``. Shapes on one chain
+    frame form a group inside one bounding sphere; a block whose group bound is
+    at least its columns' ``cap``, or at least what its columns hold already,
+    is skipped (a bound at least ``cap`` joins the block's columns: each value
+    returned is a lower bound of its column's minimum, exact when below
     ``cap``). ``stop``: return as soon as a value falls below it.
     """
     origins, axes, prismatic = chain
@@ -161,24 +165,27 @@ def _scan(
     gframe, glocal, gradius = groups
     env_shape, env_kind, env_rot_t, env_origin, env_dims, env_exact = env
     self_a, self_b, self_exact = own
+    env_col, self_col, loose, columns = layout
     frames = _frames(q, origins, axes, prismatic)
     centres = _points(frames, frame, local)
     gcentres = _points(frames, gframe, glocal)
-    out = np.full(4, np.inf)
+    out = np.full(columns, np.inf)
     for blk in range(env_blocks.shape[0]):
         k0, k1, g = env_blocks[blk, 0], env_blocks[blk, 1], env_blocks[blk, 2]
+        c0 = env_col[blk]
+        c1 = c0 + loose
         gb = _env_bound(k0, gcentres[g], env_kind, env_rot_t, env_origin, env_dims) - gradius[g]
-        if gb >= cap:
-            out[0] = min(out[0], gb)
-            out[1] = min(out[1], gb)
+        if gb >= cap[c0] and gb >= cap[c1]:
+            out[c0] = min(out[c0], gb)
+            out[c1] = min(out[c1], gb)
             continue
         mix = env_blocks[blk, 3]
-        if (mix == 1 or gb >= out[0]) and (mix == 0 or gb >= out[1]):
+        if (mix == 1 or gb >= out[c0]) and (mix == 0 or gb >= out[c1]):
             continue
         for k in range(k0, k1):
             s = env_shape[k]
             d = _env_bound(k, centres[s], env_kind, env_rot_t, env_origin, env_dims) - radius[s]
-            col = 0 if env_exact[k] else 1
+            col = c0 if env_exact[k] else c1
             if d < out[col]:
                 out[col] = d
                 if d < stop:
@@ -186,18 +193,20 @@ def _scan(
     for blk in range(own_blocks.shape[0]):
         k0, k1 = own_blocks[blk, 0], own_blocks[blk, 1]
         ga, gb_ = own_blocks[blk, 2], own_blocks[blk, 3]
+        c0 = self_col[blk]
+        c1 = c0 + loose
         gb = _gap(gcentres[ga], gcentres[gb_]) - gradius[ga] - gradius[gb_] + self_allowance
-        if gb >= cap:
-            out[2] = min(out[2], gb)
-            out[3] = min(out[3], gb)
+        if gb >= cap[c0] and gb >= cap[c1]:
+            out[c0] = min(out[c0], gb)
+            out[c1] = min(out[c1], gb)
             continue
         mix = own_blocks[blk, 4]
-        if (mix == 1 or gb >= out[2]) and (mix == 0 or gb >= out[3]):
+        if (mix == 1 or gb >= out[c0]) and (mix == 0 or gb >= out[c1]):
             continue
         for k in range(k0, k1):
             a, b = self_a[k], self_b[k]
             d = _gap(centres[a], centres[b]) - radius[a] - radius[b] + self_allowance
-            col = 2 if self_exact[k] else 3
+            col = c0 if self_exact[k] else c1
             if d < out[col]:
                 out[col] = d
                 if d < stop:
@@ -218,9 +227,12 @@ def _minima(
     own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
     own_blocks: NDArray[np.int64],
     self_allowance: float,
+    layout: tuple[NDArray[np.int64], NDArray[np.int64], int, int],
 ) -> FloatArray:
-    """:func:`_scan` without cap or stop (exact minima) for every row of ``qs``: ``(N, 4)``."""
-    out = np.empty((qs.shape[0], 4))
+    """:func:`_scan` without cap or stop (exact minima) for every row of ``qs``."""
+    columns = layout[3]
+    cap = np.full(columns, np.inf)
+    out = np.empty((qs.shape[0], columns))
     for n in range(qs.shape[0]):
         out[n] = _scan(
             qs[n],
@@ -232,38 +244,23 @@ def _minima(
             own,
             own_blocks,
             self_allowance,
-            np.inf,
+            layout,
+            cap,
             -np.inf,
         )
     return out
 
 
-@numba.njit(cache=True)
-def _pair(
-    q: FloatArray,
-    chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
-    shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
-    groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
-    env: tuple[
-        NDArray[np.int64], NDArray[np.int64], FloatArray, FloatArray, FloatArray, NDArray[np.bool_]
-    ],
-    env_blocks: NDArray[np.int64],
-    own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
-    own_blocks: NDArray[np.int64],
-    self_allowance: float,
-    cap: float,
-    stop: float,
-) -> tuple[float, float]:
-    """Lower bounds of the environment and self clearance (exact below ``cap``)."""
-    m = _scan(q, chain, shapes, groups, env, env_blocks, own, own_blocks, self_allowance, cap, stop)
-    return min(m[0], m[1]), min(m[2], m[3])
+#: Most intervals one refinement level of :func:`_segment_clear` may hold.
+MAX_INTERVALS = 4096
+#: Most configurations one call of :func:`_segment_clear` may check before it gives up.
+MAX_CHECKS = 20000
 
 
 @numba.njit(cache=True)
 def _segment_clear(
     a: FloatArray,
     b: FloatArray,
-    lever: FloatArray,
     threshold: float,
     sample_threshold: float,
     chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
@@ -276,47 +273,41 @@ def _segment_clear(
     own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
     own_blocks: NDArray[np.int64],
     self_allowance: float,
+    layout: tuple[NDArray[np.int64], NDArray[np.int64], int, int],
+    moving: FloatArray,
 ) -> bool:
     """Prove the straight joint motion ``a -> b`` clears ``threshold``, or say it may not.
 
-    First the points at ``S <= 5 cm`` spacing in bit-reversed order (a collision
-    shows early), then intervals: ``[u, v]`` holds when
-    ``(d_u + d_v - S) / 2 >= threshold`` (environment; ``2 S`` for self pairs,
-    ``S = sum_i lever_i |b_i - a_i| (v - u)``, the sweep bound of the proof);
-    otherwise its midpoint is checked (below ``threshold``: not clear) and both
-    halves are tried. An interval shorter than ``1e-7`` that still fails is a failure.
-    The ``d`` are lower bounds (:func:`_scan`), so ``True`` is a proof. Every
-    point checked must clear ``sample_threshold >= threshold`` (a sampling
-    planner asks a little more of its points, so that few bisections prove the
-    pieces between them).
+    One bound per column of ``layout`` (:attr:`FastCheck.proof_layout`: the
+    environment per chain frame, self pairs per pair of frames), each with its
+    own sweep ``S_c = sum_i moving[c, i] |b_i - a_i| (v - u)`` (``moving[c, i]``:
+    joint ``i``'s lever when joint ``i`` moves column ``c``'s shapes, relative
+    to the other frame for a self pair, else 0); ``[u, v]`` holds when
+    ``(d_u + d_v - S_c) / 2 >= threshold`` for every column (the distances
+    are 1-Lipschitz in the shapes' motion). Coarse to fine: the ends, then level
+    by level the midpoint of every interval not yet proven (so a collision shows
+    at the first level whose spacing is finer than it, as with bit-reversed
+    points, and stretches far from everything are proven by a few long
+    intervals). A checked point below ``sample_threshold >= threshold`` (a
+    sampling planner asks a little more of its points, so that few bisections
+    prove the pieces between them), an interval shorter than ``1e-7`` that
+    still fails, more than ``MAX_INTERVALS`` open intervals or ``MAX_CHECKS``
+    points: not proven. The ``d`` are lower bounds (:func:`_scan`), so ``True``
+    is a proof.
     """
     dof = a.size
-    total = 0.0
-    for i in range(dof):
-        total += lever[i] * abs(b[i] - a[i])
-    cap = threshold + total + 0.05
-    n = 1
-    while total / n > 0.05 and n < 4096:
-        n *= 2
-    env_d = np.empty(n + 1)
-    own_d = np.empty(n + 1)
-    q = np.empty(dof)
-    for step in range(n + 1):
-        # bit-reversed order of 0..n-1, then n
-        if step == n:
-            k = n
-        else:
-            k, rest, bit = 0, step, n >> 1
-            while bit > 0:
-                if rest & 1:
-                    k += bit
-                rest >>= 1
-                bit >>= 1
-        u = k / n
+    columns = layout[3]
+    sweep = np.zeros(columns)
+    for c in range(columns):
         for i in range(dof):
-            q[i] = a[i] + u * (b[i] - a[i])
-        e, o = _pair(
-            q,
+            sweep[c] += moving[c, i] * abs(b[i] - a[i])
+    # a distance of at least threshold + S_c proves any interval whose other end clears
+    cap = threshold + sweep + 1e-9
+    q = np.empty(dof)
+    values = np.empty((64, columns))
+    for k in range(2):
+        values[k] = _scan(
+            a if k == 0 else b,
             chain,
             shapes,
             groups,
@@ -325,30 +316,45 @@ def _segment_clear(
             own,
             own_blocks,
             self_allowance,
+            layout,
             cap,
             sample_threshold,
         )
-        if e < sample_threshold or o < sample_threshold:
+        if values[k].min() < sample_threshold:
             return False
-        env_d[k] = e
-        own_d[k] = o
-    stack = np.empty((256, 6))
-    top = 0
-    for k in range(n):
-        stack[top] = (k / n, (k + 1) / n, env_d[k], env_d[k + 1], own_d[k], own_d[k + 1])
-        top += 1
-        while top > 0:
-            top -= 1
-            u, v, eu, ev, su, sv = stack[top]
-            sweep = total * (v - u)
-            if (eu + ev - sweep) / 2.0 >= threshold and (su + sv - 2.0 * sweep) / 2.0 >= threshold:
+    checks = 2
+    # open intervals of one level: start u and the rows of values at u and at v
+    level_u = np.empty(MAX_INTERVALS)
+    level_i = np.empty((MAX_INTERVALS, 2), np.int64)
+    next_u = np.empty(MAX_INTERVALS)
+    next_i = np.empty((MAX_INTERVALS, 2), np.int64)
+    level_u[0] = 0.0
+    level_i[0, 0], level_i[0, 1] = 0, 1
+    count = 1
+    width = 1.0
+    while count > 0:
+        half = 0.5 * width
+        out = 0
+        for j in range(count):
+            u = level_u[j]
+            iu, iv = level_i[j, 0], level_i[j, 1]
+            holds = True
+            for c in range(columns):
+                if values[iu, c] + values[iv, c] - sweep[c] * width < 2.0 * threshold:
+                    holds = False
+                    break
+            if holds:
                 continue
-            if v - u < 1e-7 or top + 2 > stack.shape[0]:
+            if width < 1e-7 or out + 2 > MAX_INTERVALS or checks >= MAX_CHECKS:
                 return False
-            m = 0.5 * (u + v)
+            if checks == values.shape[0]:
+                grown = np.empty((2 * checks, columns))
+                grown[:checks] = values
+                values = grown
+            m = u + half
             for i in range(dof):
                 q[i] = a[i] + m * (b[i] - a[i])
-            em, sm = _pair(
+            values[checks] = _scan(
                 q,
                 chain,
                 shapes,
@@ -358,14 +364,20 @@ def _segment_clear(
                 own,
                 own_blocks,
                 self_allowance,
+                layout,
                 cap,
                 sample_threshold,
             )
-            if em < sample_threshold or sm < sample_threshold:
+            if values[checks].min() < sample_threshold:
                 return False
-            stack[top] = (u, m, eu, em, su, sm)
-            stack[top + 1] = (m, v, em, ev, sm, sv)
-            top += 2
+            next_u[out], next_i[out, 0], next_i[out, 1] = u, iu, checks
+            next_u[out + 1], next_i[out + 1, 0], next_i[out + 1, 1] = m, checks, iv
+            out += 2
+            checks += 1
+        level_u, next_u = next_u, level_u
+        level_i, next_i = next_i, level_i
+        count = out
+        width = half
     return True
 
 
@@ -435,6 +447,41 @@ class FastCheck:
         self.own_blocks = _blocks(ga[order], gb[order], gb[order], self.own[2])
         self.self_allowance = float(model.self_allowance)
         self.lever = np.ascontiguousarray(arm.lever, dtype=np.float64)
+        self._layouts(arm.dof)
+
+    def _layouts(self, dof: int) -> None:
+        """Column layouts of :func:`_scan`: the four minima, and the proof's per-frame columns.
+
+        Proof columns: one per group (chain frame ``f``) against the obstacles,
+        moved by joints ``i < f``; one per self block (frames ``f < g``), whose
+        distances only change with the motion of frame ``g`` relative to frame
+        ``f``, i.e. by joints ``f <= i < g``. ``moving[c, i]`` is joint ``i``'s
+        lever for column ``c`` (0 when joint ``i`` does not move it).
+        """
+        gframe = self.groups[0]
+        n_env, n_self = self.env_blocks.shape[0], self.own_blocks.shape[0]
+        self.minima_layout = (
+            np.zeros(n_env, np.int64),
+            np.full(n_self, 2, np.int64),
+            1,
+            4,
+        )
+        groups = gframe.size
+        self.proof_layout = (
+            np.ascontiguousarray(self.env_blocks[:, 2], dtype=np.int64),
+            np.arange(groups, groups + n_self, dtype=np.int64),
+            0,
+            groups + n_self,
+        )
+        joint = np.arange(dof)
+        moving = np.zeros((groups + n_self, dof))
+        for g in range(groups):
+            moving[g] = np.where(joint < gframe[g], self.lever, 0.0)
+        for k in range(n_self):
+            pair = gframe[self.own_blocks[k, 2:4]]
+            fa, fb = int(pair.min()), int(pair.max())
+            moving[groups + k] = np.where((joint >= fa) & (joint < fb), self.lever, 0.0)
+        self.moving = moving
 
     def __call__(self, q: FloatArray, threshold: float) -> bool:
         """Tell whether every pair's lower bound at ``q`` is at least ``threshold`` [m]."""
@@ -449,7 +496,8 @@ class FastCheck:
             self.own,
             self.own_blocks,
             self.self_allowance,
-            t,
+            self.minima_layout,
+            np.full(4, t),
             t,
         )
         return bool(m.min() >= t)
@@ -473,6 +521,7 @@ class FastCheck:
                 self.own,
                 self.own_blocks,
                 self.self_allowance,
+                self.minima_layout,
             )
         )
 
@@ -489,7 +538,6 @@ class FastCheck:
             _segment_clear(
                 np.ascontiguousarray(a, dtype=np.float64),
                 np.ascontiguousarray(b, dtype=np.float64),
-                self.lever,
                 float(threshold),
                 float(threshold if sample_threshold is None else sample_threshold),
                 self.chain,
@@ -500,6 +548,8 @@ class FastCheck:
                 self.own,
                 self.own_blocks,
                 self.self_allowance,
+                self.proof_layout,
+                self.moving,
             )
         )
 
@@ -551,6 +601,7 @@ def _warm_check() -> FastCheck:
     check.own_blocks = np.array([[0, 1, 0, 0, 0]], np.int64)
     check.self_allowance = 0.0
     check.lever = np.ones(1)
+    check._layouts(1)
     return check
 
 

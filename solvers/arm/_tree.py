@@ -62,7 +62,6 @@ def _rounds(
     sample_threshold: float,
     rounds: int,
     seed: int,
-    lever: FloatArray,
     chain: tuple[FloatArray, FloatArray, NDArray[np.bool_]],
     shapes: tuple[NDArray[np.int64], FloatArray, FloatArray],
     groups: tuple[NDArray[np.int64], FloatArray, FloatArray],
@@ -73,6 +72,8 @@ def _rounds(
     own: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]],
     own_blocks: NDArray[np.int64],
     self_allowance: float,
+    layout: tuple[NDArray[np.int64], NDArray[np.int64], int, int],
+    moving: FloatArray,
 ) -> tuple[int, int, int]:
     """Up to ``rounds`` rounds; ``(status, node of tree 0, node of tree 1)``, status 1 = met.
 
@@ -94,7 +95,6 @@ def _rounds(
         if not _segment_clear(
             nodes[a, near],
             new,
-            lever,
             threshold,
             sample_threshold,
             chain,
@@ -105,6 +105,8 @@ def _rounds(
             own,
             own_blocks,
             self_allowance,
+            layout,
+            moving,
         ):
             continue
         added = counts[a]
@@ -118,7 +120,6 @@ def _rounds(
             if not _segment_clear(
                 nodes[b, other],
                 nxt,
-                lever,
                 threshold,
                 sample_threshold,
                 chain,
@@ -129,6 +130,8 @@ def _rounds(
                 own,
                 own_blocks,
                 self_allowance,
+                layout,
+                moving,
             ):
                 break
             nodes[b, counts[b]] = nxt
@@ -200,7 +203,6 @@ def tree_connect(
             sample_threshold,
             chunk,
             seed * 100003 + k,
-            check.lever,
             check.chain,
             check.shapes,
             check.groups,
@@ -209,6 +211,8 @@ def tree_connect(
             check.own,
             check.own_blocks,
             check.self_allowance,
+            check.proof_layout,
+            check.moving,
         )
         k += 1
         if status == 1:
