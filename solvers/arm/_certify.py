@@ -19,6 +19,7 @@ itself (Horner) and shares no arithmetic with the planner.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,7 @@ from numpy.typing import NDArray
 from solvers.arm._collision import CollisionModel, Contact
 from solvers.arm._fcl import FCL_TOLERANCE
 from solvers.certificate import CheckResult
+from solvers.errors import SolverTimeout
 
 __all__ = ["ClearanceProof", "prove_clearance", "velocity_roots"]
 
@@ -144,11 +146,15 @@ def prove_clearance(
     *,
     initial_step: float = 0.02,
     max_samples: int = MAX_SAMPLES,
+    deadline: float | None = None,
 ) -> ClearanceProof:
     """Prove ``clearance(t) >= lower_bound`` for every ``t`` of the motion.
 
     ``initial_step`` [m]: the first checked times keep ``S`` below this between
     neighbours; intervals are then bisected where the bound misses ``margin``.
+    ``deadline`` (``time.perf_counter()``): a proof still running then stops with
+    :class:`SolverTimeout` (checked before each round of distances and between
+    FCL measures), never with a bound it has not finished.
     """
     lever = model.arm.lever
     base = np.unique(np.concatenate([breakpoints, velocity_roots(breakpoints, coefficients)]))
@@ -166,8 +172,9 @@ def prove_clearance(
     d_self = np.zeros(times.size)
     done = np.zeros(times.size, dtype=bool)
     while True:
+        _in_time(deadline, times.size)
         q = _evaluate(breakpoints, coefficients, times)
-        d_env, d_self = _distances(model, q, d_env, d_self, done)
+        d_env, d_self = _distances(model, q, d_env, d_self, done, deadline)
         sweep = np.abs(np.diff(q, axis=0)) @ lever
         bound_env = np.minimum(
             (d_env[:-1] + d_env[1:] - sweep) / 2.0, np.minimum(d_env[:-1], d_env[1:])
@@ -216,6 +223,7 @@ def _distances(
     d_env: FloatArray,
     d_self: FloatArray,
     done: NDArray[np.bool_],
+    deadline: float | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Smallest environment and self distances (less FCL's tolerance) at the new times.
 
@@ -228,8 +236,19 @@ def _distances(
     for exact, loose, out, index in ((0, 1, d_env, 0), (2, 3, d_self, 1)):
         best = minima[:, exact].copy()
         for j in np.flatnonzero(minima[:, loose] < best):
+            _in_time(deadline, q.shape[0])
             poses = model.arm.shape_poses(q[todo[j]])[0]
             found = model.split_nearest(poses)[index]
             best[j] = np.inf if found is None else found.distance
         out[todo] = best - FCL_TOLERANCE
     return d_env, d_self
+
+
+def _in_time(deadline: float | None, checked: int) -> None:
+    """Stop the proof with ``solver-timeout`` once ``deadline`` has passed."""
+    if deadline is not None and time.perf_counter() > deadline:
+        raise SolverTimeout(
+            f"the clearance proof did not finish within the time budget ({checked} checked "
+            "times so far)",
+            loc=("time_budget",),
+        )

@@ -396,7 +396,9 @@ class _Search:
             return None
         t1 = time.perf_counter()
         traj = motion.trajectory
-        proof = prove_clearance(self.model, traj.breakpoints, traj.coefficients, self.margin)
+        proof = prove_clearance(
+            self.model, traj.breakpoints, traj.coefficients, self.margin, deadline=self.deadline
+        )
         self.timings["time"] = self.timings.get("time", 0.0) + t1 - t0
         self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t1
         if not (proof.ok and _within_limits(traj, lim.lower, lim.upper)):
@@ -448,7 +450,9 @@ def _timed_and_proven(
             return None
         t1 = time.perf_counter()
         traj = motion.trajectory
-        proof = prove_clearance(model, traj.breakpoints, traj.coefficients, margin)
+        proof = prove_clearance(
+            model, traj.breakpoints, traj.coefficients, margin, deadline=deadline
+        )
         timings["time"] = timings.get("time", 0.0) + t1 - t0
         timings["prove"] = timings.get("prove", 0.0) + time.perf_counter() - t1
         if proof.ok and _within_limits(traj, lim.lower, lim.upper):

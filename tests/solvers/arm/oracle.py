@@ -74,6 +74,20 @@ class Oracle:
                     (prim["type"], pose, np.array(prim["dimensions"], dtype=float))
                 )
 
+    def sphere_index(self, link: str, k: int) -> int:
+        """Pinocchio's index of the ``k``-th collision sphere of ``link`` (URDF order)."""
+        return int(self.geom.getGeometryId(f"{link}_{k}"))
+
+    def self_distance(self, q: np.ndarray, pairs: np.ndarray) -> float:
+        """Smallest signed distance [m] between the sphere pairs ``pairs`` (pinocchio indices)."""
+        import pinocchio as pin
+
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, q)
+        centres = np.array([m.translation for m in self.gdata.oMg])
+        a, b = pairs[:, 0], pairs[:, 1]
+        gaps = np.linalg.norm(centres[a] - centres[b], axis=1) - self.radius[a] - self.radius[b]
+        return float(gaps.min())
+
     def distance(self, q: np.ndarray) -> float:
         """Smallest signed distance [m] of any sphere to any obstacle at ``q``."""
         import pinocchio as pin

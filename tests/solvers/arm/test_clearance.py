@@ -63,3 +63,30 @@ def test_a_motion_through_an_obstacle_is_not_proven_clear() -> None:
     assert distances.min() < 0.0
     assert not proof.ok
     assert proof.lower_bound <= distances.min() + 1e-9
+
+
+def test_a_proof_past_its_deadline_stops_with_solver_timeout() -> None:
+    import time
+
+    from solvers.errors import SolverTimeout
+
+    need_data()
+    world, start, goal = problem("table_pick", 1)
+    arm = arm_preset("panda")
+    model = CollisionModel(arm, scene_from_spec(MoveItScene.model_validate(world)))
+    coefficients = np.zeros((1, 7, 2))
+    coefficients[0, :, 0] = start
+    coefficients[0, :, 1] = goal - start
+    breakpoints = np.array([0.0, 1.0])
+    with pytest.raises(SolverTimeout, match="clearance proof did not finish"):
+        prove_clearance(model, breakpoints, coefficients, 0.0, deadline=time.perf_counter())
+    # with time left the same proof finishes (the straight line is clear here)
+    assert prove_clearance(
+        model, breakpoints, coefficients, 0.0, deadline=time.perf_counter() + 60.0
+    ).ok
+    # the planner hands its budget to the proof: the straight line is proven clear
+    # piece by piece (no deadline inside), then the timed motion's proof runs out
+    lim = arm.robot.limits
+    limits = {"velocity": lim.velocity, "acceleration": lim.acceleration}
+    with pytest.raises(SolverTimeout, match="clearance proof did not finish"):
+        plan_arm(model, start, goal, limits, margin=0.0, time_budget=1e-6)

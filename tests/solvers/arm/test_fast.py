@@ -140,3 +140,40 @@ def test_sco_repair_reduces_the_clearance_violation_of_a_colliding_seed() -> Non
     np.testing.assert_allclose(result.path[-1], goal, atol=1e-12)
     assert result.violation < before
     assert result.violation == _violation(_contacts(model, result.path, 0.04), 0.01)
+
+
+def test_a_proven_wrist_motion_keeps_the_links_apart_by_the_oracle() -> None:
+    """Self pairs are proven with the sweep of the joints between their frames only.
+
+    Large wrist motions from the start bring the hand against the forearm; a
+    segment the kernel proves must keep every self pair (pinocchio's sphere
+    placements, distances in closed form) at least the threshold apart at 400
+    points; the segments that the oracle sees closer are refused.
+    """
+    pytest.importorskip("pinocchio")
+    from tests.solvers.arm.oracle import Oracle
+
+    model, world, start, _ = _model("box", 1)
+    oracle = Oracle(world)
+    shapes = model.arm.shapes
+    nth = [sum(1 for s in shapes[:k] if s.link == shapes[k].link) for k in range(len(shapes))]
+    index = [oracle.sphere_index(s.link, nth[k]) for k, s in enumerate(shapes)]
+    pairs = np.array([(index[a], index[b]) for a, b in model.arm.self_pairs])
+    lim = model.arm.robot.limits
+    rng = np.random.default_rng(11)
+    threshold = 0.004
+    proven = refused_close = 0
+    for _ in range(60):
+        end = start.copy()
+        end[3:] += rng.uniform(-1.5, 1.5, size=start.size - 3)
+        end = np.clip(end, lim.lower, lim.upper)
+        line = np.linspace(start, end, 400)
+        closest = min(oracle.self_distance(q, pairs) for q in line)
+        if model.fast.segment(start, end, threshold):
+            proven += 1
+            assert closest >= threshold - 1e-9
+            assert min(oracle.distance(q) for q in line) >= threshold - 1e-9
+        elif closest < threshold:
+            refused_close += 1
+    assert proven > 20
+    assert refused_close > 3
