@@ -1,19 +1,24 @@
 """A proven lower bound of the clearance along a timed joint motion.
 
-Between two checked times ``t_a < t_b`` no point of any collision shape moves
-more than ``S = sum_i r_i TV_i`` (``r_i``: :attr:`ArmModel.lever`, ``TV_i``:
-joint ``i``'s total variation on ``[t_a, t_b]``). Every time at which a joint's
-velocity changes sign (the real roots of each segment's velocity polynomial)
-is a checked time, so each joint is monotone between checked times and
-``TV_i = |q_i(t_b) - q_i(t_a)|`` exactly. Each pair's distance is 1-Lipschitz
-in the motion of its points, so on ``[t_a, t_b]``
+Between two checked times ``t_a < t_b`` no point of a collision shape on
+chain frame ``f`` moves more than ``S_f = sum_{i < f} r_i TV_i`` (``r_i``:
+:attr:`ArmModel.lever`, ``TV_i``: joint ``i``'s total variation on ``[t_a,
+t_b]``), and a shape on frame ``g > f`` moves relative to frame ``f`` by at most
+``S_fg = sum_{f <= i < g} r_i TV_i``. Every time at which a joint's velocity
+changes sign (the real roots of each segment's velocity polynomial) is a
+checked time, so each joint is monotone between checked times and ``TV_i =
+|q_i(t_b) - q_i(t_a)|`` exactly. The pairs are grouped into columns (a frame's
+shapes against the obstacles: ``S = S_f``; the self pairs of frames ``f < g``:
+``S = S_fg``, their distance does not change when both frames move together);
+a column's smallest distance is 1-Lipschitz in the motion it sees, so on
+``[t_a, t_b]``
 
-    clearance(t) >= max(d_a - S(t_a, t), d_b - S(t, t_b)) >= (d_a + d_b - S) / 2
+    clearance_c(t) >= max(d_a - S(t_a, t), d_b - S(t, t_b)) >= (d_a + d_b - S) / 2
 
-(``S`` is additive), with ``2 S`` for self pairs (both links move). ``d`` is
-the exact smallest distance at a checked time (:class:`CollisionModel`) less
-FCL's tolerance. Intervals whose bound is below the margin are bisected until
-it holds or a sample cap is reached. This module evaluates the polynomial
+(``S`` is additive). ``d`` is the column's exact smallest distance at a
+checked time (:class:`CollisionModel`) less FCL's tolerance. Intervals whose
+bound is below the margin are bisected until it holds or a sample cap is
+reached. This module evaluates the polynomial
 itself (Horner) and shares no arithmetic with the planner.
 """
 
@@ -35,7 +40,7 @@ __all__ = ["ClearanceProof", "prove_clearance", "velocity_roots"]
 FloatArray = NDArray[np.float64]
 
 #: Largest number of checked times of one proof.
-MAX_SAMPLES = 6000
+MAX_SAMPLES = 20000
 
 
 @dataclass(frozen=True)
@@ -156,10 +161,11 @@ def prove_clearance(
     :class:`SolverTimeout` (checked before each round of distances and between
     FCL measures), never with a bound it has not finished.
     """
-    lever = model.arm.lever
+    moving = _moving(model)
+    env_cols = model.fast.env_columns
     base = np.unique(np.concatenate([breakpoints, velocity_roots(breakpoints, coefficients)]))
     q = _evaluate(breakpoints, coefficients, base)
-    sweep = np.abs(np.diff(q, axis=0)) @ lever
+    sweep = (np.abs(np.diff(q, axis=0)) @ moving.T).max(axis=1, initial=0.0)
     pieces = np.maximum(1, np.ceil(sweep / initial_step)).astype(int)
     times = np.concatenate(
         [
@@ -168,22 +174,19 @@ def prove_clearance(
         ]
         + [base[-1:]]
     )
-    d_env = np.zeros(times.size)
-    d_self = np.zeros(times.size)
+    d = np.zeros((times.size, moving.shape[0]))
     done = np.zeros(times.size, dtype=bool)
     while True:
         _in_time(deadline, times.size)
         q = _evaluate(breakpoints, coefficients, times)
-        d_env, d_self = _distances(model, q, d_env, d_self, done, deadline)
-        sweep = np.abs(np.diff(q, axis=0)) @ lever
-        bound_env = np.minimum(
-            (d_env[:-1] + d_env[1:] - sweep) / 2.0, np.minimum(d_env[:-1], d_env[1:])
-        )
-        bound_self = np.minimum(
-            (d_self[:-1] + d_self[1:] - 2.0 * sweep) / 2.0, np.minimum(d_self[:-1], d_self[1:])
-        )
+        d = _distances(model, q, d, done, env_cols, deadline)
+        # per column: its shapes move by at most S_c between neighbouring times
+        sweeps = np.abs(np.diff(q, axis=0)) @ moving.T
+        column = np.minimum((d[:-1] + d[1:] - sweeps) / 2.0, np.minimum(d[:-1], d[1:]))
+        bound_env = column[:, :env_cols].min(axis=1, initial=np.inf)
+        bound_self = column[:, env_cols:].min(axis=1, initial=np.inf)
         bound = np.minimum(bound_env, bound_self)
-        sample_min = np.minimum(d_env, d_self)
+        sample_min = d.min(axis=1, initial=np.inf)
         # refine only where the bound fails but both ends clear the margin
         refine = (bound < margin) & (sample_min[:-1] >= margin) & (sample_min[1:] >= margin)
         if not refine.any() or times.size + int(refine.sum()) > max_samples:
@@ -193,11 +196,11 @@ def prove_clearance(
         done = np.concatenate([np.ones(times.size, dtype=bool), np.zeros(mids.size, dtype=bool)])[
             order
         ]
-        d_env = np.concatenate([d_env, np.zeros(mids.size)])[order]
-        d_self = np.concatenate([d_self, np.zeros(mids.size)])[order]
+        d = np.concatenate([d, np.zeros((mids.size, d.shape[1]))])[order]
         times = np.concatenate([times, mids])[order]
+    d_env = d[:, :env_cols].min(axis=1, initial=np.inf)
+    d_self = d[:, env_cols:].min(axis=1, initial=np.inf)
     worst = int(np.argmin(bound))
-    sample_min = np.minimum(d_env, d_self)
     at = worst if sample_min[worst] <= sample_min[worst + 1] else worst + 1
     # FCL measures the closest pair where the bound is smallest; should it find
     # the pair closer than the closed form, the bounds shift down by the gap
@@ -217,31 +220,49 @@ def prove_clearance(
     )
 
 
+def _moving(model: CollisionModel) -> FloatArray:
+    """``(C, dof)``: joint ``i``'s lever where it moves proof column ``c``, else 0.
+
+    Column ``c``'s shapes (or, for a self column, one frame relative to the
+    other) move only with joints ``span[c, 0] <= i < span[c, 1]``; each point
+    of them moves at most ``lever_i |dq_i|`` with joint ``i``.
+    """
+    span = model.fast.span
+    joint = np.arange(model.arm.dof)
+    inside = (joint[None, :] >= span[:, :1]) & (joint[None, :] < span[:, 1:])
+    return np.where(inside, model.arm.lever[None, :], 0.0)
+
+
 def _distances(
     model: CollisionModel,
     q: FloatArray,
-    d_env: FloatArray,
-    d_self: FloatArray,
+    d: FloatArray,
     done: NDArray[np.bool_],
+    env_cols: int,
     deadline: float | None = None,
-) -> tuple[FloatArray, FloatArray]:
-    """Smallest environment and self distances (less FCL's tolerance) at the new times.
+) -> FloatArray:
+    """Per proof column, a lower bound of its distance (less FCL's tolerance) at the new times.
 
     Pairs whose bound is exact (robot spheres against spheres, boxes, cylinders,
-    and each other) give their distance in closed form for the whole batch; a
-    configuration where a pair of another kind comes closer is measured by FCL.
+    and each other) give their distance in closed form for the whole batch. Where
+    a pair of another kind bounds a column lower than its exact pairs, FCL
+    measures the configuration's closest pair (environment or self): its
+    distance is a lower bound of every such column, which keeps the larger of it
+    and the cheap bound.
     """
     todo = np.flatnonzero(~done)
-    minima = model.fast.minima(q[todo])
-    for exact, loose, out, index in ((0, 1, d_env, 0), (2, 3, d_self, 1)):
-        best = minima[:, exact].copy()
-        for j in np.flatnonzero(minima[:, loose] < best):
+    minima = model.fast.column_minima(q[todo])  # (n, C, 2): exact, other
+    best = minima[:, :, 0].copy()
+    for part, index in ((slice(0, env_cols), 0), (slice(env_cols, None), 1)):
+        exact, loose = minima[:, part, 0], minima[:, part, 1]
+        for j in np.flatnonzero((loose < exact).any(axis=1)):
             _in_time(deadline, q.shape[0])
             poses = model.arm.shape_poses(q[todo[j]])[0]
             found = model.split_nearest(poses)[index]
-            best[j] = np.inf if found is None else found.distance
-        out[todo] = best - FCL_TOLERANCE
-    return d_env, d_self
+            floor = np.inf if found is None else found.distance
+            best[j, part] = np.minimum(exact[j], np.maximum(loose[j], floor))
+    d[todo] = best - FCL_TOLERANCE
+    return d
 
 
 def _in_time(deadline: float | None, checked: int) -> None:

@@ -473,14 +473,22 @@ class FastCheck:
             0,
             groups + n_self,
         )
-        joint = np.arange(dof)
-        moving = np.zeros((groups + n_self, dof))
-        for g in range(groups):
-            moving[g] = np.where(joint < gframe[g], self.lever, 0.0)
+        # column c is moved by joints span[c, 0] <= i < span[c, 1]
+        span = np.zeros((groups + n_self, 2), np.int64)
+        span[:groups, 1] = gframe
         for k in range(n_self):
             pair = gframe[self.own_blocks[k, 2:4]]
-            fa, fb = int(pair.min()), int(pair.max())
-            moving[groups + k] = np.where((joint >= fa) & (joint < fb), self.lever, 0.0)
+            span[groups + k] = (pair.min(), pair.max())
+        self.span = span
+        self.env_columns = groups
+        self.certificate_layout = (
+            2 * self.proof_layout[0],
+            2 * self.proof_layout[1],
+            1,
+            2 * (groups + n_self),
+        )
+        joint = np.arange(dof)
+        moving = np.where((joint >= span[:, :1]) & (joint < span[:, 1:]), self.lever[None, :], 0.0)
         self.moving = moving
 
     def __call__(self, q: FloatArray, threshold: float) -> bool:
@@ -524,6 +532,28 @@ class FastCheck:
                 self.minima_layout,
             )
         )
+
+    def column_minima(self, qs: FloatArray) -> FloatArray:
+        """Per configuration and proof column: the smallest exact and other bounds ``(N, C, 2)``.
+
+        Column ``c`` holds the environment pairs of chain frame ``c`` for ``c <
+        env_columns``, else the self pairs of one pair of frames; it moves with
+        joints ``span[c, 0] <= i < span[c, 1]`` only. Self values carry the self allowance.
+        """
+        qs = np.ascontiguousarray(np.atleast_2d(qs), dtype=np.float64)
+        out = _minima(
+            qs,
+            self.chain,
+            self.shapes,
+            self.groups,
+            self.env,
+            self.env_blocks,
+            self.own,
+            self.own_blocks,
+            self.self_allowance,
+            self.certificate_layout,
+        )
+        return np.asarray(out).reshape(qs.shape[0], -1, 2)
 
     def segment(
         self, a: FloatArray, b: FloatArray, threshold: float, sample_threshold: float | None = None

@@ -62,6 +62,9 @@ TREE_SHARE = 0.6
 SHORTCUT_SHARE = 0.3
 #: Proven clearance [m] a polyline keeps beyond the margin (room for rounding in the timing).
 POLYLINE_SLACK = 1e-5
+#: Clearance [m] beyond the margin at every point a shortcut's proof checks: a chord
+#: that only grazes an obstacle needs deep bisection in its proof and in the certificate.
+SHORTCUT_GAP = 5e-4
 
 
 @dataclass
@@ -162,10 +165,16 @@ def polyline_proof(model: CollisionModel, path: FloatArray, margin: float) -> Cl
     return prove_clearance(model, h, coefficients, margin)
 
 
-def _polyline_clear(model: CollisionModel, path: FloatArray, margin: float) -> bool:
-    """Every piece proven clear of ``margin + POLYLINE_SLACK`` by the compiled segment test."""
+def _polyline_clear(
+    model: CollisionModel, path: FloatArray, margin: float, gap: float = POLYLINE_SLACK
+) -> bool:
+    """Every piece proven clear of ``margin + POLYLINE_SLACK`` by the compiled segment test.
+
+    ``gap``: what every point the proof checks clears beyond the margin.
+    """
     threshold = margin + POLYLINE_SLACK
-    return all(model.fast.segment(a, b, threshold) for a, b in itertools.pairwise(path))
+    sample = margin + max(gap, POLYLINE_SLACK)
+    return all(model.fast.segment(a, b, threshold, sample) for a, b in itertools.pairwise(path))
 
 
 def shortcut(
@@ -189,7 +198,7 @@ def shortcut(
     deadline = min(deadline, now + SHORTCUT_SHARE * max(deadline - now, 0.0))
     k = 1
     while k < path.shape[0] - 1 and time.perf_counter() < deadline:
-        if _polyline_clear(model, path[[k - 1, k + 1]], margin):
+        if _polyline_clear(model, path[[k - 1, k + 1]], margin, SHORTCUT_GAP):
             path = np.delete(path, k, axis=0)
         else:
             k += 1
@@ -204,7 +213,7 @@ def shortcut(
         old = np.vstack([a, path[i + 1 : j + 1], b])
         if _length(np.stack([a, b])) >= _length(old) - 1e-9:
             continue
-        if _polyline_clear(model, np.stack([a, b]), margin):
+        if _polyline_clear(model, np.stack([a, b]), margin, SHORTCUT_GAP):
             path = np.vstack([path[: i + 1], a, b, path[j + 1 :]])
             keep = [0] + [
                 m for m in range(1, path.shape[0]) if np.abs(path[m] - path[m - 1]).max() > 1e-9

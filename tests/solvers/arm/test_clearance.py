@@ -87,6 +87,9 @@ def test_a_proof_past_its_deadline_stops_with_solver_timeout() -> None:
     # the planner hands its budget to the proof: the straight line is proven clear
     # piece by piece (no deadline inside), then the timed motion's proof runs out
     lim = arm.robot.limits
-    limits = {"velocity": lim.velocity, "acceleration": lim.acceleration}
+    limits: dict[str, np.ndarray | None] = {
+        "velocity": lim.velocity,
+        "acceleration": lim.acceleration,
+    }
     with pytest.raises(SolverTimeout, match="clearance proof did not finish"):
         plan_arm(model, start, goal, limits, margin=0.0, time_budget=1e-6)
