@@ -517,6 +517,11 @@ class FastCheck:
         pairs (a lower bound), exact self pairs, other self pairs (self pairs
         with the self allowance added, as :meth:`CollisionModel.batch_bounds`).
         """
+        return self._minima(qs, self.minima_layout)
+
+    def _minima(
+        self, qs: FloatArray, layout: tuple[NDArray[np.int64], NDArray[np.int64], int, int]
+    ) -> FloatArray:
         qs = np.ascontiguousarray(np.atleast_2d(qs), dtype=np.float64)
         return np.asarray(
             _minima(
@@ -529,7 +534,7 @@ class FastCheck:
                 self.own,
                 self.own_blocks,
                 self.self_allowance,
-                self.minima_layout,
+                layout,
             )
         )
 
@@ -540,20 +545,8 @@ class FastCheck:
         env_columns``, else the self pairs of one pair of frames; it moves with
         joints ``span[c, 0] <= i < span[c, 1]`` only. Self values carry the self allowance.
         """
-        qs = np.ascontiguousarray(np.atleast_2d(qs), dtype=np.float64)
-        out = _minima(
-            qs,
-            self.chain,
-            self.shapes,
-            self.groups,
-            self.env,
-            self.env_blocks,
-            self.own,
-            self.own_blocks,
-            self.self_allowance,
-            self.certificate_layout,
-        )
-        return np.asarray(out).reshape(qs.shape[0], -1, 2)
+        out = self._minima(qs, self.certificate_layout)
+        return out.reshape(out.shape[0], -1, 2)
 
     def segment(
         self, a: FloatArray, b: FloatArray, threshold: float, sample_threshold: float | None = None

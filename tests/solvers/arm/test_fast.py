@@ -47,6 +47,11 @@ def test_minima_equal_the_numpy_bounds_and_fcl(family: str, index: int) -> None:
     exact_env = np.where(model.env_exact, env, np.inf).min(axis=1)
     np.testing.assert_allclose(minima[:, 0], exact_env, atol=1e-12)
     np.testing.assert_allclose(np.minimum(minima[:, 2], minima[:, 3]), own.min(axis=1), atol=1e-12)
+    # the proof's columns (per frame, per pair of frames) split the same minima
+    columns = model.fast.column_minima(q)
+    env_cols = model.fast.env_columns
+    np.testing.assert_array_equal(columns[:, :env_cols].min(axis=1), minima[:, :2])
+    np.testing.assert_array_equal(columns[:, env_cols:].min(axis=1), minima[:, 2:])
     # every pair here is exact (spheres against boxes and cylinders): FCL agrees
     assert np.isinf(minima[:, 1]).all()
     for k in range(0, 300, 30):
