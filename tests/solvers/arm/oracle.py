@@ -22,7 +22,8 @@ __all__ = ["Oracle", "dense"]
 def _sphere_box(c: np.ndarray, r: float, pose: np.ndarray, size: np.ndarray) -> np.ndarray:
     local = (c - pose[:3, 3]) @ pose[:3, :3]
     excess = np.abs(local) - size / 2
-    outside = np.linalg.norm(np.clip(excess, 0, None), axis=-1)
+    positive = np.clip(excess, 0, None)
+    outside = np.sqrt(np.einsum("...i,...i->...", positive, positive))
     inside = np.minimum(excess.max(axis=-1), 0)
     return outside + inside - r
 
@@ -42,7 +43,7 @@ class Oracle:
 
     def min_along(self, traj: PiecewisePolynomial, count: int) -> float:
         """Smallest distance [m] at ``count`` evenly spaced times of ``traj``."""
-        return min(self.distance(q) for q in dense(traj, count))
+        return float(self.distances(dense(traj, count)).min())
 
     def __init__(self, world: dict) -> None:
         """Build pinocchio's model of the preset URDF and read the scene's primitives."""
@@ -63,6 +64,8 @@ class Oracle:
         self.data = self.model.createData()
         self.gdata = pin.GeometryData(self.geom)
         self.radius = np.array([g.geometry.radius for g in self.geom.geometryObjects])
+        self.parent = np.array([g.parentJoint for g in self.geom.geometryObjects])
+        self.local = np.array([g.placement.translation for g in self.geom.geometryObjects])
         self.obstacles = []
         for obj in world["collision_objects"]:
             for prim, p in zip(obj["primitives"], obj["primitive_poses"], strict=True):
@@ -90,17 +93,30 @@ class Oracle:
 
     def distance(self, q: np.ndarray) -> float:
         """Smallest signed distance [m] of any sphere to any obstacle at ``q``."""
+        return float(self.distances(q[None])[0])
+
+    def distances(self, qs: np.ndarray) -> np.ndarray:
+        """Smallest signed distance [m] of any sphere to any obstacle, per row of ``qs``."""
+        if qs.shape[0] > 256:  # in chunks that stay in cache
+            return np.concatenate(
+                [self.distances(c) for c in np.array_split(qs, -(-len(qs) // 256))]
+            )
         import pinocchio as pin
 
-        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, q)
-        centres = np.array([m.translation for m in self.gdata.oMg])
-        best = np.inf
+        # pinocchio's joint placements; each sphere rides on its parent joint's frame
+        joints = np.empty((qs.shape[0], self.model.njoints, 4, 4))
+        for n, q in enumerate(qs):
+            pin.forwardKinematics(self.model, self.data, q)
+            joints[n] = [m.homogeneous for m in self.data.oMi]
+        frames = joints[:, self.parent]
+        centres = (frames[..., :3, :3] @ self.local[:, :, None])[..., 0] + frames[..., :3, 3]
+        best = np.full(qs.shape[0], np.inf)
         for kind, pose, dims in self.obstacles:
             if kind == "box":
                 d = _sphere_box(centres, 0.0, pose, dims) - self.radius
             else:
                 d = _sphere_cylinder(centres, 0.0, pose, dims[1], dims[0]) - self.radius
-            best = min(best, float(d.min()))
+            best = np.minimum(best, d.min(axis=1))
         return best
 
 

@@ -93,3 +93,34 @@ def test_a_proof_past_its_deadline_stops_with_solver_timeout() -> None:
     }
     with pytest.raises(SolverTimeout, match="clearance proof did not finish"):
         plan_arm(model, start, goal, limits, margin=0.0, time_budget=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("margin", "bound", "ok"), [(0.02, 0.0123, False), (0.02, 0.02, True), (2.5, 2.75, True)]
+)
+def test_the_clearance_lines_carry_tolerance_scale_and_error(
+    margin: float, bound: float, ok: bool
+) -> None:
+    from solvers.arm import ClearanceProof
+    from solvers.arm._fcl import FCL_TOLERANCE
+
+    proof = ClearanceProof(bound, 0.004, 1.5, 10, margin, None, bound + 0.01)
+    env, own = proof.checks("link 'a' and object 'b' at 0.03 m")
+    assert (env.kind, env.quantity, own.kind, own.quantity) == (
+        "clearance",
+        "min_distance",
+        "clearance",
+        "self_distance",
+    )
+    # obstacles against the margin: exact comparison of the proven bound (tolerance 0)
+    assert (env.expected, env.actual, env.ok, env.t) == (margin, bound, ok, 1.5)
+    assert env.residual == max(margin - bound, 0.0)
+    assert env.tolerance == 0.0 and env.ok == (env.residual <= env.tolerance)
+    assert env.scale == max(1.0, margin)
+    assert env.error == FCL_TOLERANCE
+    assert "link 'a' and object 'b'" in (env.note or "")
+    # links against zero
+    assert (own.expected, own.actual, own.residual, own.ok) == (0.0, 0.004, 0.0, True)
+    assert (own.tolerance, own.scale, own.error) == (0.0, 1.0, FCL_TOLERANCE)
+    touching = ClearanceProof(bound, -1e-7, 1.5, 10, margin, None, bound).checks("x")[1]
+    assert not touching.ok and touching.residual == 1e-7
