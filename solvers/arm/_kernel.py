@@ -334,6 +334,9 @@ def _segment_clear(
     width = 1.0
     while count > 0:
         half = 0.5 * width
+        # a midpoint only ends intervals of width `half`: beyond this its value is enough
+        for c in range(columns):
+            cap[c] = threshold + sweep[c] * half + 1e-9
         out = 0
         for j in range(count):
             u = level_u[j]
