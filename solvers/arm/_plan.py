@@ -183,7 +183,7 @@ def shortcut(
     margin: float,
     *,
     deadline: float,
-    attempts: int = 40,
+    attempts: int = 20,
     seed: int = 7,
 ) -> FloatArray:
     """Shorten a proven-clear polyline by random shortcuts whose pieces are proven clear.
