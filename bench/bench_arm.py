@@ -66,6 +66,7 @@ def _ours(
         "clearance": plan.proof.lower_bound,
         "oracle": truth,
         "seed": plan.seed,
+        "smooth": plan.motion.formulation.startswith("time-optimal through the polyline's"),
     }
 
 
@@ -160,6 +161,9 @@ def main(quick: bool = False) -> str:
         _line("OMPL RRT-Connect", "all", everything["ompl"]),
         "",
         f"Winning seeds (ours): {seeds}.",
+        f"Timed smoothly through the vertices (proven; else rest to rest along each piece): "
+        f"{sum(r.get('smooth', False) for r in everything['ours'] if r['ok'])} of "
+        f"{sum(r['ok'] for r in everything['ours'])} certified answers.",
         f"Oracle re-check of every certified answer: smallest true clearance "
         f"{_stats(everything['ours'], 'oracle', np.min)} m.",
         "Reference (VAMP README, not reproduced): 699/699 valid problems of the full set, "

@@ -62,6 +62,8 @@ TREE_SHARE = 0.6
 SHORTCUT_SHARE = 0.3
 #: Proven clearance [m] a polyline keeps beyond the margin (room for rounding in the timing).
 POLYLINE_SLACK = 1e-5
+#: Share of the budget that must be left to try the smooth timing of a proven polyline.
+SMOOTH_SHARE = 0.25
 #: Clearance [m] beyond the margin at every point a shortcut's proof checks: a chord
 #: that only grazes an obstacle needs deep bisection in its proof and in the certificate.
 SHORTCUT_GAP = 5e-4
@@ -395,7 +397,14 @@ class _Search:
         return ArmPlan(motion, waypoints, proof, name, self.tried, self.timings, self.iterations)
 
     def finish_polyline(self, name: str, path: FloatArray) -> ArmPlan | None:
-        """Time a proven polyline piece by piece and prove the timed motion."""
+        """Time a proven polyline and prove the timed motion.
+
+        Rest to rest along each piece (the motion is the proven polyline); but
+        first, while at least ``SMOOTH_SHARE`` of the budget is left, the smooth
+        time-optimal timing through the polyline's vertices when it is faster:
+        it leaves the polyline at the corners, so it is kept only when its own
+        proof holds (else the rest-to-rest motion is proven and returned).
+        """
         lim = self.model.arm.robot.limits
         t0 = time.perf_counter()
         try:
@@ -403,17 +412,56 @@ class _Search:
         except WaypathError:
             self.tried.append(f"{name} (timing failed)")
             return None
-        t1 = time.perf_counter()
-        traj = motion.trajectory
-        proof = prove_clearance(
-            self.model, traj.breakpoints, traj.coefficients, self.margin, deadline=self.deadline
-        )
-        self.timings["time"] = self.timings.get("time", 0.0) + t1 - t0
-        self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t1
-        if not (proof.ok and _within_limits(traj, lim.lower, lim.upper)):
+        self.timings["time"] = self.timings.get("time", 0.0) + time.perf_counter() - t0
+        left = self.deadline - time.perf_counter()
+        if path.shape[0] > 2 and left > SMOOTH_SHARE * (self.deadline - self.began):
+            smooth = self._smooth(path, motion.trajectory.duration)
+            if smooth is not None:
+                return self._plan(name, (smooth[0], path, smooth[1]))
+        proof = self._prove(motion)
+        if proof is None:
             self.tried.append(f"{name} (timed motion not proven clear)")
             return None
         return self._plan(name, (motion, path, proof))
+
+    def _prove(self, motion: MotionResult) -> ClearanceProof | None:
+        """The clearance proof of a timed motion, if it holds and stays within the joint limits."""
+        lim = self.model.arm.robot.limits
+        traj = motion.trajectory
+        t0 = time.perf_counter()
+        proof = prove_clearance(
+            self.model, traj.breakpoints, traj.coefficients, self.margin, deadline=self.deadline
+        )
+        self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t0
+        if proof.ok and _within_limits(traj, lim.lower, lim.upper):
+            return proof
+        return None
+
+    def _smooth(
+        self, path: FloatArray, duration: float
+    ) -> tuple[MotionResult, ClearanceProof] | None:
+        """The smooth timing through the vertices, when shorter than ``duration`` and proven."""
+        lim = self.model.arm.robot.limits
+        t0 = time.perf_counter()
+        try:
+            motion = time_joint_path(path, self.limits, lim.lower, lim.upper)
+        except WaypathError:
+            return None
+        self.timings["time"] = self.timings.get("time", 0.0) + time.perf_counter() - t0
+        if motion.trajectory.duration >= duration:
+            return None
+        proof = self._prove(motion)
+        if proof is None:
+            self.tried.append("smooth timing through the vertices (not proven clear: rest to rest)")
+            return None
+        motion = replace(
+            motion,
+            formulation=(
+                "time-optimal through the polyline's vertices (it leaves the polyline at "
+                f"the corners; proven clear in its own right): {motion.formulation}"
+            ),
+        )
+        return motion, proof
 
     def repair(self, name: str, seed: FloatArray, target: float) -> ArmPlan | None:
         """Optimize a seed by SCO, time it through its waypoints and prove it."""

@@ -44,6 +44,18 @@ def test_planned_motion_is_clear_by_the_oracle(family: str, index: int) -> None:
     distances = np.array([oracle.distance(q) for q in dense(traj, 10 * proof.samples)])
     assert distances.min() >= proof.lower_bound - 1e-9
     assert distances.min() >= 0.0
+    if family == "box":
+        # the smooth timing through the vertices is proven here, and beats rest to rest
+        from solvers.arm._plan import _time_polyline
+
+        assert plan.motion.formulation.startswith("time-optimal through the polyline's vertices")
+        rest = _time_polyline(
+            plan.path,
+            {"velocity": lim.velocity, "acceleration": lim.acceleration},
+            lim.lower,
+            lim.upper,
+        )
+        assert traj.duration < rest.trajectory.duration
 
 
 def test_a_motion_through_an_obstacle_is_not_proven_clear() -> None:
