@@ -152,6 +152,7 @@ def prove_clearance(
     initial_step: float = 0.02,
     max_samples: int = MAX_SAMPLES,
     deadline: float | None = None,
+    give_up: bool = False,
 ) -> ClearanceProof:
     """Prove ``clearance(t) >= lower_bound`` for every ``t`` of the motion.
 
@@ -159,7 +160,9 @@ def prove_clearance(
     neighbours; intervals are then bisected where the bound misses ``margin``.
     ``deadline`` (``time.perf_counter()``): a proof still running then stops with
     :class:`SolverTimeout` (checked before each round of distances and between
-    FCL measures), never with a bound it has not finished.
+    FCL measures), never with a bound it has not finished. ``give_up``: stop
+    refining once a checked time is closer than ``margin`` (the proof cannot
+    hold then; the bound returned is still a lower bound, only a looser one).
     """
     moving = _moving(model)
     env_cols = model.fast.env_columns
@@ -189,6 +192,8 @@ def prove_clearance(
         sample_min = d.min(axis=1, initial=np.inf)
         # refine only where the bound fails but both ends clear the margin
         refine = (bound < margin) & (sample_min[:-1] >= margin) & (sample_min[1:] >= margin)
+        if give_up and sample_min.min() < margin:
+            break
         if not refine.any() or times.size + int(refine.sum()) > max_samples:
             break
         mids = (times[:-1][refine] + times[1:][refine]) / 2.0

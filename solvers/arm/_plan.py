@@ -424,13 +424,21 @@ class _Search:
             return None
         return self._plan(name, (motion, path, proof))
 
-    def _prove(self, motion: MotionResult) -> ClearanceProof | None:
-        """The clearance proof of a timed motion, if it holds and stays within the joint limits."""
+    def _prove(self, motion: MotionResult, give_up: bool = False) -> ClearanceProof | None:
+        """The clearance proof of a timed motion, if it holds and stays within the joint limits.
+
+        ``give_up``: stop at the first checked time closer than the margin.
+        """
         lim = self.model.arm.robot.limits
         traj = motion.trajectory
         t0 = time.perf_counter()
         proof = prove_clearance(
-            self.model, traj.breakpoints, traj.coefficients, self.margin, deadline=self.deadline
+            self.model,
+            traj.breakpoints,
+            traj.coefficients,
+            self.margin,
+            deadline=self.deadline,
+            give_up=give_up,
         )
         self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t0
         if proof.ok and _within_limits(traj, lim.lower, lim.upper):
@@ -450,7 +458,7 @@ class _Search:
         self.timings["time"] = self.timings.get("time", 0.0) + time.perf_counter() - t0
         if motion.trajectory.duration >= duration:
             return None
-        proof = self._prove(motion)
+        proof = self._prove(motion, give_up=True)
         if proof is None:
             self.tried.append("smooth timing through the vertices (not proven clear: rest to rest)")
             return None
