@@ -75,6 +75,10 @@ def test_a_motion_through_an_obstacle_is_not_proven_clear() -> None:
     assert distances.min() < 0.0
     assert not proof.ok
     assert proof.lower_bound <= distances.min() + 1e-9
+    # giving up at the first sample inside the margin: fewer times, a looser bound, still a bound
+    quick = prove_clearance(model, np.array([0.0, h]), coefficients, 0.0, give_up=True)
+    assert not quick.ok and quick.samples <= proof.samples
+    assert quick.lower_bound <= proof.lower_bound + 1e-12
 
 
 def test_a_proof_past_its_deadline_stops_with_solver_timeout() -> None:
