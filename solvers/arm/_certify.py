@@ -149,7 +149,7 @@ def prove_clearance(
     coefficients: FloatArray,
     margin: float,
     *,
-    initial_step: float = 0.02,
+    initial_step: float = 0.05,
     max_samples: int = MAX_SAMPLES,
     deadline: float | None = None,
     give_up: bool = False,
