@@ -355,7 +355,8 @@ def plan_arm(
     seeds = _seeds(start, goal, model)
     repair += [(n, sd) for n, sd in seeds]
     for name, seed in repair:
-        if time.perf_counter() > deadline:
+        # a repair (SCO, timing, proof) does not fit in the last 5 % of the budget
+        if time.perf_counter() > deadline - 0.05 * time_budget:
             raise _timeout(time_budget, state.tried)
         plan = state.repair(name, _resample(seed, WAYPOINT_SPACING), target)
         if plan is not None:
