@@ -138,3 +138,43 @@ def test_compiled_check_agrees_with_the_numpy_bounds() -> None:
     low = np.minimum(env.min(axis=1), own.min(axis=1))
     for q, value in zip(qs, low, strict=True):
         assert model.fast(q, value - 1e-9) and not model.fast(q, value + 1e-9)
+
+
+def test_column_sweeps_bound_each_frames_motion_and_relative_motion() -> None:
+    """The proof's columns: frame f moves with joints i < f, frame g relative to f with f <= i < g.
+
+    Finite straight joint steps (up to 0.4 rad a joint): each shape centre moves
+    no more than its frame's column sweep, and relative to any earlier frame no
+    more than the sweep of the joints in between (numpy forward kinematics).
+    """
+    from solvers.arm import CollisionModel, Scene
+
+    arm = arm_preset("panda")
+    fast = CollisionModel(arm, Scene()).fast
+    lim = arm.robot.limits
+    frame = np.array([s.frame for s in arm.shapes])
+    local = np.array([s.shape.pose[:3, 3] for s in arm.shapes])
+    for q in RNG.uniform(lim.lower, lim.upper, (20, arm.dof)):
+        dq = RNG.uniform(-0.4, 0.4, arm.dof)
+        frames = arm.frame_transforms(np.stack([q, q + dq]))
+        placed = frames[:, frame]
+        world = np.einsum("nsij,sj->nsi", placed[..., :3, :3], local) + placed[..., :3, 3]
+        for s in range(len(arm.shapes)):
+            f = frame[s]
+            assert (
+                np.linalg.norm(world[1, s] - world[0, s]) <= np.abs(dq[:f]) @ arm.lever[:f] + 1e-12
+            )
+            for base in range(f):
+                rel = [
+                    frames[n, base, :3, :3].T @ (world[n, s] - frames[n, base, :3, 3])
+                    for n in (0, 1)
+                ]
+                sweep = np.abs(dq[base:f]) @ arm.lever[base:f]
+                assert np.linalg.norm(rel[1] - rel[0]) <= sweep + 1e-12
+    # the kernel's columns use exactly these joint ranges
+    gframe = fast.groups[0]
+    np.testing.assert_array_equal(fast.span[: fast.env_columns, 1], gframe)
+    assert (fast.span[: fast.env_columns, 0] == 0).all()
+    for k, (a, b) in enumerate(fast.own_blocks[:, 2:4]):
+        lo, hi = sorted((gframe[a], gframe[b]))
+        assert tuple(fast.span[fast.env_columns + k]) == (lo, hi)
