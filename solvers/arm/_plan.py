@@ -62,6 +62,11 @@ TREE_SHARE = 0.6
 SHORTCUT_SHARE = 0.3
 #: Proven clearance [m] a polyline keeps beyond the margin (room for rounding in the timing).
 POLYLINE_SLACK = 1e-5
+#: Share of the budget that must be left to try the smooth timing of a proven polyline.
+SMOOTH_SHARE = 0.25
+#: Clearance [m] beyond the margin at every point a shortcut's proof checks: a chord
+#: that only grazes an obstacle needs deep bisection in its proof and in the certificate.
+SHORTCUT_GAP = 5e-4
 
 
 @dataclass
@@ -162,10 +167,16 @@ def polyline_proof(model: CollisionModel, path: FloatArray, margin: float) -> Cl
     return prove_clearance(model, h, coefficients, margin)
 
 
-def _polyline_clear(model: CollisionModel, path: FloatArray, margin: float) -> bool:
-    """Every piece proven clear of ``margin + POLYLINE_SLACK`` by the compiled segment test."""
+def _polyline_clear(
+    model: CollisionModel, path: FloatArray, margin: float, gap: float = POLYLINE_SLACK
+) -> bool:
+    """Every piece proven clear of ``margin + POLYLINE_SLACK`` by the compiled segment test.
+
+    ``gap``: what every point the proof checks clears beyond the margin.
+    """
     threshold = margin + POLYLINE_SLACK
-    return all(model.fast.segment(a, b, threshold) for a, b in itertools.pairwise(path))
+    sample = margin + max(gap, POLYLINE_SLACK)
+    return all(model.fast.segment(a, b, threshold, sample) for a, b in itertools.pairwise(path))
 
 
 def shortcut(
@@ -174,7 +185,7 @@ def shortcut(
     margin: float,
     *,
     deadline: float,
-    attempts: int = 40,
+    attempts: int = 20,
     seed: int = 7,
 ) -> FloatArray:
     """Shorten a proven-clear polyline by random shortcuts whose pieces are proven clear.
@@ -189,7 +200,7 @@ def shortcut(
     deadline = min(deadline, now + SHORTCUT_SHARE * max(deadline - now, 0.0))
     k = 1
     while k < path.shape[0] - 1 and time.perf_counter() < deadline:
-        if _polyline_clear(model, path[[k - 1, k + 1]], margin):
+        if _polyline_clear(model, path[[k - 1, k + 1]], margin, SHORTCUT_GAP):
             path = np.delete(path, k, axis=0)
         else:
             k += 1
@@ -204,7 +215,7 @@ def shortcut(
         old = np.vstack([a, path[i + 1 : j + 1], b])
         if _length(np.stack([a, b])) >= _length(old) - 1e-9:
             continue
-        if _polyline_clear(model, np.stack([a, b]), margin):
+        if _polyline_clear(model, np.stack([a, b]), margin, SHORTCUT_GAP):
             path = np.vstack([path[: i + 1], a, b, path[j + 1 :]])
             keep = [0] + [
                 m for m in range(1, path.shape[0]) if np.abs(path[m] - path[m - 1]).max() > 1e-9
@@ -344,7 +355,8 @@ def plan_arm(
     seeds = _seeds(start, goal, model)
     repair += [(n, sd) for n, sd in seeds]
     for name, seed in repair:
-        if time.perf_counter() > deadline:
+        # a repair (SCO, timing, proof) does not fit in the last 5 % of the budget
+        if time.perf_counter() > deadline - 0.05 * time_budget:
             raise _timeout(time_budget, state.tried)
         plan = state.repair(name, _resample(seed, WAYPOINT_SPACING), target)
         if plan is not None:
@@ -386,7 +398,14 @@ class _Search:
         return ArmPlan(motion, waypoints, proof, name, self.tried, self.timings, self.iterations)
 
     def finish_polyline(self, name: str, path: FloatArray) -> ArmPlan | None:
-        """Time a proven polyline piece by piece and prove the timed motion."""
+        """Time a proven polyline and prove the timed motion.
+
+        Rest to rest along each piece (the motion is the proven polyline); but
+        first, while at least ``SMOOTH_SHARE`` of the budget is left, the smooth
+        time-optimal timing through the polyline's vertices when it is faster:
+        it leaves the polyline at the corners, so it is kept only when its own
+        proof holds (else the rest-to-rest motion is proven and returned).
+        """
         lim = self.model.arm.robot.limits
         t0 = time.perf_counter()
         try:
@@ -394,15 +413,64 @@ class _Search:
         except WaypathError:
             self.tried.append(f"{name} (timing failed)")
             return None
-        t1 = time.perf_counter()
-        traj = motion.trajectory
-        proof = prove_clearance(self.model, traj.breakpoints, traj.coefficients, self.margin)
-        self.timings["time"] = self.timings.get("time", 0.0) + t1 - t0
-        self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t1
-        if not (proof.ok and _within_limits(traj, lim.lower, lim.upper)):
+        self.timings["time"] = self.timings.get("time", 0.0) + time.perf_counter() - t0
+        left = self.deadline - time.perf_counter()
+        if path.shape[0] > 2 and left > SMOOTH_SHARE * (self.deadline - self.began):
+            smooth = self._smooth(path, motion.trajectory.duration)
+            if smooth is not None:
+                return self._plan(name, (smooth[0], path, smooth[1]))
+        proof = self._prove(motion)
+        if proof is None:
             self.tried.append(f"{name} (timed motion not proven clear)")
             return None
         return self._plan(name, (motion, path, proof))
+
+    def _prove(self, motion: MotionResult, give_up: bool = False) -> ClearanceProof | None:
+        """The clearance proof of a timed motion, if it holds and stays within the joint limits.
+
+        ``give_up``: stop at the first checked time closer than the margin.
+        """
+        lim = self.model.arm.robot.limits
+        traj = motion.trajectory
+        t0 = time.perf_counter()
+        proof = prove_clearance(
+            self.model,
+            traj.breakpoints,
+            traj.coefficients,
+            self.margin,
+            deadline=self.deadline,
+            give_up=give_up,
+        )
+        self.timings["prove"] = self.timings.get("prove", 0.0) + time.perf_counter() - t0
+        if proof.ok and _within_limits(traj, lim.lower, lim.upper):
+            return proof
+        return None
+
+    def _smooth(
+        self, path: FloatArray, duration: float
+    ) -> tuple[MotionResult, ClearanceProof] | None:
+        """The smooth timing through the vertices, when shorter than ``duration`` and proven."""
+        lim = self.model.arm.robot.limits
+        t0 = time.perf_counter()
+        try:
+            motion = time_joint_path(path, self.limits, lim.lower, lim.upper)
+        except WaypathError:
+            return None
+        self.timings["time"] = self.timings.get("time", 0.0) + time.perf_counter() - t0
+        if motion.trajectory.duration >= duration:
+            return None
+        proof = self._prove(motion, give_up=True)
+        if proof is None:
+            self.tried.append("smooth timing through the vertices (not proven clear: rest to rest)")
+            return None
+        motion = replace(
+            motion,
+            formulation=(
+                "time-optimal through the polyline's vertices (it leaves the polyline at "
+                f"the corners; proven clear in its own right): {motion.formulation}"
+            ),
+        )
+        return motion, proof
 
     def repair(self, name: str, seed: FloatArray, target: float) -> ArmPlan | None:
         """Optimize a seed by SCO, time it through its waypoints and prove it."""
@@ -448,7 +516,9 @@ def _timed_and_proven(
             return None
         t1 = time.perf_counter()
         traj = motion.trajectory
-        proof = prove_clearance(model, traj.breakpoints, traj.coefficients, margin)
+        proof = prove_clearance(
+            model, traj.breakpoints, traj.coefficients, margin, deadline=deadline
+        )
         timings["time"] = timings.get("time", 0.0) + t1 - t0
         timings["prove"] = timings.get("prove", 0.0) + time.perf_counter() - t1
         if proof.ok and _within_limits(traj, lim.lower, lim.upper):
