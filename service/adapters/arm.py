@@ -122,8 +122,14 @@ def _limits(arm: ArmModel, request: ArmPlanRequest) -> dict[str, np.ndarray | No
     }
 
 
-def plan_arm_request(request: ArmPlanRequest, max_samples: int) -> ArmPlanResponse:
-    """Plan, certify and sample one arm request (runs in a worker thread)."""
+def plan_arm_request(
+    request: ArmPlanRequest, max_samples: int, solve_timeout: float | None = None
+) -> ArmPlanResponse:
+    """Plan, certify and sample one arm request (runs in a planner worker).
+
+    The planner gets the request's ``time_budget``, capped by ``solve_timeout``
+    (the pool's deadline for the call), so it stops itself before the kill.
+    """
     began = time.perf_counter()
     overrides = None
     if request.limits is not None:
@@ -143,7 +149,11 @@ def plan_arm_request(request: ArmPlanRequest, max_samples: int) -> ArmPlanRespon
         goal,
         _limits(arm, request),
         margin=request.margin,
-        time_budget=request.time_budget,
+        time_budget=(
+            request.time_budget
+            if solve_timeout is None
+            else min(request.time_budget, solve_timeout)
+        ),
     )
     planned = time.perf_counter()
     checks = plan.proof.checks(model.describe(plan.proof.nearest))

@@ -36,6 +36,7 @@ from service.adapters._dwell import has_dwell, join_with_dwells
 from service.adapters.motion import body_fields
 from service.adapters.trajectories import plan_request, to_spec
 from service.storage import ProgramPointRecord, ProgramRecord
+from solvers.budget import Budget
 from solvers.certificate import CheckResult, Promises
 from solvers.errors import InvalidInput
 from solvers.recording import deviations, fit_recording
@@ -180,6 +181,10 @@ def replay_request(program: ProgramRecord, replay: ReplayRequest) -> TrajectoryR
         ) from exc
 
 
+#: What a replay that ran out of its budget should do.
+_REPLAY_HINT = "solve_timeout of the service; replay fewer points at once"
+
+
 def _limit_driven(method: str) -> bool:
     """Whether ``method`` places the times itself from the limits (registry flag)."""
     return TRAJECTORY_METHODS.info(method).has(LIMIT_DRIVEN)
@@ -208,27 +213,39 @@ def _respond(motion: MotionResult, request: ReplayRequest, max_samples: int) -> 
     return TrajectoryResponse(**fields)
 
 
-def _plan_at(request: ReplayRequest) -> Callable[[ProgramRecord, float], MotionResult]:
-    """Plan (a run of) a program so that it starts at a given time [s]."""
+def _plan_at(
+    request: ReplayRequest, budget: Budget | None = None
+) -> Callable[[ProgramRecord, float], MotionResult]:
+    """Plan (a run of) a program so that it starts at a given time [s], within ``budget``."""
 
     def plan(part: ProgramRecord, start: float) -> MotionResult:
         trajectory_request = replay_request(part, request.model_copy(update={"start_time": start}))
-        motion = plan_trajectory(to_spec(trajectory_request))
+        motion = plan_trajectory(dataclasses.replace(to_spec(trajectory_request), budget=budget))
         return shifted(motion, start) if _limit_driven(request.method) else motion
 
     return plan
 
 
-def replay(program: ProgramRecord, request: ReplayRequest, max_samples: int) -> TrajectoryResponse:
-    """Plan and certify the replay of ``program`` (runs in a worker thread)."""
+def replay(
+    program: ProgramRecord,
+    request: ReplayRequest,
+    max_samples: int,
+    time_budget: float | None = None,
+) -> TrajectoryResponse:
+    """Plan and certify the replay of ``program`` (runs in a planner worker).
+
+    ``time_budget`` [s]: one budget for the whole replay (every run between
+    dwells); its planner stops itself with ``solver-timeout`` once it is spent.
+    """
+    budget = None if time_budget is None else Budget(time_budget, hint=_REPLAY_HINT)
     if len(program.points) >= 2 and has_dwell(program):
-        motion = join_with_dwells(program, request, _plan_at(request))
+        motion = join_with_dwells(program, request, _plan_at(request, budget))
         answer = _respond(motion, request, max_samples)
     elif _limit_driven(request.method) and request.start_time != 0.0:
-        motion = _plan_at(request)(program, request.start_time)
+        motion = _plan_at(request, budget)(program, request.start_time)
         answer = _respond(motion, request, max_samples)
     else:
-        answer = plan_request(replay_request(program, request), max_samples)
+        answer = plan_request(replay_request(program, request), max_samples, budget)
     note = f"replay of program {program.id!r} ({program.name}) with {len(program.points)} points"
     diagnostics = answer.diagnostics.model_copy(update={"notes": [*answer.diagnostics.notes, note]})
     return answer.model_copy(update={"diagnostics": diagnostics})

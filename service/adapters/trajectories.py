@@ -121,14 +121,17 @@ def _objective(request: TrajectoryRequest) -> str:
 
 
 def plan_request(
-    request: TrajectoryRequest, max_samples: int, time_budget: float | None = None
+    request: TrajectoryRequest, max_samples: int, time_budget: float | Budget | None = None
 ) -> TrajectoryResponse:
     """Plan, certify and sample one request (runs in a planner worker).
 
-    ``time_budget`` [s]: the planner stops itself with ``solver-timeout`` once spent.
+    ``time_budget`` [s] (or a running :class:`~solvers.budget.Budget`): the
+    planner stops itself with ``solver-timeout`` once it is spent.
     """
     spec = to_spec(request)
-    if time_budget is not None:
+    if isinstance(time_budget, Budget):
+        spec = replace(spec, budget=time_budget)
+    elif time_budget is not None:
         spec = replace(spec, budget=Budget(time_budget, hint="solve_timeout of the service"))
     certified = solve(spec, max_samples=max_samples, strict=request.strict)
     return TrajectoryResponse(**body_fields(certified, request.method))

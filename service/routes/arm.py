@@ -32,5 +32,7 @@ async def plan_arm_motion(
 ) -> Response:
     """Sequential convex optimization over joint waypoints, timed, with proven clearance."""
     settings = request.app.state.settings
-    answer = await request.app.state.pool.run(plan_arm_request, body, sample_cap(settings))
+    answer = await request.app.state.pool.run(
+        plan_arm_request, body, sample_cap(settings), settings.solve_timeout
+    )
     return await answer_response(await keep_if_asked(request, answer, store))

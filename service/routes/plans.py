@@ -11,6 +11,7 @@ from schemas.plans import PlanRequest, PlanResponse
 from service.adapters.paths import documented_examples, methods_description
 from service.adapters.plans import plan_request
 from service.answers import answer_response
+from service.costs import refuse_costly_path
 from service.errors import PROBLEM_RESPONSES
 from service.stored import StoreQuery, keep_if_asked
 from service.timing import TimedRoute
@@ -40,6 +41,7 @@ async def create_plan(
     `GET /v1/trajectories/{id}` and its table, stream and plot.
     """
     settings = request.app.state.settings
+    refuse_costly_path(body, settings.solve_timeout, settings.max_work_per_second)
     answer: PlanResponse = await request.app.state.pool.run(plan_request, body, settings)
     if store:
         trajectory = await keep_if_asked(request, answer.trajectory, store)

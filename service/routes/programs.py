@@ -180,7 +180,9 @@ async def replay_program(
         budget=settings.solve_timeout,
         work_per_second=settings.max_work_per_second,
     )
-    answer = await request.app.state.pool.run(replay, program, options, max_samples)
+    answer = await request.app.state.pool.run(
+        replay, program, options, max_samples, settings.solve_timeout
+    )
     return await answer_response(await keep_if_asked(request, answer, store))
 
 

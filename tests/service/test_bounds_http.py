@@ -131,14 +131,47 @@ def test_a_min_jerk_replay_of_a_long_program_is_refused_before_solving(server: S
     assert body["limit"] == WORK_PER_SECOND * SOLVE_TIMEOUT
 
 
+def test_a_replay_gets_the_budget_and_stops_itself(server: Server) -> None:
+    # 10 points x 16 joints, min_jerk (objective jerk) with limits: 16 x (9 x 6)^2 = 46,656
+    # units, under the cap of 100,000, and far more than 2 s of work: the replay's planner
+    # must stop on the request's budget itself (the pool's kill would say "ran past")
+    limits = {"velocity": [1.0] * 16, "acceleration": [2.0] * 16, "jerk": [10.0] * 16}
+    program = server.client.post(
+        "/v1/programs", json={"name": "budget", "dof": 16, "speed": 1.0, "limits": limits}
+    ).json()
+    rng = np.random.default_rng(7)
+    for row in np.cumsum(rng.uniform(-1.0, 1.0, (10, 16)), axis=0).tolist():
+        point = server.client.post(f"/v1/programs/{program['id']}/points", json={"positions": row})
+        assert point.is_success, point.text
+    answer = server.client.post(
+        f"/v1/programs/{program['id']}/replay", json={"method": "min_jerk"}, timeout=20.0
+    )
+    assert answer.status_code in (200, 422), answer.text
+    body = answer.json()
+    if answer.status_code == 200:  # a machine fast enough to finish in the budget
+        assert body["verification"]["ok"] is True
+    else:
+        assert body["type"] == "/problems/solver-timeout"
+        assert "exceeded the time budget of 2 s" in body["detail"], body["detail"]
+        assert "replay fewer points" in body["detail"], body["detail"]
+    _small_cubic_is_served(server)
+
+
 def test_a_cartesian_line_at_1e_7_stops_on_its_budget(server: Server) -> None:
+    # the 13.7 s request: the line either stops on its budget itself, or (the
+    # refinement being faster now) reaches its cap of via points first and is refused
     request = dict(CARTESIAN_EXAMPLES["ur5e_line"]["value"], tolerance=1e-7)
     answer = server.client.post("/v1/trajectories/cartesian", json=request)
-    assert answer.status_code == 422, answer.text
+    assert answer.status_code in (413, 422), answer.text
     body = answer.json()
-    assert body["type"] == "/problems/solver-timeout"
-    assert "exceeded the time budget of 2 s" in body["detail"], body["detail"]
-    assert body["errors"][0]["loc"] == ["body", "time_budget"]
+    if answer.status_code == 422:
+        assert body["type"] == "/problems/solver-timeout"
+        assert "exceeded the time budget of 2 s" in body["detail"], body["detail"]
+        assert body["errors"][0]["loc"] == ["body", "time_budget"]
+    else:
+        assert body["type"] == "/problems/too-large"
+        assert "max_points" in body["detail"], body["detail"]
+        assert body["errors"][0]["loc"] == ["body", "tolerance"]
     _small_cubic_is_served(server)
 
 
@@ -149,13 +182,19 @@ def test_parsing_a_2000_by_2000_grid_counts_against_the_budget(server: Server) -
         "robot": {"shape": "point"},
         "start": [0.5, 0.5],
         "goal": [1999.5, 1999.5],
-        "time_budget": 0.001,
+        # the estimate, 4 million cells / 8000 = 500 units, fits under the cap of 50,000 x
+        # 0.011 s = 550; parsing and building the world alone take some 35 ms on one core
+        "time_budget": 0.011,
     }
     answer = server.client.post("/v1/paths", json=request)
     assert answer.status_code == 422, answer.text
     body = answer.json()
     assert body["type"] == "/problems/solver-timeout"
     assert "parsing the occupancy grid" in body["detail"], body["detail"]
+    # with a budget of 1 ms the same grid is refused before it is parsed
+    answer = server.client.post("/v1/paths", json=dict(request, time_budget=0.001))
+    assert answer.status_code == 413, answer.text
+    assert answer.json()["estimate"] == 500.0
 
 
 # -- streams -----------------------------------------------------------------------

@@ -1,0 +1,76 @@
+"""The cost estimates' size counts (service/costs.py), without a server."""
+
+from __future__ import annotations
+
+import pytest
+
+from schemas.paths import PathRequest
+from service.costs import (
+    CIRCLE_VERTICES,
+    _blocked_runs,
+    path_budget,
+    path_estimate,
+    refuse_over_cap,
+    trajectory_estimate,
+)
+from solvers.errors import TooLarge
+
+
+@pytest.mark.parametrize(
+    ("row", "runs"),
+    [("....", 0), ("@", 1), ("@@..@", 2), (".@.@.@", 3), ("T.@@..", 2), ("..GS@@1", 1), (".é.", 1)],
+)
+def test_blocked_runs_count_every_run_of_blocked_characters(row: str, runs: int) -> None:
+    assert _blocked_runs(row) == runs
+
+
+def _request(**fields: object) -> PathRequest:
+    body = {"method": "visibility", "robot": {"shape": "point"}, "start": [0.5, 0.5]}
+    body.update({"goal": [3.5, 0.5], **fields})
+    return PathRequest.model_validate(body)
+
+
+def test_vertices_of_polygons_boxes_circles_and_occupancy_runs() -> None:
+    obstacles = [
+        {"type": "polygon", "vertices": [[1, 1], [2, 1], [2, 2], [1, 2], [1.5, 1.5]]},
+        {"type": "box", "center": [5, 5], "size": [1, 1]},
+        {"type": "circle", "center": [8, 8], "radius": 0.5},
+    ]
+    request = _request(bounds=[0, 0, 10, 10], obstacles=obstacles)
+    vertices = 5 + 4 + CIRCLE_VERTICES
+    assert path_estimate(request).work == pytest.approx(0.02 * vertices**2)
+    grid = _request(occupancy={"rows": [".@@.", "@..@"]})  # three runs, 4 vertices each
+    assert path_estimate(grid).work == pytest.approx(0.02 * 12**2)
+
+
+def test_grid_cells_from_bounds_and_resolution_times_heading_slices() -> None:
+    request = _request(method="grid", bounds=[0, 0, 10, 20], resolution=0.5)
+    assert path_estimate(request).work == pytest.approx(20 * 40 / 8000)
+    turning = _request(
+        method="grid",
+        bounds=[0, 0, 10, 20],
+        resolution=0.5,
+        theta_slices=8,
+        robot={"shape": "rectangle", "width": 0.2, "length": 0.4},
+        start=[0.5, 0.5, 0.0],
+        goal=[3.5, 0.5, 0.0],
+    )
+    assert path_estimate(turning).work == pytest.approx(20 * 40 * 8 / 8000)
+
+
+def test_the_budget_is_the_time_budget_capped_by_the_setting() -> None:
+    assert path_budget(_request(bounds=[0, 0, 4, 1]), 20.0) == 20.0
+    assert path_budget(_request(bounds=[0, 0, 4, 1], time_budget=0.5), 20.0) == 0.5
+    assert path_budget(_request(bounds=[0, 0, 4, 1], time_budget=60.0), 20.0) == 20.0
+
+
+def test_refusal_names_estimate_cap_and_setting_and_zero_turns_it_off() -> None:
+    estimate = trajectory_estimate("time_optimal", 100, 6, objective="jerk", limited=True)
+    assert estimate.work == 100 * (7 + 3)
+    refuse_over_cap(estimate, 2.0, 500.0)  # 1000 <= 1000: admitted
+    refuse_over_cap(estimate, 1.0, 0.0)  # no estimate at all
+    with pytest.raises(TooLarge) as caught:
+        refuse_over_cap(estimate, 1.0, 500.0)
+    assert caught.value.extras == {"limit": 500.0, "estimate": 1000.0, "time_budget": 1.0}
+    assert "max_work_per_second" in str(caught.value)
+    assert trajectory_estimate("time_optimal", 2, 6, objective="jerk", limited=True).work == 3.0
