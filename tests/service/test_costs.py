@@ -25,8 +25,9 @@ def test_blocked_runs_count_every_run_of_blocked_characters(row: str, runs: int)
 
 
 def _request(**fields: object) -> PathRequest:
-    body = {"method": "visibility", "robot": {"shape": "point"}, "start": [0.5, 0.5]}
-    body.update({"goal": [3.5, 0.5], **fields})
+    body: dict[str, object] = {"method": "visibility", "robot": {"shape": "point"}}
+    body.update({"start": [0.5, 0.5], "goal": [3.5, 0.5]})
+    body.update(fields)
     return PathRequest.model_validate(body)
 
 
