@@ -64,7 +64,10 @@ class Settings(BaseSettings):
     solve_timeout: float = 20.0
     """Budget of one planner call [s]; back-ends get it as their time limit."""
     max_streams: int = 64
-    """Most setpoint streams one service process serves at once; one more is a 503."""
+    """Most setpoint streams served at once (per host with ``streams_dir``); one more is a 503."""
+    streams_dir: str | None = None
+    """Folder of the host's stream slots, shared by its workers (default: beside
+    ``PROMETHEUS_MULTIPROC_DIR`` when set, else each process counts its own)."""
     header_timeout: float = 10.0
     """Longest wait for a request's complete headers [s] (``service.guards_protocol``)."""
     max_work_per_second: float = 50_000.0

@@ -12,10 +12,11 @@ idle connections open at low rates.
 The events of a chunk are computed (evaluated and formatted) in a worker
 thread, so a long unpaced stream never holds the event loop: between chunks
 the loop serves other requests and notices a client that went away (the
-stream then ends at once). :class:`StreamLimit` caps the streams one process
-serves at once (``max_streams``): one more gets a 503 ``overloaded`` problem
-with ``Retry-After``. Every stream logs one ``stream-ended`` line (setpoint
-events sent, whether it completed or its client went away).
+stream then ends at once). :class:`StreamLimit` caps the streams served at
+once (``max_streams``), per host when the processes share a slots folder:
+one more gets a 503 ``overloaded`` problem with ``Retry-After``. Every
+stream logs one ``stream-ended`` line (setpoint events sent, whether it
+completed or its client went away).
 
 Following a retarget: before every setpoint the stream asks ``follow`` whether
 its trajectory was retargeted; if so it sends ``event: retarget`` (``data:
@@ -29,11 +30,14 @@ trajectory is current: no gap, no repeat.
 from __future__ import annotations
 
 import asyncio
+import fcntl
 import json
+import os
 import threading
 import weakref
 from collections.abc import AsyncIterator, Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +45,15 @@ from service.errors import Overloaded
 from service.logs import get_logger
 from solvers.trajectory import PiecewisePolynomial
 
-__all__ = ["CHUNK", "KEEPALIVE", "StreamLimit", "Switch", "setpoint_events"]
+__all__ = [
+    "CHUNK",
+    "KEEPALIVE",
+    "HostSlots",
+    "StreamLimit",
+    "Switch",
+    "host_slots_folder",
+    "setpoint_events",
+]
 
 _log = get_logger("waypath.streams")
 
@@ -101,38 +113,122 @@ def _chunk_events(
 
 
 class _Ticket:
-    """One admitted stream (weakly held by its :class:`StreamLimit`)."""
+    """One admitted stream (weakly held by its :class:`StreamLimit`); ``slot``: its host slot."""
+
+    def __init__(self, slot: int | None = None) -> None:
+        self.slot = slot
+        self.finalizer: weakref.finalize[Any, Any] | None = None
+
+
+class HostSlots:
+    """``count`` stream slots shared by every process on this host: one lock file each.
+
+    A slot is held by an exclusive ``flock`` on ``stream-<k>.lock`` in
+    ``folder``, taken without waiting. The kernel drops a process's locks when
+    it exits, so a worker that crashes or is killed never leaves a slot taken.
+    A process opens each slot file once; a slot it holds itself is not tried
+    again (a second ``flock`` on its own descriptor would succeed).
+    """
+
+    def __init__(self, folder: str, count: int) -> None:
+        os.makedirs(folder, exist_ok=True)
+        self.folder = folder
+        self.count = count
+        self._files: dict[int, int] = {}
+        self._held: set[int] = set()
+
+    def _file(self, slot: int) -> int:
+        fd = self._files.get(slot)
+        if fd is None:
+            path = os.path.join(self.folder, f"stream-{slot}.lock")
+            fd = self._files[slot] = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+        return fd
+
+    def take(self) -> int | None:
+        """A free slot, now held by this process, or None when every slot is taken."""
+        for slot in range(self.count):
+            if slot in self._held:
+                continue
+            try:
+                fcntl.flock(self._file(slot), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                continue
+            self._held.add(slot)
+            return slot
+        return None
+
+    def give_back(self, slot: int) -> None:
+        """Release ``slot`` (taken by :meth:`take`)."""
+        if slot in self._held:
+            self._held.discard(slot)
+            fcntl.flock(self._files[slot], fcntl.LOCK_UN)
+
+
+def host_slots_folder(configured: str | None) -> str | None:
+    """Where the host's stream slots live: the setting, else beside the multiprocess metrics.
+
+    ``PROMETHEUS_MULTIPROC_DIR`` is what ``uvicorn --workers N`` needs for right
+    metrics (docs/service.md), so with it the slots are shared by the workers
+    of that server; with neither, each process counts its own streams.
+    """
+    if configured:
+        return configured
+    metrics = os.environ.get("PROMETHEUS_MULTIPROC_DIR")
+    return os.path.join(metrics, "streams") if metrics else None
 
 
 class StreamLimit:
-    """At most ``max_streams`` streams at once in this process; one more is a 503.
+    """At most ``max_streams`` streams at once; one more is a 503.
 
-    A stream's ticket is released when its events end, are cut, or (never
-    started) are garbage collected: the limit holds its tickets weakly.
+    With ``slots_folder`` (see :func:`host_slots_folder`) the limit holds for
+    every process on the host that shares the folder (several uvicorn
+    workers); without, for this process. A stream's ticket is released when
+    its events end, are cut, or (never started) are garbage collected: the
+    limit holds its tickets weakly.
     """
 
-    def __init__(self, max_streams: int) -> None:
+    def __init__(self, max_streams: int, slots_folder: str | None = None) -> None:
         self.max_streams = max_streams
         self._live: weakref.WeakSet[_Ticket] = weakref.WeakSet()
-        self._lock = threading.Lock()  # routes may admit from worker threads
+        # routes may admit from worker threads; re-entrant: a finalizer may run inside admit
+        self._lock = threading.RLock()
+        self._host = None if slots_folder is None else HostSlots(slots_folder, max_streams)
 
     @property
     def active(self) -> int:
-        """Streams running (or admitted and not yet started) now."""
+        """Streams of this process running (or admitted and not yet started) now."""
         return len(self._live)
+
+    @property
+    def scope(self) -> str:
+        """What the limit counts: ``host`` (shared slots) or ``process``."""
+        return "process" if self._host is None else "host"
 
     def admit(self, events: AsyncIterator[str]) -> AsyncIterator[str]:
         """``events`` counted against the limit, or :class:`Overloaded` when it is full."""
-        ticket = _Ticket()
         with self._lock:
-            if len(self._live) >= self.max_streams:
+            if self._host is None:
+                full = len(self._live) >= self.max_streams
+                ticket = _Ticket()
+            else:
+                slot = self._host.take()
+                full = slot is None
+                ticket = _Ticket(slot)
+                if slot is not None:  # a ticket dropped unstarted gives its slot back
+                    ticket.finalizer = weakref.finalize(ticket, self._release_slot, slot)
+            if full:
                 raise Overloaded(
-                    f"{len(self._live)} streams are running, the limit of this process "
+                    f"{self.max_streams} streams are running on this {self.scope}, the limit "
                     f"(max_streams = {self.max_streams}); retry later",
                     extras={"retry_after": 1, "limit": self.max_streams},
                 )
             self._live.add(ticket)
         return self._guarded(ticket, events)
+
+    def _release_slot(self, slot: int | None) -> None:
+        assert self._host is not None and slot is not None
+        with self._lock:
+            self._host.give_back(slot)
 
     async def _guarded(self, ticket: _Ticket, events: AsyncIterator[str]) -> AsyncIterator[str]:
         sent = 0
@@ -145,6 +241,8 @@ class StreamLimit:
         finally:
             with self._lock:
                 self._live.discard(ticket)
+                if ticket.finalizer is not None and ticket.finalizer.detach() is not None:
+                    self._release_slot(ticket.slot)
             _log.info("stream-ended", events=sent, completed=completed, client_gone=not completed)
 
 

@@ -33,7 +33,7 @@ from service.setpoints import (
 )
 from service.storage import Storage, StoredMotion
 from service.stored import StorageDep, get_storage
-from service.streaming import StreamLimit, Switch, setpoint_events
+from service.streaming import StreamLimit, Switch, host_slots_folder, setpoint_events
 from service.timing import TimedRoute
 from solvers.errors import InvalidInput
 
@@ -181,7 +181,8 @@ def _stream_limit(request: Request) -> StreamLimit:
     with _limit_lock:
         limit: StreamLimit | None = getattr(state, "stream_limit", None)
         if limit is None:
-            limit = state.stream_limit = StreamLimit(state.settings.max_streams)
+            folder = host_slots_folder(state.settings.streams_dir)
+            limit = state.stream_limit = StreamLimit(state.settings.max_streams, folder)
     return limit
 
 

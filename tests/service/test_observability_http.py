@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import socket
+import time
 from pathlib import Path
 from typing import Any
 
@@ -63,3 +65,61 @@ def test_counts_are_right_with_two_uvicorn_workers(tmp_path: Path) -> None:
                 slots = metric(fresh, "waypath_planner_slots")
             assert count == 120
             assert slots == 2  # one planner process behind each of the two workers
+
+
+def _open_stream(base: str, path: str) -> tuple[socket.socket, bytes]:
+    """A raw GET of ``path`` on a new connection; the socket and the answer's first bytes."""
+    host, port = base.removeprefix("http://").split(":")
+    sock = socket.create_connection((host, int(port)), timeout=10.0)
+    sock.sendall(f"GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n".encode())
+    head = sock.recv(65536)
+    while b"\r\n\r\n" not in head:
+        head += sock.recv(65536)
+    if b" 200 " not in head.split(b"\r\n", 1)[0]:  # a problem: read its whole body
+        top, _, body = head.partition(b"\r\n\r\n")
+        length = next(
+            int(line.split(b":", 1)[1])
+            for line in top.lower().split(b"\r\n")
+            if line.startswith(b"content-length:")
+        )
+        while len(body) < length:
+            body += sock.recv(65536)
+        head = top + b"\r\n\r\n" + body
+    return sock, head
+
+
+def test_max_streams_holds_for_the_host_with_two_uvicorn_workers(tmp_path: Path) -> None:
+    folder = tmp_path / "prometheus"
+    folder.mkdir()
+    env = {
+        "PROMETHEUS_MULTIPROC_DIR": str(folder),
+        "WAYPATH_PLANNER_WORKERS": "1",
+        "WAYPATH_MAX_STREAMS": "2",
+    }
+    with (
+        running_server(tmp_path / "s.sqlite3", tmp_path / "s.log", "--workers", "2", **env) as base,
+        httpx.Client(base_url=base, timeout=60) as client,
+    ):
+        long = {"method": "cubic", "waypoints": [[0.0], [1.0]], "times": [0.0, 600.0]}
+        stored = client.post("/v1/trajectories", params={"store": "true"}, json=long)
+        path = f"/v1/trajectories/{stored.json()['id']}/stream?rate=10"
+        # six connections, spread over both workers by the kernel: per process the cap
+        # would let up to four through; for the host, exactly two
+        opened = [_open_stream(base, path) for _ in range(6)]
+        try:
+            statuses = [head.split(b"\r\n", 1)[0] for _, head in opened]
+            assert sum(b" 200 " in status for status in statuses) == 2, statuses
+            assert sum(b" 503 " in status for status in statuses) == 4, statuses
+            refused = [head for _, head in opened if b" 503 " in head.split(b"\r\n", 1)[0]]
+            assert all(b"on this host" in head for head in refused), refused
+        finally:
+            for sock, _ in opened:
+                sock.close()
+        deadline = time.monotonic() + 15.0  # closed streams give their slots back
+        while True:
+            sock, head = _open_stream(base, path)
+            sock.close()
+            if b" 200 " in head.split(b"\r\n", 1)[0]:
+                break
+            assert time.monotonic() < deadline, "the closed streams kept their slots"
+            time.sleep(0.2)
