@@ -20,7 +20,10 @@ answer is capped before its samples are made: :func:`sample_cap` is the
 
 from __future__ import annotations
 
-from typing import Any
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import orjson
@@ -29,16 +32,22 @@ from starlette.concurrency import run_in_threadpool
 from starlette.responses import Response
 
 from service.settings import Settings
-from service.timing import phase
+from service.timing import phase, record
 from solvers.trajectory.sampling import SampleCap
+
+if TYPE_CHECKING:
+    from service.pool import PlannerPool
 
 __all__ = [
     "OFF_LOOP_NUMBERS",
     "ROWS_A_PIECE",
+    "PreparedAnswer",
     "answer_json",
     "answer_numbers",
     "answer_response",
     "plain_answer",
+    "prepared_json",
+    "prepared_response",
     "sample_cap",
 ]
 
@@ -55,16 +64,23 @@ def sample_cap(settings: Settings) -> SampleCap:
     return SampleCap(settings.max_samples, settings.max_answer_bytes)
 
 
+#: Values orjson writes as they are (checked by exact class first: most values are these).
+_PLAIN = frozenset({str, int, float, bool, type(None)})
+
+
 def _jsonable(value: Any, pieces: bool) -> Any:
     """``value`` as orjson writes it: models as dicts of their fields, arrays as they are.
 
     Lists of numbers are left alone (orjson writes them natively); only a
     list whose innermost first item is a model or a dict is walked. With
     ``pieces``, a large array becomes an :class:`orjson.Fragment` written a
-    piece of rows at a time.
+    piece of rows at a time. A model's fields are read from its ``__dict__``
+    (pydantic keeps exactly the fields there, in their order).
     """
+    if value.__class__ in _PLAIN:
+        return value
     if isinstance(value, BaseModel):
-        return {name: _jsonable(getattr(value, name), pieces) for name in type(value).model_fields}
+        return {name: _jsonable(item, pieces) for name, item in value.__dict__.items()}
     if isinstance(value, np.ndarray):
         return _array_fragment(value) if pieces and len(value) > ROWS_A_PIECE else value
     if isinstance(value, dict):
@@ -108,8 +124,10 @@ def answer_json(answer: BaseModel, pieces: bool = False) -> bytes:
 
 def answer_numbers(value: Any) -> int:
     """About how many numbers ``value`` writes (arrays and nested lists by their shape)."""
+    if value.__class__ in _PLAIN:
+        return 1
     if isinstance(value, BaseModel):
-        return sum(answer_numbers(getattr(value, name)) for name in type(value).model_fields)
+        return sum(answer_numbers(item) for item in value.__dict__.values())
     if isinstance(value, np.ndarray):
         return int(value.size)
     if isinstance(value, list | tuple):
@@ -136,3 +154,38 @@ async def answer_response(answer: BaseModel, status_code: int = 200) -> Response
         else:
             body = answer_json(answer)
     return Response(body, status_code=status_code, media_type="application/json")
+
+
+@dataclass(frozen=True)
+class PreparedAnswer:
+    """An answer's JSON, written in the planner process, and how long writing it took [s]."""
+
+    body: bytes
+    seconds: float
+
+
+def prepared_json(fn: Callable[..., BaseModel], *args: Any) -> PreparedAnswer:
+    """Run the planner ``fn(*args)`` and write its answer's JSON here (in the planner process).
+
+    What crosses back is one ``bytes`` object instead of a pickled model (whose
+    nested certificate checks cost the planner process pickling and this
+    process unpickling and walking, a few hundred microseconds a small answer).
+    """
+    answer = fn(*args)
+    started = time.perf_counter()
+    body = answer_json(answer)
+    return PreparedAnswer(body, time.perf_counter() - started)
+
+
+async def prepared_response(
+    pool: PlannerPool, fn: Callable[..., BaseModel], *args: Any, status_code: int = 200
+) -> Response:
+    """``fn(*args)`` in the pool, its answer written there: an ``application/json`` response.
+
+    The planner process's writing time is the request's ``serialize`` phase
+    (moved out of ``plan``, which is the call's wall time).
+    """
+    prepared: PreparedAnswer = await pool.run(prepared_json, fn, *args)
+    record("plan", -prepared.seconds)
+    record("serialize", prepared.seconds)
+    return Response(prepared.body, status_code=status_code, media_type="application/json")

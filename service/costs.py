@@ -50,11 +50,13 @@ from solvers.errors import TooLarge
 from solvers.trajectory import min_jerk_work
 
 __all__ = [
+    "INLINE_METHODS",
     "Estimate",
     "path_estimate",
     "refuse_costly_path",
     "refuse_costly_trajectory",
     "refuse_over_cap",
+    "runs_inline",
     "trajectory_estimate",
 ]
 
@@ -135,6 +137,33 @@ def trajectory_estimate(
         ("waypoints",),
         advice,
     )
+
+
+#: Methods whose two-waypoint plan is a closed form for the given times.
+INLINE_METHODS = ("linear", "cubic", "quintic")
+
+
+def runs_inline(
+    method: str,
+    waypoints: int,
+    joints: int,
+    span: float | None,
+    sample_rate: float,
+    max_numbers: int,
+) -> bool:
+    """Whether a request is small enough to plan in the server process, without the hop.
+
+    A two-waypoint ``linear``, ``cubic`` or ``quintic`` with its times given
+    is a closed form: plan, certificate and answer took 0.2 to 0.5 ms (2 to 6
+    joints, in process, load average 4), less than the hop to a planner
+    process and back. Its samples (``span`` [s] x ``sample_rate``, three
+    numbers a joint each) must stay under ``max_numbers`` (the setting
+    ``inline_max_numbers``; 0: every call goes to the pool).
+    """
+    if max_numbers <= 0 or method not in INLINE_METHODS or waypoints != 2 or span is None:
+        return False
+    samples = span * sample_rate + 2.0 if sample_rate > 0 else 0.0
+    return samples * joints * 3 <= max_numbers
 
 
 def refuse_costly_trajectory(

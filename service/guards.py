@@ -112,7 +112,9 @@ def _depth(body: bytes) -> int:
 
 def json_shape_error(body: bytes, max_depth: int) -> str | None:
     """Why a JSON body is refused (too deep, a duplicate key), or None. Invalid JSON passes."""
-    depth = _depth(body)
+    # nesting needs an opening bracket a level: with few brackets in all, no need to look
+    brackets = body.count(b"[") + body.count(b"{")
+    depth = _depth(body) if brackets > max_depth else 0
     if depth > max_depth:
         return (
             f"the JSON body is nested {depth} deep, over the limit of {max_depth} (max_json_depth)"

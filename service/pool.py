@@ -249,6 +249,27 @@ class PlannerPool:
             self.running -= 1
             self._semaphore.release()
 
+    def run_inline(self, fn: Callable[P, R], *args: P.args, **kwargs: P.kwargs) -> R:
+        """Run a call too small for the hop here, on the event loop: no slot, no hard deadline.
+
+        Only for work bounded by its size to well under a millisecond (a
+        closed-form two-waypoint trajectory, :func:`service.costs.runs_inline`);
+        timed as the ``plan`` phase and logged like a pool call.
+        """
+        record("queue", 0.0)  # it waits for no slot
+        started = time.perf_counter()
+        try:
+            result = fn(*args, **kwargs)
+        except BaseException as exc:
+            record("plan", time.perf_counter() - started)
+            note_planner(
+                status=_status_of(exc), seconds=round(time.perf_counter() - started, 6), inline=True
+            )
+            raise
+        record("plan", time.perf_counter() - started)
+        note_planner(status="ok", seconds=round(time.perf_counter() - started, 6), inline=True)
+        return result
+
     async def run_in_thread(self, fn: Callable[P, R], *args: P.args, **kwargs: P.kwargs) -> R:
         """Run ``fn`` in a thread of this process, admitted like :meth:`run` (same slots).
 

@@ -9,8 +9,8 @@ when there is none, a new random one is made.
 
 from __future__ import annotations
 
+import random
 import re
-import uuid
 from contextvars import ContextVar
 
 from starlette.datastructures import MutableHeaders
@@ -31,7 +31,9 @@ def current_request_id() -> str | None:
 def _accepted(value: str | None) -> str:
     if value is not None and _VALID.fullmatch(value):
         return value
-    return uuid.uuid4().hex
+    # a correlation id, not a secret: 128 random bits without a getrandom() call per request
+    # (random reseeds itself in every forked worker)
+    return f"{random.getrandbits(128):032x}"
 
 
 class RequestIdMiddleware:

@@ -70,6 +70,10 @@ class Settings(BaseSettings):
     ``PROMETHEUS_MULTIPROC_DIR`` when set, else each process counts its own)."""
     header_timeout: float = 10.0
     """Longest wait for a request's complete headers [s] (``service.guards_protocol``)."""
+    inline_max_numbers: int = 3000
+    """Two-waypoint closed-form requests (linear, cubic, quintic with times) whose answer has
+    at most this many sample numbers are planned in the server process, without the hop to a
+    planner process (0: every call goes to the pool); see docs/service.md."""
     max_work_per_second: float = 50_000.0
     """Cap on a request's estimated work per second of its budget (0: none); see docs/service.md."""
     navigation_max_sessions: int = 64

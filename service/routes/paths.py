@@ -9,7 +9,7 @@ from fastapi import APIRouter, Body, Request, Response
 from schemas.examples.paths import PATH_EXAMPLES
 from schemas.paths import PathRequest, PathResponse
 from service.adapters.paths import documented_examples, methods_description, plan_request
-from service.answers import answer_response
+from service.answers import prepared_response
 from service.costs import refuse_costly_path
 from service.errors import PROBLEM_RESPONSES
 from service.timing import TimedRoute
@@ -35,5 +35,4 @@ async def create_path(
     """Plan with the requested method; the path is checked again with the robot's real shape."""
     settings = request.app.state.settings
     refuse_costly_path(body, settings.solve_timeout, settings.max_work_per_second)
-    answer = await request.app.state.pool.run(plan_request, body, settings)
-    return await answer_response(answer)
+    return await prepared_response(request.app.state.pool, plan_request, body, settings)

@@ -10,7 +10,7 @@ from schemas.examples.plans import PLAN_EXAMPLES
 from schemas.plans import PlanRequest, PlanResponse
 from service.adapters.paths import documented_examples, methods_description
 from service.adapters.plans import plan_request
-from service.answers import answer_response
+from service.answers import answer_response, prepared_response
 from service.costs import refuse_costly_path
 from service.errors import PROBLEM_RESPONSES
 from service.stored import StoreQuery, keep_if_asked
@@ -42,6 +42,8 @@ async def create_plan(
     """
     settings = request.app.state.settings
     refuse_costly_path(body, settings.solve_timeout, settings.max_work_per_second)
+    if not store:  # the answer is written in the planner process
+        return await prepared_response(request.app.state.pool, plan_request, body, settings)
     answer: PlanResponse = await request.app.state.pool.run(plan_request, body, settings)
     if store:
         trajectory = await keep_if_asked(request, answer.trajectory, store)

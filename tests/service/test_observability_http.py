@@ -123,3 +123,31 @@ def test_max_streams_holds_for_the_host_with_two_uvicorn_workers(tmp_path: Path)
                 break
             assert time.monotonic() < deadline, "the closed streams kept their slots"
             time.sleep(0.2)
+
+
+def test_two_waypoint_closed_forms_are_planned_without_the_hop(tmp_path: Path) -> None:
+    log = tmp_path / "i.log"
+    with (
+        running_server(tmp_path / "i.sqlite3", log, WAYPATH_PLANNER_WORKERS="1") as base,
+        httpx.Client(base_url=base, timeout=60) as client,
+    ):
+        three = {"method": "cubic", "waypoints": [[0.0], [1.0], [0.5]], "times": [0.0, 1.0, 2.0]}
+        sampled = dict(CUBIC, sample_rate=2000.0)  # 2002 samples x 3 numbers: over 3000
+        for name, body in [("two", CUBIC), ("three", three), ("sampled", sampled)]:
+            answer = client.post("/v1/trajectories", json=body, headers={"X-Request-ID": name})
+            assert answer.status_code == 200, answer.text
+            assert answer.json()["verification"]["ok"] is True
+        stored = client.post(
+            "/v1/trajectories",
+            params={"store": "true"},
+            json=CUBIC,
+            headers={"X-Request-ID": "stored"},
+        )
+        assert stored.status_code == 200 and stored.json()["id"]
+        again = client.get(f"/v1/trajectories/{stored.json()['id']}")
+        assert again.json()["verification"]["ok"] is True
+    lines = {line.get("request_id"): line for line in _lines(log) if line["event"] == "request"}
+    assert lines["two"]["planner_inline"] is True and lines["two"]["planner_status"] == "ok"
+    assert lines["stored"]["planner_inline"] is True
+    assert "planner_inline" not in lines["three"] and lines["three"]["planner_status"] == "ok"
+    assert "planner_inline" not in lines["sampled"]
