@@ -180,8 +180,8 @@ def _same_bytes(
 
 def main(quick: bool = False) -> str:
     """The three tables (Markdown)."""
-    runs = 15 if quick else 60
-    rounds, duration = (3, 4.0) if quick else (5, 6.0)
+    runs = 15 if quick else 30
+    rounds, duration = (3, 4.0) if quick else (4, 4.0)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         proc, base = start_server("service.app:app", folder)

@@ -1,7 +1,7 @@
 """Load test: the service against a trivial FastAPI endpoint, 16 and 64 connections, same run.
 
 Each target runs in its own uvicorn process on loopback (the service with its
-planner pool on a fresh SQLite file). For ``duration`` seconds (30; 8 with
+planner pool on a fresh SQLite file). For ``duration`` seconds (25; 8 with
 ``--quick``), ``connections`` clients send requests back to back: for the
 service a mix (50% small cubic plans, 20% ``/livez``, 15% small grid paths,
 15% stored cubics); for the baseline its one endpoint and ``/livez`` in the
@@ -107,9 +107,9 @@ async def load(base: str, mix: list[Any], connections: int, duration: float) -> 
 
 def main(quick: bool = False) -> str:
     """Run both targets at 16 and 64 connections; a Markdown table."""
-    duration = 8.0 if quick else 30.0
-    rows = ["| target | connections | req/s | p50 ms | p95 ms | p99 ms | errors | 503 |"]
-    rows.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    duration = 8.0 if quick else 25.0  # 4 rows: the three service modules stay under 2.5 min
+    rows = ["| target | connections | req/s | p50 ms | p95 ms | p99 ms | errors | 503 | load |"]
+    rows.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         for app, name, mix in [
@@ -123,7 +123,8 @@ def main(quick: bool = False) -> str:
                     p50, p95, p99 = np.percentile(result["latency"], [50, 95, 99]) * 1e3
                     rows.append(
                         f"| {name} | {connections} | {result['rps']:.0f} | {p50:.1f} | "
-                        f"{p95:.1f} | {p99:.1f} | {result['errors']} | {result['overloaded']} |"
+                        f"{p95:.1f} | {p99:.1f} | {result['errors']} | {result['overloaded']} "
+                        f"| {os.getloadavg()[0]:.1f} |"
                     )
             finally:
                 proc.terminate()

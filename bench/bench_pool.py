@@ -14,11 +14,13 @@
 from __future__ import annotations
 
 import asyncio
+import os
 import statistics
 import time
 from collections.abc import Awaitable, Callable
 from typing import Any
 
+from bench._report import target
 from schemas.trajectories import TrajectoryRequest
 from service import worker
 from service.adapters.trajectories import plan_request
@@ -59,12 +61,20 @@ async def _measure(quick: bool) -> list[tuple[str, str, str]]:
     try:
         ping = await _median(lambda: pool.run(worker.ping), repeats)
         rows.append(("hop: empty call", f"{ping * 1e3:.3f} ms", "< 1 ms"))
+        target("pool", "hop: an empty call, median", value=ping * 1e3, limit=1.0, unit="ms")
         small = TrajectoryRequest.model_validate(SMALL)
         through = await _median(lambda: pool.run(plan_request, small, 200_000), repeats // 2)
         direct = _direct_median(lambda: plan_request(small, 200_000), repeats // 2)
         rows.append(("small cubic, in process", f"{direct * 1e3:.3f} ms", ""))
         rows.append(("small cubic, through the pool", f"{through * 1e3:.3f} ms", ""))
         rows.append(("hop: small cubic overhead", f"{(through - direct) * 1e3:.3f} ms", "< 1 ms"))
+        target(
+            "pool",
+            "hop: a small cubic through the pool minus in process, medians",
+            value=(through - direct) * 1e3,
+            limit=1.0,
+            unit="ms",
+        )
         heavy = TrajectoryRequest.model_validate(HEAVY)
         await pool.run(plan_request, heavy, 200_000)  # each worker's first call
         await asyncio.gather(*(pool.run(plan_request, heavy, 200_000) for _ in range(2)))
@@ -80,6 +90,13 @@ async def _measure(quick: bool) -> list[tuple[str, str, str]]:
         rows.append(("heavy min_jerk, one call", f"{one:.3f} s", ""))
         rows.append(("heavy min_jerk, two at once", f"{two:.3f} s", ""))
         rows.append(("two at once / one", f"{two / one:.2f}x", "<= 1.3x"))
+        target(
+            "pool",
+            "two CPU-heavy calls at once vs one (2 cores, 2 workers)",
+            value=two / one,
+            limit=1.3,
+            unit="x",
+        )
         overshoots = []
         for _ in range(3):
             start = time.perf_counter()
@@ -88,6 +105,15 @@ async def _measure(quick: bool) -> list[tuple[str, str, str]]:
             except SolverTimeout:
                 overshoots.append(time.perf_counter() - start - 0.5)
         rows.append(("deadline 0.5 s: answer after", f"+{max(overshoots):.3f} s", "< +0.5 s"))
+        target(
+            "pool",
+            "deadline 0.5 s: solver-timeout after the deadline, worst of 3",
+            value=max(overshoots),
+            limit=0.5,
+            unit="s",
+        )
+        load = os.getloadavg()[0]
+        rows.append(("machine load average (1 min) at the end", f"{load:.1f}", "(2 cores)"))
     finally:
         pool.close(2.0)
     return rows
