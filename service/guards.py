@@ -202,9 +202,26 @@ class JsonBodyGuard:
         await _cancel_when_gone(self.app(scope, replay, send), receive)
 
 
+#: Seconds a request runs before its client is watched for a disconnect (most end sooner).
+WATCH_AFTER = 0.05
+
+
 async def _cancel_when_gone(serve: Awaitable[None], receive: Receive) -> None:
-    """Serve, and cancel the work (a planner call is killed) when the client disconnects."""
+    """Serve, and cancel the work (a planner call is killed) when the client disconnects.
+
+    The watcher starts once the work has run :data:`WATCH_AFTER` seconds: a
+    disconnect before then is still seen (the server queues it for
+    ``receive``), and the many requests that end sooner never pay for it.
+    """
     work = asyncio.ensure_future(serve)
+    try:
+        done, _ = await asyncio.wait({work}, timeout=WATCH_AFTER)
+    except asyncio.CancelledError:  # the server stops: so does the work
+        work.cancel()
+        raise
+    if done:
+        await work
+        return
 
     async def disconnected() -> None:
         while (await receive())["type"] != "http.disconnect":
