@@ -112,10 +112,11 @@ def main(quick: bool = False) -> str:
     rows.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for app, name, mix in [
+        targets: list[tuple[str, str, list[Any]]] = [
             ("bench._trivial_app:app", "trivial FastAPI", TRIVIAL_MIX),
             ("service.app:app", "waypath", SERVICE_MIX),
-        ]:
+        ]
+        for app, name, mix in targets:
             proc, base = start_server(app, folder)
             try:
                 for connections in (16, 64):
