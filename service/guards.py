@@ -112,7 +112,9 @@ def _depth(body: bytes) -> int:
 
 def json_shape_error(body: bytes, max_depth: int) -> str | None:
     """Why a JSON body is refused (too deep, a duplicate key), or None. Invalid JSON passes."""
-    depth = _depth(body)
+    # nesting needs an opening bracket a level: with few brackets in all, no need to look
+    brackets = body.count(b"[") + body.count(b"{")
+    depth = _depth(body) if brackets > max_depth else 0
     if depth > max_depth:
         return (
             f"the JSON body is nested {depth} deep, over the limit of {max_depth} (max_json_depth)"
@@ -200,9 +202,26 @@ class JsonBodyGuard:
         await _cancel_when_gone(self.app(scope, replay, send), receive)
 
 
+#: Seconds a request runs before its client is watched for a disconnect (most end sooner).
+WATCH_AFTER = 0.05
+
+
 async def _cancel_when_gone(serve: Awaitable[None], receive: Receive) -> None:
-    """Serve, and cancel the work (a planner call is killed) when the client disconnects."""
+    """Serve, and cancel the work (a planner call is killed) when the client disconnects.
+
+    The watcher starts once the work has run :data:`WATCH_AFTER` seconds: a
+    disconnect before then is still seen (the server queues it for
+    ``receive``), and the many requests that end sooner never pay for it.
+    """
     work = asyncio.ensure_future(serve)
+    try:
+        done, _ = await asyncio.wait({work}, timeout=WATCH_AFTER)
+    except asyncio.CancelledError:  # the server stops: so does the work
+        work.cancel()
+        raise
+    if done:
+        await work
+        return
 
     async def disconnected() -> None:
         while (await receive())["type"] != "http.disconnect":
