@@ -16,8 +16,8 @@ from collections.abc import Callable
 from solvers.arm import warm_up as warm_up_arm
 from solvers.navigation.dstar_lite import warm_up as warm_up_navigation
 from solvers.paths import warm_up as warm_up_paths
-from solvers.trajectory._path_timing import warm_up as warm_up_path_timing
 from solvers.trajectory.compiled import warm_up as warm_up_profiles
+from solvers.trajectory.parts import warm_up_path_timing
 
 __all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
 

@@ -40,9 +40,8 @@ from solvers.plans.timing import (
     time_polyline,
 )
 from solvers.trajectory import MotionResult, TrajectorySpec, plan_trajectory
-from solvers.trajectory._path_timing import DEFAULT_INTERVALS, time_optimal_path
-from solvers.trajectory._path_timing import warm_up as warm_up_timing
-from solvers.trajectory._profiles import Limits1D
+from solvers.trajectory.parts import DEFAULT_INTERVALS, Limits1D, time_optimal_path
+from solvers.trajectory.parts import warm_up_path_timing as warm_up_timing
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["PlanResult", "plan_motion"]

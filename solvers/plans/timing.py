@@ -26,8 +26,7 @@ from numpy.typing import NDArray
 from solvers.certificate import BoundaryCondition, CheckResult, ViaPoint
 from solvers.errors import InvalidInput
 from solvers.trajectory import MotionResult, PiecewisePolynomial
-from solvers.trajectory._bernstein import bernstein_matrix
-from solvers.trajectory._path_timing import stretched
+from solvers.trajectory.parts import bernstein_matrix, stretched
 from solvers.trajectory.polynomial import cubic
 
 __all__ = ["CLEARANCE_TOLERANCE", "REFUTED", "dedupe_points", "motion_clearance", "time_polyline"]
