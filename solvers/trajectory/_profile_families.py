@@ -31,7 +31,16 @@ from numpy.typing import NDArray
 from solvers._numba import numba
 from solvers.trajectory._profile_ramps import MAX_PHASES, arc, integrate, push, ramp
 
-__all__ = ["CRUISE", "END_ARC", "EXCESS", "START_ARC", "build", "params", "residual"]
+__all__ = [
+    "CRUISE",
+    "END_ARC",
+    "EXCESS",
+    "START_ARC",
+    "build",
+    "params",
+    "residual",
+    "residual_into",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -106,7 +115,12 @@ def cruise_time(x: float, par: FloatArray) -> float:
 @_jit
 def residual(kind: int, x: float, par: FloatArray) -> float:
     """The function whose roots in ``x`` are wanted (NaN = outside its domain)."""
-    scratch = np.empty((MAX_PHASES, 3))
+    return residual_into(np.empty((MAX_PHASES, 3)), kind, x, par)
+
+
+@_jit
+def residual_into(scratch: FloatArray, kind: int, x: float, par: FloatArray) -> float:
+    """:func:`residual`, its member built into ``scratch`` (``(MAX_PHASES, 3)``): no allocation."""
     n = build(scratch, kind, x, 0.0, par)
     if n < 0:
         return math.nan

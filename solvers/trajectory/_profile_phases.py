@@ -27,9 +27,17 @@ from solvers.trajectory._profile_families import (
     cruise_time,
     params,
     residual,
+    residual_into,
 )
 from solvers.trajectory._profile_ramps import MAX_PHASES, brake, integrate, push, within_speed
-from solvers.trajectory._profile_roots import acceleration_grid, brentq, roots, speed_grid
+from solvers.trajectory._profile_roots import (
+    acceleration_grid,
+    brackets,
+    brentq,
+    brentq_into,
+    roots,
+    speed_grid,
+)
 
 __all__ = [
     "GENTLE",
@@ -269,13 +277,83 @@ def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
     speeds[fine.size + 40 :] = -speeds[fine.size : fine.size + 40]  # slow cruises, both signs
     speeds = np.unique(speeds)
     speeds = speeds[speeds != 0.0]
-    found = roots(EXCESS, speeds, par)
-    order = np.argsort(np.abs(found))
-    for k in order:
-        n = _solved(out, found[k], duration, par)
-        if n >= 0 and within_speed(out, 0, n, v0, vmax):
-            return n
+    vc = _slowest_root(out, speeds, duration, par)
+    if not math.isnan(vc):
+        return _solved(out, vc, duration, par)
     return _standstill(out, duration, par)
+
+
+@_jit
+def _try_root(out: FloatArray, x: float, best: float, duration: float, par: FloatArray) -> float:
+    """``x`` when its member of ``duration`` is valid and slower than ``best``, else ``best``."""
+    if not math.isnan(best) and abs(x) >= abs(best):
+        return best
+    n = _solved(out, x, duration, par)
+    return x if n >= 0 and within_speed(out, 0, n, par[0], par[4]) else best
+
+
+@_jit
+def _bracketed(
+    out: FloatArray,
+    scratch: FloatArray,
+    speeds: FloatArray,
+    values: FloatArray,
+    i: int,
+    best: float,
+    duration: float,
+    par: FloatArray,
+) -> float:
+    """:func:`_try_root` on the root bracketed by ``speeds[i], speeds[i + 1]`` (if any)."""
+    lo, hi = values[i], values[i + 1]
+    if not brackets(lo, hi):
+        return best
+    x = brentq_into(scratch, EXCESS, speeds[i], speeds[i + 1], lo, hi, par)
+    return _try_root(out, x, best, duration, par)
+
+
+@_jit
+def _slowest_root(out: FloatArray, speeds: FloatArray, duration: float, par: FloatArray) -> float:
+    """The root of ``EXCESS`` of least ``|vc|`` whose member of ``duration`` is valid; NaN if none.
+
+    The roots are those bracketed on the sorted, non-zero sample ``speeds``
+    (or on it), as :func:`~solvers.trajectory._profile_roots.roots` finds them,
+    but the grid is walked outwards from ``vc = 0`` on both sides at once
+    (the residual evaluated on demand) and the walk stops as soon as no
+    unvisited interval can hold a root slower than the best valid one.
+    """
+    size = speeds.size
+    scratch = np.empty((MAX_PHASES, 3))
+    values = np.empty(size)
+    seen = np.zeros(size, dtype=np.bool_)
+    best = math.nan
+    pos = 0
+    while pos < size and speeds[pos] < 0.0:
+        pos += 1
+    neg = pos - 1
+    if neg >= 0 and pos < size:  # the interval across zero
+        lo = residual_into(scratch, EXCESS, speeds[neg], par)
+        hi = residual_into(scratch, EXCESS, speeds[pos], par)
+        values[neg], values[pos], seen[neg], seen[pos] = lo, hi, True, True
+        best = _bracketed(out, scratch, speeds, values, neg, best, duration, par)
+    while neg >= 0 or pos < size:
+        up = pos < size and (neg < 0 or speeds[pos] <= -speeds[neg])
+        k = pos if up else neg
+        if not math.isnan(best) and abs(speeds[k]) >= abs(best):
+            break  # every root left is at least as fast
+        other = k + 1 if up else k - 1
+        for i in (k, other):
+            if 0 <= i < size and not seen[i]:
+                values[i] = residual_into(scratch, EXCESS, speeds[i], par)
+                seen[i] = True
+        if values[k] == 0.0:
+            best = _try_root(out, speeds[k], best, duration, par)
+        if 0 <= other < size:
+            best = _bracketed(out, scratch, speeds, values, min(k, other), best, duration, par)
+        if up:
+            pos += 1
+        else:
+            neg -= 1
+    return best
 
 
 @_jit

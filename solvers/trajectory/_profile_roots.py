@@ -12,9 +12,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers._numba import numba
-from solvers.trajectory._profile_families import residual
+from solvers.trajectory._profile_families import residual_into
+from solvers.trajectory._profile_ramps import MAX_PHASES
 
-__all__ = ["acceleration_grid", "brentq", "roots", "speed_grid"]
+__all__ = ["acceleration_grid", "brackets", "brentq", "brentq_into", "roots", "speed_grid"]
 
 FloatArray = NDArray[np.float64]
 
@@ -24,6 +25,14 @@ _jit = numba.njit(cache=True, error_model="numpy")
 @_jit
 def brentq(kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArray) -> float:
     """Brent's method as scipy's ``brentq`` (xtol = rtol = 1e-15), bracket ``fa fb < 0``."""
+    return brentq_into(np.empty((MAX_PHASES, 3)), kind, xa, xb, fa, fb, par)
+
+
+@_jit
+def brentq_into(
+    scratch: FloatArray, kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArray
+) -> float:
+    """:func:`brentq` with ``scratch`` (``(MAX_PHASES, 3)``) for the residual's profile."""
     xtol = rtol = 1e-15
     xpre, xcur, fpre, fcur = xa, xb, fa, fb
     xblk = fblk = spre = scur = 0.0
@@ -53,16 +62,25 @@ def brentq(kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArra
             spre = scur = sbis
         xpre, fpre = xcur, fcur
         xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
-        fcur = residual(kind, xcur, par)
+        fcur = residual_into(scratch, kind, xcur, par)
     return xcur
+
+
+@_jit
+def brackets(lo: float, hi: float) -> bool:
+    """Whether residual values ``lo``, ``hi`` (finite, non-zero) bracket a root."""
+    return (
+        np.isfinite(lo) and np.isfinite(hi) and lo != 0.0 and hi != 0.0 and (lo < 0.0) != (hi < 0.0)
+    )
 
 
 @_jit
 def roots(kind: int, grid: FloatArray, par: FloatArray) -> FloatArray:
     """Roots of family ``kind``'s residual bracketed on the sorted sample ``grid``."""
+    scratch = np.empty((MAX_PHASES, 3))
     values = np.empty(grid.size)
     for k in range(grid.size):
-        values[k] = residual(kind, grid[k], par)
+        values[k] = residual_into(scratch, kind, grid[k], par)
     out = np.empty(2 * grid.size)
     n = 0
     for k in range(grid.size):
@@ -71,14 +89,8 @@ def roots(kind: int, grid: FloatArray, par: FloatArray) -> FloatArray:
             n += 1
     for k in range(grid.size - 1):
         lo, hi = values[k], values[k + 1]
-        if (
-            np.isfinite(lo)
-            and np.isfinite(hi)
-            and lo != 0.0
-            and hi != 0.0
-            and (lo < 0.0) != (hi < 0.0)
-        ):
-            out[n] = brentq(kind, grid[k], grid[k + 1], lo, hi, par)
+        if brackets(lo, hi):
+            out[n] = brentq_into(scratch, kind, grid[k], grid[k + 1], lo, hi, par)
             n += 1
     return out[:n]
 
