@@ -35,6 +35,7 @@ from solvers.trajectory._profile_roots import (
     brackets,
     brentq,
     brentq_into,
+    merged,
     roots,
     speed_grid,
 )
@@ -270,13 +271,8 @@ def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
         if _ramp_time(vc, a, j) < 0.5 * GENTLE * duration and abs(gentle) < vmax:
             return _gentle(out, distance, duration, j)
         return _solved(out, math.copysign(abs(vc), distance), duration, par)
-    fine = speed_grid(par, 32)
-    speeds = np.empty(fine.size + 80)
-    speeds[: fine.size] = fine
-    speeds[fine.size : fine.size + 40] = 10.0 ** np.linspace(-9.0, 0.0, 40) * vmax
-    speeds[fine.size + 40 :] = -speeds[fine.size : fine.size + 40]  # slow cruises, both signs
-    speeds = np.unique(speeds)
-    speeds = speeds[speeds != 0.0]
+    slow = np.sort(10.0 ** np.linspace(-9.0, 0.0, 40) * vmax)  # slow cruises, both signs
+    speeds = merged(speed_grid(par, 32), -slow[::-1], slow)
     vc = _slowest_root(out, speeds, duration, par)
     if not math.isnan(vc):
         return _solved(out, vc, duration, par)

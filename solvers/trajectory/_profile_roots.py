@@ -15,7 +15,15 @@ from solvers._numba import numba
 from solvers.trajectory._profile_families import residual_into
 from solvers.trajectory._profile_ramps import MAX_PHASES
 
-__all__ = ["acceleration_grid", "brackets", "brentq", "brentq_into", "roots", "speed_grid"]
+__all__ = [
+    "acceleration_grid",
+    "brackets",
+    "brentq",
+    "brentq_into",
+    "merged",
+    "roots",
+    "speed_grid",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -103,11 +111,44 @@ def _spread(knots: FloatArray, low: float, high: float, count: int) -> FloatArra
     if edges.size < 2:
         grid[:] = edges[0]
         return grid
+    # each pair as np.linspace(edges[e], edges[e + 1], count + 2) does it (start + i step, the
+    # last point the stop itself): non-decreasing, so dropping every point not above the one
+    # before is np.unique of the whole, without its sort
+    n = 0
     for e in range(edges.size - 1):
-        grid[e * (count + 2) : (e + 1) * (count + 2)] = np.linspace(
-            edges[e], edges[e + 1], count + 2
-        )
-    return np.unique(grid)
+        first, stop = edges[e], edges[e + 1]
+        step = (stop - first) / (count + 1)
+        for i in range(count + 2):
+            x = stop if i == count + 1 else first + i * step
+            if n == 0 or x > grid[n - 1]:
+                grid[n] = x
+                n += 1
+    return grid[:n]
+
+
+@_jit
+def merged(first: FloatArray, second: FloatArray, third: FloatArray) -> FloatArray:
+    """The distinct non-zero values of three ascending arrays, ascending (no sort)."""
+    out = np.empty(first.size + second.size + third.size)
+    i = k = m = n = 0
+    while i < first.size or k < second.size or m < third.size:
+        x = math.inf
+        if i < first.size:
+            x = first[i]
+        if k < second.size and second[k] < x:
+            x = second[k]
+        if m < third.size and third[m] < x:
+            x = third[m]
+        if i < first.size and first[i] == x:
+            i += 1
+        elif k < second.size and second[k] == x:
+            k += 1
+        else:
+            m += 1
+        if x != 0.0 and (n == 0 or x > out[n - 1]):
+            out[n] = x
+            n += 1
+    return out[:n]
 
 
 @_jit
