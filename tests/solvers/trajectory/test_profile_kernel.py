@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -307,3 +308,63 @@ def test_a_cruise_below_the_time_grid_does_not_hide_a_short_ramp() -> None:
     )
     certificate = certify(breaks, coefficients, Promises(limits={2: one * a}))
     assert certificate.ok, certificate.failures()
+
+
+@given(
+    knots=st.lists(st.floats(-3.0, 3.0), min_size=1, max_size=12),
+    count=st.integers(0, 33),
+    tiny=st.booleans(),
+)
+def test_sample_grids_are_numpys_unique_of_the_linspaces(knots, count, tiny) -> None:
+    """The grid built in order equals ``np.unique`` of every pair's ``np.linspace``."""
+    if tiny:  # knots a few ulps apart: linspace points round onto each other
+        knots = [1.0 + k * 1e-16 * i for i, k in enumerate(knots)]
+    k = np.array(knots)
+    edges = np.unique(np.clip(k, -2.0, 2.0))
+    ours = roots._spread(k, -2.0, 2.0, count)
+    if edges.size < 2:
+        assert np.all(ours == edges[0])
+        return
+    theirs = np.unique(
+        np.concatenate([np.linspace(a, b, count + 2) for a, b in itertools.pairwise(edges)])
+    )
+    assert np.array_equal(ours, theirs)
+    parts = [np.unique(np.array(x)) for x in (knots, [-2.5, 0.0, 1.0], [0.5])]
+    expected = np.unique(np.concatenate(parts))
+    assert np.array_equal(roots.merged(*parts), expected[expected != 0.0])
+
+
+@given(
+    v=limit,
+    a=limit,
+    j=st.one_of(st.just(math.inf), st.floats(0.5, 40.0)),
+    v0=st.floats(-1.0, 1.0),
+    a0=st.floats(-1.0, 1.0),
+    vf=st.floats(-1.0, 1.0),
+    distance=st.floats(-5.0, 5.0),
+    stretch=st.floats(1.0, 4.0),
+)
+def test_the_fixed_time_walk_takes_the_slowest_valid_root(
+    v, a, j, v0, a0, vf, distance, stretch
+) -> None:
+    """The walk out from ``vc = 0`` picks what bracketing every root and sorting by |vc| picks."""
+    from solvers.trajectory import _profile_phases as phases
+
+    v0, vf, a0 = v0 * v, vf * v, (a0 * a if not math.isinf(j) else 0.0)
+    out = np.zeros((kernel.MAX_PHASES, 3))
+    n = kernel.minimum_time_phases(out, 0.0, distance, v0, vf, v, a, j)
+    if n < 0:
+        return
+    duration = out[:n, 0].sum() * stretch
+    par = families.params(v0, a0, vf, 0.0, v, a, j, distance, duration, 1.0)
+    grid = roots.speed_grid(par, 32)
+    speeds = grid[grid != 0.0]
+    found = roots.roots(families.EXCESS, speeds, par)
+    expected = math.nan
+    for x in found[np.argsort(np.abs(found))]:
+        m = phases._solved(out, x, duration, par)
+        if m >= 0 and phases.within_speed(out, 0, m, v0, v):
+            expected = x
+            break
+    got = phases._slowest_root(out, speeds, duration, par)
+    assert (math.isnan(got) and math.isnan(expected)) or got == expected
