@@ -39,16 +39,18 @@ def _ramp_distance(v_from: float, v_to: float, a: float, j: float) -> float:
 
 
 limit = st.floats(0.2, 5.0)
+#: one joint's limits, boundary velocities (fractions of the limit) and distance
+one_joint = {
+    "v": limit,
+    "a": limit,
+    "j": st.one_of(st.just(math.inf), st.floats(0.5, 40.0)),
+    "v0": st.floats(-1.0, 1.0),
+    "vf": st.floats(-1.0, 1.0),
+    "distance": st.floats(-5.0, 5.0),
+}
 
 
-@given(
-    v=limit,
-    a=limit,
-    j=st.one_of(st.just(math.inf), st.floats(0.5, 40.0)),
-    v0=st.floats(-1.0, 1.0),
-    vf=st.floats(-1.0, 1.0),
-    distance=st.floats(-5.0, 5.0),
-)
+@given(**one_joint)
 def test_brent_port_finds_the_root_scipy_finds(v, a, j, v0, vf, distance) -> None:
     v0, vf = v0 * v, vf * v
     par = families.params(v0, 0.0, vf, 0.0, v, a, j, distance, 0.0, 1.0)
@@ -315,7 +317,9 @@ def test_a_cruise_below_the_time_grid_does_not_hide_a_short_ramp() -> None:
     count=st.integers(0, 33),
     tiny=st.booleans(),
 )
-def test_sample_grids_are_numpys_unique_of_the_linspaces(knots, count, tiny) -> None:
+def test_sample_grids_are_numpys_unique_of_the_linspaces(
+    knots: list[float], count: int, tiny: bool
+) -> None:
     """The grid built in order equals ``np.unique`` of every pair's ``np.linspace``."""
     if tiny:  # knots a few ulps apart: linspace points round onto each other
         knots = [1.0 + k * 1e-16 * i for i, k in enumerate(knots)]
@@ -334,18 +338,16 @@ def test_sample_grids_are_numpys_unique_of_the_linspaces(knots, count, tiny) -> 
     assert np.array_equal(roots.merged(*parts), expected[expected != 0.0])
 
 
-@given(
-    v=limit,
-    a=limit,
-    j=st.one_of(st.just(math.inf), st.floats(0.5, 40.0)),
-    v0=st.floats(-1.0, 1.0),
-    a0=st.floats(-1.0, 1.0),
-    vf=st.floats(-1.0, 1.0),
-    distance=st.floats(-5.0, 5.0),
-    stretch=st.floats(1.0, 4.0),
-)
+@given(**one_joint, a0=st.floats(-1.0, 1.0), stretch=st.floats(1.0, 4.0))
 def test_the_fixed_time_walk_takes_the_slowest_valid_root(
-    v, a, j, v0, a0, vf, distance, stretch
+    v: float,
+    a: float,
+    j: float,
+    v0: float,
+    a0: float,
+    vf: float,
+    distance: float,
+    stretch: float,
 ) -> None:
     """The walk out from ``vc = 0`` picks what bracketing every root and sorting by |vc| picks."""
     from solvers.trajectory import _profile_phases as phases
