@@ -12,9 +12,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers._numba import numba
-from solvers.trajectory._profile_families import residual
+from solvers.trajectory._profile_families import residual_into
+from solvers.trajectory._profile_ramps import MAX_PHASES
 
-__all__ = ["acceleration_grid", "brentq", "roots", "speed_grid"]
+__all__ = [
+    "acceleration_grid",
+    "brackets",
+    "brentq",
+    "brentq_into",
+    "merged",
+    "roots",
+    "speed_grid",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -24,6 +33,14 @@ _jit = numba.njit(cache=True, error_model="numpy")
 @_jit
 def brentq(kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArray) -> float:
     """Brent's method as scipy's ``brentq`` (xtol = rtol = 1e-15), bracket ``fa fb < 0``."""
+    return brentq_into(np.empty((MAX_PHASES, 3)), kind, xa, xb, fa, fb, par)
+
+
+@_jit
+def brentq_into(
+    scratch: FloatArray, kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArray
+) -> float:
+    """:func:`brentq` with ``scratch`` (``(MAX_PHASES, 3)``) for the residual's profile."""
     xtol = rtol = 1e-15
     xpre, xcur, fpre, fcur = xa, xb, fa, fb
     xblk = fblk = spre = scur = 0.0
@@ -53,16 +70,25 @@ def brentq(kind: int, xa: float, xb: float, fa: float, fb: float, par: FloatArra
             spre = scur = sbis
         xpre, fpre = xcur, fcur
         xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
-        fcur = residual(kind, xcur, par)
+        fcur = residual_into(scratch, kind, xcur, par)
     return xcur
+
+
+@_jit
+def brackets(lo: float, hi: float) -> bool:
+    """Whether residual values ``lo``, ``hi`` (finite, non-zero) bracket a root."""
+    return (
+        np.isfinite(lo) and np.isfinite(hi) and lo != 0.0 and hi != 0.0 and (lo < 0.0) != (hi < 0.0)
+    )
 
 
 @_jit
 def roots(kind: int, grid: FloatArray, par: FloatArray) -> FloatArray:
     """Roots of family ``kind``'s residual bracketed on the sorted sample ``grid``."""
+    scratch = np.empty((MAX_PHASES, 3))
     values = np.empty(grid.size)
     for k in range(grid.size):
-        values[k] = residual(kind, grid[k], par)
+        values[k] = residual_into(scratch, kind, grid[k], par)
     out = np.empty(2 * grid.size)
     n = 0
     for k in range(grid.size):
@@ -71,14 +97,8 @@ def roots(kind: int, grid: FloatArray, par: FloatArray) -> FloatArray:
             n += 1
     for k in range(grid.size - 1):
         lo, hi = values[k], values[k + 1]
-        if (
-            np.isfinite(lo)
-            and np.isfinite(hi)
-            and lo != 0.0
-            and hi != 0.0
-            and (lo < 0.0) != (hi < 0.0)
-        ):
-            out[n] = brentq(kind, grid[k], grid[k + 1], lo, hi, par)
+        if brackets(lo, hi):
+            out[n] = brentq_into(scratch, kind, grid[k], grid[k + 1], lo, hi, par)
             n += 1
     return out[:n]
 
@@ -91,11 +111,44 @@ def _spread(knots: FloatArray, low: float, high: float, count: int) -> FloatArra
     if edges.size < 2:
         grid[:] = edges[0]
         return grid
+    # each pair as np.linspace(edges[e], edges[e + 1], count + 2) does it (start + i step, the
+    # last point the stop itself): non-decreasing, so dropping every point not above the one
+    # before is np.unique of the whole, without its sort
+    n = 0
     for e in range(edges.size - 1):
-        grid[e * (count + 2) : (e + 1) * (count + 2)] = np.linspace(
-            edges[e], edges[e + 1], count + 2
-        )
-    return np.unique(grid)
+        first, stop = edges[e], edges[e + 1]
+        step = (stop - first) / (count + 1)
+        for i in range(count + 2):
+            x = stop if i == count + 1 else first + i * step
+            if n == 0 or x > grid[n - 1]:
+                grid[n] = x
+                n += 1
+    return grid[:n]
+
+
+@_jit
+def merged(first: FloatArray, second: FloatArray, third: FloatArray) -> FloatArray:
+    """The distinct non-zero values of three ascending arrays, ascending (no sort)."""
+    out = np.empty(first.size + second.size + third.size)
+    i = k = m = n = 0
+    while i < first.size or k < second.size or m < third.size:
+        x = math.inf
+        if i < first.size:
+            x = first[i]
+        if k < second.size and second[k] < x:
+            x = second[k]
+        if m < third.size and third[m] < x:
+            x = third[m]
+        if i < first.size and first[i] == x:
+            i += 1
+        elif k < second.size and second[k] == x:
+            k += 1
+        else:
+            m += 1
+        if x != 0.0 and (n == 0 or x > out[n - 1]):
+            out[n] = x
+            n += 1
+    return out[:n]
 
 
 @_jit
