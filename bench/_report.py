@@ -8,7 +8,9 @@ A module calls :func:`target` for every ratio or figure that has a target::
            value=ours_ms, limit=tcod_ms, unit="ms", better="lower")
 
 ``python -m bench`` prints one summary table of every target (met / not met,
-and by how much) after the modules' own tables, and writes every figure to
+and by how much) after the modules' own tables, with each module's wall time
+before it (:func:`seconds_table`; a complete run records its total against
+:data:`RUN_BUDGET_S` with :func:`run_time_target`), and writes every figure to
 ``docs/benchmarks.json`` so a later run can show what changed.
 """
 
@@ -22,7 +24,21 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Literal
 
-__all__ = ["Target", "clear", "collected", "summary_table", "target", "write_json"]
+__all__ = [
+    "RUN_BUDGET_S",
+    "Target",
+    "clear",
+    "collected",
+    "run_time_target",
+    "seconds_table",
+    "summary_table",
+    "target",
+    "write_json",
+]
+
+#: Wall-time budget [s] of a complete run, by ``quick``: ``make bench`` at most
+#: 10 minutes, ``--quick`` at most 2 (imports and warm-ups included).
+RUN_BUDGET_S: dict[bool, float] = {False: 600.0, True: 120.0}
 
 
 @dataclass(frozen=True)
@@ -80,6 +96,27 @@ def clear() -> None:
     _TARGETS.clear()
 
 
+def run_time_target(total: float, quick: bool) -> Target:
+    """Record a complete run's wall time ``total`` [s] against its budget."""
+    return target(
+        "bench",
+        f"wall time of the whole run{' (--quick)' if quick else ''}, imports and warm-ups included",
+        value=total,
+        limit=RUN_BUDGET_S[quick],
+        unit="s",
+    )
+
+
+def seconds_table(seconds: dict[str, float], total: float) -> str:
+    """The Markdown table of each module's wall time [s] and its share of ``total``."""
+    lines = ["| module | wall time [s] | share |", "| --- | ---: | ---: |"]
+    for name, value in seconds.items():
+        share = f"{100.0 * value / total:.0f} %" if total > 0 else "n/a"
+        lines.append(f"| {name} | {value:.1f} | {share} |")
+    lines.append(f"| **total** | {total:.1f} | |")
+    return "\n".join(lines)
+
+
 def _fmt(x: float) -> str:
     return f"{x:.4g}" if math.isfinite(x) else str(x)
 
@@ -103,14 +140,29 @@ def summary_table(items: list[Target]) -> str:
     return "\n".join(lines)
 
 
-def write_json(path: Path, items: list[Target], seconds: dict[str, float], quick: bool) -> None:
-    """Write the run's figures (and each module's wall time) to ``path``."""
+def write_json(
+    path: Path,
+    items: list[Target],
+    seconds: dict[str, float],
+    quick: bool,
+    *,
+    total: float,
+    complete: bool,
+) -> None:
+    """Write the run's figures to ``path``: each module's wall time, the total, every target.
+
+    ``complete``: every module ran (the total is then the whole run's, held
+    against ``budget_seconds``).
+    """
     payload = {
         "generated": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "quick": quick,
+        "complete": complete,
         "python": platform.python_version(),
         "machine": platform.machine(),
         "module_seconds": seconds,
+        "total_seconds": round(total, 1),
+        "budget_seconds": RUN_BUDGET_S[quick],
         "targets": [{**asdict(t), "met": t.met, "factor": t.margin} for t in items],
     }
     path.write_text(json.dumps(payload, indent=2, allow_nan=False, default=str) + "\n")
