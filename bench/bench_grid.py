@@ -13,9 +13,15 @@ agreement): the median query time of
 * pyastar2d (corner cutting allowed: a speed reference, not an exact peer).
 
 Agreement: the share of scenarios whose path length equals the ``.scen``
-optimal length (relative 1e-6); ours on every scenario of every file (a
-sample in quick mode), the peers on the timed sample. Peers are imported here
-only, so the tests never need them (``pip install -e .[bench]``).
+optimal length (relative 1e-6). A ``.scen`` file lists its scenarios in
+buckets of 10 of about equal optimal length (bucket ``b``: lengths in
+``[4b, 4b + 4)``); ours is checked on one scenario of every bucket (the
+``b % 10``-th of bucket ``b``, so every length the file has; every 4th bucket
+in quick mode), the peers on the timed sample, from the timed calls' own
+answers. The timed sample is spread evenly over the file; every peer runs on
+the same timed scenarios, except scipy (a single-source search over the whole
+map, its time nearly independent of the scenario): every 3rd of them. Peers
+are imported here only, so the tests never need them (``pip install -e .[bench]``).
 """
 
 from __future__ import annotations
@@ -42,18 +48,38 @@ from solvers.paths import (
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "movingai"
 MAPS_512 = ["maze512-1-0.map", "random512-10-0.map", "8room_000.map", "Berlin_0_512.map"]
 SQRT2 = math.sqrt(2.0)
+#: Peers timed on every ``n``-th timed scenario only (their time barely depends on it).
+SPARSE = {"scipy": 3}
+
+Query = Callable[[tuple[int, int], tuple[int, int]], float]
+Scenario = tuple[int, int, int, int, float]
 
 
-def _load(name: str) -> tuple[list[str], list[tuple[int, int, int, int, float]]]:
+def _load(name: str) -> tuple[list[str], list[Scenario], list[int]]:
+    """The map's rows, its scenarios ``(sx, sy, gx, gy, optimal)`` and each one's bucket."""
     lines = (DATA / name).read_bytes().decode("ascii").split("\n")
     height = int(lines[1].split()[1])
     rows = lines[4 : 4 + height]
-    scen = []
+    scen, buckets = [], []
     for line in (DATA / f"{name}.scen").read_text().splitlines()[1:]:
         f = line.split("\t")
         if len(f) >= 9:
             scen.append((int(f[4]), int(f[5]), int(f[6]), int(f[7]), float(f[8])))
-    return rows, scen
+            buckets.append(int(f[0]))
+    return rows, scen, buckets
+
+
+def _one_per_bucket(scen: list[Scenario], buckets: list[int], every: int) -> list[Scenario]:
+    """One scenario of every ``every``-th bucket: the ``b % size``-th of bucket ``b``.
+
+    The position turns with the bucket, so the sample is not always the first
+    scenario of a bucket; every bucket (``every == 1``) covers every length
+    range of the file.
+    """
+    members: dict[int, list[Scenario]] = {}
+    for s, b in zip(scen, buckets, strict=True):
+        members.setdefault(b, []).append(s)
+    return [m[b % len(m)] for b, m in sorted(members.items()) if b % every == 0]
 
 
 def _length(cells: NDArray[np.int64]) -> float:
@@ -166,30 +192,32 @@ def _ours_full(world: World) -> Callable[[tuple[int, int], tuple[int, int]], flo
     return query
 
 
-Query = Callable[[tuple[int, int], tuple[int, int]], float]
-Scenario = tuple[int, int, int, int, float]
-
-
 def _interleaved(
     queries: dict[str, Query], sample: list[Scenario], repeats: int
 ) -> dict[str, tuple[NDArray[np.float64], int]]:
-    """Per peer: the best of ``repeats`` times [ms] of every scenario, and how many matched.
+    """Per peer: the best of ``repeats`` times [ms] of its scenarios, and how many matched.
 
     For each scenario the peers run back to back (``repeats`` rounds), so a
     burst of load on the shared machine hits all of them alike; the best of
-    the rounds drops such bursts.
+    the rounds drops such bursts. A peer in :data:`SPARSE` runs on every n-th
+    scenario only (its array holds those). The length of the first round's
+    answer is the one checked against the optimum.
     """
-    times = {name: np.full(len(sample), np.inf) for name in queries}
+    every = {name: SPARSE.get(name, 1) for name in queries}
+    times = {name: [math.inf] * len(sample[:: every[name]]) for name in queries}
     matched = dict.fromkeys(queries, 0)
     for k, (sx, sy, gx, gy, optimal) in enumerate(sample):
-        for _ in range(repeats):
-            for name, query in queries.items():
+        active = [(n, q) for n, q in queries.items() if k % every[n] == 0]
+        for round_ in range(repeats):
+            for name, query in active:
                 t = time.perf_counter()
-                query((sy, sx), (gy, gx))
-                times[name][k] = min(times[name][k], 1000.0 * (time.perf_counter() - t))
-        for name, query in queries.items():
-            matched[name] += _match(query((sy, sx), (gy, gx)), optimal)
-    return {name: (times[name], matched[name]) for name in queries}
+                length = query((sy, sx), (gy, gx))
+                elapsed = 1000.0 * (time.perf_counter() - t)
+                slot = k // every[name]
+                times[name][slot] = min(times[name][slot], elapsed)
+                if round_ == 0:
+                    matched[name] += _match(length, optimal)
+    return {name: (np.asarray(times[name]), matched[name]) for name in queries}
 
 
 def _agreement(query: Query, scenarios: list[Scenario]) -> int:
@@ -218,51 +246,81 @@ def main(quick: bool) -> str:
         return f"(skipped: {DATA} is absent)"
     timed_per_map = 20 if quick else 60
     repeats = 2 if quick else 3
-    agree_per_map = 300 if quick else None
+    agree_every = 4 if quick else 1  # one scenario of every (4th) bucket
     grid_astar(np.ones((1, 2, 2), bool), [((0, 0, 0), 0.0)], [((0, 1, 1), 0.0)])  # compile / load
     lines = [
         "| map | timed | ours [ms] | ours plan_path [ms] | tcod CustomGraph [ms] "
-        "| scipy dijkstra [ms] | pyastar2d [ms] | tcod / ours (median of ratios) "
-        "| ours agreement | tcod agreement | pyastar2d agreement |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        f"| scipy dijkstra [ms] (every {SPARSE['scipy']}rd timed) | pyastar2d [ms] "
+        "| tcod / ours (median of ratios) | tcod / ours plan_path (median of ratios) "
+        "| ours agreement (one per bucket) | ours plan_path agreement | tcod agreement "
+        "| pyastar2d agreement |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
+        "| ---: |",
     ]
+    exact = checked = 0
     for name in [*MAPS_512, "arena2.map"]:
-        rows, scen = _load(name)
+        rows, scen, buckets = _load(name)
         grid = occupancy_from_rows(rows, 1.0, (0.0, 0.0), 4_000_000)
         free = ~grid.blocked
         world = World.build(grid.bounds, grid.obstacles(), grid)
         sample = scen[:: max(1, len(scen) // timed_per_map)][:timed_per_map]
-        agree = scen if agree_per_map is None else scen[:: max(1, len(scen) // agree_per_map)]
-        results = _interleaved(_peers(free, world, scipy_too=True), sample, repeats)
-        ours_ok = _agreement(_ours_query(free), agree)
+        agree = _one_per_bucket(scen, buckets, agree_every)
+        queries = _peers(free, world, scipy_too=True)
+        results = _interleaved(queries, sample, repeats)
+        ours_ok = _agreement(queries["ours"], agree)
+        full_ok = results["ours plan_path"][1]
+        exact += ours_ok + full_ok
+        checked += len(agree) + len(sample)
 
         cell = {p: f"{float(np.median(r[0])):.2f}" for p, r in results.items()}
-        share = {p: f"{r[1]}/{len(sample)}" for p, r in results.items()}
+        share = {p: f"{r[1]}/{len(r[0])}" for p, r in results.items()}
 
-        ratio = "n/a"
+        ratio = certified = "n/a"
         if "tcod" in results:
-            ratio = f"{float(np.median(results['tcod'][0] / results['ours'][0])):.2f}x"
-        if "tcod" in results:
-            certified = float(np.median(results["ours plan_path"][0] / results["tcod"][0]))
+            search = float(np.median(results["tcod"][0] / results["ours"][0]))
+            whole = float(np.median(results["tcod"][0] / results["ours plan_path"][0]))
+            ratio, certified = f"{search:.2f}x", f"{whole:.2f}x"
+            if name in MAPS_512:
+                target(
+                    "grid",
+                    f"{name}: tcod CustomGraph / our search",
+                    value=search,
+                    limit=2.0,
+                    unit="x",
+                    better="higher",
+                )
             target(
                 "grid",
-                f"{name}: plan_path with certificate / tcod CustomGraph",
-                value=certified,
+                f"{name}: tcod CustomGraph / plan_path with certificate",
+                value=whole,
                 limit=1.0,
                 unit="x",
+                better="higher",
             )
         lines.append(
             f"| {name} | {len(sample)} | {cell['ours']} | {cell['ours plan_path']} "
             f"| {cell.get('tcod', 'n/a')} | {cell.get('scipy', 'n/a')} "
-            f"| {cell.get('pyastar2d', 'n/a')} | {ratio} | {ours_ok}/{len(agree)} "
-            f"| {share.get('tcod', 'n/a')} | {share.get('pyastar2d', 'n/a')} |"
+            f"| {cell.get('pyastar2d', 'n/a')} | {ratio} | {certified} | {ours_ok}/{len(agree)} "
+            f"| {full_ok}/{len(sample)} | {share.get('tcod', 'n/a')} "
+            f"| {share.get('pyastar2d', 'n/a')} |"
         )
+    target(
+        "grid",
+        "exact lengths: our search (one per bucket) and plan_path (timed), all maps",
+        value=exact / checked,
+        limit=1.0,
+        unit="share",
+        better="higher",
+    )
     lines.append("")
     lines.append(
         f"Per scenario the peers run back to back, best of {repeats} rounds; the table gives "
-        "medians over the timed scenarios. 'ours': a query on the map's prepared lattice "
-        "(jump point search); 'ours plan_path': the whole planner call with its certificate. "
-        "Agreement: length equal to the .scen optimum (relative 1e-6); ours on "
-        + ("a sample of each file." if quick else "every scenario of each file.")
+        f"medians over the {timed_per_map} timed scenarios (spread evenly over each file; "
+        f"scipy on every {SPARSE['scipy']}rd of them). 'ours': a query on the map's prepared "
+        "lattice (jump point search); 'ours plan_path': the whole planner call with its "
+        "certificate. Agreement: length equal to the .scen optimum (relative 1e-6), the peers' "
+        "and plan_path's on the timed scenarios; our search's on one scenario of "
+        + ("every 4th bucket" if quick else "every bucket (every length range)")
+        + " of each file."
     )
     return "\n".join(lines)
