@@ -1,10 +1,16 @@
 """Visibility graph: waypath against pyvisgraph on random polygon maps.
 
 Maps of 20, 100 and 500 vertices: disjoint random convex pentagons in a
-100 x 100 square. For each map, the build time (median of several runs) and
-the query time (median over random start/goal pairs) of both libraries, the
-ratios (pyvisgraph / waypath, above 1 means waypath is faster) and the largest
-difference of the shortest-path lengths.
+100 x 100 square. For each map, the build time (median of several runs, the two libraries
+in alternation) and the query time (median over random start/goal pairs, the
+same pairs for both) of both libraries, the ratios (pyvisgraph / waypath,
+above 1 means waypath is faster) and the largest difference of the
+shortest-path lengths over every query. The 500-vertex map takes fewer
+build runs: one pyvisgraph build there lasts several seconds, long enough to
+average the machine's bursts by itself.
+
+Targets: the 500-vertex build at least :data:`BUILD_TARGET` times faster than
+pyvisgraph's, and equal lengths (within :data:`LENGTH_TOL`) on every query.
 """
 
 from __future__ import annotations
@@ -18,10 +24,19 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
+from bench._report import target
 from solvers.paths.methods.visibility import build_visibility_graph
 
 SIZES = (20, 100, 500)
 SIDES = 5
+#: Build runs per map size, (full, quick).
+RUNS = {20: (5, 3), 100: (5, 3), 500: (3, 1)}
+#: Start/goal pairs per map, (full, quick).
+QUERIES = (10, 3)
+#: pyvisgraph build / waypath build at 500 vertices, at least.
+BUILD_TARGET = 5.0
+#: Largest admitted difference of the shortest-path lengths [m].
+LENGTH_TOL = 1e-9
 
 
 def random_map(vertices: int, seed: int) -> list[Polygon]:
@@ -44,7 +59,7 @@ def random_map(vertices: int, seed: int) -> list[Polygon]:
 
 def _queries(free: shapely.Geometry, count: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
     rng = np.random.default_rng(seed)
-    out = []
+    out: list[tuple[np.ndarray, np.ndarray]] = []
     while len(out) < count:
         s, g = rng.uniform(0, 100, 2), rng.uniform(0, 100, 2)
         if free.covers(Point(s)) and free.covers(Point(g)) and math.dist(s, g) > 50:
@@ -61,14 +76,16 @@ def main(quick: bool) -> str:
     import pyvisgraph  # the peer, from the bench extra
 
     rows = [
-        "| vertices | waypath build [ms] | pyvisgraph build [ms] | build ratio "
-        "| waypath query [ms] | pyvisgraph query [ms] | query ratio | max length diff [m] |",
-        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| vertices | build runs | queries | waypath build [ms] | pyvisgraph build [ms] "
+        "| build ratio | waypath query [ms] | pyvisgraph query [ms] | query ratio "
+        "| max length diff [m] |",
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
+    worst, queries = 0.0, 0
     for size in SIZES:
         polygons = random_map(size, seed=size)
         free = shapely.box(0, 0, 100, 100).difference(shapely.union_all(polygons))
-        runs = (2 if size >= 500 else 3) if quick else 5
+        runs = RUNS[size][quick]
         ours_build, peer_build = [], []
         graph = build_visibility_graph(free)
         peer_polys = [[pyvisgraph.Point(*c) for c in p.exterior.coords[:-1]] for p in polygons]
@@ -82,7 +99,7 @@ def main(quick: bool) -> str:
             peer.build(peer_polys, workers=1, status=False)
             peer_build.append(time.perf_counter() - began)
         ours_query, peer_query, diffs = [], [], []
-        for start, goal in _queries(free, 3 if quick else 10, seed=size + 1):
+        for start, goal in _queries(free, QUERIES[quick], seed=size + 1):
             began = time.perf_counter()
             found = graph.shortest_path(start, goal)
             ours_query.append(time.perf_counter() - began)
@@ -95,9 +112,27 @@ def main(quick: bool) -> str:
         ob, pb = statistics.median(ours_build), statistics.median(peer_build)
         oq, pq = statistics.median(ours_query), statistics.median(peer_query)
         rows.append(
-            f"| {size} | {ob * 1e3:.1f} | {pb * 1e3:.1f} | {pb / ob:.1f}x "
+            f"| {size} | {runs} | {len(diffs)} | {ob * 1e3:.1f} | {pb * 1e3:.1f} | {pb / ob:.1f}x "
             f"| {oq * 1e3:.2f} | {pq * 1e3:.2f} | {pq / oq:.1f}x | {max(diffs):.1e} |"
         )
+        worst = max(worst, max(diffs))
+        queries += len(diffs)
+        if size == max(SIZES):
+            target(
+                "visibility",
+                f"{size} vertices: pyvisgraph build / waypath build",
+                value=pb / ob,
+                limit=BUILD_TARGET,
+                unit="x",
+                better="higher",
+            )
+    target(
+        "visibility",
+        f"largest shortest-path length difference to pyvisgraph, {queries} queries",
+        value=worst,
+        limit=LENGTH_TOL,
+        unit="m",
+    )
     return "\n".join(rows)
 
 
