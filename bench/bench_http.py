@@ -148,7 +148,7 @@ def _same_bytes(
     try:
         for _ in range(rounds):
             for out, url, path in ((ours, base, "/v1/trajectories"), (peer, trivial, "/v1/answer")):
-                got = asyncio.run(load(url, [(1.0, "POST", path, CUBIC)], connections, duration))
+                got = asyncio.run(load([url], [(1.0, "POST", path, CUBIC)], connections, duration))
                 out["latency"] += got["latency"]
                 out["errors"] += got["errors"]
                 out["rps"] += got["rps"] / rounds

@@ -1,14 +1,20 @@
 """Load test: the service against a trivial FastAPI endpoint, 16 and 64 connections, same run.
 
-Each target runs in its own uvicorn process on loopback (the service with its
-planner pool on a fresh SQLite file). For ``duration`` seconds (25; 8 with
-``--quick``), ``connections`` clients send requests back to back: for the
-service a mix (50% small cubic plans, 20% ``/livez``, 15% small grid paths,
-15% stored cubics); for the baseline its one endpoint and ``/livez`` in the
-same proportions. Reported: requests per second, p50/p95/p99 latency, errors
-(status >= 500 other than 503, and transport errors), and 503 answers with
-``Retry-After`` counted apart. The load generator shares the machine's cores
-with the servers, so the figures are relative, not absolute.
+Three targets, each in uvicorn on loopback: the trivial endpoint, one service
+process with its planner pool on a fresh SQLite file, and two service replicas
+sharing one fresh PostgreSQL database (created on the server of
+``WAYPATH_TEST_DATABASE_URL``, by default 127.0.0.1:5432, and dropped after),
+the clients' connections spread over the two round-robin as a load balancer
+would. For ``duration`` seconds (30; 8 with ``--quick``), ``connections``
+clients send requests back to back: for the service a mix (50% small cubic
+plans, 20% ``/livez``, 15% small grid paths, 15% stored cubics); for the
+baseline its one endpoint and ``/livez`` in the same proportions. Reported:
+requests per second, p50/p95/p99 latency, errors (status >= 500 other than
+503, a store not acknowledged, and transport errors), 503 answers with
+``Retry-After`` counted apart, and for the replicas every acknowledged store
+read back through the other replica and compared with the store's answer.
+The load generator shares the machine's cores with the servers, so the
+figures are relative, not absolute.
 """
 
 from __future__ import annotations
@@ -21,6 +27,9 @@ import subprocess
 import sys
 import tempfile
 import time
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -53,30 +62,82 @@ def _port() -> int:
         return int(sock.getsockname()[1])
 
 
+SERVER = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
+
+
+@contextmanager
+def postgres_database() -> Iterator[str | None]:
+    """A fresh PostgreSQL database's URL, dropped after (None when no server answers)."""
+    from sqlalchemy import create_engine, text
+    from sqlalchemy.engine import make_url
+
+    server = make_url(os.environ.get("WAYPATH_TEST_DATABASE_URL") or SERVER)
+    admin = create_engine(server, isolation_level="AUTOCOMMIT")
+    name = f"waypath_load_{uuid.uuid4().hex[:16]}"
+    try:
+        with admin.connect() as conn:
+            conn.execute(text(f'CREATE DATABASE "{name}"'))
+    except Exception:
+        admin.dispose()
+        yield None
+        return
+    try:
+        yield server.set(database=name).render_as_string(hide_password=False)
+    finally:
+        with admin.connect() as conn:
+            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        admin.dispose()
+
+
+def start_servers(
+    app: str, folder: Path, logs: list[str], **env: str
+) -> list[tuple[subprocess.Popen[bytes], str]]:
+    """Serve ``app`` with uvicorn once per name in ``logs``, each on a free loopback port.
+
+    The processes start together (``env``: extra variables); returned when each is ready.
+    """
+    env = dict(os.environ, **{"WAYPATH_DATABASE_URL": f"sqlite:///{folder}/load.sqlite3", **env})
+    servers = []
+    for log_name in logs:
+        port = _port()
+        command = [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1"]
+        command += ["--port", str(port), "--log-level", "warning", "--limit-concurrency", "256"]
+        command += ["--http", "service.guards_protocol:HeaderTimeoutProtocol"]  # as `make serve`
+        log = (folder / f"{log_name}.log").open("ab")
+        proc = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
+        servers.append((proc, f"http://127.0.0.1:{port}"))
+    probe = "/readyz" if "service" in app else "/livez"
+    waiting = [base for _, base in servers]
+    for _ in range(600):
+        for base in list(waiting):
+            try:
+                if httpx.get(f"{base}{probe}").is_success:
+                    waiting.remove(base)
+            except httpx.HTTPError:
+                pass
+        if not waiting:
+            return servers
+        time.sleep(0.5)
+    _stop([proc for proc, _ in servers])
+    raise RuntimeError(f"{app} did not start")
+
+
 def start_server(app: str, folder: Path, **env: str) -> tuple[subprocess.Popen[bytes], str]:
     """Serve ``app`` with uvicorn on a free loopback port (``env``: extra variables)."""
-    port = _port()
-    env = dict(os.environ, WAYPATH_DATABASE_URL=f"sqlite:///{folder}/load.sqlite3", **env)
-    command = [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1", "--port", str(port)]
-    command += ["--log-level", "warning", "--limit-concurrency", "256"]
-    command += ["--http", "service.guards_protocol:HeaderTimeoutProtocol"]  # as `make serve`
-    log = (folder / f"{app.split(':')[0]}.log").open("ab")
-    proc = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
-    base = f"http://127.0.0.1:{port}"
-    for _ in range(600):
-        try:
-            if httpx.get(f"{base}/readyz" if "service" in app else f"{base}/livez").is_success:
-                return proc, base
-        except httpx.HTTPError:
-            pass
-        time.sleep(0.5)
-    proc.kill()
-    raise RuntimeError(f"{app} did not start")
+    return start_servers(app, folder, [app.split(":")[0]], **env)[0]
+
+
+def _stop(procs: list[subprocess.Popen[bytes]]) -> None:
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.wait(timeout=30)
 
 
 async def _client(
     base: str, mix: list[tuple[float, str, str, Any]], until: float, seed: int, out: dict[str, Any]
 ) -> None:
+    """One connection to ``base``; acknowledged stores kept in ``out["stored"]`` by replica."""
     rng = random.Random(seed)
     weights = [w for w, *_ in mix]
     limits = httpx.Limits(max_connections=1, max_keepalive_connections=1)
@@ -94,42 +155,94 @@ async def _client(
                 out["overloaded"] += 1
             elif answer.status_code >= 500:
                 out["errors"] += 1
+            elif "store=true" in path:
+                if answer.is_success and "id" in (stored := answer.json()):
+                    out["stored"].setdefault(base, []).append(stored)
+                else:  # a store that is not acknowledged (no 5xx) is an error here too
+                    out["errors"] += 1
 
 
-async def load(base: str, mix: list[Any], connections: int, duration: float) -> dict[str, Any]:
-    """``connections`` clients sending ``mix`` back to back for ``duration`` s; their figures."""
-    out: dict[str, Any] = {"latency": [], "errors": 0, "overloaded": 0}
+async def load(
+    bases: list[str], mix: list[Any], connections: int, duration: float
+) -> dict[str, Any]:
+    """``connections`` clients sending ``mix`` for ``duration`` s, spread over ``bases``."""
+    out: dict[str, Any] = {"latency": [], "errors": 0, "overloaded": 0, "stored": {}}
     until = time.perf_counter() + duration
-    await asyncio.gather(*(_client(base, mix, until, k, out) for k in range(connections)))
+    clients = (_client(bases[k % len(bases)], mix, until, k, out) for k in range(connections))
+    await asyncio.gather(*clients)
     out["rps"] = len(out["latency"]) / duration
     return out
 
 
+async def read_back(bases: list[str], stored: dict[str, list[Any]]) -> tuple[int, int]:
+    """Every acknowledged store read through the other replica: (identical, acknowledged)."""
+    pending = [
+        (bases[(bases.index(base) + 1) % len(bases)], answer)
+        for base, answers in stored.items()
+        for answer in answers
+    ]
+    total = len(pending)
+    same = 0
+
+    async def reader() -> None:
+        nonlocal same
+        async with httpx.AsyncClient(timeout=60) as client:
+            while pending:
+                other, answer = pending.pop()
+                read = await client.get(f"{other}/v1/trajectories/{answer['id']}")
+                same += read.status_code == 200 and read.json() == answer
+
+    await asyncio.gather(*(reader() for _ in range(8)))
+    return same, total
+
+
+def _row(name: str, connections: int, result: dict[str, Any], check: str) -> str:
+    p50, p95, p99 = np.percentile(result["latency"], [50, 95, 99]) * 1e3
+    return (
+        f"| {name} | {connections} | {result['rps']:.0f} | {p50:.1f} | {p95:.1f} | {p99:.1f} "
+        f"| {result['errors']} | {result['overloaded']} | {check} | {os.getloadavg()[0]:.1f} |"
+    )
+
+
 def main(quick: bool = False) -> str:
-    """Run both targets at 16 and 64 connections; a Markdown table."""
-    duration = 8.0 if quick else 25.0  # 4 rows: the three service modules stay under 2.5 min
-    rows = ["| target | connections | req/s | p50 ms | p95 ms | p99 ms | errors | 503 | load |"]
-    rows.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    with tempfile.TemporaryDirectory() as tmp:
+    """Run the three targets at 16 and 64 connections; a Markdown table."""
+    duration = 8.0 if quick else 30.0  # 6 rows: the module about 3.3 min in all
+    rows = [
+        "| target | connections | req/s | p50 ms | p95 ms | p99 ms | errors | 503 "
+        "| stores read through the other replica | load |"
+    ]
+    rows.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    began = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp, postgres_database() as url:
         folder = Path(tmp)
-        targets: list[tuple[str, str, list[Any]]] = [
-            ("bench._trivial_app:app", "trivial FastAPI", TRIVIAL_MIX),
-            ("service.app:app", "waypath", SERVICE_MIX),
+        targets: list[tuple[str, str, list[Any], dict[str, str]]] = [
+            ("bench._trivial_app:app", "trivial FastAPI", TRIVIAL_MIX, {}),
+            ("service.app:app", "waypath, SQLite", SERVICE_MIX, {}),
         ]
-        for app, name, mix in targets:
-            proc, base = start_server(app, folder)
+        if url is not None:  # one planner process each: the same two as the one service
+            shared = {"WAYPATH_DATABASE_URL": url, "WAYPATH_PLANNER_WORKERS": "1"}
+            targets.append(
+                ("service.app:app", "2 waypath replicas, PostgreSQL", SERVICE_MIX, shared)
+            )
+        for app, name, mix, env in targets:
+            replicas = 2 if "replicas" in name else 1
+            logs = [f"{name.split(',')[0].replace(' ', '-')}-{k}" for k in range(replicas)]
+            servers = start_servers(app, folder, logs, **env)
+            bases = [base for _, base in servers]
             try:
                 for connections in (16, 64):
-                    result = asyncio.run(load(base, mix, connections, duration))
-                    p50, p95, p99 = np.percentile(result["latency"], [50, 95, 99]) * 1e3
-                    rows.append(
-                        f"| {name} | {connections} | {result['rps']:.0f} | {p50:.1f} | "
-                        f"{p95:.1f} | {p99:.1f} | {result['errors']} | {result['overloaded']} "
-                        f"| {os.getloadavg()[0]:.1f} |"
-                    )
+                    result = asyncio.run(load(bases, mix, connections, duration))
+                    check = "-"
+                    if replicas > 1:
+                        same, total = asyncio.run(read_back(bases, result["stored"]))
+                        check = f"{same} of {total}"
+                    rows.append(_row(name, connections, result, check))
+                    seconds = time.monotonic() - began
+                    print(f"loadtest: {rows[-1]} at {seconds:.0f} s", file=sys.stderr)
             finally:
-                proc.terminate()
-                proc.wait(timeout=30)
+                _stop([proc for proc, _ in servers])
+    if url is None:
+        rows.append("\n(no PostgreSQL server answered: the two-replica rows were not run)")
     return "\n".join(rows)
 
 
