@@ -27,7 +27,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import uuid
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -62,31 +61,18 @@ def _port() -> int:
         return int(sock.getsockname()[1])
 
 
-SERVER = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
-
-
 @contextmanager
 def postgres_database() -> Iterator[str | None]:
     """A fresh PostgreSQL database's URL, dropped after (None when no server answers)."""
-    from sqlalchemy import create_engine, text
-    from sqlalchemy.engine import make_url
+    import pytest
 
-    server = make_url(os.environ.get("WAYPATH_TEST_DATABASE_URL") or SERVER)
-    admin = create_engine(server, isolation_level="AUTOCOMMIT")
-    name = f"waypath_load_{uuid.uuid4().hex[:16]}"
+    from tests._databases import postgres_database as fresh
+
     try:
-        with admin.connect() as conn:
-            conn.execute(text(f'CREATE DATABASE "{name}"'))
-    except Exception:
-        admin.dispose()
+        with fresh() as url:
+            yield url
+    except pytest.skip.Exception:  # no server answers (and neither CI nor a URL says it must)
         yield None
-        return
-    try:
-        yield server.set(database=name).render_as_string(hide_password=False)
-    finally:
-        with admin.connect() as conn:
-            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
-        admin.dispose()
 
 
 def start_servers(
