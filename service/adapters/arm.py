@@ -186,8 +186,15 @@ def plan_arm_request(
     )
 
 
-def check_scene_request(request: SceneCheckRequest) -> SceneCheckResponse:
-    """Check configurations and/or a trajectory against a scene."""
+def check_scene_request(
+    request: SceneCheckRequest, time_budget: float | None = None
+) -> SceneCheckResponse:
+    """Check configurations and/or a trajectory against a scene.
+
+    ``time_budget`` [s, from the call's start]: a trajectory's clearance proof still
+    running then stops with ``solver-timeout``.
+    """
+    deadline = None if time_budget is None else time.perf_counter() + time_budget
     if request.configurations is None and request.trajectory is None:
         raise InvalidInput("give configurations or a trajectory to check", loc=("configurations",))
     arm = arm_from_spec(request.robot)
@@ -221,7 +228,9 @@ def check_scene_request(request: SceneCheckRequest) -> SceneCheckResponse:
                 f"trajectory has {traj.dof} coordinates; the robot has {arm.dof} joints",
                 loc=("trajectory", "coefficients"),
             )
-        proof = prove_clearance(model, traj.breakpoints, traj.coefficients, request.margin)
+        proof = prove_clearance(
+            model, traj.breakpoints, traj.coefficients, request.margin, deadline=deadline
+        )
         clearance = TrajectoryClearance(
             lower_bound=_finite(proof.lower_bound),
             self_lower_bound=_finite(proof.self_lower_bound),
@@ -289,18 +298,21 @@ def scene_clearance_checks(
     margin: float,
     trajectory: PiecewisePolynomial,
     line_s: np.ndarray | None = None,
+    deadline: float | None = None,
 ) -> list[CheckResult]:
     """The clearance proof of a Cartesian or tracking motion against ``scene`` (none: no lines).
 
     A motion that touches the scene is a 422 naming the first colliding time, its
     line parameter ``s`` (``line_s``: ``s`` at each breakpoint) and the pair.
+    ``deadline`` (``time.perf_counter()``): the proof still running then is a
+    ``solver-timeout``.
     """
     if scene is None:
         return []
     arm = arm_from_spec(robot)
     model = CollisionModel(arm, scene_from_spec(scene), self_allowance=margin)
     b, c = trajectory.breakpoints, trajectory.coefficients
-    proof = prove_clearance(model, b, c, margin)
+    proof = prove_clearance(model, b, c, margin, deadline=deadline)
     if not proof.ok:
         times = np.linspace(b[0], b[-1], max(400, proof.samples))
         values, contacts = model.min_distances(trajectory.evaluate(times))

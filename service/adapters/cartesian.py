@@ -71,7 +71,12 @@ def plan_cartesian_request(
     )
     planned = time.perf_counter()
     scene = scene_clearance_checks(
-        request.robot, request.scene, request.margin, result.motion.trajectory, result.via_s
+        request.robot,
+        request.scene,
+        request.margin,
+        result.motion.trajectory,
+        result.via_s,
+        deadline=None if budget is None else budget.deadline,
     )
     certified, report = certify_straight_line(
         robot, result, strict=request.strict, extra_checks=scene
@@ -138,7 +143,11 @@ def plan_track_request(
     )
     planned = time.perf_counter()
     scene = scene_clearance_checks(
-        request.robot, request.scene, request.margin, result.motion.trajectory
+        request.robot,
+        request.scene,
+        request.margin,
+        result.motion.trajectory,
+        deadline=began + time_budget,
     )
     certified, report = certify_track(robot, result, strict=request.strict, extra_checks=scene)
     body = body_fields(certified, "track", request.sample_rate, max_samples)

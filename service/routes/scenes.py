@@ -26,5 +26,7 @@ async def check_scene(
     body: Annotated[SceneCheckRequest, Body(openapi_examples=SCENE_CHECK_EXAMPLES)],
 ) -> SceneCheckResponse:
     """Colliding pairs and per-link signed distances; for a trajectory, the proven bound."""
-    answer: SceneCheckResponse = await request.app.state.pool.run(check_scene_request, body)
+    answer: SceneCheckResponse = await request.app.state.pool.run(
+        check_scene_request, body, request.app.state.settings.solve_timeout
+    )
     return answer
