@@ -181,7 +181,7 @@ def _same_bytes(
 def main(quick: bool = False) -> str:
     """The three tables (Markdown)."""
     runs = 15 if quick else 30
-    rounds, duration = 3, 4.0  # the same with --quick: loadtest + http + pool under 2.5 min
+    rounds, duration = 3, 4.0  # the same with --quick: 24 s of load
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         proc, base = start_server("service.app:app", folder)
