@@ -45,6 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from schemas.navigation import NavigationGrid, SimulationRequest
 from schemas.paths import PathRequest
 from solvers.errors import TooLarge
 from solvers.trajectory import min_jerk_work
@@ -54,9 +55,12 @@ __all__ = [
     "Estimate",
     "path_estimate",
     "refuse_costly_path",
+    "refuse_costly_simulation",
     "refuse_costly_trajectory",
     "refuse_over_cap",
     "runs_inline",
+    "sensed_range_cells",
+    "simulation_estimate",
     "trajectory_estimate",
 ]
 
@@ -319,8 +323,8 @@ def _boundary_work(request: PathRequest, cell: float) -> float:
     return total
 
 
-def path_budget(request: PathRequest, solve_timeout: float) -> float:
-    """A path request's budget [s]: its ``time_budget``, capped by ``solve_timeout``."""
+def path_budget(request: PathRequest | SimulationRequest, solve_timeout: float) -> float:
+    """A path or simulation request's budget [s]: ``time_budget`` capped by ``solve_timeout``."""
     if request.time_budget is None:
         return solve_timeout
     return min(solve_timeout, request.time_budget)
@@ -329,3 +333,63 @@ def path_budget(request: PathRequest, solve_timeout: float) -> float:
 def refuse_costly_path(request: PathRequest, solve_timeout: float, work_per_second: float) -> None:
     """Raise :class:`TooLarge` when a path or plan request's search cannot fit its budget."""
     refuse_over_cap(path_estimate(request), path_budget(request, solve_timeout), work_per_second)
+
+
+def sensed_range_cells(rows: int, cols: int) -> float:
+    """The longest sensor range [cells] that sees anything on a ``rows x cols`` grid.
+
+    Every cell centre is within the grid's diagonal of every other, so a
+    longer range sees the same cells (a range of 1e6 m would otherwise make a
+    sensor disc of (2 x 1e6 + 1)^2 offsets before the loop starts).
+    """
+    return math.hypot(rows, cols) + 1.0
+
+
+def _simulation_grid(request: SimulationRequest) -> tuple[int, int, float]:
+    """The true map's rows, columns and cell side [m], from the body alone."""
+    truth = request.truth
+    if isinstance(truth, NavigationGrid):
+        if isinstance(truth.rows, int):
+            return truth.rows, int(truth.cols or 0), float(truth.resolution)
+        return len(truth.rows), max(len(r) for r in truth.rows), float(truth.resolution)
+    return truth.info.height, truth.info.width, float(truth.info.resolution)
+
+
+def simulation_estimate(request: SimulationRequest) -> Estimate:
+    """The least work of a navigation simulation: its map, and sensing along the straight line.
+
+    cells / 8000 (the true map's states, the optimal length's search, the
+    loop's arrays: 1,000 x 1,000 cells ran 0.07 to 0.13 s with the start
+    beside the goal) plus D x disc / 5e5, where D is the start-to-goal
+    distance in lattice steps (the fewest steps the loop can take) and disc
+    the cells the sensor covers (pi range^2 in cells, the range capped by
+    :func:`sensed_range_cells`): each step looks at every covered cell, 1.2
+    to 2.7 ns a cell (corner to corner with the whole grid in range: 300^2
+    cells 0.68 s, estimated 0.34; 600^2 2.4 s, estimated 2.7; 1000^2 18.2 s
+    in 1.47 D steps, estimated 12.5). Replans are not in it (their count
+    depends on what the robot finds), so the estimate is a lower bound: what
+    passes stops on its budget.
+    """
+    rows, cols, cell = _simulation_grid(request)
+    cells = float(rows * cols)
+    reach = min(request.sensor.range / cell, sensed_range_cells(rows, cols))
+    disc = math.pi * reach**2
+    steps = max(abs(request.goal[0] - request.start[0]), abs(request.goal[1] - request.start[1]))
+    steps = math.ceil(steps / cell)
+    return Estimate(
+        cells / 8000.0 + steps * disc / 5e5,
+        f"a navigation simulation over {cells:,.0f} cells, {steps:,} steps at the least, "
+        f"a sensor of {disc:,.0f} cells",
+        "cells / 8000 + steps x sensor cells / 5e5",
+        ("sensor", "range"),
+        "use a shorter sensor range, a coarser map or a nearer goal",
+    )
+
+
+def refuse_costly_simulation(
+    request: SimulationRequest, solve_timeout: float, work_per_second: float
+) -> None:
+    """Raise :class:`TooLarge` when a navigation simulation cannot fit its budget."""
+    refuse_over_cap(
+        simulation_estimate(request), path_budget(request, solve_timeout), work_per_second
+    )

@@ -33,6 +33,7 @@ from schemas.navigation import (
 from schemas.ros import OccupancyGrid
 from service.adapters.motion import verification_model
 from service.adapters.ros import as_occupancy
+from service.costs import sensed_range_cells
 from service.errors import NotFound
 from service.settings import Settings
 from service.storage import Storage
@@ -248,6 +249,9 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
             f"({least * r:.4g} m) for this robot",
             loc=("sensor", "range"),
         )
+    # every cell centre is within the grid's diagonal of every other: a longer range sees
+    # nothing more, and its sensor disc (made once, (2 range + 1)^2 offsets) is capped
+    range_cells = min(range_cells, sensed_range_cells(*truth.state.shape))
     budget = (
         settings.solve_timeout
         if body.time_budget is None

@@ -27,6 +27,7 @@ from service.adapters.navigation import (
     show_session,
     simulate_request,
 )
+from service.costs import refuse_costly_simulation
 from service.stored import StorageDep
 
 __all__ = ["router"]
@@ -68,7 +69,9 @@ async def simulate(
     body: Annotated[SimulationRequest, Body(openapi_examples=SIMULATE_EXAMPLES)],
 ) -> SimulationResponse:
     """Discover `truth` with the sensor, replanning as cells are seen, until the goal."""
-    return await request.app.state.pool.run(simulate_request, body, request.app.state.settings)
+    settings = request.app.state.settings
+    refuse_costly_simulation(body, settings.solve_timeout, settings.max_work_per_second)
+    return await request.app.state.pool.run(simulate_request, body, settings)
 
 
 @router.post(

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
+from schemas.navigation import SimulationRequest
 from schemas.paths import PathRequest
 from service.costs import (
     CIRCLE_VERTICES,
@@ -11,6 +14,8 @@ from service.costs import (
     path_budget,
     path_estimate,
     refuse_over_cap,
+    sensed_range_cells,
+    simulation_estimate,
     trajectory_estimate,
 )
 from solvers.errors import TooLarge
@@ -75,3 +80,30 @@ def test_refusal_names_estimate_cap_and_setting_and_zero_turns_it_off() -> None:
     assert caught.value.extras == {"limit": 500.0, "estimate": 1000.0, "time_budget": 1.0}
     assert "max_work_per_second" in str(caught.value)
     assert trajectory_estimate("time_optimal", 2, 6, objective="jerk", limited=True).work == 3.0
+
+
+def _simulation(truth: dict[str, object], rng: float, goal: list[float]) -> SimulationRequest:
+    return SimulationRequest.model_validate(
+        {"truth": truth, "start": [0.5, 0.5], "goal": goal, "sensor": {"range": rng}}
+    )
+
+
+def test_a_simulation_is_its_cells_and_its_sensing_along_the_straight_line() -> None:
+    rows = ["." * 40] * 30  # 30 x 40 cells of 0.5 m: goal 15 m right, 10 m up: 30 steps at least
+    request = _simulation({"rows": rows, "resolution": 0.5}, 2.0, [15.25, 10.25])
+    estimate = simulation_estimate(request)
+    assert estimate.work == pytest.approx(1200 / 8000 + 30 * math.pi * 4.0**2 / 5e5)
+    assert estimate.loc == ("sensor", "range")
+    ros: dict[str, object] = {"info": {"width": 40, "height": 30, "resolution": 0.5}}
+    ros["data"] = [0] * 1200
+    assert simulation_estimate(_simulation(ros, 2.0, [15.25, 10.25])).work == pytest.approx(
+        estimate.work
+    )
+
+
+def test_a_sensor_longer_than_the_grid_counts_as_the_grid_diagonal() -> None:
+    reach = sensed_range_cells(30, 40)
+    assert reach == pytest.approx(51.0)
+    far = simulation_estimate(_simulation({"rows": ["." * 40] * 30}, 1e6, [39.5, 29.5]))
+    assert far.work == pytest.approx(1200 / 8000 + 39 * math.pi * reach**2 / 5e5)
+    assert far.work < 10.0  # a range of 1e6 m is no larger than the diagonal's

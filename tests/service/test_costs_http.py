@@ -149,3 +149,40 @@ def test_a_long_time_optimal_replay_is_refused(client: httpx.Client) -> None:
     # a cubic replay of the same program is cheap (0.25 x 150 x 6 units): it is planned
     answer = client.post(replay, json={"method": "cubic", "speed": 0.05})
     assert answer.status_code == 200, answer.text
+
+
+def _simulate(side: int, sensor_range: float) -> dict[str, Any]:
+    """A free ``side x side`` map, corner to corner (``side - 1`` steps at the least)."""
+    return {
+        "truth": {"rows": ["." * side] * side},
+        "start": [0.5, 0.5],
+        "goal": [side - 0.5, side - 0.5],
+        "sensor": {"range": sensor_range},
+    }
+
+
+def test_a_simulation_sensing_a_large_map_at_every_step_is_refused(client: httpx.Client) -> None:
+    reach = math.hypot(600, 600) + 1.0  # a range past the diagonal sees the whole map
+    estimate = 600 * 600 / 8000 + 599 * math.pi * reach**2 / 5e5
+    answer = client.post("/v1/navigation/simulate", json=_simulate(600, 2000.0))
+    assert answer.status_code == 413, answer.text
+    body = answer.json()
+    assert body["type"] == "/problems/too-large"
+    assert body["limit"] == pytest.approx(CAP) and body["estimate"] == pytest.approx(estimate)
+    assert "max_work_per_second" in body["detail"] and f"{estimate:,.0f}" in body["detail"]
+    assert body["errors"][0]["loc"] == ["body", "sensor", "range"]
+    # the same map with a short sensor is served
+    small = client.post("/v1/navigation/simulate", json=_simulate(600, 3.0))
+    assert small.status_code == 200, small.text[:300]
+    assert small.json()["status"] == "reached"
+
+
+def test_a_sensor_range_past_the_map_is_served_as_the_map_diagonal(client: httpx.Client) -> None:
+    # (2 x 1e6 + 1)^2 sensor offsets would not fit in memory; the diagonal's are the same cells
+    far = client.post("/v1/navigation/simulate", json=_simulate(40, 1e6))
+    assert far.status_code == 200, far.text[:300]
+    near = client.post("/v1/navigation/simulate", json=_simulate(40, math.hypot(40, 40) + 1.0))
+    assert near.status_code == 200, near.text[:300]
+    keys = ("status", "travelled", "length", "replans", "expansions")
+    assert {k: far.json()[k] for k in keys} == {k: near.json()[k] for k in keys}
+    assert far.json()["verification"]["ok"] is True
