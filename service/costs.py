@@ -45,15 +45,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from schemas.arm import ArmPlanRequest
 from schemas.navigation import NavigationGrid, SimulationRequest
 from schemas.paths import PathRequest
+from schemas.scenes import MoveItScene
 from solvers.errors import TooLarge
 from solvers.trajectory import min_jerk_work
 
 __all__ = [
     "INLINE_METHODS",
     "Estimate",
+    "arm_estimate",
     "path_estimate",
+    "refuse_costly_arm",
     "refuse_costly_path",
     "refuse_costly_simulation",
     "refuse_costly_trajectory",
@@ -393,3 +397,38 @@ def refuse_costly_simulation(
     refuse_over_cap(
         simulation_estimate(request), path_budget(request, solve_timeout), work_per_second
     )
+
+
+def arm_estimate(request: ArmPlanRequest) -> Estimate:
+    """The work of an arm plan's scene: 0.35 per primitive + mesh faces / 200.
+
+    Each scene primitive (an object, or one primitive of a MoveIt collision
+    object) is a collision object built before the planner starts and
+    measured against the arm at every check: 256 MoveIt objects of 10, 40 and
+    100 boxes (2,560 to 25,600, a 3.3 MB body) ran 0.81, 3.6 and 8.8 s with a
+    0.5 s ``time_budget`` (0.31 to 0.35 ms a primitive); a mesh's faces go
+    into its bounding volume tree (37,200 faces 0.17 s, 149,000 0.59 s). The
+    planner's own search keeps to the budget and is not counted.
+    """
+    scene = request.scene
+    primitives = faces = 0
+    if isinstance(scene, MoveItScene):
+        primitives = sum(len(obj.primitives) for obj in scene.collision_objects)
+    elif scene is not None:
+        primitives = len(scene.objects)
+        faces = sum(len(obj.faces or ()) for obj in scene.objects)
+    return Estimate(
+        0.35 * primitives + faces / 200.0,
+        f"an arm plan among {primitives:,} scene primitives with {faces:,} mesh faces",
+        "0.35 x primitives + mesh faces / 200",
+        ("scene",),
+        "use fewer or merged obstacles, or simpler meshes",
+    )
+
+
+def refuse_costly_arm(
+    request: ArmPlanRequest, solve_timeout: float, work_per_second: float
+) -> None:
+    """Raise :class:`TooLarge` when an arm plan's scene cannot fit its budget."""
+    budget = min(request.time_budget, solve_timeout)
+    refuse_over_cap(arm_estimate(request), budget, work_per_second)

@@ -10,6 +10,7 @@ from schemas.arm import ArmPlanRequest, ArmPlanResponse
 from schemas.examples.arm import ARM_PLAN_EXAMPLES
 from service.adapters.arm import plan_arm_request
 from service.answers import answer_response, sample_cap
+from service.costs import refuse_costly_arm
 from service.routes.trajectories import PROBLEM_RESPONSES
 from service.stored import StoreQuery, keep_if_asked
 from service.timing import TimedRoute
@@ -32,6 +33,7 @@ async def plan_arm_motion(
 ) -> Response:
     """Sequential convex optimization over joint waypoints, timed, with proven clearance."""
     settings = request.app.state.settings
+    refuse_costly_arm(body, settings.solve_timeout, settings.max_work_per_second)
     answer = await request.app.state.pool.run(
         plan_arm_request, body, sample_cap(settings), settings.solve_timeout
     )

@@ -6,11 +6,13 @@ import math
 
 import pytest
 
+from schemas.arm import ArmPlanRequest
 from schemas.navigation import SimulationRequest
 from schemas.paths import PathRequest
 from service.costs import (
     CIRCLE_VERTICES,
     _blocked_runs,
+    arm_estimate,
     path_budget,
     path_estimate,
     refuse_over_cap,
@@ -107,3 +109,29 @@ def test_a_sensor_longer_than_the_grid_counts_as_the_grid_diagonal() -> None:
     far = simulation_estimate(_simulation({"rows": ["." * 40] * 30}, 1e6, [39.5, 29.5]))
     assert far.work == pytest.approx(1200 / 8000 + 39 * math.pi * reach**2 / 5e5)
     assert far.work < 10.0  # a range of 1e6 m is no larger than the diagonal's
+
+
+def test_an_arm_plan_counts_scene_primitives_and_mesh_faces() -> None:
+    body: dict[str, object] = {
+        "robot": {"preset": "panda"},
+        "start": [0.0] * 7,
+        "goal": [0.1] * 7,
+    }
+    box = {"id": "b", "type": "box", "size": [0.1, 0.1, 0.1]}
+    mesh = {
+        "id": "m",
+        "type": "mesh",
+        "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+        "faces": [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]],
+    }
+    waypath = ArmPlanRequest.model_validate(body | {"scene": {"objects": [box, box, mesh]}})
+    assert arm_estimate(waypath).work == pytest.approx(0.35 * 3 + 4 / 200)
+    prims = [{"type": "box", "dimensions": [0.1, 0.1, 0.1]}] * 5
+    poses = [{"position": [1.0, 0.0, 0.0]}] * 5
+    world = [{"id": f"o{k}", "primitives": prims, "primitive_poses": poses} for k in range(3)]
+    moveit = ArmPlanRequest.model_validate(body | {"scene": {"collision_objects": world}})
+    assert arm_estimate(moveit).work == pytest.approx(0.35 * 15)
+    assert arm_estimate(ArmPlanRequest.model_validate(body)).work == 0.0
+    with pytest.raises(TooLarge) as caught:  # a time_budget of 0.01 s at 500 a second: 5 units
+        refuse_over_cap(arm_estimate(moveit), 0.01, 500.0)
+    assert caught.value.loc == ("scene",)

@@ -186,3 +186,34 @@ def test_a_sensor_range_past_the_map_is_served_as_the_map_diagonal(client: httpx
     keys = ("status", "travelled", "length", "replans", "expansions")
     assert {k: far.json()[k] for k in keys} == {k: near.json()[k] for k in keys}
     assert far.json()["verification"]["ok"] is True
+
+
+def _arm(objects: int, boxes: int) -> dict[str, Any]:
+    """A Panda plan among ``objects`` MoveIt collision objects of ``boxes`` small boxes each."""
+    rng = np.random.default_rng(objects * boxes)
+    world = [
+        {
+            "id": f"o{k}",
+            "primitives": [{"type": "box", "dimensions": [0.02, 0.02, 0.02]}] * boxes,
+            "primitive_poses": [
+                {"position": rng.uniform([0.5, -0.8, 0.0], [0.9, 0.8, 0.3]).tolist()}
+                for _ in range(boxes)
+            ],
+        }
+        for k in range(objects)
+    ]
+    return {
+        "robot": {"preset": "panda"},
+        "scene": {"collision_objects": world},
+        "start": [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+        "goal": [1.0, -0.5, 0.3, -2.0, 0.2, 1.8, 0.5],
+    }
+
+
+def test_an_arm_plan_among_thousands_of_primitives_is_refused(client: httpx.Client) -> None:
+    # 3,072 boxes: 0.35 units each (measured 0.31 to 0.35 ms a primitive)
+    _refused(client.post("/v1/plans/arm", json=_arm(256, 12)), 0.35 * 3072, "scene")
+    # the same scene with one box an object is planned
+    small = client.post("/v1/plans/arm", json=_arm(256, 1))
+    assert small.status_code == 200, small.text[:300]
+    assert small.json()["verification"]["ok"] is True
