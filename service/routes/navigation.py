@@ -37,7 +37,10 @@ router = APIRouter(prefix="/v1/navigation", tags=["navigation"])
 SessionId = Annotated[str, Path(description="the `id` of a navigation session", max_length=64)]
 RESPONSES: dict[int | str, dict[str, object]] = {
     404: {"model": Problem, "description": "No navigation session with this id (or it expired)"},
-    413: {"model": Problem, "description": "A cap was exceeded (cells, sessions)"},
+    413: {
+        "model": Problem,
+        "description": "A cap was exceeded (cells, sessions, a simulation's estimated work)",
+    },
     422: {
         "model": Problem,
         "description": "Invalid input, start or goal blocked, no path on the known map, "
