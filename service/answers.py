@@ -109,7 +109,13 @@ def _array_fragment(array: np.ndarray) -> orjson.Fragment:
 
 
 def _default(value: Any) -> Any:
-    """What orjson does not write itself: a non-contiguous array, a numpy scalar."""
+    """What orjson does not write itself: a model, a non-contiguous array, a numpy scalar.
+
+    A model is its fields (``__dict__``), which orjson then writes in C: no walk
+    in Python of a whole answer (as :func:`_jsonable` does, for ``pieces``).
+    """
+    if isinstance(value, BaseModel):
+        return value.__dict__
     if isinstance(value, np.ndarray):
         return np.ascontiguousarray(value)
     if isinstance(value, np.generic):
@@ -119,6 +125,8 @@ def _default(value: Any) -> Any:
 
 def answer_json(answer: BaseModel, pieces: bool = False) -> bytes:
     """The JSON bytes of ``answer`` (``pieces``: large arrays a piece of rows at a time)."""
+    if not pieces:
+        return orjson.dumps(answer, default=_default, option=_OPTIONS)
     return orjson.dumps(_jsonable(answer, pieces), default=_default, option=_OPTIONS)
 
 
