@@ -148,7 +148,7 @@ def _same_bytes(
     try:
         for _ in range(rounds):
             for out, url, path in ((ours, base, "/v1/trajectories"), (peer, trivial, "/v1/answer")):
-                got = asyncio.run(load(url, [(1.0, "POST", path, CUBIC)], connections, duration))
+                got = asyncio.run(load([url], [(1.0, "POST", path, CUBIC)], connections, duration))
                 out["latency"] += got["latency"]
                 out["errors"] += got["errors"]
                 out["rps"] += got["rps"] / rounds
@@ -181,7 +181,7 @@ def _same_bytes(
 def main(quick: bool = False) -> str:
     """The three tables (Markdown)."""
     runs = 15 if quick else 30
-    rounds, duration = 3, 4.0  # the same with --quick: loadtest + http + pool under 2.5 min
+    rounds, duration = 3, 4.0  # the same with --quick: 24 s of load
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         proc, base = start_server("service.app:app", folder)

@@ -27,6 +27,7 @@ from service.adapters.navigation import (
     show_session,
     simulate_request,
 )
+from service.costs import refuse_costly_simulation
 from service.stored import StorageDep
 
 __all__ = ["router"]
@@ -36,7 +37,10 @@ router = APIRouter(prefix="/v1/navigation", tags=["navigation"])
 SessionId = Annotated[str, Path(description="the `id` of a navigation session", max_length=64)]
 RESPONSES: dict[int | str, dict[str, object]] = {
     404: {"model": Problem, "description": "No navigation session with this id (or it expired)"},
-    413: {"model": Problem, "description": "A cap was exceeded (cells, sessions)"},
+    413: {
+        "model": Problem,
+        "description": "A cap was exceeded (cells, sessions, a simulation's estimated work)",
+    },
     422: {
         "model": Problem,
         "description": "Invalid input, start or goal blocked, no path on the known map, "
@@ -68,7 +72,9 @@ async def simulate(
     body: Annotated[SimulationRequest, Body(openapi_examples=SIMULATE_EXAMPLES)],
 ) -> SimulationResponse:
     """Discover `truth` with the sensor, replanning as cells are seen, until the goal."""
-    return await request.app.state.pool.run(simulate_request, body, request.app.state.settings)
+    settings = request.app.state.settings
+    refuse_costly_simulation(body, settings.solve_timeout, settings.max_work_per_second)
+    return await request.app.state.pool.run(simulate_request, body, settings)
 
 
 @router.post(
