@@ -181,7 +181,7 @@ def _same_bytes(
 def main(quick: bool = False) -> str:
     """The three tables (Markdown)."""
     runs = 15 if quick else 30
-    rounds, duration = 3, 4.0  # the same with --quick: 24 s of load
+    rounds, duration = (2, 3.0) if quick else (3, 4.0)  # 24 s of load (--quick: 12 s)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         proc, base = start_server("service.app:app", folder)

@@ -5,7 +5,7 @@ process with its planner pool on a fresh SQLite file, and two service replicas
 sharing one fresh PostgreSQL database (created on the server of
 ``WAYPATH_TEST_DATABASE_URL``, by default 127.0.0.1:5432, and dropped after),
 the clients' connections spread over the two round-robin as a load balancer
-would. For ``duration`` seconds (30; 8 with ``--quick``), ``connections``
+would. For ``duration`` seconds (30; 4 with ``--quick``), ``connections``
 clients send requests back to back: for the service a mix (50% small cubic
 plans, 20% ``/livez``, 15% small grid paths, 15% stored cubics); for the
 baseline its one endpoint and ``/livez`` in the same proportions. Reported:
@@ -192,7 +192,7 @@ def _row(name: str, connections: int, result: dict[str, Any], check: str) -> str
 
 def main(quick: bool = False) -> str:
     """Run the three targets at 16 and 64 connections; a Markdown table."""
-    duration = 8.0 if quick else 30.0  # 6 rows: the module about 3.3 min in all
+    duration = 4.0 if quick else 30.0  # 6 rows: the module about 3.3 min in all (--quick ~40 s)
     rows = [
         "| target | connections | req/s | p50 ms | p95 ms | p99 ms | errors | 503 "
         "| stores read through the other replica | load |"
