@@ -28,12 +28,15 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Any
 
 import httpx
 import numpy as np
+
+from service.db import LOCAL_POSTGRES as DEFAULT_POSTGRES
+from service.db import scratch_postgres
 
 ROOT = Path(__file__).resolve().parents[1]
 CUBIC = {"method": "cubic", "waypoints": [[0.0, 0.0], [1.0, 0.5]], "times": [0.0, 1.0]}
@@ -64,15 +67,13 @@ def _port() -> int:
 @contextmanager
 def postgres_database() -> Iterator[str | None]:
     """A fresh PostgreSQL database's URL, dropped after (None when no server answers)."""
-    import pytest
-
-    from tests._databases import postgres_database as fresh
-
-    try:
-        with fresh() as url:
-            yield url
-    except pytest.skip.Exception:  # no server answers (and neither CI nor a URL says it must)
-        yield None
+    server = os.environ.get("WAYPATH_TEST_DATABASE_URL") or DEFAULT_POSTGRES
+    with ExitStack() as stack:
+        try:
+            url: str | None = stack.enter_context(scratch_postgres(server, prefix="waypath_bench"))
+        except Exception:  # no server answers: the replica rows are left out, and say so
+            url = None
+        yield url
 
 
 def start_servers(

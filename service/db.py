@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import fcntl
 import sys
+import uuid
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -26,7 +27,15 @@ from sqlalchemy import Engine, create_engine, event, text
 from sqlalchemy.engine import make_url
 from sqlalchemy.pool import StaticPool
 
-__all__ = ["current_revision", "is_sqlite", "make_engine", "sqlite_path", "upgrade"]
+__all__ = [
+    "LOCAL_POSTGRES",
+    "current_revision",
+    "is_sqlite",
+    "make_engine",
+    "scratch_postgres",
+    "sqlite_path",
+    "upgrade",
+]
 
 MIGRATIONS = Path(__file__).resolve().parent / "migrations"
 #: Key of the PostgreSQL advisory lock that serializes migrations ("waypath" in ASCII).
@@ -119,6 +128,35 @@ def current_revision(engine: Engine) -> str | None:
     """The revision the database is at (None before the first migration)."""
     with engine.connect() as conn:
         return MigrationContext.configure(conn).get_current_revision()
+
+
+#: The PostgreSQL server every development and CI machine runs (trust authentication).
+LOCAL_POSTGRES = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
+
+
+@contextmanager
+def scratch_postgres(server_url: str, prefix: str = "waypath_scratch") -> Iterator[str]:
+    """A new PostgreSQL database with a random name on ``server_url``'s server; its URL; dropped.
+
+    ``server_url`` names any database there to connect to for ``CREATE DATABASE``.
+    A server that does not answer raises (sqlalchemy's ``OperationalError``).
+    The storage tests and the load test's replica rows use it.
+    """
+    server = make_url(server_url)
+    admin = create_engine(server, isolation_level="AUTOCOMMIT")
+    name = f"{prefix}_{uuid.uuid4().hex[:16]}"
+    try:
+        with admin.connect() as conn:
+            conn.execute(text(f'CREATE DATABASE "{name}"'))
+    except Exception:
+        admin.dispose()
+        raise
+    try:
+        yield server.set(database=name).render_as_string(hide_password=False)
+    finally:
+        with admin.connect() as conn:
+            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        admin.dispose()
 
 
 def main(argv: list[str] | None = None) -> int:

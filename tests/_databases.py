@@ -10,17 +10,17 @@ except under CI or with ``WAYPATH_TEST_DATABASE_URL`` set, where they fail.
 from __future__ import annotations
 
 import os
-import uuid
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 
 import pytest
-from sqlalchemy import create_engine, text
 from sqlalchemy.engine import make_url
+
+from service.db import LOCAL_POSTGRES, scratch_postgres
 
 __all__ = ["DEFAULT_SERVER", "fresh_database", "postgres_database"]
 
-DEFAULT_SERVER = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
+DEFAULT_SERVER = LOCAL_POSTGRES
 
 
 def _server() -> str:
@@ -33,24 +33,16 @@ def _must_run() -> bool:
 
 @contextmanager
 def postgres_database() -> Iterator[str]:
-    """Create a database with a random name; yield its URL; drop it."""
-    server = make_url(_server())
-    admin = create_engine(server, isolation_level="AUTOCOMMIT")
-    name = f"waypath_test_{uuid.uuid4().hex[:16]}"
-    try:
-        with admin.connect() as conn:
-            conn.execute(text(f'CREATE DATABASE "{name}"'))
-    except Exception as exc:
-        admin.dispose()
-        if _must_run():
-            raise
-        pytest.skip(f"no PostgreSQL server answers at {server.render_as_string()}: {exc}")
-    try:
-        yield server.set(database=name).render_as_string(hide_password=False)
-    finally:
-        with admin.connect() as conn:
-            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
-        admin.dispose()
+    """Create a database with a random name; yield its URL; drop it (or skip, as above)."""
+    with ExitStack() as stack:
+        try:
+            url = stack.enter_context(scratch_postgres(_server(), prefix="waypath_test"))
+        except Exception as exc:
+            if _must_run():
+                raise
+            shown = make_url(_server()).render_as_string()
+            pytest.skip(f"no PostgreSQL server answers at {shown}: {exc}")
+        yield url
 
 
 @contextmanager
