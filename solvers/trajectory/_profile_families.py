@@ -14,6 +14,16 @@ each fixed by one scalar ``x`` once the end states are given:
   ``a0 -> x``, then ramp ``(v1, x) -> (vf, af)`` through a trough (``sign`` +1)
   or a peak (-1).
 
+Profiles of a given duration (not time-optimal) also hold the acceleration
+at a free level ``x`` below the limit, fixed by ``x`` with the duration:
+
+- ``HOLD_END`` (``x`` = the held acceleration): the arc ``a0 -> e`` to an
+  extreme ``e`` (a peak for ``sign`` +1, a trough for -1), the arc ``e -> x``,
+  the hold at ``x``, the arc ``x -> af``; ``e`` and the hold follow from the
+  goal velocity and the duration;
+- ``HOLD_START``: its mirror in time, the arc ``a0 -> x``, the hold, the arcs
+  ``x -> e -> af``.
+
 The residuals whose roots are wanted: the distance the profile covers minus
 the distance asked for (no cruise), and for ``EXCESS`` (the ``CRUISE`` family
 with the cruise set by the distance) the total time minus a given duration.
@@ -35,6 +45,8 @@ __all__ = [
     "CRUISE",
     "END_ARC",
     "EXCESS",
+    "HOLD_END",
+    "HOLD_START",
     "START_ARC",
     "build",
     "params",
@@ -44,7 +56,7 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-CRUISE, EXCESS, END_ARC, START_ARC = 0, 1, 2, 3
+CRUISE, EXCESS, END_ARC, START_ARC, HOLD_END, HOLD_START = 0, 1, 2, 3, 4, 5
 
 _jit = numba.njit(cache=True, error_model="numpy")
 
@@ -70,6 +82,43 @@ def params(
 
 
 @_jit
+def _held_extreme(kind: int, x: float, par: FloatArray) -> float:
+    """``HOLD_END`` / ``HOLD_START``'s extreme acceleration ``e`` at the hold ``x``; NaN: none.
+
+    From the goal velocity and the duration, ``e^2 - 2 x e + k = 0`` with
+    ``sign (e - x) >= 0``; whether ``e`` is beyond the pair's other end is not checked.
+    """
+    v0, a0, vf, af, j, duration, s = par[0], par[1], par[2], par[3], par[6], par[8], par[9]
+    near, far = (af, a0) if kind == HOLD_END else (a0, af)  # the single arc's end, the pair's
+    single = abs(near - x)
+    k = -0.5 * (far * far + x * x) + x * (far + x)
+    k += s * (x * duration * j - x * single + 0.5 * single * (x + near) - (vf - v0) * j)
+    disc = x * x - k
+    return math.nan if disc < 0.0 else x + s * math.sqrt(disc)
+
+
+@_jit
+def _held(out: FloatArray, kind: int, x: float, e: float, par: FloatArray) -> int:
+    """``HOLD_END`` / ``HOLD_START``'s profile through the hold ``x`` and the extreme ``e``."""
+    a0, af, amax, j, duration, s = par[1], par[3], par[5], par[6], par[8], par[9]
+    near, far = (af, a0) if kind == HOLD_END else (a0, af)
+    if math.isnan(e) or abs(x) > amax or abs(e) > amax or s * (e - far) < 0.0:
+        return -1
+    hold = duration - (abs(near - x) + s * (2.0 * e - far - x)) / j
+    if hold < 0.0:
+        return -1
+    if kind == HOLD_END:
+        n = arc(out, 0, a0, e, j)
+        n = arc(out, n, e, x, j)
+        n = push(out, n, hold, x, 0.0)
+        return arc(out, n, x, af, j)
+    n = arc(out, 0, a0, x, j)
+    n = push(out, n, hold, x, 0.0)
+    n = arc(out, n, x, e, j)
+    return arc(out, n, e, af, j)
+
+
+@_jit
 def build(out: FloatArray, kind: int, x: float, cruise: float, par: FloatArray) -> int:
     """Family ``kind``'s member at ``x`` into ``out`` (``cruise`` [s] for ``CRUISE``); -1: none."""
     v0, a0, vf, af, amax, j, sign = par[0], par[1], par[2], par[3], par[5], par[6], par[9]
@@ -79,6 +128,8 @@ def build(out: FloatArray, kind: int, x: float, cruise: float, par: FloatArray) 
             return -1
         n = push(out, n, cruise, 0.0, 0.0)
         return ramp(out, n, x, 0.0, vf, af, amax, j, 0)
+    if kind >= HOLD_END:
+        return _held(out, kind, x, _held_extreme(kind, x, par), par)
     if kind == END_ARC:
         if sign * (af - x) < 0.0:
             return -1

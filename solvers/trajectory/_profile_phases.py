@@ -22,6 +22,8 @@ from solvers.trajectory._profile_families import (
     CRUISE,
     END_ARC,
     EXCESS,
+    HOLD_END,
+    HOLD_START,
     START_ARC,
     build,
     cruise_time,
@@ -276,7 +278,86 @@ def _fixed(out: FloatArray, duration: float, par: FloatArray) -> int:
     vc = _slowest_root(out, speeds, duration, par)
     if not math.isnan(vc):
         return _solved(out, vc, duration, par)
+    if not math.isinf(j):
+        n = _held_root(out, duration, par)
+        if n >= 0:
+            return n
     return _standstill(out, duration, par)
+
+
+@_jit
+def _held_valid(out: FloatArray, n: int, duration: float, par: FloatArray) -> bool:
+    """Whether ``out[:n]`` takes ``duration``, reaches the goal state and keeps the speed."""
+    if n < 0 or abs(out[:n, 0].sum() - duration) > 1e-12 * max(1.0, duration):
+        return False
+    p, v, a = integrate(out, 0, n, 0.0, par[0], par[1])
+    if abs(p - par[7]) > 1e-12 * max(1.0, abs(par[7])):
+        return False
+    if abs(v - par[2]) > 1e-12 * max(1.0, abs(par[2])) or abs(a - par[3]) > 1e-12 * par[5]:
+        return False
+    return within_speed(out, 0, n, par[0], par[4])
+
+
+@_jit
+def _domain_edge(kind: int, good: float, bad: float, par: FloatArray) -> float:
+    """The last point from ``good`` towards ``bad`` where ``kind``'s residual is defined."""
+    for _ in range(200):
+        mid = 0.5 * (good + bad)
+        if not min(good, bad) < mid < max(good, bad):
+            break
+        if math.isnan(residual(kind, mid, par)):
+            bad = mid
+        else:
+            good = mid
+    return good
+
+
+@_jit
+def _held_root(out: FloatArray, duration: float, par: FloatArray) -> int:
+    """A ``HOLD_END`` / ``HOLD_START`` member of ``duration`` within the limits; -1 when none.
+
+    The durations between a joint's extremal profiles that no ``CRUISE``
+    member takes (its cruise would be negative) hold the acceleration at a
+    free level instead, as Ruckig's step-2 profiles do. The roots of the
+    distance residual in the held acceleration, bracketed on
+    :func:`acceleration_grid`; a family's domain ends inside the grid (where
+    an arc vanishes: the extreme meets the hold or the other end), so an
+    interval with one end outside it is bracketed from the domain's edge,
+    found by bisection (and the edge itself is tried: a root can be on it);
+    the first valid one.
+    """
+    grid = acceleration_grid(par, 32)
+    scratch = np.empty((MAX_PHASES, 3))
+    values = np.empty(grid.size)
+    for kind in (HOLD_END, HOLD_START):
+        for sign in (1.0, -1.0):
+            par[9] = sign
+            for i in range(grid.size):
+                values[i] = residual_into(scratch, kind, grid[i], par)
+            for i in range(grid.size - 1):
+                lo, hi, r_lo, r_hi = grid[i], grid[i + 1], values[i], values[i + 1]
+                if math.isnan(r_lo) != math.isnan(r_hi):
+                    if math.isnan(r_lo):
+                        lo = _domain_edge(kind, hi, lo, par)
+                        r_lo = residual_into(scratch, kind, lo, par)
+                    else:
+                        hi = _domain_edge(kind, lo, hi, par)
+                        r_hi = residual_into(scratch, kind, hi, par)
+                    edge = lo if math.isnan(values[i]) else hi
+                    n = build(out, kind, edge, 0.0, par)
+                    if _held_valid(out, n, duration, par):
+                        return n
+                for x in (lo, hi):
+                    if residual_into(scratch, kind, x, par) == 0.0:
+                        n = build(out, kind, x, 0.0, par)
+                        if _held_valid(out, n, duration, par):
+                            return n
+                if brackets(r_lo, r_hi):
+                    x = brentq_into(scratch, kind, lo, hi, r_lo, r_hi, par)
+                    n = build(out, kind, x, 0.0, par)
+                    if _held_valid(out, n, duration, par):
+                        return n
+    return -1
 
 
 @_jit

@@ -370,3 +370,29 @@ def test_the_fixed_time_walk_takes_the_slowest_valid_root(
             break
     got = phases._slowest_root(out, speeds, duration, par)
     assert (math.isnan(got) and math.isnan(expected)) or got == expected
+
+
+@pytest.mark.parametrize("duration", [*np.linspace(3.74, 4.62, 23).tolist(), 3.8, 4.0, 4.5])
+def test_durations_no_cruise_takes_are_met_with_a_free_held_acceleration(duration: float) -> None:
+    # 0 -> -3 from rest to -1.5 (vmax 2, amax 1, jmax 0.5): extremal profiles 3.7267, 3.7389 and
+    # 4.6297 s; between the last two no cruise profile exists (its cruise would be negative),
+    # but every duration is met (Ruckig: an arc, an arc, a hold at a free acceleration, an
+    # arc; at 4.0 s the first arc vanishes, the edge of the families' domains)
+    from solvers.trajectory._profile_phases import fixed_time_from
+    from solvers.trajectory._profile_ramps import integrate
+
+    out = np.zeros((kernel.MAX_PHASES, 3))
+    n = fixed_time_from(out, 0.0, -3.0, duration, 0.0, 0.0, -1.5, 0.0, 2.0, 1.0, 0.5)
+    assert n > 0
+    assert out[:n, 0].sum() == pytest.approx(duration, rel=1e-12)
+    assert np.all(out[:n, 0] >= 0.0) and np.all(np.abs(out[:n, 2]) <= 0.5)
+    p, v, a = integrate(out, 0, n, 0.0, 0.0, 0.0)
+    assert (p, v, a) == pytest.approx((-3.0, -1.5, 0.0), abs=1e-12)
+    v, a = 0.0, 0.0
+    for h, a_start, jerk in out[:n]:  # the acceleration and the speed sampled in every phase
+        assert a_start == pytest.approx(a, abs=1e-12)
+        t = np.linspace(0.0, h, 64)
+        assert np.all(np.abs(a + jerk * t) <= 1.0 + 1e-12)
+        assert np.all(np.abs(v + a * t + 0.5 * jerk * t * t) <= 2.0 + 1e-12)
+        v, a = v + a * h + 0.5 * jerk * h * h, a + jerk * h
+    assert not np.all(out[:n, 2] != 0.0)  # a hold (of the acceleration or the speed)
