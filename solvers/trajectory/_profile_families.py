@@ -20,7 +20,7 @@ at a free level ``x`` below the limit, fixed by ``x`` with the duration:
 - ``HOLD_END`` (``x`` = the held acceleration): the arc ``a0 -> e`` to an
   extreme ``e`` (a peak for ``sign`` +1, a trough for -1), the arc ``e -> x``,
   the hold at ``x``, the arc ``x -> af``; ``e`` and the hold follow from the
-  goal velocity and the duration;
+  goal velocity and the duration (an extreme beyond the limit is held at it);
 - ``HOLD_START``: its mirror in time, the arc ``a0 -> x``, the hold, the arcs
   ``x -> e -> af``.
 
@@ -99,22 +99,50 @@ def _held_extreme(kind: int, x: float, par: FloatArray) -> float:
 
 @_jit
 def _held(out: FloatArray, kind: int, x: float, e: float, par: FloatArray) -> int:
-    """``HOLD_END`` / ``HOLD_START``'s profile through the hold ``x`` and the extreme ``e``."""
-    a0, af, amax, j, duration, s = par[1], par[3], par[5], par[6], par[8], par[9]
+    """``HOLD_END`` / ``HOLD_START``'s profile through the hold ``x`` and the extreme ``e``.
+
+    An extreme beyond the limit (or none) is clamped to it and held there: the
+    two holds then follow linearly from the goal velocity and the duration.
+    """
+    v0, a0, vf, af, amax, j, duration, s = (
+        par[0],
+        par[1],
+        par[2],
+        par[3],
+        par[5],
+        par[6],
+        par[8],
+        par[9],
+    )
     near, far = (af, a0) if kind == HOLD_END else (a0, af)
-    if math.isnan(e) or abs(x) > amax or abs(e) > amax or s * (e - far) < 0.0:
+    if abs(x) > amax:
         return -1
-    hold = duration - (abs(near - x) + s * (2.0 * e - far - x)) / j
+    single = abs(near - x)
+    at_limit = 0.0
+    if math.isnan(e) or abs(e) > amax:
+        e = s * amax
+        if e == x:
+            return -1
+        rest = duration - (single + s * (2.0 * e - far - x)) / j
+        dv = vf - v0 - (s * (2.0 * e * e - far * far - x * x) + single * (x + near)) / (2.0 * j)
+        at_limit = (dv - x * rest) / (e - x)
+        if at_limit < 0.0:
+            return -1
+    elif s * (e - far) < 0.0:
+        return -1
+    hold = duration - (single + s * (2.0 * e - far - x)) / j - at_limit
     if hold < 0.0:
         return -1
     if kind == HOLD_END:
         n = arc(out, 0, a0, e, j)
+        n = push(out, n, at_limit, e, 0.0)
         n = arc(out, n, e, x, j)
         n = push(out, n, hold, x, 0.0)
         return arc(out, n, x, af, j)
     n = arc(out, 0, a0, x, j)
     n = push(out, n, hold, x, 0.0)
     n = arc(out, n, x, e, j)
+    n = push(out, n, at_limit, e, 0.0)
     return arc(out, n, e, af, j)
 
 

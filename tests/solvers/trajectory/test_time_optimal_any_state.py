@@ -381,24 +381,50 @@ def test_retarget_of_the_example_to_a_goal_at_its_braking_distance() -> None:
     assert new.trajectory.end_time == pytest.approx(1.0 + theirs.duration, rel=1e-9)
 
 
-def test_a_duration_between_extremal_profiles_held_at_a_free_acceleration_equals_ruckig() -> None:
+HELD = [
     # joint 0 takes 4.5 s (the slowest joint's minimum) only with its acceleration held at a
     # free level below the limit (an arc up, an arc down to -0.494, the hold, an arc to 0:
     # Ruckig's profile too); with the cruise family alone it seemed blocked up to its next
     # extremal profile, 4.6297 s
-    case = {
-        "p0": [0.0, 0.0, 0.0],
-        "pf": [-3.0, 0.0, 0.0],
-        "v0": [0.0, 0.0, 1.5],
-        "a0": [0.0, 0.0, 0.0],
-        "vf": [-1.5, 0.0, 0.0],
-        "af": [0.0, 0.0, 0.0],
-        "v": [2.0, 1.0, 1.0],
-        "a": [1.0, 1.0, 1.0],
-        "j": [0.5, 1.0, 2.0],
-    }
+    (
+        {
+            "p0": [0.0, 0.0, 0.0],
+            "pf": [-3.0, 0.0, 0.0],
+            "v0": [0.0, 0.0, 1.5],
+            "a0": [0.0, 0.0, 0.0],
+            "vf": [-1.5, 0.0, 0.0],
+            "af": [0.0, 0.0, 0.0],
+            "v": [2.0, 1.0, 1.0],
+            "a": [1.0, 1.0, 1.0],
+            "j": [0.5, 1.0, 2.0],
+        },
+        4.5,
+    ),
+    # joint 0 (braked to a = -amax) takes joint 1's 5.0415 s holding -amax, an arc, a hold at
+    # 0.83, an arc: the free hold's family with its extreme clamped at the limit (else 5.3105)
+    (
+        {
+            "p0": [0.0, 0.0],
+            "pf": [0.0, 0.0],
+            "v0": [0.0, 0.0],
+            "a0": [-1.5, 0.0],
+            "vf": [1.125, 1.5],
+            "af": [-0.5, 0.0],
+            "v": [3.0, 3.0],
+            "a": [1.0, 2.0],
+            "j": [1.25, 1.0],
+        },
+        5.041468820195036,
+    ),
+]
+
+
+@pytest.mark.parametrize(("case", "duration"), HELD)
+def test_a_duration_between_extremal_profiles_held_at_a_free_acceleration_equals_ruckig(
+    case: dict, duration: float
+) -> None:
     theirs = _ruckig(case, "time")
-    assert theirs is not None and theirs.duration == pytest.approx(4.5, rel=1e-9)
+    assert theirs is not None and theirs.duration == pytest.approx(duration, rel=1e-9)
     result = _check_answer(case, _spec(case, "time"), theirs)
     assert result is not None
     assert not any("blocked" in note for note in result.notes), result.notes
