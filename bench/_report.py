@@ -140,6 +140,16 @@ def summary_table(items: list[Target]) -> str:
     return "\n".join(lines)
 
 
+def _json_number(value: object) -> object:
+    """A float JSON can hold as itself; ``inf``, ``-inf`` and ``nan`` as those strings.
+
+    A target of 0 met by 0 has an unbounded factor, which strict JSON has no number for.
+    """
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    return value
+
+
 def write_json(
     path: Path,
     items: list[Target],
@@ -163,6 +173,9 @@ def write_json(
         "module_seconds": seconds,
         "total_seconds": round(total, 1),
         "budget_seconds": RUN_BUDGET_S[quick],
-        "targets": [{**asdict(t), "met": t.met, "factor": t.margin} for t in items],
+        "targets": [
+            {k: _json_number(v) for k, v in {**asdict(t), "met": t.met, "factor": t.margin}.items()}
+            for t in items
+        ],
     }
     path.write_text(json.dumps(payload, indent=2, allow_nan=False, default=str) + "\n")

@@ -120,3 +120,16 @@ def test_no_json_writes_nothing(monkeypatch: pytest.MonkeyPatch, tmp_path: Path)
 
 def test_empty_summary() -> None:
     assert _report.summary_table([]) == "(no targets recorded)"
+
+
+def test_json_holds_an_unbounded_factor_as_a_string(tmp_path: Path) -> None:
+    # 0 false certificates against a limit of 0: met, by an unbounded factor (the arm module's)
+    _report.target("arm", "false certificates", value=0.0, limit=0.0, unit="answers")
+    _report.target("m", "nan", value=math.nan, limit=1.0, unit="x")
+    out = tmp_path / "b.json"
+    _report.write_json(out, _report.collected(), {}, quick=False, total=1.0, complete=False)
+    data = json.loads(out.read_text())  # strict JSON: no bare Infinity / NaN
+    assert "Infinity" not in out.read_text() and "NaN" not in out.read_text()
+    first, second = data["targets"]
+    assert first["met"] is True and first["factor"] == "inf"
+    assert second["met"] is False and second["value"] == "nan"
