@@ -31,6 +31,7 @@ from bench.bench_loadtest import CUBIC, PATH, load, start_server
 from schemas.trajectories import TrajectoryRequest
 from service.adapters.motion import body_fields
 from service.adapters.trajectories import to_spec
+from service.timing import parse_server_timing
 from solvers.trajectory import plan_trajectory
 from solvers.trajectory.result import certify_motion
 
@@ -54,14 +55,6 @@ REQUESTS: list[tuple[str, str, dict[str, Any]]] = [
 ]
 
 
-def _server_timing(value: str) -> dict[str, float]:
-    phases = {}
-    for item in value.split(","):
-        name, _, duration = item.strip().partition(";dur=")
-        phases[name] = float(duration)
-    return phases
-
-
 def _phases(client: httpx.Client, path: str, body: dict[str, Any], runs: int) -> dict[str, float]:
     """Median phases [ms] of ``runs`` requests, with ``client`` (the whole wait) and ``bytes``."""
     rows: list[dict[str, float]] = []
@@ -70,7 +63,7 @@ def _phases(client: httpx.Client, path: str, body: dict[str, Any], runs: int) ->
         answer = client.post(path, json=body)
         waited = (time.perf_counter() - start) * 1e3
         answer.raise_for_status()
-        row = _server_timing(answer.headers["server-timing"])
+        row = parse_server_timing(answer.headers["server-timing"])
         row["client"] = waited
         row["bytes"] = len(answer.content)
         rows.append(row)

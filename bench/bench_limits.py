@@ -22,41 +22,17 @@ from __future__ import annotations
 
 import math
 import statistics
-import time
 from collections.abc import Callable
 
 import numpy as np
 
 from bench._report import target
+from bench._timing import alternating, median_time
 from solvers.errors import WaypathError
 from solvers.trajectory import TrajectorySpec, plan_trajectory
 from solvers.trajectory.compiled import geometric_path
 
 V_PATH, A_PATH = 2.0, 4.0
-
-
-def _median_time(fn: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
-
-
-def _alternating(
-    first: Callable[[], object], second: Callable[[], object], repeats: int
-) -> tuple[float, float]:
-    """Median times of ``first`` and ``second`` called in alternation (the same load on both)."""
-    one, two = [], []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        first()
-        middle = time.perf_counter()
-        second()
-        one.append(middle - start)
-        two.append(time.perf_counter() - middle)
-    return statistics.median(one), statistics.median(two)
 
 
 def _moves(count: int, seed: int = 0) -> list[dict[str, np.ndarray]]:
@@ -170,10 +146,10 @@ def _ruckig_table(quick: bool) -> list[str]:
             _, _, minimum, breaks, _ = kernel_call()  # type: ignore[misc]
             assert breaks[-1] == ours == minimum.max()
             diffs.append(abs(ours - theirs) / theirs)
-            times["ruckig"].append(_median_time(call, repeats))
-            times["kernel"].append(_median_time(kernel_call, repeats))
+            times["ruckig"].append(median_time(call, repeats))
+            times["kernel"].append(median_time(kernel_call, repeats))
             motion = plan_trajectory(spec)
-            planner, certificate = _alternating(
+            planner, certificate = alternating(
                 lambda spec=spec: plan_trajectory(spec),  # type: ignore[misc]
                 lambda motion=motion: certify_motion(motion),  # type: ignore[misc]
                 repeats,
@@ -205,8 +181,8 @@ def _ruckig_table(quick: bool) -> list[str]:
         needed, call = _rtb_duration(move)
         spec = _ours(move, False)
         rtb_ratio.append(needed / plan_trajectory(spec).trajectory.duration)
-        rtb_t.append(_median_time(call, 3))
-        ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), 3))
+        rtb_t.append(median_time(call, 3))
+        ours_t.append(median_time(lambda spec=spec: plan_trajectory(spec), 3))
     rows += [
         "",
         "| robotics-toolbox `mtraj(trapezoidal)` | value |",
@@ -235,7 +211,7 @@ def _toppra_run(waypoints: np.ndarray, parametrizer: str) -> tuple[float, float,
         )
         return instance.compute_trajectory()
 
-    elapsed = _median_time(solve, 3)
+    elapsed = median_time(solve, 3)
     trajectory = solve()
     t = np.linspace(0.0, trajectory.duration, 50001)
     v_over = float(np.abs(trajectory(t, 1)).max() / V_PATH - 1.0)
@@ -267,9 +243,9 @@ def _toppra_table(quick: bool) -> list[str]:
         ours_d.append(traj.duration)
         over_v.append(max(traj.max_abs(1)[0].max() / V_PATH - 1.0, 0.0))
         over_a.append(max(traj.max_abs(2)[0].max() / A_PATH - 1.0, 0.0))
-        ours_t.append(_median_time(lambda spec=spec: plan_trajectory(spec), 3))
+        ours_t.append(median_time(lambda spec=spec: plan_trajectory(spec), 3))
         motion = plan_trajectory(spec)
-        cert_t.append(_median_time(lambda motion=motion: certify_motion(motion), 3))
+        cert_t.append(median_time(lambda motion=motion: certify_motion(motion), 3))
         for name, runs in peers.items():
             runs.append(_toppra_run(waypoints, name))
     const = [r[0] for r in peers["ParametrizeConstAccel"]]
@@ -395,14 +371,14 @@ def _any_state_table(quick: bool) -> list[str]:
             else:
                 later += 1
             spec = _any_state_spec(move, mode)
-            t_theirs.append(_median_time(theirs, repeats))
-            t_ours.append(_median_time(ours, repeats))
+            t_theirs.append(median_time(theirs, repeats))
+            t_ours.append(median_time(ours, repeats))
             try:
                 plan_trajectory(spec)
             except WaypathError:  # refused (e.g. sync none: an early joint's tail too fast)
                 refused += 1
                 continue
-            t_planner.append(_median_time(lambda spec=spec: plan_trajectory(spec), repeats))
+            t_planner.append(median_time(lambda spec=spec: plan_trajectory(spec), repeats))
         r, o = statistics.median(t_theirs) * 1e6, statistics.median(t_ours) * 1e6
         p = statistics.median(t_planner) * 1e6
         target(

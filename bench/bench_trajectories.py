@@ -8,14 +8,12 @@ tests never need them; a peer that is missing is reported in the table.
 
 from __future__ import annotations
 
-import statistics
-import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from bench._report import target
+from bench._timing import alternating, median_time
 from solvers.trajectory.lspb import lspb
 from solvers.trajectory.multi_lspb import multi_lspb
 from solvers.trajectory.polynomial import quintic
@@ -54,33 +52,6 @@ class Row:
     our_time: float
     peer_time: float | None
     remark: str = ""
-
-
-def _median_time(fn: Callable[[], object], repeats: int) -> float:
-    fn()
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
-
-
-def _side_by_side(
-    ours: Callable[[], object], peer: Callable[[], object], repeats: int
-) -> tuple[float, float]:
-    """Median times of ``ours`` and ``peer``, called in alternation (same load on both)."""
-    ours()
-    peer()
-    mine, theirs = [], []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        ours()
-        middle = time.perf_counter()
-        peer()
-        mine.append(middle - start)
-        theirs.append(time.perf_counter() - middle)
-    return statistics.median(mine), statistics.median(theirs)
 
 
 def _grid(duration: float) -> np.ndarray:
@@ -122,8 +93,8 @@ def _rtb_rows(repeats: int) -> list[Row]:
     ours, our_t = _ours_quintic()
     peer = rtb.jtraj(START, GOAL, t).q
     # q, qd and qdd on both sides, called in alternation
-    our_time, peer_time = _side_by_side(
-        _ours_quintic, lambda: rtb.jtraj(START, GOAL, t), 10 * repeats
+    our_time, peer_time = alternating(
+        _ours_quintic, lambda: rtb.jtraj(START, GOAL, t), 10 * repeats, warm=True
     )
     rows.append(
         Row(
@@ -150,8 +121,8 @@ def _rtb_rows(repeats: int) -> list[Row]:
             our_t,
             float(t[-1]),
             float(np.max(np.abs(ours - peer))),
-            _median_time(lambda: _ours_lspb(acceleration), repeats),
-            _median_time(lambda: rtb.mtraj(rtb.trapezoidal, START, GOAL, t), repeats),
+            median_time(lambda: _ours_lspb(acceleration), repeats, warm=True),
+            median_time(lambda: rtb.mtraj(rtb.trapezoidal, START, GOAL, t), repeats, warm=True),
         )
     )
     # mstraj blends for a fixed time TACC; Craig's blends follow from accelerations.
@@ -177,8 +148,8 @@ def _rtb_rows(repeats: int) -> list[Row]:
             our_t,
             (peer.shape[0] - 1) / RATE,
             float(np.max(np.abs(ours[:common] - peer[:common]))),
-            _median_time(lambda: _ours_multi(acceleration), repeats),
-            _median_time(peer_mstraj, repeats),
+            median_time(lambda: _ours_multi(acceleration), repeats, warm=True),
+            median_time(peer_mstraj, repeats, warm=True),
             "different blend schemes: mstraj blends for a fixed time and starts with a "
             "half blend; not expected to agree",
         )
@@ -219,8 +190,8 @@ def _ruckig_rows(repeats: int) -> list[Row]:
                 our_t,
                 their_t,
                 float(np.max(np.abs(ours[:common] - theirs[:common]))),
-                _median_time(lambda s=sync: _ours_ptp(s), repeats),  # type: ignore[misc]
-                _median_time(lambda s=sync: peer(s), repeats),  # type: ignore[misc]
+                median_time(lambda s=sync: _ours_ptp(s), repeats, warm=True),  # type: ignore[misc]
+                median_time(lambda s=sync: peer(s), repeats, warm=True),  # type: ignore[misc]
             )
         )
     return rows
@@ -256,10 +227,11 @@ def _certificate_rows(repeats: int) -> list[str]:
     for name, spec in specs.items():
         motion = plan_trajectory(spec)
         checks = len(certify_motion(motion).certificate.checks)
-        planner, certificate = _side_by_side(
+        planner, certificate = alternating(
             lambda spec=spec: plan_trajectory(spec),  # type: ignore[misc]
             lambda motion=motion: certify_motion(motion),  # type: ignore[misc]
             repeats,
+            warm=True,
         )
         target(
             "trajectories",

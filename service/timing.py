@@ -43,6 +43,7 @@ __all__ = [
     "TimedRoute",
     "TimingMiddleware",
     "current_phases",
+    "parse_server_timing",
     "phase",
     "record",
 ]
@@ -97,6 +98,15 @@ def current_phases() -> dict[str, float]:
 def server_timing(durations: dict[str, float]) -> str:
     """The ``Server-Timing`` value of phase durations [ms]: ``name;dur=ms, ...``."""
     return ", ".join(f"{name};dur={ms:.3f}" for name, ms in durations.items())
+
+
+def parse_server_timing(value: str) -> dict[str, float]:
+    """The phase durations [ms] of a ``Server-Timing`` value (the inverse of the header above)."""
+    phases = {}
+    for item in value.split(","):
+        name, _, duration = item.strip().partition(";dur=")
+        phases[name] = float(duration)
+    return phases
 
 
 class TimingMiddleware:

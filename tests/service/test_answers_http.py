@@ -12,6 +12,7 @@ import httpx
 import pytest
 
 from schemas.trajectories import TrajectoryResponse
+from service.timing import parse_server_timing, server_timing
 from solvers.trajectory.sampling import BYTES_PER_NUMBER
 from tests._server import running_server
 
@@ -29,18 +30,15 @@ def _cubic(dof: int, sample_rate: float, duration: float = 1.0) -> dict[str, obj
     }
 
 
-def _server_timing(value: str) -> dict[str, float]:
-    phases = {}
-    for item in value.split(","):
-        name, _, duration = item.strip().partition(";dur=")
-        phases[name] = float(duration)
-    return phases
+def test_server_timing_parses_back_what_the_service_writes() -> None:
+    written = server_timing({"parse": 0.0125, "plan": 3.5, "total": 12.0})
+    assert parse_server_timing(written) == {"parse": 0.013, "plan": 3.5, "total": 12.0}
 
 
 def test_every_phase_is_in_server_timing_and_they_fit_in_the_total(http: httpx.Client) -> None:
     answer = http.post("/v1/trajectories", json=_cubic(2, 10.0))
     assert answer.status_code == 200
-    phases = _server_timing(answer.headers["server-timing"])
+    phases = parse_server_timing(answer.headers["server-timing"])
     assert set(PHASES) <= set(phases)
     assert all(ms >= 0 for ms in phases.values())
     inside = sum(phases[name] for name in PHASES)
@@ -51,7 +49,7 @@ def test_every_phase_is_in_server_timing_and_they_fit_in_the_total(http: httpx.C
 def test_a_refused_request_is_timed_as_far_as_it_went(http: httpx.Client) -> None:
     answer = http.post("/v1/trajectories", json={"method": "cubic", "waypoints": [[0.0]]})
     assert answer.status_code == 422
-    phases = _server_timing(answer.headers["server-timing"])
+    phases = parse_server_timing(answer.headers["server-timing"])
     assert "parse" in phases and "plan" not in phases
 
 
