@@ -2,11 +2,12 @@
 
 Nodes are ``i * cols + j``. The search runs from the goal towards the robot:
 ``g[s]`` and ``rhs[s]`` estimate the cost [cells] from ``s`` to the goal;
-``key(s) = [min(g, rhs) + h(start, s) + km, min(g, rhs)]`` with the octile
-heuristic. Moves are the 8 planar neighbours (cost 1 or sqrt 2) between free
-cells; without corner cutting a diagonal needs both side cells free (the rule
-of ``/v1/paths`` ``grid``, :func:`solvers.paths.move_mask`). Moves are
-symmetric, so successors and predecessors are the same cells.
+``key(s) = [min(g, rhs) + h(start, s) + km, k2(s)]`` with the octile
+heuristic and the tie rule ``k2`` below. Moves are the 8 planar neighbours
+(cost 1 or sqrt 2) between free cells; without corner cutting a diagonal
+needs both side cells free (the rule of ``/v1/paths`` ``grid``,
+:func:`solvers.paths.move_mask`). Moves are symmetric, so successors and
+predecessors are the same cells.
 
 The open list is an indexed binary heap (``pos[s]`` is ``s``'s place, -1 when
 absent) with lexicographic keys, so ``U.Update`` and ``U.Remove`` are
@@ -22,6 +23,22 @@ component must decide them, which it cannot if rounding has already split
 two equal first components by an ulp (the search then stops early with a
 too short path). Lattice costs are ``a + b sqrt 2``, so two different ones
 are far apart and the tolerant order is the exact order of the true values.
+
+Ties in the first component go to the locally underconsistent cells
+(``g < rhs``) first, smallest ``g`` first as in the paper, and then to the
+overconsistent ones **largest** ``rhs`` first: the cell nearest the robot, as
+A* breaks its ties towards larger ``g``. The paper's rule (smallest
+``min(g, rhs)`` first for every cell) expands the whole band of cells whose
+first component equals the optimum before the robot's own key is reached; in
+open space under the octile heuristic that band is a parallelogram between
+the two ends. The order stays correct because what the paper's rule must
+guarantee is kept: an underconsistent cell whose stale ``g`` the robot's value
+might rest on has a first component at most the robot's and is expanded before
+it (a cell's ``rhs`` taken from a stale ``g[v]`` has a first component at least
+``v``'s), and an overconsistent cell is only expanded with its ``rhs`` exact
+(a better one would give some open cell a strictly smaller first component).
+``k2`` codes the rule in one number: ``g`` for an underconsistent cell,
+``SPAN - min(g, rhs)`` otherwise, with ``SPAN`` above any two path costs.
 """
 
 from __future__ import annotations
@@ -35,10 +52,12 @@ from solvers._numba import numba
 __all__ = [
     "DI",
     "DJ",
+    "KEY_ORDER",
     "MOVE_COST",
     "compute",
     "extract_path",
     "initialize",
+    "rekey",
     "repair",
     "update_cells",
 ]
@@ -52,6 +71,12 @@ MOVE_COST = np.array([1.0, 1.0, 1.0, 1.0, SQRT2, SQRT2, SQRT2, SQRT2])
 #: along any path (< 1e-8 on a 4096-cell side), below the smallest gap between two
 #: different lattice costs ``a + b sqrt 2`` of that size (> 5e-5).
 TIE = 1e-7
+#: ``k2`` of an overconsistent (or consistent) cell is ``SPAN - min(g, rhs)``: above every
+#: underconsistent cell's ``g`` (a path cost: < 1.5e6 cells on the navigation cap of 2^20
+#: cells, < 2.4e7 on a 4096-cell side), with rounding there (3e-8) below ``TIE``.
+SPAN = float(2**27)
+#: Stored search states carry this: 1 was the paper's tie rule (``k2 = min(g, rhs)``).
+KEY_ORDER = 2
 
 
 @numba.njit(cache=True, inline="always")
@@ -69,6 +94,14 @@ def _less(a1: float, a2: float, b1: float, b2: float) -> bool:  # pragma: no cov
     if a1 > b1 + TIE:
         return False
     return a2 < b2 - TIE
+
+
+@numba.njit(cache=True, inline="always")
+def _second(g: float, rhs: float) -> float:  # pragma: no cover - jitted
+    """``k2``: ties to underconsistent cells (smallest ``g``), then to the largest ``rhs``."""
+    if g < rhs - TIE:
+        return g
+    return SPAN - rhs
 
 
 @numba.njit(cache=True)
@@ -181,10 +214,18 @@ def _octile_ij(ai, aj, bi, bj):  # type: ignore[no-untyped-def]  # pragma: no co
 
 @numba.njit(cache=True)
 def _update_vertex(g, rhs, heap, k1, k2, pos, size, u, ui, uj, si, sj, km):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """UpdateVertex of ``u`` = ``(ui, uj)``; the robot is at ``(si, sj)``."""
-    if g[u] != rhs[u]:
+    """UpdateVertex of ``u`` = ``(ui, uj)``; the robot is at ``(si, sj)``.
+
+    ``u`` is consistent when ``g`` and ``rhs`` agree within ``TIE``: two sums of
+    the same lattice cost in another order differ by an ulp, and that is no
+    change (queued, it would be expanded again and pass its ulp on to every
+    cell beyond it).
+    """
+    if g[u] != rhs[u] and not abs(g[u] - rhs[u]) <= TIE:
         low = min(g[u], rhs[u])
-        return _heap_set(heap, k1, k2, pos, size, u, low + _octile_ij(si, sj, ui, uj) + km, low)
+        return _heap_set(
+            heap, k1, k2, pos, size, u, low + _octile_ij(si, sj, ui, uj) + km, _second(g[u], rhs[u])
+        )
     if pos[u] >= 0:
         return _heap_remove(heap, k1, k2, pos, size, u)
     return size
@@ -197,7 +238,20 @@ def initialize(g, rhs, heap, k1, k2, pos, goal, start, cols):  # type: ignore[no
     rhs[:] = np.inf
     pos[:] = -1
     rhs[goal] = 0.0
-    return _heap_set(heap, k1, k2, pos, 0, goal, _octile(start, goal, cols), 0.0)
+    return _heap_set(heap, k1, k2, pos, 0, goal, _octile(start, goal, cols), SPAN)
+
+
+@numba.njit(cache=True)
+def rekey(g, rhs, heap, k1, k2, pos, size):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Give every open cell this order's ``k2`` and restore the heap (a state of order 1).
+
+    The first components stay (a stale one is re-keyed when it comes up, as
+    always); ``k2`` is a function of the cell's current ``g`` and ``rhs``.
+    """
+    for at in range(size):
+        k2[at] = _second(g[heap[at]], rhs[heap[at]])
+    for at in range(size // 2 - 1, -1, -1):
+        _sift_down(heap, k1, k2, pos, at, size)
 
 
 @numba.njit(cache=True)
@@ -236,17 +290,18 @@ def compute(  # type: ignore[no-untyped-def]
         if pops >= work:
             return size, expanded, False
         pops += 1
-        low = min(g[start], rhs[start])
-        s1 = low + km  # h(start, start) = 0
+        s1 = min(g[start], rhs[start]) + km  # h(start, start) = 0
+        s2 = _second(g[start], rhs[start])
         top = heap[0]
-        if not (_less(k1[0], k2[0], s1, low) or rhs[start] > g[start] + TIE):
+        if not (_less(k1[0], k2[0], s1, s2) or rhs[start] > g[start] + TIE):
             break
         ti, tj = top // cols, top % cols
         old1, old2 = k1[0], k2[0]
         u_low = min(g[top], rhs[top])
         new1 = u_low + _octile_ij(si, sj, ti, tj) + km
-        if _less(old1, old2, new1, u_low):
-            size = _heap_set(heap, k1, k2, pos, size, top, new1, u_low)
+        new2 = _second(g[top], rhs[top])
+        if _less(old1, old2, new1, new2):
+            size = _heap_set(heap, k1, k2, pos, size, top, new1, new2)
             continue
         expanded += 1
         if g[top] > rhs[top]:
@@ -256,7 +311,7 @@ def compute(  # type: ignore[no-untyped-def]
                 c = _cost(free, rows, cols, corner_cutting, top, ti, tj, m)
                 if c < np.inf:
                     s = top + DI[m] * cols + DJ[m]
-                    if s != goal and c + g[top] < rhs[s]:
+                    if s != goal and c + g[top] < rhs[s] - TIE:  # a better cost, not an ulp
                         rhs[s] = c + g[top]
                     size = _update_vertex(
                         g, rhs, heap, k1, k2, pos, size, s, ti + DI[m], tj + DJ[m], si, sj, km
@@ -273,7 +328,7 @@ def compute(  # type: ignore[no-untyped-def]
                     if c == np.inf:
                         continue
                     s, i, j = top + DI[m] * cols + DJ[m], ti + DI[m], tj + DJ[m]
-                if s != goal and (m == 8 or rhs[s] == c + g_old):
+                if s != goal and (m == 8 or abs(rhs[s] - (c + g_old)) <= TIE):
                     rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s, i, j)
                 size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, i, j, si, sj, km)
     return size, expanded, True

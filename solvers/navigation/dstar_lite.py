@@ -100,6 +100,10 @@ class DStarLite:
             self.start, self.last, self.size = (int(v) for v in scalars[:3])
             self.km = float(state["km"][0])
             self.fresh = False
+            if int(state.get("key_order", np.array([1]))[0]) != _dstar.KEY_ORDER:
+                # A session stored before the tie rule changed: the same values, its
+                # open list re-ordered (the heap is shared with the caller's arrays).
+                _dstar.rekey(self.g, self.rhs, self.heap, self.k1, self.k2, self.pos, self.size)
 
     def arrays(self) -> dict[str, NDArray[np.generic]]:
         """The search state as arrays (heap entries past ``size`` are dropped)."""
@@ -112,6 +116,7 @@ class DStarLite:
             "pos": self.pos,
             "scalars": np.array([self.start, self.last, self.size], dtype=np.int64),
             "km": np.array([self.km]),
+            "key_order": np.array([_dstar.KEY_ORDER], dtype=np.int64),
         }
 
     def _compute(self, deadline: float | None) -> int:

@@ -7,7 +7,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from solvers.navigation import BLOCKED, FREE, UNKNOWN, DStarLite, KnownMap, dilate, move_counts
+from solvers.navigation import (
+    BLOCKED,
+    FREE,
+    UNKNOWN,
+    DStarLite,
+    KnownMap,
+    _dstar,
+    dilate,
+    move_counts,
+)
 from solvers.navigation.planners import astar_plan
 from solvers.navigation.sensor import sense
 from solvers.paths.world import occupancy_from_rows
@@ -78,6 +87,86 @@ def test_state_round_trip_continues_the_search() -> None:
     changed = np.array([31, 62, 93])
     a, b = one.repair(changed, 0), two.repair(changed, 0)
     assert np.array_equal(a.cells, b.cells) and a.expansions == b.expansions
+
+
+def _key_before(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    tie = _dstar.TIE
+    return a[0] < b[0] - tie or (abs(a[0] - b[0]) <= tie and a[1] < b[1] - tie)
+
+
+def test_state_of_the_papers_tie_rule_is_reordered_on_load() -> None:
+    """A state stored with ``k2 = min(g, rhs)`` (order 1) loads as a heap and repairs right."""
+    rng = np.random.default_rng(11)
+    free = rng.random((30, 40)) >= 0.2
+    start, goal = 0, 30 * 40 - 1
+    free.reshape(-1)[[start, goal]] = True
+    one = DStarLite(free, start, goal)
+    plan = one.plan()
+    free.reshape(-1)[plan.cells[3:6]] = False
+    one.repair(plan.cells[3:6].copy(), int(plan.cells[1]))
+    old = {k: v.copy() for k, v in one.arrays().items() if k != "key_order"}
+    size = int(old["scalars"][2])
+    nodes = old["heap"][:size]
+    k1 = old["k1"][:size]
+    k2 = np.minimum(old["g"][nodes], old["rhs"][nodes])  # the paper's second component
+    order = np.lexsort((k2, k1))  # a sorted array is a heap under the old order
+    old["heap"][:size], old["k1"][:size], old["k2"][:size] = nodes[order], k1[order], k2[order]
+    old["pos"][old["heap"][:size]] = np.arange(size)
+    two = DStarLite(free, int(plan.cells[1]), goal, state=old)
+    h, a1, a2 = two.heap[:size], two.k1[:size], two.k2[:size]
+    assert np.array_equal(two.pos[h], np.arange(size))
+    for child in range(1, size):
+        parent = (child - 1) // 2
+        assert not _key_before((a1[child], a2[child]), (a1[parent], a2[parent]))
+    assert not np.array_equal(two.k2[:size], k2[order])  # it was re-keyed
+    changed = np.flatnonzero(rng.random(free.size) < 0.05)
+    free.reshape(-1)[changed] = False
+    robot = int(plan.cells[2])
+    free.reshape(-1)[[robot, goal]] = True
+    a, b = one.repair(changed, robot), two.repair(changed, robot)
+    _assert_same_length(free, b.cells, robot, goal)
+    assert a.cost == pytest.approx(b.cost, abs=1e-9)
+
+
+def _pops(search: DStarLite) -> list[int]:
+    """The cells ComputeShortestPath takes off its queue, one call per pop."""
+    taken = []
+    while search.size:
+        taken.append(int(search.heap[0]))
+        search.size, _expanded, done = _dstar.compute(
+            search.free, search.g, search.rhs, search.heap, search.k1, search.k2, search.pos,
+            search.size, search.goal, search.start, search.km, search.rows, search.cols,
+            search.corner_cutting, 1,
+        )  # fmt: skip
+        if done:
+            break
+    return taken
+
+
+OPEN_CASES = [(60, 90, 0, 60 * 90 - 1), (40, 120, 2400, 2519), (70, 70, 353, 4250)]
+
+
+@pytest.mark.parametrize(("rows", "cols", "start", "goal"), OPEN_CASES)
+def test_first_plan_in_open_space_expands_its_path_alone(
+    rows: int, cols: int, start: int, goal: int
+) -> None:
+    """Ties go to the cell nearest the robot: no band of equal keys is expanded (as A*)."""
+    free = np.ones((rows, cols), dtype=bool)
+    plan = DStarLite(free, start, goal).plan()
+    _assert_same_length(free, plan.cells, start, goal)
+    assert plan.expansions == len(plan.cells) - 1  # every cell of the path but the robot's
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_no_cell_is_expanded_twice_for_an_ulp(seed: int) -> None:
+    """A cost reached again in another order of sums (an ulp apart) is no change."""
+    rng = np.random.default_rng(seed)
+    free = rng.random((80, 80)) >= 0.2
+    free.reshape(-1)[[0, 80 * 80 - 1]] = True
+    search = DStarLite(free, 80 * 80 - 1, 0)
+    taken = _pops(search)
+    assert len(taken) == len(set(taken))
+    _assert_same_length(free, search.path().cells, 80 * 80 - 1, 0)
 
 
 @pytest.mark.parametrize("reach", [0.0, 0.3, 0.7, 2.3, 7.5, 60.0])
