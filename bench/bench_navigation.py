@@ -97,6 +97,44 @@ def _sampled(result: Simulation, every: int) -> tuple[NDArray[np.float64], NDArr
     return np.array(astar.expansions_per_plan, dtype=float)[keep], np.array(astar.times)[keep]
 
 
+def _raising(result: Simulation, cols: int) -> NDArray[np.bool_]:
+    """For D* Lite's replans 1, 2, ...: did the newly seen cells make the path dearer?
+
+    A replan raises the cost when its plan costs more than the last plan's
+    cost less what the robot walked along it since (seen cells are only ever
+    found blocked: a cost never falls).
+    """
+    dstar = result.stats[0]
+    cells = np.asarray(result.travelled_cells)
+    di = np.abs(np.diff(cells // cols))
+    dj = np.abs(np.diff(cells % cols))
+    walked = np.concatenate([[0.0], np.cumsum(np.where((di > 0) & (dj > 0), math.sqrt(2.0), 1.0))])
+    costs = np.array(dstar.costs)
+    steps = np.array(dstar.steps)
+    return costs[1:] > costs[:-1] - (walked[steps[1:]] - walked[steps[:-1]]) + 1e-6
+
+
+def _split_row(name: str, reach: float, result: Simulation, every: int, cols: int) -> str:
+    """Per replan, the ones that made the path dearer apart from the others."""
+    raising = _raising(result, cols)
+    d_e = np.array(result.stats[0].expansions_per_plan[1:], dtype=float)
+    due = [r for r in range(result.stats[0].plans) if oracle_due(r, every)]
+    keep = [(k, r) for k, r in enumerate(due) if r >= 1 and r % every == 0]
+    a_all = np.array(result.stats[1].expansions_per_plan, dtype=float)
+    a_e = a_all[[k for k, _ in keep]]
+    a_raise = raising[[r - 1 for _, r in keep]]
+    cells = []
+    for mask_d, mask_a in ((raising, a_raise), (~raising, ~a_raise)):
+        d = float(np.mean(d_e[mask_d])) if mask_d.any() else 0.0
+        a = float(np.mean(a_e[mask_a])) if mask_a.any() else 0.0
+        cells.append(f"{d:.1f} | {a:.1f} | {a / max(d, 1e-9):.1f}x")
+    share = float(d_e[raising].sum() / max(d_e.sum(), 1.0))
+    return (
+        f"| {name} | {reach:g} | {len(d_e)} | {int(raising.sum())} ({raising.mean():.0%}) "
+        f"| {share:.0%} | {cells[0]} | {cells[1]} |"
+    )
+
+
 def _row(name: str, reach: float, result: Simulation, every: int) -> str:
     dstar, astar = result.stats
     d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)  # every replan, exact
@@ -148,6 +186,15 @@ def main(quick: bool = False) -> str:
     rows = [(m, r) for m in MAPS for r in RANGES]
     if quick:
         rows = [("arena2.map", 5.0), ("arena2.map", 20.0), ("maze512-1-0.map", 5.0)]
+    split = [
+        "",
+        "Where D* Lite's work goes: its replans split by whether the newly seen cells",
+        "made the path dearer (A*'s sampled replans split the same way):",
+        "",
+        "| map | range | replans | path made dearer | share of D* Lite's expansions "
+        "| mean exp D* Lite (dearer) | A* | ratio | mean exp D* Lite (others) | A* | ratio |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for name, reach in rows:
         truth, scen = _load(name)
         row_s, col_s, row_g, col_g = scen[-1]  # the longest scenario of the file
@@ -157,7 +204,8 @@ def main(quick: bool = False) -> str:
         every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
         result = simulate(_problem(truth, start, goal, reach, every))
         lines.append(_row(name, reach, result, every))
-    lines += ["", *_simulate_table(quick)]
+        split.append(_split_row(name, reach, result, every, truth.shape[1]))
+    lines += [*split, "", *_simulate_table(quick)]
     lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
     return "\n".join(lines)
 

@@ -95,14 +95,19 @@ class PlannerStats:
     time: float = 0.0
     expansions_per_plan: list[int] = field(default_factory=list)
     times: list[float] = field(default_factory=list)
+    #: each plan's cost [cells] (inf: none) and where the robot was: an index of the travelled cells
+    costs: list[float] = field(default_factory=list)
+    steps: list[int] = field(default_factory=list)
 
-    def add(self, plan: Plan, elapsed: float) -> None:
-        """Count one plan."""
+    def add(self, plan: Plan, elapsed: float, step: int) -> None:
+        """Count one plan, made at the travelled path's cell ``step``."""
         self.plans += 1
         self.expansions += plan.expansions
         self.time += elapsed
         self.expansions_per_plan.append(plan.expansions)
         self.times.append(elapsed)
+        self.costs.append(plan.cost)
+        self.steps.append(step)
 
 
 @dataclass
@@ -195,11 +200,11 @@ def simulate(problem: SimulationProblem) -> Simulation:
             plan, elapsed = driver.replan(
                 changed[:n_changed], robot, None if due else PREFIX, deadline
             )
-            stats[0].add(plan, elapsed)
+            stats[0].add(plan, elapsed, count - 1)
             replans += 1
             if due:
                 check, elapsed = oracle.replan(pending[:n_pending], robot, None, deadline)
-                stats[1].add(check, elapsed)
+                stats[1].add(check, elapsed, count - 1)
                 pending_mark[pending[:n_pending]] = False
                 n_pending = 0
                 excess = length_excess(plan, check, cols, problem.resolution)
