@@ -258,17 +258,34 @@ def rekey(g, rhs, heap, k1, k2, pos, size):  # type: ignore[no-untyped-def]  # p
 def update_cells(  # type: ignore[no-untyped-def]
     free, g, rhs, heap, k1, k2, pos, size, changed, goal, start, km, rows, cols, corner_cutting
 ):  # pragma: no cover
-    """Recompute ``rhs`` of every cell whose moves changed with the ``changed`` cells."""
+    """Recompute ``rhs`` of every cell whose moves changed with the ``changed`` cells.
+
+    Each cell once, in flat order: the 3 x 3 blocks of neighbouring changed
+    cells overlap (a wall seen along its length shares two thirds of each
+    block), and ``rhs`` only reads ``g``, which does not change here, so one
+    recomputation per cell gives the same values.
+    """
     si, sj = start // cols, start % cols
+    block = np.empty(9 * len(changed), dtype=np.int64)
+    count = 0
     for c in range(len(changed)):
         ci = changed[c] // cols
         cj = changed[c] % cols
         for i in range(max(0, ci - 1), min(rows, ci + 2)):
             for j in range(max(0, cj - 1), min(cols, cj + 2)):
-                u = i * cols + j
-                if u != goal:
-                    rhs[u] = _best_rhs(free, g, rows, cols, corner_cutting, u, i, j)
-                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, u, i, j, si, sj, km)
+                block[count] = i * cols + j
+                count += 1
+    block = np.sort(block[:count])
+    last = -1
+    for k in range(count):
+        u = block[k]
+        if u == last:
+            continue
+        last = u
+        i, j = u // cols, u % cols
+        if u != goal:
+            rhs[u] = _best_rhs(free, g, rows, cols, corner_cutting, u, i, j)
+        size = _update_vertex(g, rhs, heap, k1, k2, pos, size, u, i, j, si, sj, km)
     return size
 
 
@@ -282,6 +299,11 @@ def compute(  # type: ignore[no-untyped-def]
     False when it stopped there, with every value and the queue consistent, so
     calling it again continues the same search (the caller checks its clock
     between the chunks).
+
+    A neighbour is re-keyed only when its ``rhs`` changed: one whose values
+    did not change keeps its place (an open cell's key from an earlier ``km``
+    is a lower bound of its key now, and is re-keyed when it comes up, as
+    the paper's optimized version does for every key).
     """
     si, sj = start // cols, start % cols
     expanded = 0
@@ -313,9 +335,9 @@ def compute(  # type: ignore[no-untyped-def]
                     s = top + DI[m] * cols + DJ[m]
                     if s != goal and c + g[top] < rhs[s] - TIE:  # a better cost, not an ulp
                         rhs[s] = c + g[top]
-                    size = _update_vertex(
-                        g, rhs, heap, k1, k2, pos, size, s, ti + DI[m], tj + DJ[m], si, sj, km
-                    )
+                        size = _update_vertex(
+                            g, rhs, heap, k1, k2, pos, size, s, ti + DI[m], tj + DJ[m], si, sj, km
+                        )
         else:
             g_old = g[top]
             g[top] = np.inf
@@ -328,9 +350,10 @@ def compute(  # type: ignore[no-untyped-def]
                     if c == np.inf:
                         continue
                     s, i, j = top + DI[m] * cols + DJ[m], ti + DI[m], tj + DJ[m]
-                if s != goal and (m == 8 or abs(rhs[s] - (c + g_old)) <= TIE):
-                    rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s, i, j)
-                size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, i, j, si, sj, km)
+                if m == 8 or abs(rhs[s] - (c + g_old)) <= TIE:
+                    if s != goal:
+                        rhs[s] = _best_rhs(free, g, rows, cols, corner_cutting, s, i, j)
+                    size = _update_vertex(g, rhs, heap, k1, k2, pos, size, s, i, j, si, sj, km)
     return size, expanded, True
 
 
