@@ -24,8 +24,14 @@ path that A* is compared with is extracted after its clock stopped). The
 whole-loop columns of A* are its first plan plus its per-replan mean times
 the replans (marked ``~``, an estimate, where k > 1).
 
-PythonRobotics' D* Lite is not a peer here: PythonRobotics is not published
-on PyPI (it is a repository of scripts), so it cannot be installed with pip.
+The second table splits D* Lite's replans by whether the newly seen cells
+made the path dearer (:func:`_raising`): those carry most of its expansions.
+
+PythonRobotics' D* Lite is not a peer in this module: PythonRobotics is not
+published on PyPI (it is a repository of scripts) and its code is not ours to
+commit. It was run once outside the tree, on 64 x 64 windows of these maps
+(its list-sorted open list and obstacle scans put the 512 x 512 maps out of
+its reach); docs/benchmarks.md gives that run and how it was made.
 """
 
 from __future__ import annotations
