@@ -26,6 +26,11 @@ the replans (marked ``~``, an estimate, where k > 1).
 
 The second table splits D* Lite's replans by whether the newly seen cells
 made the path dearer (:func:`_raising`): those carry most of its expansions.
+The third (full runs only) runs the same loops with A* from scratch searching
+from the goal to the robot, D* Lite's own direction: what D* Lite's reuse
+alone saves, where the first compares it with the best replanner from
+scratch (forward A*, which meets the robot's new walls first). It has no
+targets: the issue's target is against the first.
 
 PythonRobotics' D* Lite is not a peer in this module: PythonRobotics is not
 published on PyPI (it is a repository of scripts) and its code is not ours to
@@ -65,6 +70,8 @@ RANGES = (5.0, 20.0)
 #: replans compared with A* per row (about; more when the first 16 already exceed it)
 SAMPLE = 1000
 QUICK_SAMPLE = 150
+#: replans compared with A* from the goal per row (the third table; full runs only)
+FROM_GOAL_SAMPLE = 60
 
 
 def _load(name: str) -> tuple[NDArray[np.bool_], list[tuple[int, int, int, int]]]:
@@ -81,11 +88,12 @@ def _load(name: str) -> tuple[NDArray[np.bool_], list[tuple[int, int, int, int]]
 
 def _problem(
     truth: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], reach: float,
-    every: int,
+    every: int, from_goal: bool = False,
 ) -> SimulationProblem:  # fmt: skip
     return SimulationProblem(
         truth=truth, resolution=1.0, origin=(0.0, 0.0), reach_cells=0.0, start=start, goal=goal,
         range_cells=reach, model="disc", time_budget=3600.0, oracle_every=every,
+        oracle_from_goal=from_goal,
     )  # fmt: skip
 
 
@@ -138,6 +146,22 @@ def _split_row(name: str, reach: float, result: Simulation, every: int, cols: in
     return (
         f"| {name} | {reach:g} | {len(d_e)} | {int(raising.sum())} ({raising.mean():.0%}) "
         f"| {share:.0%} | {cells[0]} | {cells[1]} |"
+    )
+
+
+def _goal_row(name: str, reach: float, result: Simulation, every: int) -> str:
+    """D* Lite against A* from scratch searching from the goal (no targets: the reuse alone)."""
+    dstar = result.stats[0]
+    d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)
+    d_t = np.array(dstar.times[1:])
+    a_e, a_t = _sampled(result, every)
+    same = "yes" if result.certificate.ok else "NO"
+    d_exp, a_exp = float(np.mean(d_e)), float(np.mean(a_e))
+    d_mt, a_mt = float(np.median(d_t)), float(np.median(a_t))
+    return (
+        f"| {name} | {reach:g} | {result.stats[1].plans - 1} ({len(a_e)}) | {same} "
+        f"| {d_exp:.1f} | {a_exp:.1f} | {a_exp / max(d_exp, 1e-9):.1f}x "
+        f"| {d_mt * 1e6:.0f} | {a_mt * 1e6:.0f} | {a_mt / d_mt:.1f}x |"
     )
 
 
@@ -201,6 +225,16 @@ def main(quick: bool = False) -> str:
         "| mean exp D* Lite (dearer) | A* | ratio | mean exp D* Lite (others) | A* | ratio |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    from_goal = [
+        "",
+        "The same loops with A* from scratch searching from the goal to the robot,",
+        "D* Lite's own direction (what its reuse alone saves; no targets):",
+        "",
+        "| map | range | A* replans (sample) | A* lengths = D* Lite's "
+        "| mean exp/replan D* Lite | A* from the goal | ratio "
+        "| median us/replan D* Lite | A* from the goal | ratio |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for name, reach in rows:
         truth, scen = _load(name)
         row_s, col_s, row_g, col_g = scen[-1]  # the longest scenario of the file
@@ -211,7 +245,12 @@ def main(quick: bool = False) -> str:
         result = simulate(_problem(truth, start, goal, reach, every))
         lines.append(_row(name, reach, result, every))
         split.append(_split_row(name, reach, result, every, truth.shape[1]))
-    lines += [*split, "", *_simulate_table(quick)]
+        if not quick:  # a search from the goal meets the robot's walls last: thousands of
+            # expansions a replan (40 000 on the maze), so it is sampled thinly
+            back = max(1, math.ceil((replans + 1) / FROM_GOAL_SAMPLE))
+            result = simulate(_problem(truth, start, goal, reach, back, from_goal=True))
+            from_goal.append(_goal_row(name, reach, result, back))
+    lines += [*split, *(from_goal if not quick else []), "", *_simulate_table(quick)]
     lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
     return "\n".join(lines)
 

@@ -107,10 +107,14 @@ class AStarPlanner:
 
     name = "astar"
 
-    def __init__(self, free: NDArray[np.bool_], goal: int, corner_cutting: bool) -> None:
+    def __init__(
+        self, free: NDArray[np.bool_], goal: int, corner_cutting: bool, from_goal: bool = False
+    ) -> None:
         self.free = free
         self.goal = goal
         self.corner_cutting = corner_cutting
+        #: search from the goal to the robot (D* Lite's direction); the plan still runs robot first
+        self.from_goal = from_goal
         self.lattice: Lattice | None = None
 
     def _refresh(self, changed: NDArray[np.int64]) -> Lattice:
@@ -151,7 +155,10 @@ class AStarPlanner:
         well under a second).
         """
         lattice = self._refresh(changed)
-        return _search(lattice, robot, self.goal, self.free.shape[1])
+        if not self.from_goal:
+            return _search(lattice, robot, self.goal, self.free.shape[1])
+        plan, elapsed = _search(lattice, self.goal, robot, self.free.shape[1])
+        return Plan(plan.cells[::-1].copy(), plan.cost, plan.expansions), elapsed
 
     def extend(self, robot: int, prefix: int | None = None) -> Plan:
         """Never needed: A*'s plans are whole (a search from ``robot`` would repeat it)."""

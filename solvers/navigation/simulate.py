@@ -83,6 +83,9 @@ class SimulationProblem:
     corner_cutting: bool = False
     time_budget: float = 20.0
     oracle_every: int = ORACLE_SAMPLE  #: 1: the oracle at every replan (``compare``)
+    #: the A* oracle of a D* Lite loop searches from the goal to the robot, D* Lite's own
+    #: direction (the bench's second baseline; moves are symmetric, so lengths are the same)
+    oracle_from_goal: bool = False
 
 
 @dataclass
@@ -173,7 +176,11 @@ def simulate(problem: SimulationProblem) -> Simulation:
     if problem.planner == "astar":
         driver_type, oracle_type = AStarPlanner, DStarPlanner
     driver = driver_type(known.free, goal, problem.corner_cutting)
-    oracle = oracle_type(known.free, goal, problem.corner_cutting)
+    oracle: DStarPlanner | AStarPlanner = (
+        AStarPlanner(known.free, goal, problem.corner_cutting, from_goal=True)
+        if problem.oracle_from_goal and oracle_type is AStarPlanner
+        else oracle_type(known.free, goal, problem.corner_cutting)
+    )
     stats = [PlannerStats(driver.name), PlannerStats(oracle.name)]
     worst_excess = 0.0
     # the compiled steps' arrays, made once (nothing is allocated per step)
