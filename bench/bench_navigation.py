@@ -50,6 +50,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench._report import target
+from solvers.navigation import move_counts
+from solvers.navigation.known_map import octile_length
 from solvers.navigation.simulate import (
     ORACLE_FIRST,
     ORACLE_SAMPLE,
@@ -105,13 +107,27 @@ def _sampled(result: Simulation, every: int) -> tuple[NDArray[np.float64], NDArr
     per-replan figures when sampling, as they are early and larger than most.
     """
     astar = result.stats[1]
-    due = [r for r in range(result.stats[0].plans) if oracle_due(r, every)]
-    assert len(due) == astar.plans
-    keep = [k for k, r in enumerate(due) if r >= 1 and r % every == 0]
+    keep = [k for k, _ in _kept(result, every)]
     return np.array(astar.expansions_per_plan, dtype=float)[keep], np.array(astar.times)[keep]
 
 
-def _raising(result: Simulation, cols: int) -> NDArray[np.bool_]:
+def _kept(result: Simulation, every: int) -> list[tuple[int, int]]:
+    """The systematic sample: ``(A*'s plan index, replan number)`` pairs (see :func:`_sampled`)."""
+    due = [r for r in range(result.stats[0].plans) if oracle_due(r, every)]
+    assert len(due) == result.stats[1].plans
+    return [(k, r) for k, r in enumerate(due) if r >= 1 and r % every == 0]
+
+
+def _per_replan(
+    result: Simulation, every: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """D* Lite's expansions and times at every replan (exact), A*'s at the sample's."""
+    dstar = result.stats[0]
+    d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)
+    return (d_e, np.array(dstar.times[1:]), *_sampled(result, every))
+
+
+def _raising(result: Simulation) -> NDArray[np.bool_]:
     """For D* Lite's replans 1, 2, ...: did the newly seen cells make the path dearer?
 
     A replan raises the cost when its plan costs more than the last plan's
@@ -119,24 +135,22 @@ def _raising(result: Simulation, cols: int) -> NDArray[np.bool_]:
     found blocked: a cost never falls).
     """
     dstar = result.stats[0]
-    cells = np.asarray(result.travelled_cells)
-    di = np.abs(np.diff(cells // cols))
-    dj = np.abs(np.diff(cells % cols))
-    walked = np.concatenate([[0.0], np.cumsum(np.where((di > 0) & (dj > 0), math.sqrt(2.0), 1.0))])
+    walk = np.asarray(result.travelled_cells)  # (row, col) pairs
+    walked = np.array(
+        [
+            octile_length(move_counts(walk[a : b + 1]), 1.0)
+            for a, b in zip(dstar.steps[:-1], dstar.steps[1:], strict=True)
+        ]
+    )
     costs = np.array(dstar.costs)
-    steps = np.array(dstar.steps)
-    return costs[1:] > costs[:-1] - (walked[steps[1:]] - walked[steps[:-1]]) + 1e-6
+    return costs[1:] > costs[:-1] - walked + 1e-6
 
 
-def _split_row(name: str, reach: float, result: Simulation, every: int, cols: int) -> str:
+def _split_row(name: str, reach: float, result: Simulation, every: int) -> str:
     """Per replan, the ones that made the path dearer apart from the others."""
-    raising = _raising(result, cols)
-    d_e = np.array(result.stats[0].expansions_per_plan[1:], dtype=float)
-    due = [r for r in range(result.stats[0].plans) if oracle_due(r, every)]
-    keep = [(k, r) for k, r in enumerate(due) if r >= 1 and r % every == 0]
-    a_all = np.array(result.stats[1].expansions_per_plan, dtype=float)
-    a_e = a_all[[k for k, _ in keep]]
-    a_raise = raising[[r - 1 for _, r in keep]]
+    raising = _raising(result)
+    d_e, _d_t, a_e, _a_t = _per_replan(result, every)
+    a_raise = raising[[r - 1 for _, r in _kept(result, every)]]
     cells = []
     for mask_d, mask_a in ((raising, a_raise), (~raising, ~a_raise)):
         d = float(np.mean(d_e[mask_d])) if mask_d.any() else 0.0
@@ -151,10 +165,7 @@ def _split_row(name: str, reach: float, result: Simulation, every: int, cols: in
 
 def _goal_row(name: str, reach: float, result: Simulation, every: int) -> str:
     """D* Lite against A* from scratch searching from the goal (no targets: the reuse alone)."""
-    dstar = result.stats[0]
-    d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)
-    d_t = np.array(dstar.times[1:])
-    a_e, a_t = _sampled(result, every)
+    d_e, d_t, a_e, a_t = _per_replan(result, every)
     same = "yes" if result.certificate.ok else "NO"
     d_exp, a_exp = float(np.mean(d_e)), float(np.mean(a_e))
     d_mt, a_mt = float(np.median(d_t)), float(np.median(a_t))
@@ -167,9 +178,7 @@ def _goal_row(name: str, reach: float, result: Simulation, every: int) -> str:
 
 def _row(name: str, reach: float, result: Simulation, every: int) -> str:
     dstar, astar = result.stats
-    d_e = np.array(dstar.expansions_per_plan[1:], dtype=float)  # every replan, exact
-    d_t = np.array(dstar.times[1:])
-    a_e, a_t = _sampled(result, every)
+    d_e, d_t, a_e, a_t = _per_replan(result, every)
     same = "yes" if result.certificate.ok else "NO"
     d_exp, a_exp = float(np.mean(d_e)), float(np.mean(a_e))
     d_med, a_med = float(np.median(d_e)), float(np.median(a_e))
@@ -244,7 +253,7 @@ def main(quick: bool = False) -> str:
         every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
         result = simulate(_problem(truth, start, goal, reach, every))
         lines.append(_row(name, reach, result, every))
-        split.append(_split_row(name, reach, result, every, truth.shape[1]))
+        split.append(_split_row(name, reach, result, every))
         if not quick:  # a search from the goal meets the robot's walls last: thousands of
             # expansions a replan (40 000 on the maze), so it is sampled thinly
             back = max(1, math.ceil((replans + 1) / FROM_GOAL_SAMPLE))

@@ -21,6 +21,7 @@ from collections.abc import Awaitable, Callable
 from typing import Any
 
 from bench._report import target
+from bench._timing import median_time
 from schemas.trajectories import TrajectoryRequest
 from service import worker
 from service.adapters.trajectories import plan_request
@@ -44,15 +45,6 @@ async def _median(call: Callable[[], Awaitable[Any]], repeats: int) -> float:
     return statistics.median(times)
 
 
-def _direct_median(call: Callable[[], Any], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
-
-
 async def _measure(quick: bool) -> list[tuple[str, str, str]]:
     repeats = 200 if quick else 1000
     pool = PlannerPool(2, 30.0, 30.0)
@@ -64,7 +56,7 @@ async def _measure(quick: bool) -> list[tuple[str, str, str]]:
         target("pool", "hop: an empty call, median", value=ping * 1e3, limit=1.0, unit="ms")
         small = TrajectoryRequest.model_validate(SMALL)
         through = await _median(lambda: pool.run(plan_request, small, 200_000), repeats // 2)
-        direct = _direct_median(lambda: plan_request(small, 200_000), repeats // 2)
+        direct = median_time(lambda: plan_request(small, 200_000), repeats // 2)
         rows.append(("small cubic, in process", f"{direct * 1e3:.3f} ms", ""))
         rows.append(("small cubic, through the pool", f"{through * 1e3:.3f} ms", ""))
         rows.append(("hop: small cubic overhead", f"{(through - direct) * 1e3:.3f} ms", "< 1 ms"))

@@ -238,7 +238,7 @@ def initialize(g, rhs, heap, k1, k2, pos, goal, start, cols):  # type: ignore[no
     rhs[:] = np.inf
     pos[:] = -1
     rhs[goal] = 0.0
-    return _heap_set(heap, k1, k2, pos, 0, goal, _octile(start, goal, cols), SPAN)
+    return _heap_set(heap, k1, k2, pos, 0, goal, _octile(start, goal, cols), _second(g[goal], 0.0))
 
 
 @numba.njit(cache=True)

@@ -89,6 +89,13 @@ def test_state_round_trip_continues_the_search() -> None:
     assert np.array_equal(a.cells, b.cells) and a.expansions == b.expansions
 
 
+def test_span_is_above_every_path_cost_and_rounds_below_the_tie() -> None:
+    """``SPAN``'s promises: above any path cost on a 4096-cell side, its ulp below ``TIE``."""
+    longest = 4096 * 4096 * np.sqrt(2.0)  # every cell once, each move diagonal
+    assert _dstar.SPAN - longest > longest
+    assert np.spacing(_dstar.SPAN) < _dstar.TIE / 2
+
+
 def _key_before(a: tuple[float, float], b: tuple[float, float]) -> bool:
     tie = _dstar.TIE
     return a[0] < b[0] - tie or (abs(a[0] - b[0]) <= tie and a[1] < b[1] - tie)
