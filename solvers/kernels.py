@@ -27,7 +27,7 @@ WARM_UP_STEPS = (
     ("path timing (TOPP-RA passes)", warm_up_path_timing),
     ("grid searches (A*, JPS)", warm_up_paths),
     ("arm clearance check", warm_up_arm),
-    ("navigation (D* Lite, ray sensor)", warm_up_navigation),
+    ("navigation (D* Lite, MPGAA*, ray sensor)", warm_up_navigation),
 )
 
 

@@ -222,11 +222,13 @@ class DStarLite:
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) D* Lite, the sensors and the loop's steps.
+    """Compile (or load from numba's cache) D* Lite, MPGAA*, the sensors and the loop's steps.
 
     A 3 x 3 lattice: a plan, an update, a repair, a path, both sensors; then a
-    whole simulated loop on 5 x 5 cells (also with a disc robot: the dilation).
+    whole simulated loop on 5 x 5 cells (also with a disc robot: the dilation);
+    then MPGAA*'s (:func:`solvers.navigation.mpgaa.warm_up`).
     """
+    from solvers.navigation.mpgaa import warm_up as warm_up_mpgaa
     from solvers.navigation.sensor import sense
     from solvers.navigation.simulate import SimulationProblem, simulate
 
@@ -246,3 +248,4 @@ def warm_up() -> None:
                 reach_cells=reach, start=(2, 1), goal=(2, 3), range_cells=4.0, model=model,
             )
         )  # fmt: skip
+    warm_up_mpgaa()

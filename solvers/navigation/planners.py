@@ -4,6 +4,7 @@ Each offers ``replan(changed, robot) -> Plan`` on the known lattice (a view
 that the loop updates in place) and a name; times are of the search alone.
 
 * :class:`DStarPlanner`: D* Lite, repaired incrementally.
+* :class:`MPGAAPlanner`: MPGAA*, forward A* with a learnt heuristic and reused paths.
 * :class:`AStarPlanner`: A* from scratch on the lattice known at that moment
   (the numba A* of ``/v1/paths`` ``grid``, plain A*, not jump points, so its
   expansions are A*'s).
@@ -18,9 +19,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from solvers.navigation.dstar_lite import DStarLite, Plan
+from solvers.navigation.mpgaa import MPGAAStar
 from solvers.paths import Lattice, move_mask
 
-__all__ = ["STEER", "AStarPlanner", "DStarPlanner", "astar_plan"]
+__all__ = ["STEER", "AStarPlanner", "DStarPlanner", "MPGAAPlanner", "astar_plan"]
 
 #: Cells of D* Lite's path extracted within its timer: the robot's next steps (it rarely
 #: walks further before the next change; then the path is extended, also timed).
@@ -57,12 +59,13 @@ class DStarPlanner:
     """D* Lite: the first plan from scratch, then repairs."""
 
     name = "dstar_lite"
+    search_type: type[DStarLite | MPGAAStar] = DStarLite
 
     def __init__(self, free: NDArray[np.bool_], goal: int, corner_cutting: bool) -> None:
         self.free = free
         self.goal = goal
         self.corner_cutting = corner_cutting
-        self.search: DStarLite | None = None
+        self.search: DStarLite | MPGAAStar | None = None
 
     def replan(
         self,
@@ -82,7 +85,9 @@ class DStarPlanner:
         steer = STEER if prefix is None else min(prefix, STEER)
         t0 = time.perf_counter()
         if self.search is None:
-            self.search = DStarLite(self.free, robot, self.goal, corner_cutting=self.corner_cutting)
+            self.search = self.search_type(
+                self.free, robot, self.goal, corner_cutting=self.corner_cutting
+            )
             plan = self.search.plan(steer, deadline)
         else:
             plan = self.search.repair(changed, robot, steer, deadline)
@@ -95,6 +100,13 @@ class DStarPlanner:
         """The same plan on from ``robot`` (a cell of it), no search: the next prefix."""
         assert self.search is not None
         return self.search.path(0, prefix, start=robot)
+
+
+class MPGAAPlanner(DStarPlanner):
+    """MPGAA*: a first search, then searches that reuse the heuristic and the paths."""
+
+    name = "mpgaa_star"
+    search_type = MPGAAStar
 
 
 class AStarPlanner:

@@ -4,7 +4,8 @@ The robot starts with every cell unknown, senses (:mod:`.sensor`), plans on
 what it knows (unknown cells free), takes one lattice step along the plan,
 senses again, and replans whenever its lattice changed, until it reaches
 the goal, the known map has no path, or (potential field) it is stuck.
-``dstar_lite`` and ``astar`` plans are cross-checked: the other planner runs
+``dstar_lite``, ``mpgaa_star`` and ``astar`` plans are cross-checked (A* is the
+oracle of the first two, D* Lite of A*): the other planner runs
 in the same loop on the same known map from the same cell and is the oracle
 of the plan's length (compared exactly, as counts of straight and diagonal
 moves), at every replan with ``oracle_every = 1`` (``compare``), else on a
@@ -39,7 +40,13 @@ from solvers.navigation._step import look, walk
 from solvers.navigation.checks import goal_check, length_check, length_excess, steps_check
 from solvers.navigation.dstar_lite import Plan
 from solvers.navigation.known_map import UNKNOWN, KnownMap, dilate, move_counts, octile_length
-from solvers.navigation.planners import STEER, AStarPlanner, DStarPlanner, astar_plan
+from solvers.navigation.planners import (
+    STEER,
+    AStarPlanner,
+    DStarPlanner,
+    MPGAAPlanner,
+    astar_plan,
+)
 from solvers.navigation.potential import PotentialStepper
 from solvers.navigation.sensor import disc_offsets, sense
 
@@ -53,7 +60,7 @@ __all__ = [
     "simulate",
 ]
 
-PLANNERS = ("dstar_lite", "astar", "potential_field")
+PLANNERS = ("dstar_lite", "mpgaa_star", "astar", "potential_field")
 
 #: without ``compare`` the oracle checks the first replans, then every ORACLE_SAMPLE-th
 ORACLE_FIRST, ORACLE_SAMPLE = 16, 16
@@ -175,6 +182,8 @@ def simulate(problem: SimulationProblem) -> Simulation:
     oracle_type: type[DStarPlanner | AStarPlanner] = AStarPlanner
     if problem.planner == "astar":
         driver_type, oracle_type = AStarPlanner, DStarPlanner
+    elif problem.planner == "mpgaa_star":
+        driver_type = MPGAAPlanner
     driver = driver_type(known.free, goal, problem.corner_cutting)
     oracle: DStarPlanner | AStarPlanner = (
         AStarPlanner(known.free, goal, problem.corner_cutting, from_goal=True)

@@ -17,6 +17,7 @@ from solvers.navigation import (
     dilate,
     move_counts,
 )
+from solvers.navigation.mpgaa import MPGAAStar
 from solvers.navigation.planners import astar_plan
 from solvers.navigation.sensor import sense
 from solvers.paths.world import occupancy_from_rows
@@ -215,8 +216,10 @@ def test_rays_stop_at_the_first_blocked_cell() -> None:
     assert all((c // 11 - 5) ** 2 + (c % 11 - 5) ** 2 <= 25 for c in free_d.tolist())
 
 
-def test_movingai_map_discovered_cell_by_cell() -> None:
-    """On a Moving AI map, unknown at start, every repair while walking matches A*."""
+@pytest.mark.parametrize("search_type", [DStarLite, MPGAAStar])
+def test_movingai_map_discovered_cell_by_cell(search_type: type[DStarLite | MPGAAStar]) -> None:
+    """On a Moving AI map, unknown at start, every repair while walking matches A* (D* Lite's
+    repairs and MPGAA*'s searches alike)."""
     require_data()
     truth = occupancy_from_rows(read_map("arena2.map"), 1.0, (0.0, 0.0), 10**7).blocked
     cols = truth.shape[1]
@@ -224,7 +227,7 @@ def test_movingai_map_discovered_cell_by_cell() -> None:
     start, goal = 112 * cols + 5, 181 * cols + 275  # the last scenario of arena2.map.scen
     assert not truth.reshape(-1)[[start, goal]].any()
     known.observe(*sense(truth, divmod(start, cols), 5.0, "rays"))
-    search = DStarLite(known.free, start, goal)
+    search = search_type(known.free, start, goal)
     plan = search.plan()
     robot, repairs = start, 0
     while robot != goal and repairs < 40:
