@@ -104,6 +104,11 @@ class NavigationCreate(StrictModel):
     corner_cutting: bool = Field(
         default=False, description="a diagonal step may pass a blocked side cell"
     )
+    planner: Literal["dstar_lite", "mpgaa_star"] = Field(
+        default="dstar_lite",
+        description="the incremental planner: D* Lite (searches from the goal, keeps its "
+        "values) or MPGAA* (forward A* that learns its heuristic and reuses earlier paths)",
+    )
 
 
 CellList = Annotated[list[Point2], Field(max_length=MAX_OBSERVED_CELLS)]
@@ -159,7 +164,7 @@ class SimulationRequest(StrictModel):
     start: Point2
     goal: Point2
     sensor: SensorSpec
-    planner: Literal["dstar_lite", "astar", "potential_field"] = "dstar_lite"
+    planner: Literal["dstar_lite", "mpgaa_star", "astar", "potential_field"] = "dstar_lite"
     compare: bool = Field(default=False, description="also report A* from scratch in the loop")
     corner_cutting: bool = False
     time_budget: float | None = Field(default=None, gt=0.0, le=600.0, description="[s]")

@@ -51,6 +51,16 @@ NAVIGATION_EXAMPLES: dict[str, dict[str, Any]] = {
             "sensor": {"range": 4.0, "model": "disc"},
         },
     },
+    "mpgaa_star": {
+        "summary": "The same unknown grid planned by MPGAA* (forward, reuses its earlier paths)",
+        "value": {
+            "occupancy": {"rows": ["." * 10] * 10, "unknown": True, "resolution": 0.5},
+            "start": [0.25, 0.25],
+            "goal": [4.75, 4.75],
+            "sensor": {"range": 2.0, "model": "rays"},
+            "planner": "mpgaa_star",
+        },
+    },
 }
 
 OBSERVATION_EXAMPLES: dict[str, dict[str, Any]] = {
@@ -73,6 +83,17 @@ SIMULATE_EXAMPLES: dict[str, dict[str, Any]] = {
             "goal": [4.5, 4.5],
             "sensor": {"range": 3.0, "model": "rays"},
             "planner": "dstar_lite",
+        },
+    },
+    "mpgaa_star_compare": {
+        "summary": "MPGAA* drives the loop, A* from scratch beside it at every replan",
+        "value": {
+            "truth": {"rows": MAZE_ROWS},
+            "start": [9.5, 0.5],
+            "goal": [2.5, 6.5],
+            "sensor": {"range": 5.0, "model": "disc"},
+            "planner": "mpgaa_star",
+            "compare": True,
         },
     },
     "compare_with_astar": {

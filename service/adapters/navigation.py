@@ -121,7 +121,7 @@ def _answer(
         diagnostics=NavigationDiagnostics(
             formulation="shortest path on the known 8-connected grid, octile costs, unknown "
             "cells free (freespace assumption)",
-            solver="waypath D* Lite (numba)",
+            solver=f"waypath {session.label} (numba)",
             status="found",
             timings={"search": elapsed},
             iterations=plan.expansions,
@@ -148,7 +148,7 @@ def open_session(
     known = _known(body.occupancy, body.robot, settings.navigation_max_cells, "occupancy")
     start = known.cell_of((body.start[0], body.start[1]), ("start",))
     goal = known.cell_of((body.goal[0], body.goal[1]), ("goal",))
-    meta = {"sensor": body.sensor.model_dump(), "created_at": now}
+    meta = {"sensor": body.sensor.model_dump(), "created_at": now, "planner": body.planner}
     t0 = time.perf_counter()
     deadline = t0 + settings.solve_timeout
     session, plan = Session.open(known, start, goal, body.corner_cutting, meta, deadline)
@@ -298,9 +298,11 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
         diagnostics=Diagnostics(
             formulation="sense, plan on the known map (unknown cells free), take one step; "
             "replan when the known lattice changes",
-            solver={"dstar_lite": "waypath D* Lite (numba)", "astar": "waypath A* (numba)"}.get(
-                body.planner, "waypath reactive potential field"
-            ),
+            solver={
+                "dstar_lite": "waypath D* Lite (numba)",
+                "mpgaa_star": "waypath MPGAA* (numba)",
+                "astar": "waypath A* (numba)",
+            }.get(body.planner, "waypath reactive potential field"),
             status=result.status,
             timings={"loop": elapsed, "search": sum(s.time for s in result.stats[:1])},
             iterations=result.expansions,

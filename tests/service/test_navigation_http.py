@@ -54,8 +54,12 @@ def _open(http: httpx.Client, **extra: Any) -> dict[str, Any]:
     return dict(r.json())
 
 
-def test_session_repairs_match_astar_and_can_be_deleted(http: httpx.Client) -> None:
-    first = _open(http)
+@pytest.mark.parametrize(("planner", "solver"), [("dstar_lite", "D* Lite"), ("mpgaa_star", "MPGAA*")])
+def test_session_repairs_match_astar_and_can_be_deleted(
+    http: httpx.Client, planner: str, solver: str
+) -> None:
+    first = _open(http, planner=planner)
+    assert first["diagnostics"]["solver"] == f"waypath {solver} (numba)"
     assert first["length"] == pytest.approx(9 * math.sqrt(2), abs=1e-12)
     assert first["path"][0] == [0.5, 0.5] and first["path"][-1] == [9.5, 9.5]
     assert first["diagnostics"]["expansions"] > 0 and first["verification"]["ok"]
@@ -69,6 +73,7 @@ def test_session_repairs_match_astar_and_can_be_deleted(http: httpx.Client) -> N
     assert r.status_code == 200, r.text
     repaired = r.json()
     assert repaired["path"][0] == [1.5, 1.5] and repaired["verification"]["ok"]
+    assert repaired["diagnostics"]["solver"] == first["diagnostics"]["solver"]  # kept in storage
     assert all(p[1] != 4.5 or p[0] == 9.5 for p in repaired["path"])
     shown = http.get(f"/v1/navigation/{sid}").json()
     assert shown["known"][4] == "@" * 9 + "?" and shown["observations"] == 1
@@ -160,6 +165,14 @@ def test_simulate_reaches_the_goal_with_optimal_plans(http: httpx.Client) -> Non
     assert (
         names == ["dstar_lite", "astar"] and out["expansions"] == out["comparison"][0]["expansions"]
     )
+    body["planner"] = "mpgaa_star"
+    r = http.post("/v1/navigation/simulate", json=body)
+    assert r.status_code == 200 and r.json()["verification"]["ok"]
+    mpgaa = r.json()
+    assert [run["planner"] for run in mpgaa["comparison"]] == ["mpgaa_star", "astar"]
+    assert mpgaa["diagnostics"]["solver"] == "waypath MPGAA* (numba)"
+    assert mpgaa["optimal_length"] == out["optimal_length"]
+    assert mpgaa["length"] >= mpgaa["optimal_length"] - 1e-12 and mpgaa["replans"] > 0
     body["planner"] = "astar"
     r = http.post("/v1/navigation/simulate", json=body)
     assert r.status_code == 200 and r.json()["verification"]["ok"]
@@ -211,7 +224,8 @@ def test_potential_field_reports_when_stuck(http: httpx.Client) -> None:
     assert [run["planner"] for run in out["comparison"]] == ["potential_field", "astar"]
 
 
-def test_session_discovers_a_movingai_map(http: httpx.Client) -> None:
+@pytest.mark.parametrize("planner", ["dstar_lite", "mpgaa_star"])
+def test_session_discovers_a_movingai_map(http: httpx.Client, planner: str) -> None:
     """Cell by cell with a ray sensor: every repaired path as long as A* on the known map."""
     require_data()
     rows = read_map("arena2.map")
@@ -220,7 +234,7 @@ def test_session_discovers_a_movingai_map(http: httpx.Client) -> None:
     start = [scenario.start[0] + 0.5, scenario.start[1] + 0.5]
     goal = [scenario.goal[0] + 0.5, scenario.goal[1] + 0.5]
     body = {"occupancy": {"rows": rows, "unknown": True}, "start": start, "goal": goal,
-            "sensor": {"range": 6.0, "model": "rays"}}  # fmt: skip
+            "sensor": {"range": 6.0, "model": "rays"}, "planner": planner}  # fmt: skip
     r = http.post("/v1/navigation", json=body)
     assert r.status_code == 201, r.text
     sid, repairs, cols = r.json()["id"], 0, truth.shape[1]
