@@ -90,12 +90,12 @@ def _load(name: str) -> tuple[NDArray[np.bool_], list[tuple[int, int, int, int]]
 
 def _problem(
     truth: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], reach: float,
-    every: int, from_goal: bool = False,
+    every: int, from_goal: bool = False, planner: str = "dstar_lite",
 ) -> SimulationProblem:  # fmt: skip
     return SimulationProblem(
         truth=truth, resolution=1.0, origin=(0.0, 0.0), reach_cells=0.0, start=start, goal=goal,
         range_cells=reach, model="disc", time_budget=3600.0, oracle_every=every,
-        oracle_from_goal=from_goal,
+        oracle_from_goal=from_goal, planner=planner,
     )  # fmt: skip
 
 
@@ -176,7 +176,7 @@ def _goal_row(name: str, reach: float, result: Simulation, every: int) -> str:
     )
 
 
-def _row(name: str, reach: float, result: Simulation, every: int) -> str:
+def _row(name: str, reach: float, result: Simulation, every: int, label: str = "D* Lite") -> str:
     dstar, astar = result.stats
     d_e, d_t, a_e, a_t = _per_replan(result, every)
     same = "yes" if result.certificate.ok else "NO"
@@ -189,7 +189,7 @@ def _row(name: str, reach: float, result: Simulation, every: int) -> str:
     a_all = astar.expansions_per_plan[0] + a_exp * replans
     a_tt = astar.times[0] + a_at * replans
     est = "" if every <= 1 else "~"
-    what = f"D* Lite vs A* from scratch per replan, {name} range {reach:g}"
+    what = f"{label} vs A* from scratch per replan, {name} range {reach:g}"
     target("navigation", f"{what}: mean expansions ratio", value=a_exp / max(d_exp, 1e-9),
            limit=10.0, unit="x", better="higher")  # fmt: skip
     target("navigation", f"{what}: median time ratio", value=a_mt / d_mt, limit=5.0,
@@ -211,17 +211,11 @@ def main(quick: bool = False) -> str:
     if not DATA.is_dir():
         return f"(Moving AI data folder {DATA} is absent)"
     began = time.perf_counter()
-    header = (
-        "| map | range | steps | replans | A* replans (sample) | A* lengths = D* Lite's "
-        "| mean exp/replan D* Lite | A* | ratio | median exp/replan D* Lite | A* "
-        "| median us/replan D* Lite | A* | ratio | mean us/replan D* Lite | A* | ratio "
-        "| loop exp D* Lite | A* | ratio | loop search ms D* Lite | A* | ratio |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-    )
-    lines = [header]
+    lines = [_header("D* Lite")]
     sample = QUICK_SAMPLE if quick else SAMPLE
     tiny = np.zeros((3, 3), dtype=bool)
-    simulate(_problem(tiny, (0, 0), (2, 2), 2.0, 1))  # compile outside the timers
+    for planner in ("dstar_lite", "mpgaa_star"):  # compile outside the timers
+        simulate(_problem(tiny, (0, 0), (2, 2), 2.0, 1, planner=planner))
     rows = [(m, r) for m in MAPS for r in RANGES]
     if quick:
         rows = [("arena2.map", 5.0), ("arena2.map", 20.0), ("maze512-1-0.map", 5.0)]
@@ -244,6 +238,13 @@ def main(quick: bool = False) -> str:
         "| median us/replan D* Lite | A* from the goal | ratio |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
+    mpgaa = [
+        "",
+        "MPGAA* (forward A* with a learnt heuristic, reused paths and free octile lines)",
+        "driving the same loop, A* from scratch its oracle (its own travelled path):",
+        "",
+        _header("MPGAA*"),
+    ]
     for name, reach in rows:
         truth, scen = _load(name)
         row_s, col_s, row_g, col_g = scen[-1]  # the longest scenario of the file
@@ -253,15 +254,33 @@ def main(quick: bool = False) -> str:
         every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
         result = simulate(_problem(truth, start, goal, reach, every))
         lines.append(_row(name, reach, result, every))
+        m_replans = simulate(_problem(truth, start, goal, reach, 10**9, planner="mpgaa_star"))
+        m_every = (
+            max(1, math.ceil((m_replans.replans + 1) / sample))
+            if m_replans.replans + 1 > ORACLE_FIRST
+            else 1
+        )
+        m_result = simulate(_problem(truth, start, goal, reach, m_every, planner="mpgaa_star"))
+        mpgaa.append(_row(name, reach, m_result, m_every, "MPGAA*"))
         split.append(_split_row(name, reach, result, every))
         if not quick:  # a search from the goal meets the robot's walls last: thousands of
             # expansions a replan (40 000 on the maze), so it is sampled thinly
             back = max(1, math.ceil((replans + 1) / FROM_GOAL_SAMPLE))
             result = simulate(_problem(truth, start, goal, reach, back, from_goal=True))
             from_goal.append(_goal_row(name, reach, result, back))
-    lines += [*split, *(from_goal if not quick else []), "", *_simulate_table(quick)]
+    lines += [*split, *(from_goal if not quick else []), *mpgaa, "", *_simulate_table(quick)]
     lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
     return "\n".join(lines)
+
+
+def _header(label: str) -> str:
+    return (
+        f"| map | range | steps | replans | A* replans (sample) | A* lengths = {label}'s "
+        f"| mean exp/replan {label} | A* | ratio | median exp/replan {label} | A* "
+        f"| median us/replan {label} | A* | ratio | mean us/replan {label} | A* | ratio "
+        f"| loop exp {label} | A* | ratio | loop search ms {label} | A* | ratio |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    )
 
 
 def _simulate_table(quick: bool = False) -> list[str]:

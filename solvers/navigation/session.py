@@ -1,4 +1,7 @@
-"""A navigation session: a known map, a D* Lite search and the robot, kept between requests.
+"""A navigation session: a known map, an incremental search and the robot, kept between requests.
+
+The search is D* Lite (:mod:`.dstar_lite`) or MPGAA* (:mod:`.mpgaa`), named
+by ``meta["planner"]`` (stored with the session; D* Lite when absent).
 
 :meth:`NavigationSession.open` makes the first plan; :meth:`observe` records
 cells seen blocked and free (and the robot's new cell) and repairs the plan.
@@ -6,7 +9,7 @@ cells seen blocked and free (and the robot's new cell) and repairs the plan.
 dilated again from the cell states, and the length against A* from scratch
 on that lattice (jump point search, exact counts of moves).
 :meth:`to_bytes` / :meth:`from_bytes` store the whole state as one
-``np.savez_compressed`` blob (cell states, D* Lite's arrays, a JSON header).
+``np.savez_compressed`` blob (cell states, the search's arrays, a JSON header).
 """
 
 from __future__ import annotations
@@ -23,9 +26,17 @@ from solvers.errors import GoalInCollision, StartInCollision
 from solvers.navigation.checks import goal_check, length_check, length_excess, steps_check
 from solvers.navigation.dstar_lite import DStarLite, Plan
 from solvers.navigation.known_map import BLOCKED, KnownMap, dilate
+from solvers.navigation.mpgaa import MPGAAStar
 from solvers.navigation.planners import astar_plan
 
-__all__ = ["NavigationSession"]
+__all__ = ["SEARCHES", "NavigationSession"]
+
+#: the incremental planners a session can keep, by name, and their names in a certificate
+SEARCHES: dict[str, type[DStarLite | MPGAAStar]] = {
+    "dstar_lite": DStarLite,
+    "mpgaa_star": MPGAAStar,
+}
+LABELS = {"dstar_lite": "D* Lite", "mpgaa_star": "MPGAA*"}
 
 
 class NavigationSession:
@@ -34,7 +45,7 @@ class NavigationSession:
     def __init__(
         self,
         known: KnownMap,
-        search: DStarLite,
+        search: DStarLite | MPGAAStar,
         meta: dict[str, Any],
     ) -> None:
         self.known = known
@@ -53,6 +64,8 @@ class NavigationSession:
     ) -> tuple[NavigationSession, Plan]:
         """Check the start and goal cells on the known lattice and make the first plan.
 
+        ``meta["planner"]`` names the search (:data:`SEARCHES`; D* Lite when absent).
+
         Past ``deadline`` (``time.perf_counter()`` seconds) the search stops
         with :class:`solvers.errors.SolverTimeout`.
         """
@@ -67,7 +80,7 @@ class NavigationSession:
                     f"(robot radius {known.reach_cells:g} cells)",
                     loc=(name,),
                 )
-        search = DStarLite(
+        search = SEARCHES[meta.get("planner", "dstar_lite")](
             known.free, start[0] * cols + start[1], goal[0] * cols + goal[1],
             corner_cutting=corner_cutting,
         )  # fmt: skip
@@ -98,6 +111,11 @@ class NavigationSession:
             )
         return self.search.repair(changed, robot, deadline=deadline)
 
+    @property
+    def label(self) -> str:
+        """The search's name as the certificate and diagnostics give it."""
+        return LABELS[self.meta.get("planner", "dstar_lite")]
+
     def path(self) -> Plan:
         """The current plan (no search)."""
         return self.search.path()
@@ -115,7 +133,7 @@ class NavigationSession:
         checks = [
             steps_check(lattice, cells, cols, self.search.corner_cutting, "the known map"),
             length_check(
-                length_excess(plan, oracle, cols, self.known.resolution), 1, "D* Lite", "A*"
+                length_excess(plan, oracle, cols, self.known.resolution), 1, self.label, "A*"
             ),
         ]
         if cells:
@@ -153,7 +171,7 @@ class NavigationSession:
             tuple(header.pop("origin")),
             float(header.pop("reach_cells")),
         )
-        search = DStarLite(
+        search = SEARCHES[header.get("planner", "dstar_lite")](
             known.free, 0, int(header.pop("goal")),
             corner_cutting=bool(header.pop("corner_cutting")), state=arrays,
         )  # fmt: skip
