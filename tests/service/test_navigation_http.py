@@ -54,7 +54,9 @@ def _open(http: httpx.Client, **extra: Any) -> dict[str, Any]:
     return dict(r.json())
 
 
-@pytest.mark.parametrize(("planner", "solver"), [("dstar_lite", "D* Lite"), ("mpgaa_star", "MPGAA*")])
+@pytest.mark.parametrize(
+    ("planner", "solver"), [("dstar_lite", "D* Lite"), ("mpgaa_star", "MPGAA*")]
+)
 def test_session_repairs_match_astar_and_can_be_deleted(
     http: httpx.Client, planner: str, solver: str
 ) -> None:
