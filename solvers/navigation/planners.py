@@ -56,7 +56,7 @@ def _search(lattice: Lattice, start: int, goal: int, cols: int) -> tuple[Plan, f
 
 
 class DStarPlanner:
-    """D* Lite: the first plan from scratch, then repairs."""
+    """D* Lite: the first plan from scratch, then repairs (a subclass names another search)."""
 
     name = "dstar_lite"
     search_type: type[DStarLite | MPGAAStar] = DStarLite

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from solvers.errors import SolverTimeout
 from solvers.navigation import _mpgaa
+from solvers.navigation.dstar_lite import CHUNK
 from solvers.navigation.mpgaa import MPGAAStar, octile_to
 from solvers.navigation.planners import astar_plan
 from solvers.navigation.simulate import SimulationProblem, simulate
@@ -166,3 +171,21 @@ def test_simulate_with_mpgaa_reaches_the_goal_certified() -> None:
     assert (mpgaa.name, astar.name) == ("mpgaa_star", "astar")
     assert mpgaa.plans == astar.plans > 3
     assert sum(mpgaa.expansions_per_plan[1:]) < sum(astar.expansions_per_plan[1:])
+
+
+def test_a_search_past_its_deadline_stops_and_the_next_one_is_exact() -> None:
+    """A flood of more than one chunk stops at the deadline; the search after it is exact
+    (the stopped search left no cell marked open)."""
+    free = np.ones((400, 400), dtype=bool)
+    cols = 400
+    free[395, 395:] = False
+    free[395:, 395] = False  # the goal's corner walled off: every other cell is expanded
+    goal = 399 * cols + 399
+    search = MPGAAStar(free, 0, goal)
+    assert free.sum() > 2 * CHUNK
+    with pytest.raises(SolverTimeout, match="MPGAA\\* ran out of its time budget"):
+        search.plan(deadline=time.perf_counter())
+    assert (search.pos == -1).all()
+    free[395, 397] = True
+    plan = search.repair(np.array([395 * cols + 397]), 0)
+    _assert_same_length(free, plan.cells, 0, goal)
