@@ -30,7 +30,9 @@ The third (full runs only) runs the same loops with A* from scratch searching
 from the goal to the robot, D* Lite's own direction: what D* Lite's reuse
 alone saves, where the first compares it with the best replanner from
 scratch (forward A*, which meets the robot's new walls first). It has no
-targets: the issue's target is against the first.
+targets: the issue's target is against the first. The fourth drives the loop
+with MPGAA* (:mod:`solvers.navigation.mpgaa`), A* from scratch its oracle as
+in the first, with the same targets; its travelled paths are its own.
 
 PythonRobotics' D* Lite is not a peer in this module: PythonRobotics is not
 published on PyPI (it is a repository of scripts) and its code is not ours to
