@@ -57,8 +57,10 @@ class MPGAAStar:
             self.h = octile_to(self.goal, self.rows, self.cols)
             self.nxt = np.full(n, -1, dtype=np.int64)
             self.cost = math.inf  # of the last plan from self.start
-        else:
-            self.h = np.asarray(state["h"], dtype=np.float64)
+        else:  # the octile distance, and the learnt values where they differ from it
+            self.h = octile_to(self.goal, self.rows, self.cols)
+            learnt = np.asarray(state["learnt"], dtype=np.int64)
+            self.h[learnt] = np.asarray(state["learnt_h"], dtype=np.float64)
             self.nxt = np.asarray(state["nxt"], dtype=np.int64)
             self.start = int(state["scalars"][0])
             self.cost = float(state["cost"][0])
@@ -79,9 +81,17 @@ class MPGAAStar:
         self.counter = 0
 
     def arrays(self) -> dict[str, NDArray[np.generic]]:
-        """What is kept between searches, as arrays."""
+        """What is kept between searches, as arrays.
+
+        The heuristic is stored where it differs from the octile distance
+        (which is recomputed on load): the learnt cells are few, and the octile
+        values of a whole map compress badly (2.4 MB for 2^20 cells, against
+        0.1 MB for D* Lite's state).
+        """
+        learnt = np.flatnonzero(self.h != octile_to(self.goal, self.rows, self.cols))
         return {
-            "h": self.h,
+            "learnt": learnt,
+            "learnt_h": self.h[learnt],
             "nxt": self.nxt,
             "scalars": np.array([self.start], dtype=np.int64),
             "cost": np.array([self.cost]),

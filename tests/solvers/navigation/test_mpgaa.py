@@ -137,13 +137,16 @@ def test_no_path_then_a_path_again() -> None:
 
 
 def test_state_round_trip_continues_the_search() -> None:
-    """A search rebuilt from its arrays plans exactly as the original would."""
+    """A search rebuilt from its arrays has the same heuristic and pointers, and plans
+    exactly as the original would."""
     rng = np.random.default_rng(7)
     free = rng.random((20, 30)) >= 0.25
     free.reshape(-1)[[0, 599]] = True
     one = MPGAAStar(free, 0, 599)
     one.plan()
     two = MPGAAStar(free, 0, 599, state={k: v.copy() for k, v in one.arrays().items()})
+    assert len(one.arrays()["learnt"]) > 0  # stored: the cells whose h is not the octile
+    assert np.array_equal(two.h, one.h) and np.array_equal(two.nxt, one.nxt)
     free.reshape(-1)[[31, 62, 93]] = False
     changed = np.array([31, 62, 93])
     a, b = one.repair(changed, 0), two.repair(changed, 0)
