@@ -251,28 +251,33 @@ def main(quick: bool = False) -> str:
         truth, scen = _load(name)
         row_s, col_s, row_g, col_g = scen[-1]  # the longest scenario of the file
         start, goal = (row_s, col_s), (row_g, col_g)
-        # D* Lite alone first (A* at the first replans only): how many replans there are
-        replans = simulate(_problem(truth, start, goal, reach, 10**9)).replans
-        every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
-        result = simulate(_problem(truth, start, goal, reach, every))
+        result, every = _sampled_loop(truth, start, goal, reach, sample, "dstar_lite")
         lines.append(_row(name, reach, result, every))
-        m_replans = simulate(_problem(truth, start, goal, reach, 10**9, planner="mpgaa_star"))
-        m_every = (
-            max(1, math.ceil((m_replans.replans + 1) / sample))
-            if m_replans.replans + 1 > ORACLE_FIRST
-            else 1
-        )
-        m_result = simulate(_problem(truth, start, goal, reach, m_every, planner="mpgaa_star"))
+        m_result, m_every = _sampled_loop(truth, start, goal, reach, sample, "mpgaa_star")
         mpgaa.append(_row(name, reach, m_result, m_every, "MPGAA*"))
         split.append(_split_row(name, reach, result, every))
         if not quick:  # a search from the goal meets the robot's walls last: thousands of
             # expansions a replan (40 000 on the maze), so it is sampled thinly
-            back = max(1, math.ceil((replans + 1) / FROM_GOAL_SAMPLE))
+            back = max(1, math.ceil((result.replans + 1) / FROM_GOAL_SAMPLE))
             result = simulate(_problem(truth, start, goal, reach, back, from_goal=True))
             from_goal.append(_goal_row(name, reach, result, back))
     lines += [*split, *(from_goal if not quick else []), *mpgaa, "", *_simulate_table(quick)]
     lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
     return "\n".join(lines)
+
+
+def _sampled_loop(
+    truth: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], reach: float,
+    sample: int, planner: str,
+) -> tuple[Simulation, int]:  # fmt: skip
+    """The loop with A* at about ``sample`` replans: the result and the sampling step k.
+
+    The planner alone first (A* at the first replans only) tells how many
+    replans there are; the loop is deterministic, so the second run has as many.
+    """
+    replans = simulate(_problem(truth, start, goal, reach, 10**9, planner=planner)).replans
+    every = max(1, math.ceil((replans + 1) / sample)) if replans + 1 > ORACLE_FIRST else 1
+    return simulate(_problem(truth, start, goal, reach, every, planner=planner)), every
 
 
 def _header(label: str) -> str:

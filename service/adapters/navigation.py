@@ -41,6 +41,7 @@ from solvers.certificate import refuse_unless_ok
 from solvers.errors import InvalidInput, NoPath, TooLarge
 from solvers.navigation import UNKNOWN, KnownMap, Plan
 from solvers.navigation.known_map import BLOCKED, grid_states
+from solvers.navigation.planners import LABELS
 from solvers.navigation.session import NavigationSession as Session
 from solvers.navigation.simulate import ORACLE_SAMPLE, PlannerStats, SimulationProblem, simulate
 
@@ -298,11 +299,11 @@ def simulate_request(body: SimulationRequest, settings: Settings) -> SimulationR
         diagnostics=Diagnostics(
             formulation="sense, plan on the known map (unknown cells free), take one step; "
             "replan when the known lattice changes",
-            solver={
-                "dstar_lite": "waypath D* Lite (numba)",
-                "mpgaa_star": "waypath MPGAA* (numba)",
-                "astar": "waypath A* (numba)",
-            }.get(body.planner, "waypath reactive potential field"),
+            solver=(
+                f"waypath {LABELS[body.planner]} (numba)"
+                if body.planner in LABELS
+                else "waypath reactive potential field"
+            ),
             status=result.status,
             timings={"loop": elapsed, "search": sum(s.time for s in result.stats[:1])},
             iterations=result.expansions,

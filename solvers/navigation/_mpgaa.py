@@ -37,14 +37,13 @@ breaks them); values within ``TIE`` are equal, as there.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from solvers._numba import numba
 from solvers.navigation._dstar import (
     DI,
     DJ,
+    SQRT2,
     TIE,
     _cost,
     _heap_remove,
@@ -53,8 +52,6 @@ from solvers.navigation._dstar import (
 )
 
 __all__ = ["extract", "lower", "search"]
-
-SQRT2 = math.sqrt(2.0)
 
 
 @numba.njit(cache=True, inline="always")
@@ -70,7 +67,8 @@ def _hop(free, cols, corner_cutting, t, n):  # type: ignore[no-untyped-def]  # p
         di, dj = n // cols - t // cols, n % cols - t % cols
         for m in range(8):
             if DI[m] == di and DJ[m] == dj:
-                return _cost(free, 2**62, cols, corner_cutting, t, t // cols, t % cols, m)
+                rows = len(free) // cols
+                return _cost(free, rows, cols, corner_cutting, t, t // cols, t % cols, m)
         return np.inf
     if not free[t] or not free[n]:
         return np.inf
@@ -247,10 +245,11 @@ def lower(free, h, nxt, heap, k1, k2, pos, changed, goal, rows, cols, corner_cut
     """Re-establish ``h[u] <= c(u, v) + h[v]`` after the ``changed`` cells were freed.
 
     Every move whose cost can have dropped has both ends in the 3 x 3 block of
-    a freed cell (a diagonal's corner rule included); those are checked, and
-    every lowered cell passes the decrease on to its neighbours, smallest
-    ``h`` first (Dijkstra). A lowered cell points to the neighbour it now
-    rests on. Returns the number of cells lowered.
+    a freed cell (a diagonal's corner rule included). Those blocks' free cells
+    seed a Dijkstra pass, smallest ``h`` first: each popped cell lowers every
+    neighbour that a move to it now makes cheaper, and a lowered cell is
+    queued in its turn and points to the neighbour it now rests on. Returns
+    the number of times a cell was lowered.
     """
     size = 0
     for c in range(len(changed)):
@@ -260,23 +259,13 @@ def lower(free, h, nxt, heap, k1, k2, pos, changed, goal, rows, cols, corner_cut
         ci, cj = x // cols, x % cols
         for i in range(max(0, ci - 1), min(rows, ci + 2)):
             for j in range(max(0, cj - 1), min(cols, cj + 2)):
-                u = i * cols + j
-                if u == goal:
-                    continue
-                for m in range(8):
-                    step = _cost(free, rows, cols, corner_cutting, u, i, j, m)
-                    if step == np.inf:
-                        continue
-                    v = u + DI[m] * cols + DJ[m]
-                    if h[u] > step + h[v] + TIE:
-                        h[u] = step + h[v]
-                        nxt[u] = v
-                        size = _heap_set(heap, k1, k2, pos, size, u, h[u], 0.0)
+                v = i * cols + j
+                if free[v] and pos[v] < 0:
+                    size = _heap_set(heap, k1, k2, pos, size, v, h[v], 0.0)
     lowered = 0
     while size > 0:
         v = heap[0]
         size = _heap_remove(heap, k1, k2, pos, size, v)
-        lowered += 1
         vi, vj = v // cols, v % cols
         for m in range(8):
             step = _cost(free, rows, cols, corner_cutting, v, vi, vj, m)
@@ -286,6 +275,7 @@ def lower(free, h, nxt, heap, k1, k2, pos, changed, goal, rows, cols, corner_cut
             if u != goal and h[u] > step + h[v] + TIE:
                 h[u] = step + h[v]
                 nxt[u] = v
+                lowered += 1
                 size = _heap_set(heap, k1, k2, pos, size, u, h[u], 0.0)
     return lowered
 

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from solvers.errors import SolverTimeout
 from solvers.navigation import _dstar
 
-__all__ = ["CHUNK", "DStarLite", "Plan", "warm_up"]
+__all__ = ["CHUNK", "DStarLite", "GridSearch", "Plan", "warm_up"]
 
 #: Queue pops of one compiled ComputeShortestPath call between two looks at the clock
 #: (a few milliseconds: the time budget is honoured within about that much).
@@ -48,7 +48,22 @@ def octile_cells(a: int, b: int, cols: int) -> float:
     return (di + dj) + (math.sqrt(2.0) - 2.0) * min(di, dj)
 
 
-class DStarLite:
+class GridSearch:
+    """What an incremental search on the lattice ``free`` (rows x cols) holds in any case."""
+
+    def __init__(self, free: NDArray[np.bool_], goal: int, corner_cutting: bool) -> None:
+        rows, cols = free.shape
+        self.rows, self.cols = int(rows), int(cols)
+        self.free = free.reshape(-1)  # a view: the caller's lattice updates show through
+        self.goal = int(goal)
+        self.corner_cutting = bool(corner_cutting)
+
+    def _limit(self, limit: int | None) -> int:
+        """A path's cell limit: ``None`` is the whole map; at least the robot and one step."""
+        return self.rows * self.cols if limit is None else max(limit, 2)
+
+
+class DStarLite(GridSearch):
     """D* Lite from the robot (``start``) to ``goal`` on the lattice ``free`` (rows x cols)."""
 
     def __init__(
@@ -60,11 +75,7 @@ class DStarLite:
         corner_cutting: bool = False,
         state: dict[str, NDArray[np.generic]] | None = None,
     ) -> None:
-        rows, cols = free.shape
-        self.rows, self.cols = int(rows), int(cols)
-        self.free = free.reshape(-1)  # a view: the caller's lattice updates show through
-        self.goal = int(goal)
-        self.corner_cutting = bool(corner_cutting)
+        super().__init__(free, goal, corner_cutting)
         n = self.rows * self.cols
         if state is None:
             self.g = np.empty(n)
@@ -202,9 +213,6 @@ class DStarLite:
             return self.path(int(expanded) + self._compute(deadline), limit)
         cost = float(self.rhs[self.start]) if len(cells) else math.inf
         return Plan(cells, cost, int(expanded))
-
-    def _limit(self, limit: int | None) -> int:
-        return self.rows * self.cols if limit is None else max(limit, 2)
 
     def path(self, expanded: int = 0, limit: int | None = None, start: int | None = None) -> Plan:
         """The path from the robot (or ``start``) to the goal on the current values.

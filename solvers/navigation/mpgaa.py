@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from solvers.errors import SolverTimeout
 from solvers.navigation import _mpgaa
-from solvers.navigation.dstar_lite import CHUNK, Plan
+from solvers.navigation.dstar_lite import CHUNK, GridSearch, Plan
 
 __all__ = ["MPGAAStar", "octile_to"]
 
@@ -34,7 +34,7 @@ def octile_to(goal: int, rows: int, cols: int) -> NDArray[np.float64]:
     return ((di + dj) + (math.sqrt(2.0) - 2.0) * np.minimum(di, dj)).reshape(-1).astype(float)
 
 
-class MPGAAStar:
+class MPGAAStar(GridSearch):
     """MPGAA* from the robot (``start``) to ``goal`` on the lattice ``free`` (rows x cols)."""
 
     def __init__(
@@ -46,19 +46,14 @@ class MPGAAStar:
         corner_cutting: bool = False,
         state: dict[str, NDArray[np.generic]] | None = None,
     ) -> None:
-        rows, cols = free.shape
-        self.rows, self.cols = int(rows), int(cols)
-        self.free = free.reshape(-1)  # a view: the caller's lattice updates show through
-        self.goal = int(goal)
+        super().__init__(free, goal, corner_cutting)
         self.start = int(start)
-        self.corner_cutting = bool(corner_cutting)
         n = self.rows * self.cols
+        self.h = octile_to(self.goal, self.rows, self.cols)
         if state is None:
-            self.h = octile_to(self.goal, self.rows, self.cols)
             self.nxt = np.full(n, -1, dtype=np.int64)
             self.cost = math.inf  # of the last plan from self.start
         else:  # the octile distance, and the learnt values where they differ from it
-            self.h = octile_to(self.goal, self.rows, self.cols)
             learnt = np.asarray(state["learnt"], dtype=np.int64)
             self.h[learnt] = np.asarray(state["learnt_h"], dtype=np.float64)
             self.nxt = np.asarray(state["nxt"], dtype=np.int64)
@@ -123,10 +118,7 @@ class MPGAAStar:
     def plan(self, limit: int | None = None, deadline: float | None = None) -> Plan:
         """A search from the robot's cell; ``limit``: as in :meth:`path`."""
         reached, pops = self._search(deadline)
-        self.cost = (
-            float(self.g[reached] + self.h[reached]) if reached >= 0 and self.free[self.start]
-            else math.inf
-        )  # fmt: skip
+        self.cost = float(self.g[reached] + self.h[reached]) if reached >= 0 else math.inf
         return self.path(pops, limit)
 
     def repair(
@@ -151,9 +143,6 @@ class MPGAAStar:
                 self.goal, self.rows, self.cols, self.corner_cutting,
             )  # fmt: skip
         return self.plan(limit, deadline)
-
-    def _limit(self, limit: int | None) -> int:
-        return self.rows * self.cols if limit is None else max(limit, 2)
 
     def path(self, expanded: int = 0, limit: int | None = None, start: int | None = None) -> Plan:
         """The last plan from the robot (or ``start``, a cell of it) along the stored pointers.

@@ -22,7 +22,10 @@ from solvers.navigation.dstar_lite import DStarLite, Plan
 from solvers.navigation.mpgaa import MPGAAStar
 from solvers.paths import Lattice, move_mask
 
-__all__ = ["STEER", "AStarPlanner", "DStarPlanner", "MPGAAPlanner", "astar_plan"]
+__all__ = ["LABELS", "STEER", "AStarPlanner", "DStarPlanner", "MPGAAPlanner", "astar_plan"]
+
+#: each planner's name (``name``) as answers and certificates give it
+LABELS = {"dstar_lite": "D* Lite", "mpgaa_star": "MPGAA*", "astar": "A*"}
 
 #: Cells of D* Lite's path extracted within its timer: the robot's next steps (it rarely
 #: walks further before the next change; then the path is extended, also timed).

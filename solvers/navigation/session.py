@@ -27,16 +27,15 @@ from solvers.navigation.checks import goal_check, length_check, length_excess, s
 from solvers.navigation.dstar_lite import DStarLite, Plan
 from solvers.navigation.known_map import BLOCKED, KnownMap, dilate
 from solvers.navigation.mpgaa import MPGAAStar
-from solvers.navigation.planners import astar_plan
+from solvers.navigation.planners import LABELS, astar_plan
 
 __all__ = ["SEARCHES", "NavigationSession"]
 
-#: the incremental planners a session can keep, by name, and their names in a certificate
+#: the incremental planners a session can keep, by name
 SEARCHES: dict[str, type[DStarLite | MPGAAStar]] = {
     "dstar_lite": DStarLite,
     "mpgaa_star": MPGAAStar,
 }
-LABELS = {"dstar_lite": "D* Lite", "mpgaa_star": "MPGAA*"}
 
 
 class NavigationSession:

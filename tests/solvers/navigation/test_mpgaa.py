@@ -90,6 +90,7 @@ def test_free_octile_line_ends_the_search() -> None:
     search = MPGAAStar(free, 3 * 60 + 4, 41 * 60 + 55)
     plan = search.plan()
     assert plan.expansions == 1
+    assert search.arrays()["learnt"].size == 0  # nothing learnt: a session stores no h
     assert abs(plan.cost - float(octile_to(41 * 60 + 55, 50, 60)[3 * 60 + 4])) < 1e-12
     _assert_same_length(free, plan.cells, 3 * 60 + 4, 41 * 60 + 55)
 
@@ -117,6 +118,13 @@ def test_freed_cells_lower_the_heuristic() -> None:
     first = search.plan()
     wall = np.arange(2, 18) * cols + 10
     free.reshape(-1)[wall] = True
+    before = search.h.copy()
+    lowered = _mpgaa.lower(
+        search.free, search.h, search.nxt, search.heap, search.k1, search.k2, search.pos,
+        wall, search.goal, 20, cols, False,
+    )  # fmt: skip
+    assert lowered >= np.count_nonzero(search.h < before) > 0
+    assert (search.pos == -1).all()  # the open list left empty for the next search
     plan = search.repair(wall, 10 * cols + 2)
     assert plan.cost < first.cost - 1
     assert abs(plan.cost - 15.0) < 1e-12
