@@ -25,14 +25,16 @@ whole-loop columns of A* are its first plan plus its per-replan mean times
 the replans (marked ``~``, an estimate, where k > 1).
 
 The second table splits D* Lite's replans by whether the newly seen cells
-made the path dearer (:func:`_raising`): those carry most of its expansions.
+made the path dearer (:func:`_raising`): those carry most of its expansions;
+and it gives the tenth of the replans with the most expansions.
 The third (full runs only) runs the same loops with A* from scratch searching
 from the goal to the robot, D* Lite's own direction: what D* Lite's reuse
 alone saves, where the first compares it with the best replanner from
 scratch (forward A*, which meets the robot's new walls first). It has no
 targets: the issue's target is against the first. The fourth drives the loop
 with MPGAA* (:mod:`solvers.navigation.mpgaa`), A* from scratch its oracle as
-in the first, with the same targets; its travelled paths are its own.
+in the first, with the same targets; its travelled paths are its own. The
+fifth splits MPGAA*'s replans as the second does D* Lite's.
 
 PythonRobotics' D* Lite is not a peer in this module: PythonRobotics is not
 published on PyPI (it is a repository of scripts) and its code is not ours to
@@ -130,7 +132,7 @@ def _per_replan(
 
 
 def _raising(result: Simulation) -> NDArray[np.bool_]:
-    """For D* Lite's replans 1, 2, ...: did the newly seen cells make the path dearer?
+    """For the planner's replans 1, 2, ...: did the newly seen cells make the path dearer?
 
     A replan raises the cost when its plan costs more than the last plan's
     cost less what the robot walked along it since (seen cells are only ever
@@ -149,20 +151,41 @@ def _raising(result: Simulation) -> NDArray[np.bool_]:
 
 
 def _split_row(name: str, reach: float, result: Simulation, every: int) -> str:
-    """Per replan, the ones that made the path dearer apart from the others."""
+    """Per replan, the ones that made the path dearer apart from the others, and the largest.
+
+    The largest: the tenth of the replans with the most expansions by the
+    planner, their share of its expansions (over all its replans), and their
+    mean against A*'s at the same replans (the tenth of the sampled replans).
+    """
     raising = _raising(result)
     d_e, _d_t, a_e, _a_t = _per_replan(result, every)
-    a_raise = raising[[r - 1 for _, r in _kept(result, every)]]
+    kept = [r - 1 for _, r in _kept(result, every)]
+    a_raise = raising[kept]
     cells = []
     for mask_d, mask_a in ((raising, a_raise), (~raising, ~a_raise)):
         d = float(np.mean(d_e[mask_d])) if mask_d.any() else 0.0
         a = float(np.mean(a_e[mask_a])) if mask_a.any() else 0.0
         cells.append(f"{d:.1f} | {a:.1f} | {a / max(d, 1e-9):.1f}x")
     share = float(d_e[raising].sum() / max(d_e.sum(), 1.0))
+    tenth = max(1, len(d_e) // 10)
+    top_share = float(np.sort(d_e)[::-1][:tenth].sum() / max(d_e.sum(), 1.0))
+    sampled = d_e[kept]
+    top = np.argsort(-sampled, kind="stable")[: max(1, len(sampled) // 10)]
+    d_top, a_top = float(np.mean(sampled[top])), float(np.mean(a_e[top]))
     return (
         f"| {name} | {reach:g} | {len(d_e)} | {int(raising.sum())} ({raising.mean():.0%}) "
-        f"| {share:.0%} | {cells[0]} | {cells[1]} |"
+        f"| {share:.0%} | {cells[0]} | {cells[1]} "
+        f"| {top_share:.0%} | {d_top:.1f} | {a_top:.1f} | {a_top / max(d_top, 1e-9):.1f}x |"
     )
+
+
+def _split_header(label: str) -> list[str]:
+    return [
+        f"| map | range | replans | path made dearer | share of {label}'s expansions "
+        f"| mean exp {label} (dearer) | A* | ratio | mean exp {label} (others) | A* | ratio "
+        f"| largest tenth: share of {label}'s expansions | mean exp {label} | A* | ratio |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
 
 
 def _goal_row(name: str, reach: float, result: Simulation, every: int) -> str:
@@ -224,11 +247,16 @@ def main(quick: bool = False) -> str:
     split = [
         "",
         "Where D* Lite's work goes: its replans split by whether the newly seen cells",
-        "made the path dearer (A*'s sampled replans split the same way):",
+        "made the path dearer (A*'s sampled replans split the same way), and the tenth",
+        "of its replans with the most expansions:",
         "",
-        "| map | range | replans | path made dearer | share of D* Lite's expansions "
-        "| mean exp D* Lite (dearer) | A* | ratio | mean exp D* Lite (others) | A* | ratio |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        *_split_header("D* Lite"),
+    ]
+    m_split = [
+        "",
+        "Where MPGAA*'s work goes (its own loop), split the same way:",
+        "",
+        *_split_header("MPGAA*"),
     ]
     from_goal = [
         "",
@@ -255,13 +283,15 @@ def main(quick: bool = False) -> str:
         lines.append(_row(name, reach, result, every))
         m_result, m_every = _sampled_loop(truth, start, goal, reach, sample, "mpgaa_star")
         mpgaa.append(_row(name, reach, m_result, m_every, "MPGAA*"))
+        m_split.append(_split_row(name, reach, m_result, m_every))
         split.append(_split_row(name, reach, result, every))
         if not quick:  # a search from the goal meets the robot's walls last: thousands of
             # expansions a replan (40 000 on the maze), so it is sampled thinly
             back = max(1, math.ceil((result.replans + 1) / FROM_GOAL_SAMPLE))
             result = simulate(_problem(truth, start, goal, reach, back, from_goal=True))
             from_goal.append(_goal_row(name, reach, result, back))
-    lines += [*split, *(from_goal if not quick else []), *mpgaa, "", *_simulate_table(quick)]
+    lines += [*split, *(from_goal if not quick else []), *mpgaa, *m_split]
+    lines += ["", *_simulate_table(quick)]
     lines += ["", f"(navigation module: {time.perf_counter() - began:.0f} s)"]
     return "\n".join(lines)
 

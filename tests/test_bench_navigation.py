@@ -56,3 +56,18 @@ def test_the_walk_between_replans_counts_diagonals_as_sqrt_2() -> None:
                             steps=[0, 1, 2])  # fmt: skip
     result = cast(Simulation, SimpleNamespace(stats=[stats], travelled_cells=diagonal))
     assert bench_navigation._raising(result).tolist() == [False, True]
+
+
+def test_the_largest_tenth_of_the_replans() -> None:
+    """The split row's last columns: the tenth of replans with most expansions, against A*."""
+    result = simulate(bench_navigation._problem(_wall_map(), (2, 5), (27, 5), 4.0, 1))
+    planner = np.array(result.stats[0].expansions_per_plan[1:], dtype=float)
+    astar = np.array(result.stats[1].expansions_per_plan[1:], dtype=float)
+    assert len(planner) >= 10  # a tenth of more than one replan
+    top = np.argsort(-planner, kind="stable")[: len(planner) // 10]
+    share = planner[top].sum() / planner.sum()
+    mine, theirs = planner[top].mean(), astar[top].mean()
+    cells = [c.strip() for c in bench_navigation._split_row("wall", 4.0, result, 1).split("|")]
+    assert cells[-5:-1] == [f"{share:.0%}", f"{mine:.1f}", f"{theirs:.1f}", f"{theirs / mine:.1f}x"]
+    # the largest replans are the dearer ones here: the wall, seen a piece at a time
+    assert mine > planner.mean()
