@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable
 
 from solvers.arm import warm_up as warm_up_arm
+from solvers.certificate import warm_up as warm_up_certificate
 from solvers.navigation.dstar_lite import warm_up as warm_up_navigation
 from solvers.paths import warm_up as warm_up_paths
 from solvers.trajectory.compiled import warm_up as warm_up_profiles
@@ -24,6 +25,7 @@ __all__ = ["WARM_UP_STEPS", "start_warm_up", "warm_up", "warm_up_with_progress"]
 #: The compile steps in order, named (``waypath serve`` prints a progress line per step).
 WARM_UP_STEPS = (
     ("time-optimal profiles", warm_up_profiles),
+    ("certificate survey", warm_up_certificate),
     ("path timing (TOPP-RA passes)", warm_up_path_timing),
     ("grid searches (A*, JPS)", warm_up_paths),
     ("arm clearance check", warm_up_arm),

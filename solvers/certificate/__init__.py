@@ -1,6 +1,6 @@
 """Certificates: promises of an answer, checked again from the answer alone."""
 
-from solvers.certificate._certify import certify
+from solvers.certificate._certify import certify, warm_up
 from solvers.certificate._checks import (
     DEFAULT_TOLERANCE,
     Certificate,
@@ -31,4 +31,5 @@ __all__ = [
     "combine",
     "refuse_unless_ok",
     "verification_failed",
+    "warm_up",
 ]

@@ -24,10 +24,15 @@ from solvers.certificate._checks import (
 )
 from solvers.certificate._continuity import continuity_checks
 from solvers.certificate._limits import limit_checks, position_bound_checks
-from solvers.certificate._promises import FeasibilityCondition, Promises
+from solvers.certificate._promises import (
+    BoundaryCondition,
+    FeasibilityCondition,
+    Promises,
+    ViaPoint,
+)
 from solvers.certificate._values import boundary_checks, via_checks
 
-__all__ = ["certify", "feasibility_checks", "finite_check"]
+__all__ = ["certify", "feasibility_checks", "finite_check", "warm_up"]
 
 
 def finite_check(
@@ -105,3 +110,28 @@ def certify(
         groups.append(position_bound_checks(answer, promises.position_bounds))
     groups.append(feasibility_checks(promises.feasibility, tolerance))
     return combine(tolerance, *groups)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the kernels the checks call, with the types they use.
+
+    :func:`certify` of a two-piece cubic with every kind of promise (the survey;
+    the extrema of the position bounds, which arms and Cartesian motions
+    promise), and the jump summary that a knot refined exactly recomputes
+    (:meth:`Answer.jumps`). Without it the first certified answer of a
+    process compiles them itself (about 30 s on a loaded core, cold).
+    """
+    breakpoints = np.array([0.0, 1.0, 2.0])
+    # q = t^2 on [0, 1], then 1 + 2 (t - 1): continuous with its first derivative
+    coefficients = np.array([[[0.0, 0.0, 1.0, 0.0]], [[1.0, 2.0, 0.0, 0.0]]])
+    promises = Promises(
+        boundary=[BoundaryCondition(0.0, 0, 0, 0.0), BoundaryCondition(2.0, 0, 1, 2.0)],
+        vias=[ViaPoint(1.0, 0, 1.0)],
+        continuity_order=1,
+        limits={1: np.array([3.0]), 2: np.array([3.0])},
+        feasibility=[FeasibilityCondition("acceleration", 1.0, 2.0, ">=")],
+        position_bounds=(np.array([-1.0]), np.array([4.0])),
+    )
+    if not certify(breakpoints, coefficients, promises).ok:  # pragma: no cover - a bug
+        raise AssertionError("the certificate's warm-up motion failed its own promises")
+    tables.jump_summary(np.zeros((8, 1, 1)))

@@ -232,10 +232,12 @@ class DStarLite(GridSearch):
 def warm_up() -> None:
     """Compile (or load from numba's cache) D* Lite, MPGAA*, the sensors and the loop's steps.
 
-    A 3 x 3 lattice: a plan, an update, a repair, a path, both sensors; then a
-    whole simulated loop on 5 x 5 cells (also with a disc robot: the dilation);
-    then MPGAA*'s (:func:`solvers.navigation.mpgaa.warm_up`).
+    A 3 x 3 lattice: a plan, an update, a repair, a path, both sensors, a
+    session's reported cells (:meth:`KnownMap.observe`); then a whole
+    simulated loop on 5 x 5 cells (also with a disc robot: the dilation); then
+    MPGAA*'s (:func:`solvers.navigation.mpgaa.warm_up`).
     """
+    from solvers.navigation.known_map import UNKNOWN, KnownMap
     from solvers.navigation.mpgaa import warm_up as warm_up_mpgaa
     from solvers.navigation.sensor import sense
     from solvers.navigation.simulate import SimulationProblem, simulate
@@ -249,6 +251,8 @@ def warm_up() -> None:
     free[1, 1] = True
     search.repair(np.array([4], dtype=np.int64), start=1, limit=2)
     sense(~free, (0, 0), 2.0, "rays")
+    known = KnownMap(np.full((3, 3), UNKNOWN, dtype=np.uint8), 1.0, (0.0, 0.0), 0.0)
+    known.observe(np.array([4], dtype=np.int64), np.array([0, 1], dtype=np.int64))
     for model, reach in (("disc", 0.0), ("rays", 0.2)):
         simulate(
             SimulationProblem(

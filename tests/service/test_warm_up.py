@@ -19,6 +19,6 @@ def test_start_up_warms_the_planner_workers(tmp_path: Path) -> None:
             assert app.state.storage is not None  # the start-up does not wait for the workers
             await asyncio.wait_for(app.state.pool_warming, timeout=300)
             assert app.state.pool.ready
-            assert await app.state.pool.run(kernels_ready) == (True, True, True)
+            assert await app.state.pool.run(kernels_ready) == (True, True, True, True)
 
     asyncio.run(start_and_stop())
