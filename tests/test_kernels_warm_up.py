@@ -76,6 +76,35 @@ for spec in specs:
     assert certify(traj.breakpoints, traj.coefficients, bounded).ok, spec.method
 """
 
+TIME_OPTIMAL = r"""
+from solvers.errors import WaypathError
+from solvers.trajectory import TrajectorySpec, plan_trajectory
+
+# moves from moving starts, every sync: the time sync's search for a common duration and
+# the phase sync's line call the profile kernels from Python
+rng = np.random.default_rng(7)
+answered = 0
+for sync in ("phase", "time", "none"):
+    for _ in range(20):
+        for jerk in (None, np.full(3, 5.0)):
+            velocities, accelerations = np.zeros((2, 3)), np.zeros((2, 3))
+            velocities[0], accelerations[0] = rng.uniform(-1.4, 1.4, (2, 3))
+            spec = TrajectorySpec(
+                "time_optimal", rng.uniform(-1.0, 1.0, (2, 3)), velocities=velocities,
+                accelerations=accelerations, max_velocity=np.ones(3),
+                max_acceleration=np.ones(3), max_jerk=jerk, sync=sync,
+            )
+            try:
+                plan_trajectory(spec)
+                answered += 1
+            except WaypathError:
+                pass  # a refusal (e.g. sync none with a goal the early joints overrun)
+line = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])  # rest to rest: phase sync on the line
+plan_trajectory(TrajectorySpec("time_optimal", line, max_velocity=np.ones(3),
+                               max_acceleration=np.ones(3), sync="phase"))
+assert answered >= 40, answered
+"""
+
 OBSERVE = r"""
 from solvers.navigation.known_map import UNKNOWN, KnownMap
 
@@ -104,3 +133,12 @@ def test_no_certificate_kernel_compiles_after_the_warm_up() -> None:
 def test_no_navigation_kernel_compiles_for_a_sessions_observations() -> None:
     modules = ["solvers.navigation._step", "solvers.navigation.sensor"]
     assert _compiled_after_warm_up(OBSERVE, [*modules, "solvers.navigation._dstar"]) == {}
+
+
+def test_no_profile_kernel_compiles_for_time_optimal_moves() -> None:
+    """From moving starts, with every sync mode, with and without a jerk limit."""
+    modules = [
+        f"solvers.trajectory._profile_{name}"
+        for name in ("kernel", "sync", "stack", "phases", "roots", "ramps", "families")
+    ]
+    assert _compiled_after_warm_up(TIME_OPTIMAL, modules) == {}

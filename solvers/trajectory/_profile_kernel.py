@@ -298,4 +298,13 @@ def warm_up() -> None:
                     np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), mode, 10.0, 0.0
                 )
             goal_over(v, v, one, one, np.full(1, jerk))
+            # called from Python too: the time sync's search for a common duration and
+            # the phase sync's line (compiled inside the calls above, they would
+            # otherwise compile again at their first call of a process)
+            _, _, _, minimum, phases, counts = solve_states(
+                np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), SLOWEST, 0.0
+            )
+            stack_states(
+                np.zeros(1), one, v, v, v, v, phases, counts, minimum, 0.0, jerk < math.inf
+            )
             promise_columns(np.zeros(1), one, v, v, v, v, one, one, np.full(1, jerk), one, 0.0, 3)
