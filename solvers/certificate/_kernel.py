@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from solvers._numba import numba
 from solvers.certificate._checks import UNIT_ROUNDOFF
 
-__all__ = ["bound_factor", "evaluate", "extrema", "jumps"]
+__all__ = ["bound_factor", "extrema"]
 
 
 @functools.cache
@@ -58,55 +58,6 @@ def _horner(a: NDArray[np.float64], n: int, x: float) -> tuple[float, float]:
         v = v * x + a[k]
         s = s * ax + abs(a[k])
     return v, s
-
-
-@numba.njit(cache=True)
-def evaluate(
-    t: NDArray[np.float64],
-    c: NDArray[np.float64],
-    times: NDArray[np.float64],
-    joints: NDArray[np.int64],
-    orders: NDArray[np.int64],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
-    """``q_joint^(order)(time)`` (the segment whose start is the last breakpoint <= time).
-
-    Returns values, sizes ``S`` and the segment of each entry.
-    """
-    segments = c.shape[0]
-    a = np.zeros(c.shape[2])
-    values = np.zeros(times.size)
-    sizes = np.zeros(times.size)
-    where = np.zeros(times.size, dtype=np.int64)
-    for i in range(times.size):
-        m = np.searchsorted(t, times[i], side="right") - 1
-        m = min(max(m, 0), segments - 1)
-        n = _derivative(c, m, joints[i], orders[i], a)
-        values[i], sizes[i] = _horner(a, n, times[i] - t[m])
-        where[i] = m
-    return values, sizes, where
-
-
-@numba.njit(cache=True)
-def jumps(
-    t: NDArray[np.float64], c: NDArray[np.float64], d: int
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Left value (segment m at its end), right value (segment m + 1 at 0), left size.
-
-    All (M - 1, dof) for the ``d``-th derivative at the interior breakpoints.
-    """
-    segments, dof, k = c.shape
-    a = np.zeros(k)
-    left = np.zeros((max(segments - 1, 0), dof))
-    right = np.zeros((max(segments - 1, 0), dof))
-    size = np.zeros((max(segments - 1, 0), dof))
-    for m in range(segments - 1):
-        h = t[m + 1] - t[m]
-        for j in range(dof):
-            n = _derivative(c, m, j, d, a)
-            left[m, j], size[m, j] = _horner(a, n, h)
-            n = _derivative(c, m + 1, j, d, a)
-            right[m, j] = a[0] if n > 0 else 0.0
-    return left, right, size
 
 
 @numba.njit(cache=True)
