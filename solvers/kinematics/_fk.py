@@ -34,34 +34,40 @@ def _batch(robot: Robot, q: ArrayLike) -> FloatArray:
 
 
 def frames(robot: Robot, q: ArrayLike) -> FloatArray:
-    """Frames ``T_0 .. T_n`` of the chain in the base frame: shape ``(N, n+1, 4, 4)``."""
+    """Frames ``T_0 .. T_n`` of the chain in the base frame: shape ``(N, n+1, 4, 4)``.
+
+    Every link transform of the batch is built at once (a request's inverse
+    kinematics calls this thousands of times on one configuration, where a
+    loop of small array operations per joint cost most of its time); the
+    chain product is one matrix product per joint.
+    """
     qs = _batch(robot, q)
     if robot.chain is not None:
         return robot.chain.dh_frames(qs)
-    count = qs.shape[0]
-    out = np.empty((count, robot.dof + 1, 4, 4))
-    current = np.broadcast_to(np.eye(4), (count, 4, 4)).copy()
-    out[:, 0] = current
-    for i, joint in enumerate(robot.joints):
-        theta = np.full(count, joint.theta) if joint.prismatic else qs[:, i] + joint.theta
-        d = qs[:, i] + joint.d if joint.prismatic else np.full(count, joint.d)
-        ct, st = np.cos(theta), np.sin(theta)
-        ca, sa = np.cos(joint.alpha), np.sin(joint.alpha)
-        link = np.zeros((count, 4, 4))
-        link[:, 0, 0] = ct
-        link[:, 0, 1] = -st * ca
-        link[:, 0, 2] = st * sa
-        link[:, 0, 3] = joint.a * ct
-        link[:, 1, 0] = st
-        link[:, 1, 1] = ct * ca
-        link[:, 1, 2] = -ct * sa
-        link[:, 1, 3] = joint.a * st
-        link[:, 2, 1] = sa
-        link[:, 2, 2] = ca
-        link[:, 2, 3] = d
-        link[:, 3, 3] = 1.0
-        current = current @ link
-        out[:, i + 1] = current
+    count, dof = qs.shape
+    prismatic = robot.prismatic
+    theta0, d0, a, alpha = robot.dh_columns
+    theta = theta0 + np.where(prismatic, 0.0, qs)
+    d = d0 + np.where(prismatic, qs, 0.0)
+    ct, st = np.cos(theta), np.sin(theta)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    link = np.zeros((count, dof, 4, 4))
+    link[..., 0, 0] = ct
+    link[..., 0, 1] = -st * ca
+    link[..., 0, 2] = st * sa
+    link[..., 0, 3] = a * ct
+    link[..., 1, 0] = st
+    link[..., 1, 1] = ct * ca
+    link[..., 1, 2] = -ct * sa
+    link[..., 1, 3] = a * st
+    link[..., 2, 1] = sa
+    link[..., 2, 2] = ca
+    link[..., 2, 3] = d
+    link[..., 3, 3] = 1.0
+    out = np.empty((count, dof + 1, 4, 4))
+    out[:, 0] = np.eye(4)
+    for i in range(dof):
+        np.matmul(out[:, i], link[:, i], out=out[:, i + 1])
     return out
 
 
@@ -92,15 +98,23 @@ def jacobian(robot: Robot, q: ArrayLike) -> FloatArray:
     are the axis and origin of frame ``i`` (the joint's axis) and ``p`` the hand.
     """
     f = frames(robot, q)
-    hand = f[:, -1, :3, 3]
-    out = np.zeros((f.shape[0], 6, robot.dof))
-    for i in range(robot.dof):
-        z = f[:, i, :3, 2]
-        if robot.is_prismatic(i):
-            out[:, :3, i] = z
-        else:
-            out[:, :3, i] = np.cross(z, hand - f[:, i, :3, 3])
-            out[:, 3:, i] = z
+    dof = robot.dof
+    z = f[:, :dof, :3, 2]  # (N, dof, 3)
+    r = f[:, -1:, :3, 3] - f[:, :dof, :3, 3]  # hand - o_i
+    prismatic = robot.prismatic
+    out = np.zeros((f.shape[0], 6, dof))
+    # z x r, component by component (np.cross costs more than the arithmetic on 3-vectors)
+    linear = np.stack(
+        [
+            z[..., 1] * r[..., 2] - z[..., 2] * r[..., 1],
+            z[..., 2] * r[..., 0] - z[..., 0] * r[..., 2],
+            z[..., 0] * r[..., 1] - z[..., 1] * r[..., 0],
+        ],
+        axis=1,
+    )  # (N, 3, dof)
+    z_rows = z.transpose(0, 2, 1)
+    out[:, :3, :] = np.where(prismatic, z_rows, linear)
+    out[:, 3:, :] = np.where(prismatic, 0.0, z_rows)
     return out
 
 

@@ -11,6 +11,7 @@ x-y plane and its orientation is the angle ``phi = q_1 + ... + q_n``.
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -134,6 +135,24 @@ class Robot:
     def is_prismatic(self, i: int) -> bool:
         """Tell whether joint ``i`` slides (else it turns)."""
         return self.chain.prismatic[i] if self.chain is not None else self.joints[i].prismatic
+
+    @functools.cached_property
+    def prismatic(self) -> NDArray[np.bool_]:
+        """Per joint, whether it slides (read-only)."""
+        out = np.array([self.is_prismatic(i) for i in range(self.dof)], dtype=bool)
+        out.flags.writeable = False
+        return out
+
+    @functools.cached_property
+    def dh_columns(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The DH table's columns ``(theta, d, a, alpha)`` as arrays (offsets; read-only)."""
+        columns = tuple(
+            np.array([getattr(joint, name) for joint in self.joints], dtype=float)
+            for name in ("theta", "d", "a", "alpha")
+        )
+        for column in columns:
+            column.flags.writeable = False
+        return columns  # type: ignore[return-value]
 
     @property
     def position_dim(self) -> int:
