@@ -14,11 +14,14 @@ from solvers.kinematics._robot import Robot, Task
 __all__ = [
     "frames",
     "hand_pose",
+    "hand_pose_of_frames",
     "hand_transform",
     "jacobian",
+    "jacobian_of_frames",
     "manipulability",
     "min_singular_value",
     "task_jacobian",
+    "task_jacobian_of_frames",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -84,7 +87,12 @@ def hand_pose(robot: Robot, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
     A planar arm's orientation is the angle of its last link (``atan2`` of the
     rotation, in ``(-pi, pi]``); a spatial arm's is the rotation matrix.
     """
-    t = frames(robot, q)[:, -1]
+    return hand_pose_of_frames(robot, frames(robot, q))
+
+
+def hand_pose_of_frames(robot: Robot, f: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`hand_pose` from the chain's :func:`frames` ``f`` (computed once for several uses)."""
+    t = f[:, -1]
     if robot.planar:
         return t[:, :2, 3], np.arctan2(t[:, 1, 0], t[:, 0, 0])
     return t[:, :3, 3], t[:, :3, :3]
@@ -97,7 +105,11 @@ def jacobian(robot: Robot, q: ArrayLike) -> FloatArray:
     revolute joint and ``[z_i; 0]`` for a prismatic one, where ``z_i``, ``o_i``
     are the axis and origin of frame ``i`` (the joint's axis) and ``p`` the hand.
     """
-    f = frames(robot, q)
+    return jacobian_of_frames(robot, frames(robot, q))
+
+
+def jacobian_of_frames(robot: Robot, f: FloatArray) -> FloatArray:
+    """:func:`jacobian` from the chain's :func:`frames` ``f``."""
     dof = robot.dof
     z = f[:, :dof, :3, 2]  # (N, dof, 3)
     r = f[:, -1:, :3, 3] - f[:, :dof, :3, 3]  # hand - o_i
@@ -124,7 +136,12 @@ def task_jacobian(robot: Robot, q: ArrayLike, task: Task) -> FloatArray:
     Planar: ``(v_x, v_y)`` for a position task, ``(v_x, v_y, w_z)`` for a pose.
     Spatial: ``(v_x, v_y, v_z)`` or all six rows.
     """
-    j = jacobian(robot, q)
+    return task_jacobian_of_frames(robot, frames(robot, q), task)
+
+
+def task_jacobian_of_frames(robot: Robot, f: FloatArray, task: Task) -> FloatArray:
+    """:func:`task_jacobian` from the chain's :func:`frames` ``f``."""
+    j = jacobian_of_frames(robot, f)
     if robot.planar:
         rows = [0, 1, 5] if task is Task.POSE else [0, 1]
     else:

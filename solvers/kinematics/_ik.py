@@ -26,8 +26,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from solvers.backends.nlp import solve_nlp
 from solvers.errors import Infeasible, InvalidInput
-from solvers.kinematics._fk import task_jacobian
-from solvers.kinematics._pose import Pose, pose_error
+from solvers.kinematics._fk import frames, task_jacobian_of_frames
+from solvers.kinematics._pose import Pose, pose_error, pose_error_of_frames
 from solvers.kinematics._robot import Robot, Task
 
 __all__ = ["IKSolution", "inverse_kinematics", "task_of"]
@@ -164,24 +164,26 @@ def _damped_least_squares(
     steps in a row lower it by less than one part in a million.
     """
     q = _clip(robot, seed)
-    err = pose_error(robot, q, target, task)
+    at = frames(robot, q)  # the chain at q: its error and its Jacobian
+    err = pose_error_of_frames(robot, at, target, task)
     cost = float(err @ err)
     damping = 1e-3
     slow = 0
     for it in range(max_iter):
         if float(np.max(np.abs(err))) <= tolerance:
             return q, float(np.max(np.abs(err))), it
-        jac = task_jacobian(robot, q, task)[0]
+        jac = task_jacobian_of_frames(robot, at, task)[0]
         gram = jac.T @ jac
         rhs = jac.T @ err
         previous = cost
         while damping < 1e8:
             step = np.linalg.solve(gram + damping * np.eye(robot.dof), rhs)
             trial = _clip(robot, q + step)
-            trial_err = pose_error(robot, trial, target, task)
+            trial_at = frames(robot, trial)
+            trial_err = pose_error_of_frames(robot, trial_at, target, task)
             trial_cost = float(trial_err @ trial_err)
             if trial_cost < cost:
-                q, err, cost = trial, trial_err, trial_cost
+                q, at, err, cost = trial, trial_at, trial_err, trial_cost
                 damping = max(damping / 10.0, 1e-12)
                 break
             damping *= 10.0

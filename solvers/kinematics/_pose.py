@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from solvers.kinematics._fk import hand_pose
+from solvers.kinematics._fk import frames, hand_pose, hand_pose_of_frames
 from solvers.kinematics._robot import Robot, Task
 
 __all__ = [
@@ -133,7 +133,12 @@ class Pose:
 
 def pose_error(robot: Robot, q: ArrayLike, target: Pose, task: Task) -> FloatArray:
     """Task error ``target - hand(q)`` in the rows of :func:`task_jacobian` (one configuration)."""
-    position, orientation = hand_pose(robot, np.asarray(q, dtype=float))
+    return pose_error_of_frames(robot, frames(robot, np.asarray(q, dtype=float)), target, task)
+
+
+def pose_error_of_frames(robot: Robot, f: FloatArray, target: Pose, task: Task) -> FloatArray:
+    """:func:`pose_error` from the chain's frames ``f`` at the configuration (one)."""
+    position, orientation = hand_pose_of_frames(robot, f)
     err = [np.asarray(target.position, dtype=float) - position[0]]
     if task is Task.POSE:
         if target.orientation is None:
