@@ -33,7 +33,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from numpy.polynomial import polynomial as npoly
 from numpy.typing import NDArray
 
 from solvers.cartesian._certificate import evaluate_joints, hand_pose_checks, motion_pieces
@@ -119,23 +118,6 @@ def _task_velocity(robot: Robot, part: ConveyorPart, task: Task) -> FloatArray:
     return np.asarray(part.velocity, dtype=float)
 
 
-def _position_range(traj: PiecewisePolynomial) -> tuple[FloatArray, FloatArray]:
-    lo = np.full(traj.dof, math.inf)
-    hi = np.full(traj.dof, -math.inf)
-    h = np.diff(traj.breakpoints)
-    for m in range(traj.segments):
-        for j in range(traj.dof):
-            c = traj.coefficients[m, j]
-            cand = [0.0, float(h[m])]
-            slope = np.trim_zeros(npoly.polyder(c), "b")
-            if slope.size > 1:
-                roots = npoly.polyroots(slope)
-                cand += [float(r.real) for r in roots if abs(r.imag) < 1e-9 and 0 < r.real < h[m]]
-            vals = npoly.polyval(np.asarray(cand), c)
-            lo[j], hi[j] = min(lo[j], float(np.min(vals))), max(hi[j], float(np.max(vals)))
-    return lo, hi
-
-
 def _within_limits(robot: Robot, traj: PiecewisePolynomial, what: str) -> None:
     limits = robot.limits
     for derivative, bound in ((1, limits.velocity), (2, limits.acceleration)):
@@ -148,7 +130,7 @@ def _within_limits(robot: Robot, traj: PiecewisePolynomial, what: str) -> None:
                 f"{what}: joint {j} reaches |{name}| = {peaks[j]:.4g} at t = {times[j]:.4g} s "
                 f"> limit {bound[j]:.4g}"
             )
-    lo, hi = _position_range(traj)
+    lo, hi = traj.value_range(0)
     for j in range(robot.dof):
         if lo[j] < limits.lower[j] - 1e-9 or hi[j] > limits.upper[j] + 1e-9:
             raise _NotFeasible(

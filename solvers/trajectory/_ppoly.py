@@ -220,17 +220,17 @@ class PiecewisePolynomial:
             self.breakpoints, derivative_coefficients(self.coefficients, order)
         )
 
-    def max_abs(self, derivative: int) -> tuple[FloatArray, FloatArray]:
-        """Exact largest |d^n q_j / dt^n| over the whole trajectory, per coordinate.
+    def _candidates(self, derivative: int) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+        """Local times where ``d^n q / dt^n`` can be extreme, its values there, and which are real.
 
-        Candidates are the segment ends and the real roots inside each segment
-        of the next derivative. Returns (values, times), each of shape (dof,).
+        Both ends of every segment and the real roots inside it of the next
+        derivative; each (M, dof, K + 1), NaN-padded times replaced by 0 and
+        masked out.
         """
         d = derivative_coefficients(self.coefficients, derivative)  # (M, dof, K)
         dd = derivative_coefficients(self.coefficients, derivative + 1)
         h = np.diff(self.breakpoints)
         m_count, dof, k = d.shape
-        # candidates in local time: both ends, then the roots of the next derivative
         taus = np.full((m_count, dof, k + 1), np.nan)
         taus[:, :, 0] = 0.0
         taus[:, :, 1] = h[:, None]
@@ -242,13 +242,33 @@ class PiecewisePolynomial:
         vals = np.zeros_like(safe)
         for power in range(k - 1, -1, -1):
             vals = vals * safe + d[:, :, power : power + 1]
-        vals = np.where(np.isnan(taus), -np.inf, np.abs(vals))
+        return safe, vals, ~np.isnan(taus)
+
+    def max_abs(self, derivative: int) -> tuple[FloatArray, FloatArray]:
+        """Exact largest |d^n q_j / dt^n| over the whole trajectory, per coordinate.
+
+        Candidates are the segment ends and the real roots inside each segment
+        of the next derivative. Returns (values, times), each of shape (dof,).
+        """
+        safe, vals, real = self._candidates(derivative)
+        m_count, dof, slots = vals.shape
+        vals = np.where(real, np.abs(vals), -np.inf)
         per_joint = np.transpose(vals, (1, 0, 2)).reshape(dof, -1)
         best = np.argmax(per_joint, axis=1)
         values = per_joint[np.arange(dof), best]
-        seg, slot = np.unravel_index(best, (m_count, k + 1))
+        seg, slot = np.unravel_index(best, (m_count, slots))
         times = self.breakpoints[seg] + np.transpose(safe, (1, 0, 2))[np.arange(dof), seg, slot]
         return values.astype(float), times.astype(float)
+
+    def value_range(self, derivative: int = 0) -> tuple[FloatArray, FloatArray]:
+        """Smallest and largest ``d^n q_j / dt^n`` over the whole trajectory, per coordinate.
+
+        The candidates of :meth:`max_abs`; returns (lowest, highest), each (dof,).
+        """
+        _safe, vals, real = self._candidates(derivative)
+        lowest = np.where(real, vals, np.inf).min(axis=(0, 2))
+        highest = np.where(real, vals, -np.inf).max(axis=(0, 2))
+        return lowest.astype(float), highest.astype(float)
 
     def shifted(self, offset: float) -> PiecewisePolynomial:
         """The same motion with every breakpoint moved by ``offset`` [s]."""

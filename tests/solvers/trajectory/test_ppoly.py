@@ -44,6 +44,38 @@ def test_max_abs_is_the_dense_maximum(coeffs: list[float], h: float) -> None:
         assert abs(abs(p.evaluate([when[0]], d)[0, 0]) - peak[0]) <= 1e-9 * max(1.0, peak[0])
 
 
+@given(
+    st.lists(st.lists(st.lists(coef, min_size=4, max_size=4), min_size=2, max_size=2),
+             min_size=1, max_size=3),
+    st.lists(st.floats(0.1, 3.0), min_size=3, max_size=3),
+)  # fmt: skip
+def test_value_range_is_scipys_extrema(
+    pieces: list[list[list[float]]], widths: list[float]
+) -> None:
+    """Lowest and highest value and velocity per coordinate, against scipy's PPoly roots."""
+    from numpy.polynomial import polynomial as npoly
+    from scipy.interpolate import PPoly
+
+    coefficients = np.array(pieces)  # (M, 2, 4), ascending powers
+    breakpoints = np.concatenate([[0.0], np.cumsum(widths[: len(pieces)])])
+    p = PiecewisePolynomial(breakpoints, coefficients)
+    for d in (0, 1):
+        lowest, highest = p.value_range(d)
+        for j in range(2):
+            oracle = PPoly(coefficients[:, j, ::-1].T.copy(), breakpoints).derivative(d)
+            stationary = oracle.derivative().roots(discontinuity=False, extrapolate=False)
+            times = np.concatenate([breakpoints, stationary[np.isfinite(stationary)]])
+            # PPoly takes the right piece at a breakpoint: each piece's own end value too
+            ends = [
+                npoly.polyval(width, npoly.polyder(coefficients[m, j], d))
+                for m, width in enumerate(np.diff(breakpoints))
+            ]
+            values = np.concatenate([oracle(times), ends])
+            scale = 1.0 + np.abs(values).max()
+            assert lowest[j] == pytest.approx(values.min(), abs=1e-9 * scale)
+            assert highest[j] == pytest.approx(values.max(), abs=1e-9 * scale)
+
+
 @given(st.lists(coef, min_size=1, max_size=7), st.floats(-3, 3), st.floats(-2, 2))
 def test_taylor_shift_reexpands(coeffs: list[float], shift: float, s: float) -> None:
     c = np.array(coeffs)
