@@ -150,3 +150,20 @@ def test_prismatic_joint_column() -> None:
     assert t[:3, 3] == pytest.approx([0.0, 0.0, 0.7], abs=1e-12)
     assert jacobian(robot, np.array([0.3, 0.5]))[0][:, 1] == pytest.approx([0, 0, 1, 0, 0, 0])
     assert robot.reach() == pytest.approx(1.2)
+
+
+def test_cached_dh_columns_and_prismatic_mask_are_the_tables_and_read_only() -> None:
+    """frames() and jacobian() read these caches of the Robot: they may never drift."""
+    from solvers.kinematics import DHJoint, JointLimits
+
+    joints = (DHJoint(0.1, 0.2, 0.3, 0.4), DHJoint(0.5, 0.6, 0.7, 0.8, prismatic=True))
+    limits = JointLimits(np.array([-3.0, 0.0]), np.array([3.0, 1.0]), np.ones(2), np.ones(2))
+    robot = Robot("two", joints, limits)
+    theta, d, a, alpha = robot.dh_columns
+    for name, column in zip(("theta", "d", "a", "alpha"), (theta, d, a, alpha), strict=True):
+        assert column.tolist() == [getattr(joint, name) for joint in joints]
+        with pytest.raises(ValueError, match="read-only"):
+            column[0] = 9.0
+    assert robot.prismatic.tolist() == [False, True]
+    with pytest.raises(ValueError, match="read-only"):
+        robot.prismatic[0] = True
